@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.22)
+project(neurodmc VERSION 0.1.0 LANGUAGES CXX)
+
+# One project; the core libraries (plant/, controller/, learner/) are pure C++ on Eigen
+# (and SUNDIALS for the plant), and the tools and process shells sit on top of them.
+option(NEURODMC_BUILD_TESTS "Build the unit and integration tests" ON)
+option(NEURODMC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(NEURODMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Every executable lands in build/bin/ and is named neurodmc-*.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_compile_options(-Wall -Wextra -Werror)
+if(NEURODMC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_subdirectory(learner)
+add_subdirectory(plant)
+add_subdirectory(controller)
+add_subdirectory(tools)
+
+if(NEURODMC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
