@@ -1,0 +1,55 @@
+#pragma once
+
+#include <memory>
+
+#include "plant/plant.h"
+#include "plant/williams_otto.h"
+
+namespace neurodmc::plant {
+
+/// Settings of the CVODE integration (BDF, dense direct solver).
+struct CvodeTolerances {
+  double relative = 1e-8;
+  double absolute = 1e-12;
+};
+
+/// The Williams-Otto reactor as a sampled plant, integrated by SUNDIALS CVODE.
+/// Deviation variables around the operating point's steady state:
+///   u = (ΔF_a kg/s, ΔT_r °R), d = (ΔF_b kg/s), y = (Δx_c, Δx_g).
+/// The sample time is in minutes (the paper samples every 1 min).
+class WilliamsOttoPlant final : public Plant {
+ public:
+  /// @throws std::invalid_argument on a sample time ≤ 0 or bad tolerances;
+  /// std::runtime_error when CVODE cannot be set up.
+  WilliamsOttoPlant(WilliamsOttoParameters parameters, WilliamsOttoOperatingPoint operating_point,
+                    double sample_time_minutes = 1.0, CvodeTolerances tolerances = {});
+  ~WilliamsOttoPlant() override;
+  WilliamsOttoPlant(const WilliamsOttoPlant&) = delete;
+  WilliamsOttoPlant& operator=(const WilliamsOttoPlant&) = delete;
+
+  int num_outputs() const override { return 2; }
+  int num_inputs() const override { return 2; }
+  int num_disturbances() const override { return 1; }
+  double sample_time() const override { return sample_time_minutes_; }
+  [[nodiscard]] AdvanceStatus Advance(const Eigen::Ref<const Eigen::VectorXd>& u,
+                                      const Eigen::Ref<const Eigen::VectorXd>& d) override;
+  const Eigen::VectorXd& output() const override { return output_; }
+  void Reset() override;
+
+  /// The full state (absolute mass fractions) after the last Advance.
+  const WilliamsOttoState& state() const { return state_; }
+  const WilliamsOttoState& steady_state() const { return steady_state_; }
+
+ private:
+  struct Cvode;  // SUNDIALS handles, kept out of the header
+  WilliamsOttoParameters parameters_;
+  WilliamsOttoOperatingPoint operating_point_;
+  double sample_time_minutes_;
+  CvodeTolerances tolerances_;
+  WilliamsOttoState steady_state_;
+  WilliamsOttoState state_;
+  Eigen::VectorXd output_;
+  std::unique_ptr<Cvode> cvode_;
+};
+
+}  // namespace neurodmc::plant

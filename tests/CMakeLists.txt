@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Support code every test binary may link: a malloc counter that proves a step
+# allocates nothing.
+add_library(neurodmc_test_support STATIC support/malloc_counter.cc)
+target_include_directories(neurodmc_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+
+# neurodmc_add_test(name SOURCES a.cc b.cc LIBS lib1 lib2): one test binary.
+function(neurodmc_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE
+    NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NEURODMC_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+    PROPERTIES ENVIRONMENT "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+add_subdirectory(plant)
+add_subdirectory(learner)
+add_subdirectory(controller)
+add_subdirectory(tools)

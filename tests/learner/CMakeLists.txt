@@ -1,0 +1,4 @@
+neurodmc_add_test(neurodmc_learner_test
+  SOURCES mlp_test.cc bpp_test.cc disturbance_error_learner_test.cc weight_file_test.cc
+          fault_injection_test.cc
+  LIBS neurodmc_learner neurodmc_test_support)

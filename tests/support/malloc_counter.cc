@@ -1,0 +1,59 @@
+#include "tests/support/malloc_counter.h"
+
+#include <cstdlib>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define NEURODMC_NO_MALLOC_HOOK 1
+#endif
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define NEURODMC_NO_MALLOC_HOOK 1
+#endif
+#endif
+
+namespace {
+thread_local bool counting = false;
+thread_local std::size_t allocations = 0;
+}  // namespace
+
+#if !defined(NEURODMC_NO_MALLOC_HOOK)
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+
+// Defined in the executable, these take precedence over glibc's; they forward to the
+// real allocator and count while a MallocCounter is alive.
+void* malloc(std::size_t size) {
+  if (counting) ++allocations;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  if (counting) ++allocations;
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  if (counting) ++allocations;
+  return __libc_realloc(pointer, size);
+}
+}
+#endif
+
+namespace neurodmc::testing {
+
+MallocCounter::MallocCounter() {
+  allocations = 0;
+  counting = true;
+}
+MallocCounter::~MallocCounter() { counting = false; }
+std::size_t MallocCounter::count() const { return allocations; }
+
+bool MallocCounter::supported() {
+#if defined(NEURODMC_NO_MALLOC_HOOK)
+  return false;
+#else
+  return true;
+#endif
+}
+
+}  // namespace neurodmc::testing
