@@ -1,0 +1,129 @@
+#include "controller/dmc.h"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/QR>
+
+namespace neurodmc::controller {
+
+namespace {
+
+void Require(bool condition, const std::string& message) {
+  if (!condition) throw std::invalid_argument("Dmc: " + message);
+}
+
+}  // namespace
+
+Dmc::Dmc(StepResponseModel model, DmcTuning tuning)
+    : model_(std::move(model)), tuning_(std::move(tuning)) {
+  model_.Validate();
+  ny_ = model_.num_outputs();
+  nu_ = model_.num_inputs();
+  nd_ = model_.num_disturbances();
+  horizon_ = model_.horizon;
+  const int p = tuning_.prediction_horizon;
+  const int n = tuning_.control_horizon;
+  Require(p >= 1, "prediction horizon P must be ≥ 1, got " + std::to_string(p));
+  Require(n >= 1 && n <= p, "control horizon N must be in [1, P = " + std::to_string(p) +
+                                "], got " + std::to_string(n));
+  Require(p <= horizon_, "prediction horizon P = " + std::to_string(p) +
+                             " exceeds the model horizon " + std::to_string(horizon_));
+  Require(tuning_.output_weights.size() == ny_,
+          "|Γ| = " + std::to_string(tuning_.output_weights.size()) + " but there are " +
+              std::to_string(ny_) + " CVs");
+  Require(tuning_.move_suppression.size() == nu_,
+          "|Λ| = " + std::to_string(tuning_.move_suppression.size()) + " but there are " +
+              std::to_string(nu_) + " MVs");
+  Require(tuning_.output_weights.allFinite() && (tuning_.output_weights.array() > 0.0).all(),
+          "output weights Γ must be finite and > 0");
+  Require(tuning_.move_suppression.allFinite() && (tuning_.move_suppression.array() >= 0.0).all(),
+          "move suppression Λ must be finite and ≥ 0");
+
+  // Eq. 5: A has P × N blocks; block (i, j) is S_{i−j+1} below the diagonal.
+  dynamic_matrix_ = Eigen::MatrixXd::Zero(p * ny_, n * nu_);
+  for (int i = 0; i < p; ++i) {
+    for (int j = 0; j <= std::min(i, n - 1); ++j) {
+      dynamic_matrix_.block(i * ny_, j * nu_, ny_, nu_) = model_.input_step(i - j + 1);
+    }
+  }
+
+  // Eq. 8 as the least-squares problem min ‖[ΓA; Λ] ΔU − [Γe; 0]‖, solved by
+  // Householder QR: no normal equations, no explicit inverse.
+  const Eigen::VectorXd gamma = tuning_.output_weights.replicate(p, 1);
+  const Eigen::VectorXd lambda = tuning_.move_suppression.replicate(n, 1);
+  Eigen::MatrixXd stacked(p * ny_ + n * nu_, n * nu_);
+  stacked.topRows(p * ny_) = gamma.asDiagonal() * dynamic_matrix_;
+  stacked.bottomRows(n * nu_) = lambda.asDiagonal().toDenseMatrix();
+  Eigen::MatrixXd right = Eigen::MatrixXd::Zero(p * ny_ + n * nu_, p * ny_);
+  right.topRows(p * ny_) = gamma.asDiagonal().toDenseMatrix();
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(stacked);
+  Require(qr.rank() == n * nu_, "[ΓA; Λ] is rank deficient (rank " + std::to_string(qr.rank()) +
+                                    " < " + std::to_string(n * nu_) +
+                                    "): an MV has no effect within P and Λ is 0");
+  gain_ = qr.solve(right);
+  first_move_gain_ = gain_.topRows(nu_);
+
+  free_response_ = Eigen::VectorXd::Zero((horizon_ + 1) * ny_);
+  u_dmc_ = Eigen::VectorXd::Zero(nu_);
+  last_disturbance_ = Eigen::VectorXd::Zero(nd_);
+  error_model_ = Eigen::VectorXd::Zero(p * ny_);
+  error_disturbance_ = Eigen::VectorXd::Zero(p * ny_);
+  delta_d_ = Eigen::VectorXd::Zero(nd_);
+}
+
+DmcMoves Dmc::MakeMoves() const {
+  return {Eigen::VectorXd::Zero(nu_), Eigen::VectorXd::Zero(nu_), Eigen::VectorXd::Zero(nu_),
+          Eigen::VectorXd::Zero(nu_), Eigen::VectorXd::Zero(ny_)};
+}
+
+void Dmc::Reset() {
+  free_response_.setZero();
+  u_dmc_.setZero();
+  last_disturbance_.setZero();
+}
+
+DmcStatus Dmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
+                    const Eigen::Ref<const Eigen::VectorXd>& d,
+                    const Eigen::Ref<const Eigen::VectorXd>& r, DmcMoves* moves) {
+  if (y.size() != ny_ || d.size() != nd_ || r.size() != ny_ ||
+      moves->delta_u_total.size() != nu_ || moves->disturbance_estimate.size() != ny_) {
+    return DmcStatus::kBadInputSize;
+  }
+  if (!y.allFinite() || !d.allFinite() || !r.allFinite()) return DmcStatus::kNonFiniteInput;
+  const int p = tuning_.prediction_horizon;
+
+  if (tuning_.feedforward && nd_ > 0) {
+    // The measured change Δd(k) moves the outputs from k+1 on: Ŷ*(k+i) += S^d_i Δd(k).
+    delta_d_ = d - last_disturbance_;
+    free_response_.segment(ny_, horizon_ * ny_).noalias() += model_.disturbance_steps * delta_d_;
+  }
+  last_disturbance_ = d;
+
+  moves->disturbance_estimate = y - free_response_.head(ny_);  // Eq. 9
+  // Eq. 10: e_m(i) = R − Ŷ*(k+i), e_d(i) = −d(k), i = 1..P.
+  for (int i = 0; i < p; ++i) {
+    error_model_.segment(i * ny_, ny_) = r - free_response_.segment((i + 1) * ny_, ny_);
+    error_disturbance_.segment(i * ny_, ny_) = -moves->disturbance_estimate;
+  }
+  moves->delta_u_model.noalias() = first_move_gain_ * error_model_;              // Eq. 11
+  moves->delta_u_disturbance.noalias() = first_move_gain_ * error_disturbance_;  // Eq. 11
+  moves->delta_u_total = moves->delta_u_model + moves->delta_u_disturbance;
+  u_dmc_ += moves->delta_u_total;
+  moves->u_dmc = u_dmc_;
+  ApplyMove(moves->delta_u_total);
+  return DmcStatus::kOk;
+}
+
+void Dmc::ApplyMove(const Eigen::VectorXd& delta_u) {
+  // Shift one sample: Ŷ*(k+1+i | k+1) = Ŷ*(k+1+i | k) + S_{i+1} ΔU(k); past the horizon
+  // the response is settled, so the last entry repeats and takes S_horizon.
+  double* data = free_response_.data();
+  std::memmove(data, data + ny_, sizeof(double) * static_cast<std::size_t>(horizon_ * ny_));
+  free_response_.head(horizon_ * ny_).noalias() += model_.input_steps * delta_u;
+  free_response_.tail(ny_).noalias() += model_.input_step(horizon_) * delta_u;
+}
+
+}  // namespace neurodmc::controller

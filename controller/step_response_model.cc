@@ -1,0 +1,241 @@
+#include "controller/step_response_model.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace neurodmc::controller {
+
+double StepResponseModel::TruncationResidual() const {
+  if (horizon < 2) return 0.0;
+  const double inputs = (input_step(horizon) - input_step(horizon - 1)).cwiseAbs().maxCoeff();
+  const double disturbances =
+      num_disturbances() > 0
+          ? (disturbance_step(horizon) - disturbance_step(horizon - 1)).cwiseAbs().maxCoeff()
+          : 0.0;
+  return std::max(inputs, disturbances);
+}
+
+void StepResponseModel::Validate() const {
+  if (!(sample_time > 0.0) || !std::isfinite(sample_time)) {
+    throw std::invalid_argument("step-response model: sample time must be > 0, got " +
+                                std::to_string(sample_time));
+  }
+  if (horizon < 1) {
+    throw std::invalid_argument("step-response model: horizon must be ≥ 1, got " +
+                                std::to_string(horizon));
+  }
+  if (input_steps.rows() % horizon != 0 || input_steps.rows() == 0 || input_steps.cols() == 0) {
+    throw std::invalid_argument("step-response model: " + std::to_string(input_steps.rows()) +
+                                " rows do not make a whole number of outputs over a horizon of " +
+                                std::to_string(horizon));
+  }
+  if (disturbance_steps.rows() != input_steps.rows() && disturbance_steps.cols() > 0) {
+    throw std::invalid_argument("step-response model: disturbance steps have " +
+                                std::to_string(disturbance_steps.rows()) + " rows, MV steps " +
+                                std::to_string(input_steps.rows()));
+  }
+  if (!input_steps.allFinite() || !disturbance_steps.allFinite()) {
+    throw std::invalid_argument("step-response model: a coefficient is not finite");
+  }
+}
+
+StepResponseModel SampleStepResponse(const plant::TransferFunctionMatrix& model,
+                                     double sample_time, int horizon) {
+  if (!(sample_time > 0.0) || horizon < 1) {
+    throw std::invalid_argument("SampleStepResponse needs sample time > 0 and horizon ≥ 1, got " +
+                                std::to_string(sample_time) + " and " + std::to_string(horizon));
+  }
+  const int ny = model.num_outputs();
+  StepResponseModel result;
+  result.sample_time = sample_time;
+  result.horizon = horizon;
+  result.input_steps.resize(horizon * ny, model.num_inputs());
+  result.disturbance_steps.resize(horizon * ny, model.num_disturbances());
+  for (int i = 1; i <= horizon; ++i) {
+    for (int row = 0; row < ny; ++row) {
+      for (int column = 0; column < model.num_columns(); ++column) {
+        const double s = model.at(row, column).StepResponse(i * sample_time);
+        if (column < model.num_inputs()) {
+          result.input_steps((i - 1) * ny + row, column) = s;
+        } else {
+          result.disturbance_steps((i - 1) * ny + row, column - model.num_inputs()) = s;
+        }
+      }
+    }
+  }
+  return result;
+}
+
+StepResponseModel MeasureStepResponse(plant::Plant& plant, int horizon,
+                                      const Eigen::VectorXd& step) {
+  const int ny = plant.num_outputs();
+  const int nu = plant.num_inputs();
+  const int nd = plant.num_disturbances();
+  if (horizon < 1) throw std::invalid_argument("MeasureStepResponse: horizon must be ≥ 1");
+  if (step.size() != nu + nd || (step.array() == 0.0).any() || !step.allFinite()) {
+    throw std::invalid_argument("MeasureStepResponse: need one finite non-zero step per MV and "
+                                "disturbance (" + std::to_string(nu + nd) + "), got " +
+                                std::to_string(step.size()));
+  }
+  StepResponseModel result;
+  result.sample_time = plant.sample_time();
+  result.horizon = horizon;
+  result.input_steps.resize(horizon * ny, nu);
+  result.disturbance_steps.resize(horizon * ny, nd);
+  for (int column = 0; column < nu + nd; ++column) {
+    plant.Reset();
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(nu);
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(nd);
+    if (column < nu) u(column) = step(column); else d(column - nu) = step(column);
+    for (int i = 1; i <= horizon; ++i) {
+      if (plant.Advance(u, d) != plant::AdvanceStatus::kOk) {
+        plant.Reset();
+        throw std::runtime_error("MeasureStepResponse: the plant failed at sample " +
+                                 std::to_string(i) + " of the step in column " +
+                                 std::to_string(column + 1));
+      }
+      const Eigen::VectorXd response = plant.output() / step(column);
+      if (column < nu) {
+        result.input_steps.block((i - 1) * ny, column, ny, 1) = response;
+      } else {
+        result.disturbance_steps.block((i - 1) * ny, column - nu, ny, 1) = response;
+      }
+    }
+  }
+  plant.Reset();
+  return result;
+}
+
+namespace {
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  std::string field;
+  while (std::getline(in, field, ',')) {
+    const auto first = field.find_first_not_of(" \t\r");
+    const auto last = field.find_last_not_of(" \t\r");
+    fields.push_back(first == std::string::npos ? "" : field.substr(first, last - first + 1));
+  }
+  return fields;
+}
+
+}  // namespace
+
+StepResponseModel ReadStepResponseCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the step-response file");
+  auto fail = [&](int line, const std::string& reason) {
+    return std::runtime_error(path + ":" + std::to_string(line) + ": " + reason);
+  };
+  std::string text;
+  if (!std::getline(in, text)) throw fail(1, "empty file; expected a header");
+  const std::vector<std::string> header = SplitCsv(text);
+  if (header.size() < 2 || header[0] != "time") {
+    throw fail(1, "the header must start with 'time' and name at least one yI:uJ column");
+  }
+  // Each column is yI:uJ or yI:dJ; collect the sizes and where each column goes.
+  struct Column { int output; bool disturbance; int index; };
+  std::vector<Column> columns;
+  const std::regex pattern(R"(y([0-9]+):([ud])([0-9]+))");
+  int ny = 0, nu = 0, nd = 0;
+  for (std::size_t c = 1; c < header.size(); ++c) {
+    std::smatch match;
+    if (!std::regex_match(header[c], match, pattern)) {
+      throw fail(1, "column '" + header[c] + "' is not of the form yI:uJ or yI:dJ");
+    }
+    Column column{std::stoi(match[1]) - 1, match[2] == "d", std::stoi(match[3]) - 1};
+    if (column.output < 0 || column.index < 0) throw fail(1, "indices are 1-based");
+    ny = std::max(ny, column.output + 1);
+    (column.disturbance ? nd : nu) = std::max(column.disturbance ? nd : nu, column.index + 1);
+    columns.push_back(column);
+  }
+  if (static_cast<int>(columns.size()) != ny * (nu + nd)) {
+    throw fail(1, "the header must name every one of the " + std::to_string(ny) + " × " +
+                      std::to_string(nu + nd) + " elements once");
+  }
+  std::vector<std::vector<double>> rows;
+  int line = 1;
+  while (std::getline(in, text)) {
+    ++line;
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::vector<std::string> fields = SplitCsv(text);
+    if (fields.size() != header.size()) {
+      throw fail(line, "expected " + std::to_string(header.size()) + " fields, got " +
+                           std::to_string(fields.size()));
+    }
+    std::vector<double> values;
+    for (const std::string& field : fields) {
+      char* end = nullptr;
+      const double value = std::strtod(field.c_str(), &end);
+      if (end == field.c_str() || *end != '\0' || !std::isfinite(value)) {
+        throw fail(line, "'" + field + "' is not a finite number");
+      }
+      values.push_back(value);
+    }
+    rows.push_back(std::move(values));
+  }
+  if (rows.empty()) throw fail(line, "no coefficient rows");
+  const double sample_time = rows[0][0];
+  if (!(sample_time > 0.0)) throw fail(2, "the first time must be the sample time, > 0");
+  StepResponseModel model;
+  model.sample_time = sample_time;
+  model.horizon = static_cast<int>(rows.size());
+  model.input_steps = Eigen::MatrixXd::Zero(model.horizon * ny, nu);
+  model.disturbance_steps = Eigen::MatrixXd::Zero(model.horizon * ny, nd);
+  for (int i = 0; i < model.horizon; ++i) {
+    if (std::abs(rows[i][0] - (i + 1) * sample_time) > 1e-9 * sample_time * (i + 1)) {
+      throw fail(i + 2, "times must be T, 2T, 3T, … with T = " + std::to_string(sample_time));
+    }
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const Column& column = columns[c];
+      (column.disturbance ? model.disturbance_steps : model.input_steps)(
+          i * ny + column.output, column.index) = rows[i][c + 1];
+    }
+  }
+  model.Validate();
+  return model;
+}
+
+void WriteStepResponseCsv(const StepResponseModel& model, const std::string& path) {
+  model.Validate();
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary);
+    if (!out) throw std::runtime_error(path + ": cannot write the step-response file");
+    out << "time";
+    const int ny = model.num_outputs();
+    for (int row = 0; row < ny; ++row) {
+      for (int j = 0; j < model.num_inputs(); ++j) out << ",y" << row + 1 << ":u" << j + 1;
+      for (int j = 0; j < model.num_disturbances(); ++j) out << ",y" << row + 1 << ":d" << j + 1;
+    }
+    out << '\n';
+    char buffer[32];
+    for (int i = 1; i <= model.horizon; ++i) {
+      std::snprintf(buffer, sizeof buffer, "%.17g", i * model.sample_time);
+      out << buffer;
+      for (int row = 0; row < ny; ++row) {
+        for (int j = 0; j < model.num_inputs(); ++j) {
+          std::snprintf(buffer, sizeof buffer, ",%.17g", model.input_step(i)(row, j));
+          out << buffer;
+        }
+        for (int j = 0; j < model.num_disturbances(); ++j) {
+          std::snprintf(buffer, sizeof buffer, ",%.17g", model.disturbance_step(i)(row, j));
+          out << buffer;
+        }
+      }
+      out << '\n';
+    }
+    if (!out.flush()) throw std::runtime_error(path + ": write failed");
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    throw std::runtime_error(path + ": cannot replace the file");
+  }
+}
+
+}  // namespace neurodmc::controller

@@ -18,6 +18,9 @@ function(neurodmc_add_test name)
     PROPERTIES ENVIRONMENT "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
+neurodmc_add_test(neurodmc_support_test SOURCES support/malloc_counter_test.cc
+  LIBS neurodmc_test_support Eigen3::Eigen)
+
 add_subdirectory(plant)
 add_subdirectory(learner)
 add_subdirectory(controller)

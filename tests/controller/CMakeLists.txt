@@ -1,0 +1,3 @@
+neurodmc_add_test(neurodmc_controller_test
+  SOURCES step_response_model_test.cc dmc_test.cc neural_dmc_test.cc
+  LIBS neurodmc_controller neurodmc_test_support)

@@ -1,0 +1,86 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "controller/step_response_model.h"
+
+namespace neurodmc::controller {
+
+/// The DMC tuning of Eqs. 5-8.
+struct DmcTuning {
+  int prediction_horizon = 0;        ///< P
+  int control_horizon = 0;           ///< N ≤ P
+  Eigen::VectorXd output_weights;    ///< diagonal of Γ, one per CV (> 0)
+  Eigen::VectorXd move_suppression;  ///< diagonal of Λ, one per MV (≥ 0)
+  /// Feedforward DMC: the measured disturbances' step responses enter the prediction.
+  bool feedforward = false;
+};
+
+/// What one DMC step decided: only the first move of each vector (the one applied).
+struct DmcMoves {
+  Eigen::VectorXd delta_u_model;         ///< ΔU_m(k) = K e_m, first move (Eq. 11)
+  Eigen::VectorXd delta_u_disturbance;   ///< ΔU_d(k) = K e_d, first move (Eq. 11)
+  Eigen::VectorXd delta_u_total;         ///< ΔU_c(k) = ΔU_m + ΔU_d
+  Eigen::VectorXd u_dmc;                 ///< U_c(k) = U_c(k−1) + ΔU_c(k)
+  Eigen::VectorXd disturbance_estimate;  ///< d(k) = Y(k) − Ŷ*(k) (Eq. 9)
+};
+
+enum class DmcStatus { kOk, kBadInputSize, kNonFiniteInput };
+
+/// Multivariable dynamic matrix control (Cutler & Ramaker) with the split of Eq. 11.
+///
+/// The model predicts from the DMC's own past moves ΔU_c only (NOTES.md): the network's
+/// U_n is not in the model, so d(k) holds the disturbance's effect and the network's,
+/// and ΔU_d vanishes once the network cancels the disturbance.
+class Dmc {
+ public:
+  /// Builds A, K, and the free response at rest.
+  /// @throws std::invalid_argument on bad sizes, horizons (N > P, P > model horizon, < 1),
+  /// non-positive output weights, negative move suppression, or a non-finite value.
+  Dmc(StepResponseModel model, DmcTuning tuning);
+
+  /// One sample: measured Y(k), measured disturbances D(k) and set points R(k) (kept
+  /// constant over the horizon). Computes the moves, applies ΔU_c to U_c and to the
+  /// free response. On a bad input it changes nothing and returns the reason.
+  /// Real-time safe: no allocation, no exceptions.
+  [[nodiscard]] DmcStatus Step(const Eigen::Ref<const Eigen::VectorXd>& y,
+                               const Eigen::Ref<const Eigen::VectorXd>& d,
+                               const Eigen::Ref<const Eigen::VectorXd>& r, DmcMoves* moves);
+
+  /// A DmcMoves with every vector sized for this controller.
+  DmcMoves MakeMoves() const;
+
+  /// Back to rest: no past moves, U_c = 0.
+  void Reset();
+
+  const StepResponseModel& model() const { return model_; }
+  const DmcTuning& tuning() const { return tuning_; }
+  /// A: (P·ny) × (N·nu), block (i, j) = S_{i−j+1} for i ≥ j (Eq. 5).
+  const Eigen::MatrixXd& dynamic_matrix() const { return dynamic_matrix_; }
+  /// K of Eq. 8: (N·nu) × (P·ny).
+  const Eigen::MatrixXd& gain() const { return gain_; }
+  /// Ŷ*(k + i), i = 0..horizon, stacked: what the outputs do without further moves.
+  const Eigen::VectorXd& free_response() const { return free_response_; }
+  const Eigen::VectorXd& u_dmc() const { return u_dmc_; }
+  int num_outputs() const { return ny_; }
+  int num_inputs() const { return nu_; }
+  int num_disturbances() const { return nd_; }
+
+ private:
+  void ApplyMove(const Eigen::VectorXd& delta_u);
+
+  StepResponseModel model_;
+  DmcTuning tuning_;
+  int ny_, nu_, nd_, horizon_;
+  Eigen::MatrixXd dynamic_matrix_;
+  Eigen::MatrixXd gain_;
+  Eigen::MatrixXd first_move_gain_;  // the first nu rows of K
+  Eigen::VectorXd free_response_;    // (horizon + 1) · ny
+  Eigen::VectorXd u_dmc_;
+  Eigen::VectorXd last_disturbance_;
+  Eigen::VectorXd error_model_;        // e_m (Eq. 10), P · ny
+  Eigen::VectorXd error_disturbance_;  // e_d (Eq. 10), P · ny
+  Eigen::VectorXd delta_d_;
+};
+
+}  // namespace neurodmc::controller
