@@ -1,0 +1,44 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "plant/plant.h"
+#include "plant/transfer_function_matrix.h"
+#include "plant/williams_otto_plant.h"
+
+namespace neurodmc::config {
+
+/// A named signal of the plant, with the steady state its deviations are taken from.
+struct SignalInfo {
+  std::string name;
+  std::string unit;
+  double steady_state = 0.0;
+};
+
+/// A plant file (plant/models/*.yaml): what the plant is and how to build it.
+struct PlantFile {
+  std::string path;
+  std::string name;
+  std::string type;  ///< "transfer_function_matrix" or "williams_otto"
+  std::string time_unit;
+  double sample_time = 0.0;
+  std::vector<SignalInfo> outputs, inputs, disturbances;
+  std::optional<plant::TransferFunctionMatrix> transfer_functions;  ///< first type only
+  plant::WilliamsOttoParameters williams_otto;                      ///< second type only
+  plant::CvodeTolerances tolerances;
+
+  int num_outputs() const { return static_cast<int>(outputs.size()); }
+  int num_inputs() const { return static_cast<int>(inputs.size()); }
+  int num_disturbances() const { return static_cast<int>(disturbances.size()); }
+};
+
+/// @throws ConfigError naming the file, the key and the reason.
+PlantFile LoadPlantFile(const std::string& path);
+
+/// A fresh simulator of the plant file, at its steady state.
+std::unique_ptr<plant::Plant> MakePlant(const PlantFile& file);
+
+}  // namespace neurodmc::config

@@ -1,0 +1,225 @@
+#include "tools/config/scenario.h"
+
+#include <cmath>
+
+#include "tools/config/config_node.h"
+
+namespace neurodmc::config {
+
+namespace {
+
+ModelSpec ReadModel(const ConfigNode& node) {
+  ModelSpec spec;
+  const std::string source = node["source"].AsString();
+  if (source == "transfer_functions") {
+    spec.source = ModelSpec::Source::kTransferFunctions;
+    spec.file = node["file"].AsPath();
+    spec.horizon = node["horizon"].AsPositiveInt();
+  } else if (source == "step_test") {
+    spec.source = ModelSpec::Source::kStepTest;
+    spec.horizon = node["horizon"].AsPositiveInt();
+    spec.step = node["step"].AsVector();
+    if ((spec.step.array() == 0.0).any()) node["step"].Fail("every step must be non-zero");
+  } else if (source == "csv") {
+    spec.source = ModelSpec::Source::kCsv;
+    spec.file = node["file"].AsPath();
+  } else {
+    node["source"].Fail("unknown model source '" + source +
+                        "' (expected transfer_functions, step_test or csv)");
+  }
+  return spec;
+}
+
+controller::DmcTuning ReadDmc(const ConfigNode& node, const PlantFile& plant) {
+  controller::DmcTuning tuning;
+  tuning.prediction_horizon = node["prediction_horizon"].AsPositiveInt();
+  tuning.control_horizon = node["control_horizon"].AsPositiveInt();
+  if (tuning.control_horizon > tuning.prediction_horizon) {
+    node["control_horizon"].Fail("must not exceed prediction_horizon (" +
+                                 std::to_string(tuning.prediction_horizon) + ")");
+  }
+  tuning.output_weights = node["output_weights"].AsVector(plant.num_outputs());
+  if ((tuning.output_weights.array() <= 0.0).any()) node["output_weights"].Fail("must be > 0");
+  tuning.move_suppression = node["move_suppression"].AsVector(plant.num_inputs());
+  if ((tuning.move_suppression.array() < 0.0).any()) node["move_suppression"].Fail("must be ≥ 0");
+  return tuning;
+}
+
+LearnerConfig ReadLearner(const ConfigNode& node, const PlantFile& plant) {
+  LearnerConfig config;
+  const ConfigNode hidden = node["hidden_layers"];
+  config.hidden_layers = hidden.AsIntVector();
+  for (std::size_t i = 0; i < config.hidden_layers.size(); ++i) {
+    if (config.hidden_layers[i] < 1) hidden.At(i).Fail("a layer needs at least one neuron");
+  }
+  config.bias = node.GetBool("bias", false);
+  config.initial_weight_scale = node["initial_weight_scale"].AsNonNegativeDouble();
+  config.seed = node["seed"].AsSeed();
+  config.learning_rate = node["learning_rate"].AsNonNegativeDouble();
+  config.output_scale = node["output_scale"].AsVector(plant.num_inputs());
+  if ((config.output_scale.array() <= 0.0).any()) node["output_scale"].Fail("must be > 0");
+  const ConfigNode delays = node["delays"];
+  config.delays = delays.AsIntVector();
+  if (config.delays.empty()) delays.Fail("needs at least one delay");
+  for (std::size_t i = 0; i < config.delays.size(); ++i) {
+    if (config.delays[i] < 0 || (i > 0 && config.delays[i] <= config.delays[i - 1])) {
+      delays.At(i).Fail("delays must be ≥ 0 and strictly rising");
+    }
+  }
+  config.disturbance_scale = node["disturbance_scale"].AsVector(plant.num_disturbances());
+  if ((config.disturbance_scale.array() <= 0.0).any()) node["disturbance_scale"].Fail("must be > 0");
+  return config;
+}
+
+TrainingConfig ReadTraining(const ConfigNode& node, const PlantFile& plant) {
+  TrainingConfig config;
+  config.cycle_duration = node["cycle_duration"].AsPositiveDouble();
+  config.steps = node["steps"].AsPositiveInt();
+  config.disturbance_amplitude = node["disturbance_amplitude"].AsVector(plant.num_disturbances());
+  if ((config.disturbance_amplitude.array() < 0.0).any()) {
+    node["disturbance_amplitude"].Fail("must be ≥ 0");
+  }
+  config.seed = node["seed"].AsSeed();
+  config.cycles = node["cycles"].AsPositiveInt();
+  return config;
+}
+
+RandomConfig ReadRandom(const ConfigNode& node, const PlantFile& plant) {
+  RandomConfig config;
+  config.cycle_duration = node["cycle_duration"].AsPositiveDouble();
+  config.steps = node["steps"].AsPositiveInt();
+  config.disturbance_amplitude = node["disturbance_amplitude"].AsVector(plant.num_disturbances());
+  config.setpoint_amplitude = node["setpoint_amplitude"].AsVector(plant.num_outputs());
+  if ((config.disturbance_amplitude.array() < 0.0).any() ||
+      (config.setpoint_amplitude.array() < 0.0).any()) {
+    node.Fail("amplitudes must be ≥ 0");
+  }
+  config.seed = node["seed"].AsSeed();
+  config.cycles = node["cycles"].AsPositiveInt();
+  return config;
+}
+
+void RequireSamePlantShape(const ConfigNode& where, const PlantFile& a, const PlantFile& b) {
+  if (a.num_outputs() != b.num_outputs() || a.num_inputs() != b.num_inputs() ||
+      a.num_disturbances() != b.num_disturbances() || a.sample_time != b.sample_time) {
+    where.Fail("'" + b.path + "' does not have the plant's sizes and sample time");
+  }
+}
+
+}  // namespace
+
+int Scenario::SamplesIn(double duration) const {
+  return std::max(1, static_cast<int>(std::lround(duration / plant.sample_time)));
+}
+
+Scenario LoadScenario(const std::string& path) {
+  const ConfigNode root = ConfigNode::LoadFile(path);
+  Scenario scenario;
+  scenario.path = path;
+  scenario.plant = LoadPlantFile(root["plant"].AsPath());
+  scenario.model = ReadModel(root["model"]);
+  scenario.dmc = ReadDmc(root["dmc"], scenario.plant);
+  scenario.dmc.feedforward = false;
+  if (root.Has("learner")) scenario.learner = ReadLearner(root["learner"], scenario.plant);
+
+  if (root.Has("experiments")) {
+    const ConfigNode experiments = root["experiments"];
+    scenario.training = ReadTraining(experiments["training"], scenario.plant);
+    if (scenario.SamplesIn(scenario.training.cycle_duration) < scenario.training.steps) {
+      experiments["training"]["steps"].Fail("more steps than samples in a cycle");
+    }
+    scenario.generalization_seed = experiments["generalization"]["seed"].AsSeed();
+    const ConfigNode fault = experiments["fault"];
+    scenario.fault_fraction = fault["fraction"].AsNonNegativeDouble();
+    if (scenario.fault_fraction > 1.0) fault["fraction"].Fail("must be in [0, 1]");
+    const ConfigNode seeds = fault["seeds"];
+    for (std::size_t i = 0; i < seeds.size(); ++i) scenario.fault_seeds.push_back(seeds.At(i).AsSeed());
+    if (scenario.fault_seeds.empty()) seeds.Fail("needs at least one seed");
+    if (experiments.Has("mismatch")) {
+      const ConfigNode plant = experiments["mismatch"]["plant"];
+      scenario.mismatch_plant = LoadPlantFile(plant.AsPath());
+      RequireSamePlantShape(plant, scenario.plant, *scenario.mismatch_plant);
+    }
+    if (experiments.Has("random")) {
+      scenario.random = ReadRandom(experiments["random"], scenario.plant);
+    }
+  }
+  // Build the model once now, so that a model that does not fit fails at load time.
+  (void)BuildModel(scenario);
+  return scenario;
+}
+
+controller::StepResponseModel BuildModel(const Scenario& scenario) {
+  const PlantFile& plant = scenario.plant;
+  const ConfigNode where(YAML::Node(), scenario.path, "model");
+  controller::StepResponseModel model;
+  switch (scenario.model.source) {
+    case ModelSpec::Source::kTransferFunctions: {
+      const PlantFile source = LoadPlantFile(scenario.model.file);
+      if (!source.transfer_functions) where.Fail("'" + source.path + "' has no transfer functions");
+      model = controller::SampleStepResponse(*source.transfer_functions, plant.sample_time,
+                                             scenario.model.horizon);
+      break;
+    }
+    case ModelSpec::Source::kStepTest: {
+      if (scenario.model.step.size() != plant.num_inputs() + plant.num_disturbances()) {
+        where.Fail("step needs one entry per input and disturbance (" +
+                   std::to_string(plant.num_inputs() + plant.num_disturbances()) + ")");
+      }
+      const auto simulator = MakePlant(plant);
+      model = controller::MeasureStepResponse(*simulator, scenario.model.horizon,
+                                              scenario.model.step);
+      break;
+    }
+    case ModelSpec::Source::kCsv:
+      try {
+        model = controller::ReadStepResponseCsv(scenario.model.file);
+      } catch (const std::runtime_error& e) {
+        where.Fail(e.what());
+      }
+      break;
+  }
+  if (model.num_outputs() != plant.num_outputs() || model.num_inputs() != plant.num_inputs() ||
+      model.num_disturbances() != plant.num_disturbances()) {
+    where.Fail("the model is " + std::to_string(model.num_outputs()) + " × (" +
+               std::to_string(model.num_inputs()) + " + " +
+               std::to_string(model.num_disturbances()) + ") but the plant " +
+               std::to_string(plant.num_outputs()) + " × (" + std::to_string(plant.num_inputs()) +
+               " + " + std::to_string(plant.num_disturbances()) + ")");
+  }
+  if (std::abs(model.sample_time - plant.sample_time) > 1e-9 * plant.sample_time) {
+    where.Fail("the model's sample time " + std::to_string(model.sample_time) +
+               " differs from the plant's " + std::to_string(plant.sample_time));
+  }
+  if (scenario.dmc.prediction_horizon > model.horizon) {
+    where.Fail("the model horizon " + std::to_string(model.horizon) +
+               " is shorter than the prediction horizon " +
+               std::to_string(scenario.dmc.prediction_horizon));
+  }
+  return model;
+}
+
+learner::DisturbanceErrorLearner BuildLearner(const Scenario& scenario) {
+  const LearnerConfig& c = scenario.learner;
+  const int nd = scenario.plant.num_disturbances();
+  std::vector<int> layers{static_cast<int>(c.delays.size()) * nd};
+  layers.insert(layers.end(), c.hidden_layers.begin(), c.hidden_layers.end());
+  layers.push_back(scenario.plant.num_inputs());
+  learner::Mlp network(layers, c.bias);
+  network.InitializeRandom(c.seed, c.initial_weight_scale);
+  learner::Bpp bpp({c.delays, c.disturbance_scale});
+  return learner::DisturbanceErrorLearner(std::move(network), std::move(bpp),
+                                          {c.learning_rate, c.output_scale});
+}
+
+controller::NeuralDmc BuildController(const Scenario& scenario,
+                                      const controller::StepResponseModel& model,
+                                      ControllerKind kind) {
+  controller::DmcTuning tuning = scenario.dmc;
+  tuning.feedforward = kind == ControllerKind::kFeedforwardDmc;
+  controller::Dmc dmc(model, tuning);
+  if (kind != ControllerKind::kNeuralDmc) return controller::NeuralDmc(std::move(dmc), std::nullopt);
+  return controller::NeuralDmc(std::move(dmc), BuildLearner(scenario));
+}
+
+}  // namespace neurodmc::config

@@ -1,0 +1,92 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "controller/dmc.h"
+#include "controller/neural_dmc.h"
+#include "controller/step_response_model.h"
+#include "learner/disturbance_error_learner.h"
+#include "tools/config/plant_file.h"
+
+namespace neurodmc::config {
+
+/// Where the DMC's step-response model comes from.
+struct ModelSpec {
+  enum class Source { kTransferFunctions, kStepTest, kCsv };
+  Source source = Source::kTransferFunctions;
+  std::string file;      ///< the plant file (kTransferFunctions) or the CSV (kCsv)
+  int horizon = 0;       ///< coefficients per element (kTransferFunctions, kStepTest)
+  Eigen::VectorXd step;  ///< step size per MV and disturbance (kStepTest)
+};
+
+struct LearnerConfig {
+  std::vector<int> hidden_layers;  ///< input = |delays|·nd and output = nu are implied
+  bool bias = false;
+  double initial_weight_scale = 0.0;
+  std::uint64_t seed = 0;
+  double learning_rate = 0.0;  ///< η
+  Eigen::VectorXd output_scale;
+  std::vector<int> delays;
+  Eigen::VectorXd disturbance_scale;
+};
+
+/// A repeated training pattern (Fig. 4a): M random disturbance steps in one cycle.
+struct TrainingConfig {
+  double cycle_duration = 0.0;  ///< in the plant's time unit
+  int steps = 0;
+  Eigen::VectorXd disturbance_amplitude;
+  std::uint64_t seed = 0;
+  int cycles = 0;
+};
+
+/// Random set-point and disturbance steps, new every cycle (Fig. 9).
+struct RandomConfig {
+  double cycle_duration = 0.0;
+  int steps = 0;
+  Eigen::VectorXd disturbance_amplitude;
+  Eigen::VectorXd setpoint_amplitude;
+  std::uint64_t seed = 0;
+  int cycles = 0;
+};
+
+/// One YAML scenario: the plant, the controller's model and tuning, the learner, and the
+/// experiment settings. Relative paths are relative to the scenario file.
+struct Scenario {
+  std::string path;
+  PlantFile plant;
+  ModelSpec model;
+  controller::DmcTuning dmc;
+  LearnerConfig learner;
+  TrainingConfig training;
+  std::uint64_t generalization_seed = 0;  ///< a pattern like training's, another seed
+  double fault_fraction = 0.5;
+  std::vector<std::uint64_t> fault_seeds;
+  std::optional<PlantFile> mismatch_plant;  ///< the "real process" of Eq. 15
+  std::optional<RandomConfig> random;
+
+  /// Samples in one cycle of `duration`.
+  int SamplesIn(double duration) const;
+};
+
+/// @throws ConfigError naming the file, the key and the reason, for every bad value.
+Scenario LoadScenario(const std::string& path);
+
+/// The DMC model as the scenario asks: sampled transfer functions, a step test on a
+/// fresh simulator of the scenario's plant, or a CSV file.
+/// @throws ConfigError when it does not fit the plant (sizes, sample time).
+controller::StepResponseModel BuildModel(const Scenario& scenario);
+
+/// The learner, with weights initialised from the scenario's seed.
+learner::DisturbanceErrorLearner BuildLearner(const Scenario& scenario);
+
+enum class ControllerKind { kDmc, kFeedforwardDmc, kNeuralDmc };
+controller::NeuralDmc BuildController(const Scenario& scenario,
+                                      const controller::StepResponseModel& model,
+                                      ControllerKind kind);
+
+}  // namespace neurodmc::config
