@@ -1,0 +1,73 @@
+#include "learner/bpp.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace neurodmc::learner {
+namespace {
+
+// Internal invariant on the real-time path: a wrong size is a programming error, and letting
+// Eigen resize would allocate, so stop loudly instead (Drake's DRAKE_DEMAND).
+void Demand(bool condition, const char* what) {
+  if (condition) return;
+  std::fprintf(stderr, "neurodmc::learner::Bpp: failed invariant: %s\n", what);
+  std::abort();
+}
+
+}  // namespace
+
+Bpp::Bpp(BppSpec spec) : spec_(std::move(spec)) {
+  const std::vector<int>& delays = spec_.delays;
+  if (delays.empty()) throw std::invalid_argument("Bpp: delays must not be empty");
+  if (delays.front() < 0) {
+    throw std::invalid_argument("Bpp: delays[0] must be >= 0, got " +
+                                std::to_string(delays.front()));
+  }
+  for (std::size_t n = 1; n < delays.size(); ++n) {
+    if (delays[n] <= delays[n - 1]) {
+      throw std::invalid_argument("Bpp: delays must be strictly rising, got delays[" +
+                                  std::to_string(n - 1) + "] = " + std::to_string(delays[n - 1]) +
+                                  " and delays[" + std::to_string(n) +
+                                  "] = " + std::to_string(delays[n]));
+    }
+  }
+  const Eigen::VectorXd& scale = spec_.disturbance_scale;
+  if (scale.size() == 0) throw std::invalid_argument("Bpp: disturbance_scale must not be empty");
+  for (Eigen::Index i = 0; i < scale.size(); ++i) {
+    if (!(scale[i] > 0.0) || !std::isfinite(scale[i])) {
+      throw std::invalid_argument("Bpp: disturbance_scale[" + std::to_string(i) +
+                                  "] must be finite and > 0, got " + std::to_string(scale[i]));
+    }
+  }
+  // The ring keeps D(k) .. D(k - max delay).
+  history_ = Eigen::MatrixXd::Zero(scale.size(), delays.back() + 1);
+  input_ = Eigen::VectorXd::Zero(scale.size() * static_cast<Eigen::Index>(delays.size()));
+}
+
+void Bpp::Push(const Eigen::Ref<const Eigen::VectorXd>& disturbance) {
+  Demand(disturbance.size() == history_.rows(), "disturbance.size() == num_disturbances()");
+  const int ring = static_cast<int>(history_.cols());
+  newest_ = (newest_ + 1) % ring;
+  history_.col(newest_) = disturbance;
+  const int num_delays = static_cast<int>(spec_.delays.size());
+  // Disturbance outer, delay inner: input[i·num_delays + n] = D_i(k − delays[n]) / scale_i.
+  for (Eigen::Index i = 0; i < history_.rows(); ++i) {
+    const double scale = spec_.disturbance_scale[i];
+    for (int n = 0; n < num_delays; ++n) {
+      const int column = (newest_ - spec_.delays[n] + ring) % ring;
+      input_[i * num_delays + n] = history_(i, column) / scale;
+    }
+  }
+}
+
+void Bpp::Reset() {
+  history_.setZero();
+  newest_ = 0;
+  input_.setZero();
+}
+
+}  // namespace neurodmc::learner

@@ -10,6 +10,7 @@ enum class AdvanceStatus {
   kBadInputSize,   ///< u or d has the wrong length.
   kNonFiniteInput, ///< u or d holds a NaN or an infinity.
   kSolverFailure,  ///< the ODE integrator failed; the state is left as it was.
+  kInvalidInput,   ///< finite but physically meaningless (e.g. a negative flow); state kept.
 };
 
 /// A sampled process in deviation variables: y, u and d are deviations from the

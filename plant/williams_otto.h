@@ -22,24 +22,35 @@ struct WilliamsOttoParameters {
 
 /// The operating point the deviation variables are taken around (Table 1).
 struct WilliamsOttoOperatingPoint {
-  double feed_a = 3.4;          ///< F_a, kg/s (MV 1)
-  double temperature = 621.0;   ///< T_r, °R (MV 2)
-  double feed_b = 9.76;         ///< F_b, kg/s (the disturbance)
+  double feed_a = 3.4;         ///< F_a, kg/s (MV 1)
+  double temperature = 621.0;  ///< T_r, °R (MV 2)
+  double feed_b = 9.76;        ///< F_b, kg/s (the disturbance)
 };
 
 inline constexpr int kWilliamsOttoStates = 6;
 using WilliamsOttoState = Eigen::Matrix<double, kWilliamsOttoStates, 1>;
 enum WilliamsOttoSpecies { kXa = 0, kXb, kXc, kXe, kXg, kXp };
 
+using WilliamsOttoJacobianMatrix = Eigen::Matrix<double, kWilliamsOttoStates, kWilliamsOttoStates>;
+
 /// Eqs. 19-24: dx/dt in 1/s for feeds in kg/s and T_r in °R.
-WilliamsOttoState WilliamsOttoRhs(const WilliamsOttoParameters& p, double feed_a,
-                                  double feed_b, double temperature,
-                                  const WilliamsOttoState& x);
+/// Real-time safe: allocates nothing and does not throw.
+WilliamsOttoState WilliamsOttoRhs(const WilliamsOttoParameters& p, double feed_a, double feed_b,
+                                  double temperature, const WilliamsOttoState& x);
+
+/// The analytic Jacobian ∂(dx/dt)/∂x of Eqs. 19-24, in 1/s, at fixed inputs.
+/// Real-time safe: allocates nothing and does not throw.
+WilliamsOttoJacobianMatrix WilliamsOttoJacobian(const WilliamsOttoParameters& p, double feed_a,
+                                                double feed_b, double temperature,
+                                                const WilliamsOttoState& x);
 
 /// The steady state of Eqs. 19-24 at the given inputs, by Newton's method on the
-/// right-hand side. @throws std::runtime_error when it does not converge.
-WilliamsOttoState SolveWilliamsOttoSteadyState(const WilliamsOttoParameters& p,
-                                               double feed_a, double feed_b,
-                                               double temperature);
+/// right-hand side (from Table 1; if that fails, pseudo-transient continuation from
+/// the feed composition, which follows the reactor's own transient).
+/// @throws std::invalid_argument on non-finite inputs, a negative feed, a total feed
+/// F_a + F_b ≤ 0, T_r ≤ 0, or ρ, V ≤ 0.
+/// @throws std::runtime_error when it does not converge to a physical steady state.
+WilliamsOttoState SolveWilliamsOttoSteadyState(const WilliamsOttoParameters& p, double feed_a,
+                                               double feed_b, double temperature);
 
 }  // namespace neurodmc::plant

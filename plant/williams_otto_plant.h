@@ -19,8 +19,9 @@ struct CvodeTolerances {
 /// The sample time is in minutes (the paper samples every 1 min).
 class WilliamsOttoPlant final : public Plant {
  public:
-  /// @throws std::invalid_argument on a sample time ≤ 0 or bad tolerances;
-  /// std::runtime_error when CVODE cannot be set up.
+  /// @throws std::invalid_argument on a sample time ≤ 0, tolerances that are not finite
+  /// and > 0, or a meaningless operating point (see SolveWilliamsOttoSteadyState);
+  /// std::runtime_error when the steady state does not converge or CVODE cannot be set up.
   WilliamsOttoPlant(WilliamsOttoParameters parameters, WilliamsOttoOperatingPoint operating_point,
                     double sample_time_minutes = 1.0, CvodeTolerances tolerances = {});
   ~WilliamsOttoPlant() override;
@@ -31,6 +32,11 @@ class WilliamsOttoPlant final : public Plant {
   int num_inputs() const override { return 2; }
   int num_disturbances() const override { return 1; }
   double sample_time() const override { return sample_time_minutes_; }
+  /// Holds F_a, T_r and F_b over one sample and integrates with CVODE (re-initialised at
+  /// each sample, since the held inputs jump there). Returns kBadInputSize, kNonFiniteInput,
+  /// kInvalidInput (F_a < 0, F_b < 0, F_a + F_b ≤ 0 or T_r ≤ 0 in absolute terms) or
+  /// kSolverFailure, and then leaves state() and output() as they were.
+  /// Real-time safe: allocates nothing and does not throw.
   [[nodiscard]] AdvanceStatus Advance(const Eigen::Ref<const Eigen::VectorXd>& u,
                                       const Eigen::Ref<const Eigen::VectorXd>& d) override;
   const Eigen::VectorXd& output() const override { return output_; }
@@ -39,6 +45,8 @@ class WilliamsOttoPlant final : public Plant {
   /// The full state (absolute mass fractions) after the last Advance.
   const WilliamsOttoState& state() const { return state_; }
   const WilliamsOttoState& steady_state() const { return steady_state_; }
+  /// CVODE's internal steps in the last successful Advance (0 after Reset).
+  long last_step_count() const { return last_step_count_; }
 
  private:
   struct Cvode;  // SUNDIALS handles, kept out of the header
@@ -49,6 +57,7 @@ class WilliamsOttoPlant final : public Plant {
   WilliamsOttoState steady_state_;
   WilliamsOttoState state_;
   Eigen::VectorXd output_;
+  long last_step_count_ = 0;
   std::unique_ptr<Cvode> cvode_;
 };
 

@@ -1,0 +1,64 @@
+#include "tools/experiment/closed_loop.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace neurodmc::experiment {
+
+void Trace::Resize(int samples, int ny, int nu, int nd) {
+  time.resize(samples);
+  y.resize(samples, ny);
+  r.resize(samples, ny);
+  d.resize(samples, nd);
+  u.resize(samples, nu);
+  u_dmc.resize(samples, nu);
+  u_network.resize(samples, nu);
+  delta_u_model.resize(samples, nu);
+  delta_u_disturbance.resize(samples, nu);
+}
+
+ClosedLoop::ClosedLoop(std::unique_ptr<plant::Plant> plant, controller::NeuralDmc controller)
+    : plant_(std::move(plant)), controller_(std::move(controller)) {
+  action_ = controller_.MakeAction();
+}
+
+CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, bool learn, Trace* trace) {
+  const int samples = schedule.num_samples();
+  const int ny = plant_->num_outputs();
+  const int nu = plant_->num_inputs();
+  CycleStats stats{Eigen::VectorXd::Zero(ny), Eigen::VectorXd::Zero(nu)};
+  if (trace) trace->Resize(samples, ny, nu, plant_->num_disturbances());
+  const double sample_time = plant_->sample_time();
+  for (int k = 0; k < samples; ++k) {
+    const auto d = schedule.disturbance.row(k).transpose();
+    const auto r = schedule.setpoint.row(k).transpose();
+    const Eigen::VectorXd& y = plant_->output();
+    if (controller_.Step(y, d, r, learn, &action_) != controller::DmcStatus::kOk) {
+      throw std::runtime_error("the controller rejected sample " + std::to_string(k) +
+                               " (bad size or non-finite value)");
+    }
+    stats.ise += sample_time * (r - y).array().square().matrix();
+    stats.dud_rms += action_.dmc.delta_u_disturbance.array().square().matrix();
+    if (trace) {
+      trace->time(k) = k * sample_time;  // time within the cycle, so cycles overlay
+      trace->y.row(k) = y.transpose();
+      trace->r.row(k) = r.transpose();
+      trace->d.row(k) = d.transpose();
+      trace->u.row(k) = action_.u.transpose();
+      trace->u_dmc.row(k) = action_.dmc.u_dmc.transpose();
+      trace->u_network.row(k) = action_.u_network.transpose();
+      trace->delta_u_model.row(k) = action_.dmc.delta_u_model.transpose();
+      trace->delta_u_disturbance.row(k) = action_.dmc.delta_u_disturbance.transpose();
+    }
+    if (plant_->Advance(action_.u, d) != plant::AdvanceStatus::kOk) {
+      throw std::runtime_error("the plant failed to advance at sample " + std::to_string(k) +
+                               " (u = " + std::to_string(action_.u(0)) + ", …)");
+    }
+    time_ += sample_time;
+  }
+  stats.dud_rms = (stats.dud_rms / samples).array().sqrt().matrix();
+  return stats;
+}
+
+}  // namespace neurodmc::experiment

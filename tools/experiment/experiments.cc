@@ -1,0 +1,527 @@
+#include "tools/experiment/experiments.h"
+
+#include <filesystem>
+#include <sstream>
+
+#include "learner/fault_injection.h"
+#include "tools/config/config_node.h"
+#include "tools/experiment/closed_loop.h"
+#include "tools/experiment/output.h"
+
+namespace neurodmc::experiment {
+
+namespace {
+
+using config::ControllerKind;
+using config::Scenario;
+using nlohmann::json;
+
+json ToJson(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
+
+SignalNames NamesOf(const config::PlantFile& plant) {
+  SignalNames names;
+  for (const auto& s : plant.outputs) names.outputs.push_back(s.name);
+  for (const auto& s : plant.inputs) names.inputs.push_back(s.name);
+  for (const auto& s : plant.disturbances) names.disturbances.push_back(s.name);
+  return names;
+}
+
+json SettingsOf(const Scenario& s) {
+  const config::LearnerConfig& l = s.learner;
+  json settings;
+  settings["scenario"] = std::filesystem::path(s.path).filename().string();
+  settings["plant"] = s.plant.name;
+  settings["sample_time"] = s.plant.sample_time;
+  settings["model_horizon"] = BuildModel(s).horizon;
+  settings["dmc"] = {{"prediction_horizon", s.dmc.prediction_horizon},
+                     {"control_horizon", s.dmc.control_horizon},
+                     {"output_weights", ToJson(s.dmc.output_weights)},
+                     {"move_suppression", ToJson(s.dmc.move_suppression)}};
+  settings["learner"] = {{"hidden_layers", l.hidden_layers},
+                         {"bias", l.bias},
+                         {"initial_weight_scale", l.initial_weight_scale},
+                         {"weight_seed", l.seed},
+                         {"learning_rate", l.learning_rate},
+                         {"output_scale", ToJson(l.output_scale)},
+                         {"delays", l.delays},
+                         {"disturbance_scale", ToJson(l.disturbance_scale)}};
+  settings["training"] = {{"cycle_duration", s.training.cycle_duration},
+                          {"cycle_samples", s.SamplesIn(s.training.cycle_duration)},
+                          {"steps", s.training.steps},
+                          {"disturbance_amplitude", ToJson(s.training.disturbance_amplitude)},
+                          {"seed", s.training.seed},
+                          {"cycles", s.training.cycles}};
+  return settings;
+}
+
+plant::SignalSchedule PatternFor(const ExperimentContext& c, std::uint64_t seed) {
+  const Scenario& s = *c.scenario;
+  if (c.training_pattern && seed == s.training.seed) return *c.training_pattern;
+  return plant::MakeTrainingPattern({s.SamplesIn(s.training.cycle_duration), s.training.steps,
+                                     s.training.disturbance_amplitude, seed},
+                                    s.plant.num_outputs());
+}
+
+ClosedLoop MakeLoop(const Scenario& s, const config::PlantFile& plant,
+                    const controller::StepResponseModel& model, ControllerKind kind) {
+  return ClosedLoop(config::MakePlant(plant), config::BuildController(s, model, kind));
+}
+
+std::string Folder(const ExperimentContext& c) {
+  std::filesystem::create_directories(c.folder);
+  return c.folder;
+}
+
+void Tick(const ExperimentContext& c, const std::string& label) {
+  if (c.progress) c.progress->Advance(label);
+}
+
+// The cost of a baseline in the periodic regime: the second pass of the pattern.
+CycleStats SteadyCycle(ClosedLoop& loop, const plant::SignalSchedule& pattern, Trace* trace) {
+  loop.RunCycle(pattern, false);
+  return loop.RunCycle(pattern, false, trace);
+}
+
+struct TrainingRun {
+  std::vector<CycleStats> cycles;
+  Trace first, last;
+};
+
+TrainingRun Train(const ExperimentContext& c, ClosedLoop& loop, const plant::SignalSchedule& pattern,
+                  const std::string& label) {
+  TrainingRun run;
+  const int cycles = c.scenario->training.cycles;
+  for (int cycle = 0; cycle < cycles; ++cycle) {
+    Trace* trace = cycle == 0 ? &run.first : cycle + 1 == cycles ? &run.last : nullptr;
+    run.cycles.push_back(loop.RunCycle(pattern, true, trace));
+    Tick(c, label + " cycle " + std::to_string(cycle + 1) + "/" + std::to_string(cycles));
+  }
+  if (cycles == 1) run.last = run.first;
+  return run;
+}
+
+// A fresh loop that runs one pattern from rest, for comparisons on a test pattern.
+CycleStats RunFromRest(ClosedLoop& loop, const plant::SignalSchedule& pattern, Trace* trace) {
+  loop.plant().Reset();
+  loop.controller().Reset();
+  return loop.RunCycle(pattern, false, trace);
+}
+
+std::string FormatIse(const Eigen::VectorXd& ise) {
+  std::ostringstream out;
+  out.precision(4);
+  out << "[";
+  for (Eigen::Index i = 0; i < ise.size(); ++i) out << (i ? ", " : "") << ise(i);
+  out << "] (total " << ise.sum() << ")";
+  return out.str();
+}
+
+// Panels of each CV over several traces written to CSV files in the folder.
+Figure OutputsFigure(const std::string& png, const std::string& title, const SignalNames& names,
+                     const std::vector<std::pair<std::string, std::string>>& csv_and_label,
+                     const TraceColumns& columns, bool with_disturbance) {
+  Figure figure{png, title, "time in the cycle", {}};
+  for (std::size_t i = 0; i < names.outputs.size(); ++i) {
+    Panel panel{"Δ" + names.outputs[i], false, {}};
+    for (const auto& [csv, label] : csv_and_label) {
+      panel.series.push_back({csv, columns.time(), columns.y(static_cast<int>(i)), label});
+    }
+    panel.series.push_back({csv_and_label.front().first, columns.time(),
+                            columns.r(static_cast<int>(i)), "set point"});
+    figure.panels.push_back(panel);
+  }
+  if (with_disturbance) {
+    Panel panel{"disturbance", false, {}};
+    for (std::size_t j = 0; j < names.disturbances.size(); ++j) {
+      panel.series.push_back({csv_and_label.front().first, columns.time(),
+                              columns.d(static_cast<int>(j)), "Δ" + names.disturbances[j]});
+    }
+    figure.panels.push_back(panel);
+  }
+  return figure;
+}
+
+TraceColumns ColumnsOf(const Scenario& s) {
+  return {s.plant.num_outputs(), s.plant.num_inputs(), s.plant.num_disturbances()};
+}
+
+void MaybeRender(const ExperimentContext& c, const Figure& figure) {
+  if (c.plots) RenderFigure(figure, c.folder);
+}
+
+// ISE per cycle as a CSV: cycle, then one column per CV for each named run.
+void WriteIsePerCycle(const std::string& path, const SignalNames& names,
+                      const std::vector<std::pair<std::string, std::vector<Eigen::VectorXd>>>& runs) {
+  std::vector<std::string> header{"cycle"};
+  for (const auto& [label, _] : runs) {
+    for (const std::string& y : names.outputs) header.push_back(label + ":" + y);
+  }
+  const int cycles = static_cast<int>(runs.front().second.size());
+  const int ny = static_cast<int>(names.outputs.size());
+  Eigen::MatrixXd rows(cycles, 1 + ny * static_cast<int>(runs.size()));
+  for (int k = 0; k < cycles; ++k) {
+    rows(k, 0) = k + 1;
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      rows.block(k, 1 + ny * static_cast<int>(r), 1, ny) = runs[r].second[static_cast<std::size_t>(k)].transpose();
+    }
+  }
+  WriteTableCsv(header, rows, path);
+}
+
+std::vector<Eigen::VectorXd> IseOf(const std::vector<CycleStats>& cycles) {
+  std::vector<Eigen::VectorXd> ise;
+  for (const CycleStats& c : cycles) ise.push_back(c.ise);
+  return ise;
+}
+
+}  // namespace
+
+long TrainingUnits(const Scenario& s) { return s.training.cycles; }
+long GeneralizationUnits(const Scenario& s) { return s.training.cycles; }
+long FaultUnits(const Scenario& s) { return s.training.cycles + static_cast<long>(s.fault_seeds.size()); }
+long MismatchUnits(const Scenario& s) { return s.training.cycles; }
+long RandomUnits(const Scenario& s) { return s.random ? s.random->cycles : 0; }
+
+ExperimentResult RunTraining(const ExperimentContext& c) {
+  const Scenario& s = *c.scenario;
+  const std::string folder = Folder(c);
+  const SignalNames names = NamesOf(s.plant);
+  const TraceColumns columns = ColumnsOf(s);
+  const controller::StepResponseModel model = BuildModel(s);
+  const plant::SignalSchedule pattern = PatternFor(c, s.training.seed);
+
+  ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
+  ClosedLoop ffdmc = MakeLoop(s, s.plant, model, ControllerKind::kFeedforwardDmc);
+  Trace dmc_trace, ff_trace;
+  const CycleStats dmc_alone = SteadyCycle(dmc, pattern, &dmc_trace);
+  const CycleStats feedforward = SteadyCycle(ffdmc, pattern, &ff_trace);
+
+  ClosedLoop neural = MakeLoop(s, s.plant, model, ControllerKind::kNeuralDmc);
+  const TrainingRun run = Train(c, neural, pattern, "training");
+
+  WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
+  WriteTraceCsv(ff_trace, names, folder + "/ffdmc.csv");
+  WriteTraceCsv(run.first, names, folder + "/nn_first_cycle.csv");
+  WriteTraceCsv(run.last, names, folder + "/nn_last_cycle.csv");
+  const std::vector<Eigen::VectorXd> nn_ise = IseOf(run.cycles);
+  WriteIsePerCycle(folder + "/ise_per_cycle.csv", names,
+                   {{"nn", nn_ise},
+                    {"dmc_alone", std::vector<Eigen::VectorXd>(nn_ise.size(), dmc_alone.ise)},
+                    {"ffdmc", std::vector<Eigen::VectorXd>(nn_ise.size(), feedforward.ise)}});
+
+  const int ny = s.plant.num_outputs();
+  Figure fig5{"fig5_ise_per_cycle.png", "Fig. 5: ISE per training cycle", "training cycle", {}};
+  for (int i = 0; i < ny; ++i) {
+    fig5.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)], true,
+                           {{"ise_per_cycle.csv", 1, 2 + i, "DMC + NN (learning)"},
+                            {"ise_per_cycle.csv", 1, 2 + ny + i, "DMC alone"},
+                            {"ise_per_cycle.csv", 1, 2 + 2 * ny + i, "feedforward DMC"}}});
+  }
+  Figure fig6{"fig6_delta_u_disturbance.png", "Fig. 6: ΔU_d before vs after learning",
+              "time in the cycle", {}};
+  Figure fig7{"fig7_uc_vs_un.png", "Fig. 7: U_c vs U_n after learning", "time in the cycle", {}};
+  for (int j = 0; j < s.plant.num_inputs(); ++j) {
+    const std::string mv = names.inputs[static_cast<std::size_t>(j)];
+    fig6.panels.push_back({"ΔU_d " + mv, false,
+                           {{"nn_first_cycle.csv", 1, columns.delta_u_disturbance(j), "before (cycle 1)"},
+                            {"nn_last_cycle.csv", 1, columns.delta_u_disturbance(j), "after (last cycle)"}}});
+    fig7.panels.push_back({mv, false,
+                           {{"nn_last_cycle.csv", 1, columns.u_dmc(j), "U_c (DMC)"},
+                            {"nn_last_cycle.csv", 1, columns.u_network(j), "U_n (network)"}}});
+  }
+  MaybeRender(c, fig5);
+  MaybeRender(c, fig6);
+  MaybeRender(c, fig7);
+  MaybeRender(c, OutputsFigure("outputs.png", "CVs on the training pattern", names,
+                               {{"dmc_alone.csv", "DMC alone"},
+                                {"nn_first_cycle.csv", "DMC + NN, cycle 1"},
+                                {"nn_last_cycle.csv", "DMC + NN, last cycle"}},
+                               columns, true));
+
+  json ise_per_cycle = json::array();
+  for (const CycleStats& stats : run.cycles) ise_per_cycle.push_back(ToJson(stats.ise));
+  json summary;
+  summary["ise_per_cycle"] = ise_per_cycle;
+  summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
+  summary["ffdmc_ise"] = ToJson(feedforward.ise);
+  summary["dud_rms_first_cycle"] = ToJson(run.cycles.front().dud_rms);
+  summary["dud_rms_last_cycle"] = ToJson(run.cycles.back().dud_rms);
+  summary["cycles"] = s.training.cycles;
+  summary["settings"] = SettingsOf(s);
+  summary["settings"]["training_pattern"] = c.training_pattern ? "csv" : "random";
+
+  std::ostringstream report;
+  report << "## wb-train: learning on a repeated pattern (Figs. 5-7)\n\n"
+         << "- DMC alone ISE: " << FormatIse(dmc_alone.ise) << "\n"
+         << "- feedforward DMC ISE: " << FormatIse(feedforward.ise) << "\n"
+         << "- DMC + NN, cycle 1: " << FormatIse(run.cycles.front().ise) << "\n"
+         << "- DMC + NN, cycle " << run.cycles.size() << ": " << FormatIse(run.cycles.back().ise)
+         << "\n- RMS of ΔU_d, first → last cycle: " << FormatIse(run.cycles.front().dud_rms)
+         << " → " << FormatIse(run.cycles.back().dud_rms) << "\n\n"
+         << "![Fig. 5](wb_train/fig5_ise_per_cycle.png)\n![Fig. 6](wb_train/fig6_delta_u_disturbance.png)\n"
+         << "![Fig. 7](wb_train/fig7_uc_vs_un.png)\n![CVs](wb_train/outputs.png)\n\n";
+  return {"wb_train", summary, report.str()};
+}
+
+namespace {
+
+// Trains a network on the training pattern and returns the loop, learning then frozen.
+ClosedLoop TrainedLoop(const ExperimentContext& c, const config::PlantFile& plant,
+                       const controller::StepResponseModel& model, const std::string& label,
+                       TrainingRun* run = nullptr) {
+  ClosedLoop loop = MakeLoop(*c.scenario, plant, model, ControllerKind::kNeuralDmc);
+  TrainingRun local = Train(c, loop, PatternFor(c, c.scenario->training.seed), label);
+  if (run) *run = std::move(local);
+  return loop;
+}
+
+}  // namespace
+
+ExperimentResult RunGeneralization(const ExperimentContext& c) {
+  const Scenario& s = *c.scenario;
+  const std::string folder = Folder(c);
+  const SignalNames names = NamesOf(s.plant);
+  const controller::StepResponseModel model = BuildModel(s);
+  const plant::SignalSchedule test = PatternFor(c, s.generalization_seed);
+
+  ClosedLoop neural = TrainedLoop(c, s.plant, model, "generalization: training");
+  ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
+  Trace dmc_trace, nn_trace;
+  const CycleStats dmc_alone = RunFromRest(dmc, test, &dmc_trace);
+  const CycleStats nn = RunFromRest(neural, test, &nn_trace);
+  WriteTraceCsv(dmc_trace, names, folder + "/fig8a_dmc_alone.csv");
+  WriteTraceCsv(nn_trace, names, folder + "/fig8b_trained_nn.csv");
+  MaybeRender(c, OutputsFigure("fig8ab_generalization.png",
+                               "Figs. 8a-b: an unseen pattern, DMC alone vs the trained network",
+                               names, {{"fig8a_dmc_alone.csv", "DMC alone"},
+                                       {"fig8b_trained_nn.csv", "trained DMC + NN"}},
+                               ColumnsOf(s), true));
+  json summary;
+  summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
+  summary["nn_ise"] = ToJson(nn.ise);
+  summary["test_seed"] = s.generalization_seed;
+  summary["learning_during_test"] = false;
+  summary["settings"] = SettingsOf(s);
+  std::ostringstream report;
+  report << "## wb-generalize: an unseen pattern (Figs. 8a-b)\n\n"
+         << "Trained on seed " << s.training.seed << ", tested from rest with learning off on seed "
+         << s.generalization_seed << ".\n\n- DMC alone ISE: " << FormatIse(dmc_alone.ise)
+         << "\n- trained DMC + NN ISE: " << FormatIse(nn.ise) << "\n\n"
+         << "![Figs. 8a-b](wb_generalize/fig8ab_generalization.png)\n\n";
+  return {"wb_generalize", summary, report.str()};
+}
+
+ExperimentResult RunFault(const ExperimentContext& c) {
+  const Scenario& s = *c.scenario;
+  const std::string folder = Folder(c);
+  const SignalNames names = NamesOf(s.plant);
+  const controller::StepResponseModel model = BuildModel(s);
+  const plant::SignalSchedule test = PatternFor(c, s.generalization_seed);
+
+  ClosedLoop neural = TrainedLoop(c, s.plant, model, "fault: training");
+  ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
+  Trace dmc_trace, nn_trace, damaged_trace;
+  const CycleStats dmc_alone = RunFromRest(dmc, test, &dmc_trace);
+  const CycleStats nn = RunFromRest(neural, test, &nn_trace);
+  const learner::Mlp trained = neural.controller().learner().network();
+
+  json damaged = json::array();
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(s.plant.num_outputs());
+  int zeroed = 0;
+  for (std::size_t i = 0; i < s.fault_seeds.size(); ++i) {
+    learner::Mlp& network = neural.controller().mutable_learner().mutable_network();
+    network = trained;
+    zeroed = learner::ZeroRandomWeights(&network, s.fault_fraction, s.fault_seeds[i]);
+    const CycleStats stats = RunFromRest(neural, test, i == 0 ? &damaged_trace : nullptr);
+    damaged.push_back(ToJson(stats.ise));
+    mean += stats.ise / static_cast<double>(s.fault_seeds.size());
+    Tick(c, "fault: damage seed " + std::to_string(i + 1));
+  }
+  WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
+  WriteTraceCsv(nn_trace, names, folder + "/trained_nn.csv");
+  WriteTraceCsv(damaged_trace, names, folder + "/fig8c_damaged_nn.csv");
+  MaybeRender(c, OutputsFigure("fig8c_fault.png", "Fig. 8c: half of the weights set to zero",
+                               names, {{"dmc_alone.csv", "DMC alone"},
+                                       {"trained_nn.csv", "trained DMC + NN"},
+                                       {"fig8c_damaged_nn.csv", "damaged DMC + NN (first seed)"}},
+                               ColumnsOf(s), false));
+  json summary;
+  summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
+  summary["nn_ise"] = ToJson(nn.ise);
+  summary["damaged_nn_ise"] = damaged;
+  summary["damaged_nn_mean_ise"] = ToJson(mean);
+  summary["damaged_fraction"] = s.fault_fraction;
+  summary["damaged_weights"] = zeroed;
+  summary["damage_seeds"] = s.fault_seeds;
+  summary["settings"] = SettingsOf(s);
+  std::ostringstream report;
+  report << "## wb-fault: damaged weights (Fig. 8c)\n\n"
+         << zeroed << " of " << trained.num_weights() << " weights zeroed, over "
+         << s.fault_seeds.size() << " damage seeds.\n\n- DMC alone ISE: " << FormatIse(dmc_alone.ise)
+         << "\n- trained DMC + NN ISE: " << FormatIse(nn.ise)
+         << "\n- damaged DMC + NN, mean ISE: " << FormatIse(mean) << "\n\n"
+         << "![Fig. 8c](wb_fault/fig8c_fault.png)\n\n";
+  return {"wb_fault", summary, report.str()};
+}
+
+ExperimentResult RunMismatch(const ExperimentContext& c) {
+  const Scenario& s = *c.scenario;
+  if (!s.mismatch_plant) throw config::ConfigError(s.path, "experiments.mismatch", "missing");
+  const std::string folder = Folder(c);
+  const SignalNames names = NamesOf(s.plant);
+  const controller::StepResponseModel model = BuildModel(s);  // the model stays Eq. 14
+  const plant::SignalSchedule test = PatternFor(c, s.generalization_seed);
+  const config::PlantFile& real = *s.mismatch_plant;
+
+  ClosedLoop neural = TrainedLoop(c, real, model, "mismatch: training");
+  ClosedLoop dmc = MakeLoop(s, real, model, ControllerKind::kDmc);
+  ClosedLoop ffdmc = MakeLoop(s, real, model, ControllerKind::kFeedforwardDmc);
+  Trace dmc_trace, nn_trace, ff_trace;
+  const CycleStats dmc_alone = RunFromRest(dmc, test, &dmc_trace);
+  const CycleStats nn = RunFromRest(neural, test, &nn_trace);
+  const CycleStats feedforward = RunFromRest(ffdmc, test, &ff_trace);
+  WriteTraceCsv(dmc_trace, names, folder + "/fig8d_dmc_alone.csv");
+  WriteTraceCsv(nn_trace, names, folder + "/fig8e_trained_nn.csv");
+  WriteTraceCsv(ff_trace, names, folder + "/fig8f_ffdmc.csv");
+  MaybeRender(c, OutputsFigure("fig8def_mismatch.png",
+                               "Figs. 8d-f: process/model mismatch (plant Eq. 15, model Eq. 14)",
+                               names, {{"fig8d_dmc_alone.csv", "DMC alone"},
+                                       {"fig8e_trained_nn.csv", "trained DMC + NN"},
+                                       {"fig8f_ffdmc.csv", "feedforward DMC"}},
+                               ColumnsOf(s), false));
+  json summary;
+  summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
+  summary["nn_ise"] = ToJson(nn.ise);
+  summary["ffdmc_ise"] = ToJson(feedforward.ise);
+  summary["plant"] = real.name;
+  summary["settings"] = SettingsOf(s);
+  std::ostringstream report;
+  report << "## wb-mismatch: process/model mismatch (Figs. 8d-f)\n\n"
+         << "Plant " << real.name << ", model " << s.plant.name
+         << "; the network was trained on the mismatched plant; test pattern seed "
+         << s.generalization_seed << ".\n\n- DMC alone ISE: " << FormatIse(dmc_alone.ise)
+         << "\n- trained DMC + NN ISE: " << FormatIse(nn.ise)
+         << "\n- feedforward DMC ISE: " << FormatIse(feedforward.ise) << "\n\n"
+         << "![Figs. 8d-f](wb_mismatch/fig8def_mismatch.png)\n\n";
+  return {"wb_mismatch", summary, report.str()};
+}
+
+ExperimentResult RunRandom(const ExperimentContext& c) {
+  const Scenario& s = *c.scenario;
+  if (!s.random) throw config::ConfigError(s.path, "experiments.random", "missing");
+  const config::RandomConfig& r = *s.random;
+  const std::string folder = Folder(c);
+  const SignalNames names = NamesOf(s.plant);
+  const controller::StepResponseModel model = BuildModel(s);
+  const plant::RandomCycleSpec spec{s.SamplesIn(r.cycle_duration), r.steps, r.disturbance_amplitude,
+                                    r.setpoint_amplitude, r.seed};
+
+  ClosedLoop neural = MakeLoop(s, s.plant, model, ControllerKind::kNeuralDmc);
+  ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
+  std::vector<Eigen::VectorXd> nn_ise, dmc_ise;
+  Eigen::MatrixXd ratios(r.cycles, 2);
+  json nn_json = json::array(), dmc_json = json::array(), ratio_json = json::array();
+  for (int cycle = 0; cycle < r.cycles; ++cycle) {
+    const plant::SignalSchedule schedule = plant::MakeRandomCycle(spec, cycle);
+    nn_ise.push_back(neural.RunCycle(schedule, true).ise);
+    dmc_ise.push_back(dmc.RunCycle(schedule, false).ise);
+    const double ratio = nn_ise.back().sum() / dmc_ise.back().sum();
+    ratios.row(cycle) << cycle + 1, ratio;
+    nn_json.push_back(ToJson(nn_ise.back()));
+    dmc_json.push_back(ToJson(dmc_ise.back()));
+    ratio_json.push_back(ratio);
+    Tick(c, "random: cycle " + std::to_string(cycle + 1) + "/" + std::to_string(r.cycles));
+  }
+  WriteIsePerCycle(folder + "/ise_per_cycle.csv", names, {{"nn", nn_ise}, {"dmc_alone", dmc_ise}});
+  WriteTableCsv({"cycle", "nn_over_dmc_alone"}, ratios, folder + "/ratio_per_cycle.csv");
+  const int ny = s.plant.num_outputs();
+  Figure fig9{"fig9_random_patterns.png", "Fig. 9: ISE per 320-min cycle of random steps",
+              "cycle", {}};
+  for (int i = 0; i < ny; ++i) {
+    fig9.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)], true,
+                           {{"ise_per_cycle.csv", 1, 2 + i, "DMC + NN (learning)"},
+                            {"ise_per_cycle.csv", 1, 2 + ny + i, "DMC alone"}}});
+  }
+  fig9.panels.push_back({"ISE ratio NN / DMC", false, {{"ratio_per_cycle.csv", 1, 2, "ratio"}}});
+  MaybeRender(c, fig9);
+
+  json summary;
+  summary["ise_per_cycle"] = nn_json;
+  summary["dmc_alone_ise_per_cycle"] = dmc_json;
+  summary["ratio_per_cycle"] = ratio_json;
+  summary["cycles"] = r.cycles;
+  summary["settings"] = SettingsOf(s);
+  summary["settings"]["random"] = {{"cycle_duration", r.cycle_duration},
+                                   {"cycle_samples", spec.num_samples},
+                                   {"steps", r.steps},
+                                   {"disturbance_amplitude", ToJson(r.disturbance_amplitude)},
+                                   {"setpoint_amplitude", ToJson(r.setpoint_amplitude)},
+                                   {"seed", r.seed}};
+  std::ostringstream report;
+  report.precision(3);
+  report << "## wb-random: random set points and disturbances (Fig. 9)\n\n"
+         << "ISE ratio DMC + NN / DMC alone on the same random cycle: cycle 1 " << ratios(0, 1)
+         << ", cycle " << r.cycles << " " << ratios(r.cycles - 1, 1) << ".\n\n"
+         << "![Fig. 9](wb_random/fig9_random_patterns.png)\n\n";
+  return {"wb_random", summary, report.str()};
+}
+
+ExperimentResult RunWilliamsOtto(const ExperimentContext& c) {
+  const Scenario& s = *c.scenario;
+  const std::string folder = Folder(c);
+  const SignalNames names = NamesOf(s.plant);
+  const TraceColumns columns = ColumnsOf(s);
+  const controller::StepResponseModel model = BuildModel(s);  // a step test on the plant
+  const plant::SignalSchedule pattern = PatternFor(c, s.training.seed);
+
+  ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
+  ClosedLoop ffdmc = MakeLoop(s, s.plant, model, ControllerKind::kFeedforwardDmc);
+  Trace dmc_trace, ff_trace;
+  const CycleStats dmc_alone = SteadyCycle(dmc, pattern, &dmc_trace);
+  const CycleStats feedforward = SteadyCycle(ffdmc, pattern, &ff_trace);
+  ClosedLoop neural = MakeLoop(s, s.plant, model, ControllerKind::kNeuralDmc);
+  const TrainingRun run = Train(c, neural, pattern, "williams-otto: training");
+
+  WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
+  WriteTraceCsv(ff_trace, names, folder + "/ffdmc.csv");
+  WriteTraceCsv(run.last, names, folder + "/trained_nn.csv");
+  const std::vector<Eigen::VectorXd> nn_ise = IseOf(run.cycles);
+  WriteIsePerCycle(folder + "/ise_per_cycle.csv", names,
+                   {{"nn", nn_ise},
+                    {"dmc_alone", std::vector<Eigen::VectorXd>(nn_ise.size(), dmc_alone.ise)},
+                    {"ffdmc", std::vector<Eigen::VectorXd>(nn_ise.size(), feedforward.ise)}});
+  MaybeRender(c, OutputsFigure("fig10_williams_otto.png",
+                               "Fig. 10: Williams-Otto, DMC vs feedforward DMC vs trained network",
+                               names, {{"dmc_alone.csv", "DMC alone"},
+                                       {"ffdmc.csv", "feedforward DMC"},
+                                       {"trained_nn.csv", "trained DMC + NN"}},
+                               columns, true));
+  const int ny = s.plant.num_outputs();
+  Figure ise{"ise_per_cycle.png", "Williams-Otto: ISE per training cycle", "training cycle", {}};
+  for (int i = 0; i < ny; ++i) {
+    ise.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)], true,
+                          {{"ise_per_cycle.csv", 1, 2 + i, "DMC + NN (learning)"},
+                           {"ise_per_cycle.csv", 1, 2 + ny + i, "DMC alone"},
+                           {"ise_per_cycle.csv", 1, 2 + 2 * ny + i, "feedforward DMC"}}});
+  }
+  MaybeRender(c, ise);
+
+  json summary;
+  summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
+  summary["ffdmc_ise"] = ToJson(feedforward.ise);
+  summary["nn_ise"] = ToJson(run.cycles.back().ise);
+  json per_cycle = json::array();
+  for (const CycleStats& stats : run.cycles) per_cycle.push_back(ToJson(stats.ise));
+  summary["ise_per_cycle"] = per_cycle;
+  summary["settings"] = SettingsOf(s);
+  std::ostringstream report;
+  report << "## wo: Williams-Otto reactor (Fig. 10)\n\n"
+         << "Model from a unit-step test of the nonlinear plant; NN ISE is the last of "
+         << run.cycles.size() << " training cycles.\n\n- DMC alone ISE: " << FormatIse(dmc_alone.ise)
+         << "\n- feedforward DMC ISE: " << FormatIse(feedforward.ise)
+         << "\n- trained DMC + NN ISE: " << FormatIse(run.cycles.back().ise) << "\n\n"
+         << "![Fig. 10](wo/fig10_williams_otto.png)\n![ISE](wo/ise_per_cycle.png)\n\n";
+  return {"wo", summary, report.str()};
+}
+
+}  // namespace neurodmc::experiment

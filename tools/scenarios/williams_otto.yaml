@@ -1,0 +1,39 @@
+# Lee & Park (1992) on the Williams-Otto reactor: the defaults of the wo experiment.
+# Paths are relative to this file. Times in minutes; the ODEs run in seconds inside.
+plant: ../../plant/models/williams_otto.yaml
+
+# Step-response coefficients by perturbing the nonlinear model with a unit step at the
+# steady state (1 kg/s of F_a, 1 °R of T_r, 1 kg/s of F_b), as the paper did.
+model:
+  source: step_test
+  step: [1.0, 1.0, 1.0]
+  horizon: 60
+
+dmc:                            # the paper's tuning
+  prediction_horizon: 20        # P
+  control_horizon: 5            # N
+  output_weights: [1, 1]        # Γ = I
+  move_suppression: [0.001, 0.001]  # Λ = 0.001 I
+
+learner:                        # the same 4-10-2 network as for Wood-Berry
+  hidden_layers: [10]
+  bias: false
+  initial_weight_scale: 0.01
+  seed: 1
+  learning_rate: 0.01
+  output_scale: [2.0, 5.0]      # kg/s of F_a, °R of T_r per unit of tanh output
+  delays: [0, 1, 2, 3]
+  disturbance_scale: [5.0]      # kg/s: the inputs are ΔF_b / 5, within ±1
+
+experiments:
+  training:                     # 500 min, 10 random steps of F_b within ±5 kg/s
+    cycle_duration: 500
+    steps: 10
+    disturbance_amplitude: [5.0]
+    seed: 31
+    cycles: 30
+  generalization:
+    seed: 32
+  fault:
+    fraction: 0.5
+    seeds: [1, 2, 3, 4]
