@@ -47,7 +47,7 @@ DmcStatus NeuralDmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
     // Learn from ΔU_d(k) against the pass that produced U_n(k−1), then make U_n(k).
     action->training_error =
         learner_->Step(d, action->dmc.delta_u_disturbance, learn, action->u_network);
-    action->learned = learn;
+    action->learning = learn;
   }
   action->u = action->dmc.u_dmc + action->u_network;
   return DmcStatus::kOk;

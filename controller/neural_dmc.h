@@ -15,7 +15,7 @@ struct ControlAction {
   Eigen::VectorXd u_network;  ///< U_n(k), the network's feedforward (zero without one)
   DmcMoves dmc;               ///< U_c(k), ΔU_m, ΔU_d, d̂
   double training_error = 0.0;  ///< ‖ΔU_d / output_scale‖² of the learning step, 0 if none
-  bool learned = false;
+  bool learning = false;  ///< whether learning was on for this step
 };
 
 /// Fig. 2: DMC with a neural network in parallel, learning online by disturbance error

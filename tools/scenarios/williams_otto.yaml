@@ -20,18 +20,21 @@ learner:                        # the same 4-10-2 network as for Wood-Berry
   bias: false
   initial_weight_scale: 0.01
   seed: 1
-  learning_rate: 0.01
+  learning_rate: 0.1
   output_scale: [2.0, 5.0]      # kg/s of F_a, °R of T_r per unit of tanh output
   delays: [0, 1, 2, 3]
   disturbance_scale: [5.0]      # kg/s: the inputs are ΔF_b / 5, within ±1
 
 experiments:
-  training:                     # 500 min, 10 random steps of F_b within ±5 kg/s
+  # The paper draws F_b within ±5 kg/s. At −5 kg/s the F_a that holds x_c and x_g would
+  # have to fall below zero, which the plant refuses (a feed cannot be negative), so the
+  # default draws within ±3 kg/s.
+  training:                     # 500 min, 10 random steps of F_b
     cycle_duration: 500
     steps: 10
-    disturbance_amplitude: [5.0]
+    disturbance_amplitude: [3.0]
     seed: 31
-    cycles: 30
+    cycles: 40
   generalization:
     seed: 32
   fault:

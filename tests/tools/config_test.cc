@@ -1,0 +1,122 @@
+#include "tools/config/scenario.h"
+
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tools/config/config_node.h"
+
+namespace neurodmc::config {
+namespace {
+
+const std::string kScenarios = std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/";
+const std::string kModels = std::string(NEURODMC_SOURCE_DIR) + "/plant/models/";
+
+TEST(ConfigTest, ShippedScenariosLoad) {
+  const Scenario wb = LoadScenario(kScenarios + "wood_berry.yaml");
+  EXPECT_EQ(wb.plant.num_outputs(), 2);
+  EXPECT_EQ(wb.dmc.prediction_horizon, 40);
+  EXPECT_EQ(wb.SamplesIn(wb.training.cycle_duration), 300);
+  ASSERT_TRUE(wb.mismatch_plant.has_value());
+  EXPECT_EQ(wb.mismatch_plant->transfer_functions->at(0, 0).gain, 9.0);
+  const Scenario wo = LoadScenario(kScenarios + "williams_otto.yaml");
+  EXPECT_EQ(wo.plant.type, "williams_otto");
+  EXPECT_EQ(wo.model.source, ModelSpec::Source::kStepTest);
+}
+
+TEST(ConfigTest, EveryPlantFileLoads) {
+  for (const char* name : {"wood_berry_paper.yaml", "wood_berry_1973.yaml",
+                           "wood_berry_mismatch.yaml", "williams_otto.yaml"}) {
+    const PlantFile file = LoadPlantFile(kModels + name);
+    EXPECT_NE(MakePlant(file), nullptr) << name;
+  }
+  const PlantFile original = LoadPlantFile(kModels + "wood_berry_1973.yaml");
+  EXPECT_EQ(original.transfer_functions->at(1, 1).gain, -19.4);
+  EXPECT_EQ(original.transfer_functions->at(0, 2).dead_time, 8.1);
+}
+
+// A plant that is not 2 × 2 with one disturbance is a new file, not new code.
+TEST(ConfigTest, AnySizeOfTransferFunctionMatrixIsAFile) {
+  const std::string path = ::testing::TempDir() + "three_by_two.yaml";
+  std::ofstream(path) << R"(name: three-by-two
+type: transfer_function_matrix
+sample_time: 1.0
+outputs: [{name: a}, {name: b}, {name: c}]
+inputs: [{name: u1}, {name: u2}]
+disturbances: [{name: d1}, {name: d2}]
+transfer_functions:
+  - [[1, 2, 0.5], [0.5, 3, 0], [0.2, 4, 1.5], [0, 1, 0]]
+  - [[0.3, 1, 0], [1.2, 5, 2.5], [0, 1, 0], [0.7, 2, 0.3]]
+  - [[-0.4, 2, 1], [0.9, 1, 0.2], [0.1, 1, 0], [0.4, 3, 2]]
+)";
+  const PlantFile file = LoadPlantFile(path);
+  EXPECT_EQ(file.num_outputs(), 3);
+  EXPECT_EQ(file.num_disturbances(), 2);
+  const auto plant = MakePlant(file);
+  EXPECT_EQ(plant->Advance(Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)), plant::AdvanceStatus::kOk);
+}
+
+// Writes the Wood-Berry scenario with one line replaced, and expects a ConfigError that
+// names the file and the key.
+void ExpectConfigError(const std::string& from, const std::string& to, const std::string& key,
+                       const std::string& reason) {
+  std::ifstream in(kScenarios + "wood_berry.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text = std::regex_replace(text, std::regex("\\.\\./\\.\\./plant"),
+                            std::string(NEURODMC_SOURCE_DIR) + "/plant");
+  const std::string changed = std::regex_replace(text, std::regex(from), to);
+  ASSERT_NE(changed, text) << "pattern " << from << " not found";
+  const std::string path = ::testing::TempDir() + "bad_scenario.yaml";
+  std::ofstream(path) << changed;
+  try {
+    LoadScenario(path);
+    ADD_FAILURE() << "no error for " << to;
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("bad_scenario.yaml"), std::string::npos) << message;
+    EXPECT_NE(message.find("'" + key + "'"), std::string::npos) << message;
+    EXPECT_NE(message.find(reason), std::string::npos) << message;
+  }
+}
+
+TEST(ConfigTest, BadValuesNameFileKeyAndReason) {
+  ExpectConfigError("  prediction_horizon: 40", "  prediction_horizon: -4",
+                    "dmc.prediction_horizon", "positive integer");
+  ExpectConfigError("  control_horizon: 5.*", "", "dmc.control_horizon", "missing");
+  ExpectConfigError("output_weights: \\[1, 1\\]", "output_weights: [1, 1, 1]",
+                    "dmc.output_weights", "expected 2 entries");
+  ExpectConfigError("learning_rate: 0.01", "learning_rate: .nan", "learner.learning_rate",
+                    "finite");
+  ExpectConfigError("disturbance_scale: \\[0.5\\]", "disturbance_scale: [0]",
+                    "learner.disturbance_scale", "> 0");
+  ExpectConfigError("  horizon: 200", "  horizon: 20", "model", "shorter than the prediction");
+  ExpectConfigError("seed: 11", "seed: eleven", "experiments.training.seed", "seed");
+  ExpectConfigError("source: transfer_functions", "source: magic", "model.source", "unknown");
+}
+
+TEST(ConfigTest, BadPlantFilesNameTheKey) {
+  const std::string path = ::testing::TempDir() + "bad_plant.yaml";
+  std::ofstream(path) << R"(name: bad
+type: transfer_function_matrix
+sample_time: 3.0
+outputs: [{name: y}]
+inputs: [{name: u}]
+transfer_functions:
+  - [[1.0, -2.0, 0.0]]
+)";
+  try {
+    LoadPlantFile(path);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("transfer_functions[0][0]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("time constant"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(LoadPlantFile("/nonexistent/plant.yaml"), ConfigError);
+  std::ofstream(path) << "name: [unclosed\n";
+  EXPECT_THROW(LoadPlantFile(path), ConfigError);
+}
+
+}  // namespace
+}  // namespace neurodmc::config
