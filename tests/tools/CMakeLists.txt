@@ -4,3 +4,7 @@ neurodmc_add_test(neurodmc_config_test
 neurodmc_add_test(neurodmc_experiment_test
   SOURCES paper_claims_test.cc
   LIBS neurodmc_experiment)
+neurodmc_add_test(neurodmc_experiment_cli_test
+  SOURCES experiment_cli_test.cc
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(neurodmc_experiment_cli_test neurodmc-experiment)

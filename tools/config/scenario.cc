@@ -144,8 +144,11 @@ Scenario LoadScenario(const std::string& path) {
       scenario.random = ReadRandom(experiments["random"], scenario.plant);
     }
   }
-  // Build the model once now, so that a model that does not fit fails at load time.
-  (void)BuildModel(scenario);
+  // Build the model and the controllers once now, so that what does not fit fails at
+  // load time, before any work starts.
+  const controller::StepResponseModel model = BuildModel(scenario);
+  (void)BuildController(scenario, model, ControllerKind::kFeedforwardDmc);
+  if (root.Has("learner")) (void)BuildController(scenario, model, ControllerKind::kNeuralDmc);
   return scenario;
 }
 
@@ -217,9 +220,20 @@ controller::NeuralDmc BuildController(const Scenario& scenario,
                                       ControllerKind kind) {
   controller::DmcTuning tuning = scenario.dmc;
   tuning.feedforward = kind == ControllerKind::kFeedforwardDmc;
-  controller::Dmc dmc(model, tuning);
-  if (kind != ControllerKind::kNeuralDmc) return controller::NeuralDmc(std::move(dmc), std::nullopt);
-  return controller::NeuralDmc(std::move(dmc), BuildLearner(scenario));
+  // The core's constructors check their arguments; say which part of the file was wrong.
+  try {
+    controller::Dmc dmc(model, tuning);
+    if (kind != ControllerKind::kNeuralDmc) {
+      return controller::NeuralDmc(std::move(dmc), std::nullopt);
+    }
+    try {
+      return controller::NeuralDmc(std::move(dmc), BuildLearner(scenario));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(scenario.path, "learner", e.what());
+    }
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(scenario.path, "dmc", e.what());
+  }
 }
 
 }  // namespace neurodmc::config

@@ -1,0 +1,70 @@
+// Runs the real neurodmc-experiment binary, as a user does.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+const std::string kBinary = std::string(NEURODMC_BINARY_DIR) + "/bin/neurodmc-experiment";
+
+struct CommandResult {
+  int exit_code;
+  std::string output;
+};
+
+CommandResult RunCommand(const std::string& arguments) {
+  const std::string command = kBinary + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[512];
+  while (pipe && std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+TEST(ExperimentCliTest, AllWritesEveryExperimentToSummary) {
+  const std::string out = ::testing::TempDir() + "cli_all";
+  const CommandResult run = RunCommand("all --out " + out + " --no-plots --quiet");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ifstream in(out + "/summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  for (const char* name : {"wb_train", "wb_generalize", "wb_fault", "wb_mismatch", "wb_random", "wo"}) {
+    ASSERT_TRUE(summary["experiments"].contains(name)) << name;
+    EXPECT_TRUE(summary["experiments"][name].contains("settings")) << name;
+  }
+  EXPECT_EQ(summary["experiments"]["wb_train"]["dmc_alone_ise"].size(), 2u);
+  EXPECT_TRUE(std::ifstream(out + "/report.md").good());
+  EXPECT_TRUE(std::ifstream(out + "/wb_train/nn_last_cycle.csv").good());
+}
+
+TEST(ExperimentCliTest, BadScenarioStopsWithFileKeyAndReason) {
+  const std::string path = ::testing::TempDir() + "cli_bad.yaml";
+  std::ifstream in(std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string from = "prediction_horizon: 40", to = "prediction_horizon: -40";
+  text.replace(text.find(from), from.size(), to);
+  std::string models = std::string(NEURODMC_SOURCE_DIR) + "/plant";
+  for (std::size_t at; (at = text.find("../../plant")) != std::string::npos;) {
+    text.replace(at, 11, models);
+  }
+  std::ofstream(path) << text;
+  const CommandResult run = RunCommand("wb-train --quiet --no-plots --out " + ::testing::TempDir() +
+                             "cli_bad_out --scenario " + path);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("cli_bad.yaml: key 'dmc.prediction_horizon': must be a positive"),
+            std::string::npos)
+      << run.output;
+}
+
+TEST(ExperimentCliTest, UnknownSubcommandIsAnError) {
+  const CommandResult run = RunCommand("wb-everything");
+  EXPECT_NE(run.exit_code, 0);
+}
+
+}  // namespace
