@@ -1,24 +1,13 @@
 #include "learner/bpp.h"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "learner/demand.h"
+
 namespace neurodmc::learner {
-namespace {
-
-// Internal invariant on the real-time path: a wrong size is a programming error, and letting
-// Eigen resize would allocate, so stop loudly instead (Drake's DRAKE_DEMAND).
-void Demand(bool condition, const char* what) {
-  if (condition) return;
-  std::fprintf(stderr, "neurodmc::learner::Bpp: failed invariant: %s\n", what);
-  std::abort();
-}
-
-}  // namespace
 
 Bpp::Bpp(BppSpec spec) : spec_(std::move(spec)) {
   const std::vector<int>& delays = spec_.delays;

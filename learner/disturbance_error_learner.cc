@@ -1,24 +1,13 @@
 #include "learner/disturbance_error_learner.h"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "learner/demand.h"
+
 namespace neurodmc::learner {
-namespace {
-
-// Internal invariant on the real-time path: a wrong size is a programming error, and letting
-// Eigen resize would allocate, so stop loudly instead (Drake's DRAKE_DEMAND).
-void Demand(bool condition, const char* what) {
-  if (condition) return;
-  std::fprintf(stderr, "neurodmc::learner::DisturbanceErrorLearner: failed invariant: %s\n", what);
-  std::abort();
-}
-
-}  // namespace
 
 DisturbanceErrorLearner::DisturbanceErrorLearner(Mlp network, Bpp bpp, LearnerSpec spec)
     : network_(std::move(network)), bpp_(std::move(bpp)), spec_(std::move(spec)) {

@@ -7,20 +7,10 @@
 #include <string>
 #include <utility>
 
+#include "learner/demand.h"
 #include "plant/random.h"
 
 namespace neurodmc::learner {
-namespace {
-
-// Internal invariant on the real-time path: a wrong size here is a programming error, and
-// letting Eigen resize would allocate, so stop loudly instead (Drake's DRAKE_DEMAND).
-void Demand(bool condition, const char* what) {
-  if (condition) return;
-  std::fprintf(stderr, "neurodmc::learner::Mlp: failed invariant: %s\n", what);
-  std::abort();
-}
-
-}  // namespace
 
 Mlp::Mlp(std::vector<int> layer_sizes, bool bias)
     : layer_sizes_(std::move(layer_sizes)), bias_(bias) {

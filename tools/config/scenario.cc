@@ -71,8 +71,8 @@ LearnerConfig ReadLearner(const ConfigNode& node, const PlantFile& plant) {
   return config;
 }
 
-TrainingConfig ReadTraining(const ConfigNode& node, const PlantFile& plant) {
-  TrainingConfig config;
+StepPatternConfig ReadStepPattern(const ConfigNode& node, const PlantFile& plant) {
+  StepPatternConfig config;
   config.cycle_duration = node["cycle_duration"].AsPositiveDouble();
   config.steps = node["steps"].AsPositiveInt();
   config.disturbance_amplitude = node["disturbance_amplitude"].AsVector(plant.num_disturbances());
@@ -86,16 +86,9 @@ TrainingConfig ReadTraining(const ConfigNode& node, const PlantFile& plant) {
 
 RandomConfig ReadRandom(const ConfigNode& node, const PlantFile& plant) {
   RandomConfig config;
-  config.cycle_duration = node["cycle_duration"].AsPositiveDouble();
-  config.steps = node["steps"].AsPositiveInt();
-  config.disturbance_amplitude = node["disturbance_amplitude"].AsVector(plant.num_disturbances());
+  static_cast<StepPatternConfig&>(config) = ReadStepPattern(node, plant);
   config.setpoint_amplitude = node["setpoint_amplitude"].AsVector(plant.num_outputs());
-  if ((config.disturbance_amplitude.array() < 0.0).any() ||
-      (config.setpoint_amplitude.array() < 0.0).any()) {
-    node.Fail("amplitudes must be ≥ 0");
-  }
-  config.seed = node["seed"].AsSeed();
-  config.cycles = node["cycles"].AsPositiveInt();
+  if ((config.setpoint_amplitude.array() < 0.0).any()) node["setpoint_amplitude"].Fail("must be ≥ 0");
   return config;
 }
 
@@ -124,7 +117,7 @@ Scenario LoadScenario(const std::string& path) {
 
   if (root.Has("experiments")) {
     const ConfigNode experiments = root["experiments"];
-    scenario.training = ReadTraining(experiments["training"], scenario.plant);
+    scenario.training = ReadStepPattern(experiments["training"], scenario.plant);
     if (scenario.SamplesIn(scenario.training.cycle_duration) < scenario.training.steps) {
       experiments["training"]["steps"].Fail("more steps than samples in a cycle");
     }

@@ -35,23 +35,20 @@ struct LearnerConfig {
   Eigen::VectorXd disturbance_scale;
 };
 
-/// A repeated training pattern (Fig. 4a): M random disturbance steps in one cycle.
-struct TrainingConfig {
+/// Cycles of random steps: a repeated training pattern (Fig. 4a) of M random disturbance
+/// steps in one cycle, or the base of RandomConfig.
+struct StepPatternConfig {
   double cycle_duration = 0.0;  ///< in the plant's time unit
   int steps = 0;
   Eigen::VectorXd disturbance_amplitude;
   std::uint64_t seed = 0;
   int cycles = 0;
 };
+using TrainingConfig = StepPatternConfig;
 
 /// Random set-point and disturbance steps, new every cycle (Fig. 9).
-struct RandomConfig {
-  double cycle_duration = 0.0;
-  int steps = 0;
-  Eigen::VectorXd disturbance_amplitude;
+struct RandomConfig : StepPatternConfig {
   Eigen::VectorXd setpoint_amplitude;
-  std::uint64_t seed = 0;
-  int cycles = 0;
 };
 
 /// One YAML scenario: the plant, the controller's model and tuning, the learner, and the

@@ -174,6 +174,58 @@ std::vector<Eigen::VectorXd> IseOf(const std::vector<CycleStats>& cycles) {
   return ise;
 }
 
+// Both baselines in their periodic regime, and the network trained on the same pattern;
+// writes dmc_alone.csv, ffdmc.csv, nn_first_cycle.csv, nn_last_cycle.csv and
+// ise_per_cycle.csv with its figure.
+struct TrainedAgainstBaselines {
+  CycleStats dmc_alone, feedforward;
+  TrainingRun run;
+};
+
+TrainedAgainstBaselines TrainAgainstBaselines(const ExperimentContext& c, const std::string& label,
+                                              const std::string& ise_png,
+                                              const std::string& ise_title) {
+  const Scenario& s = *c.scenario;
+  const SignalNames names = NamesOf(s.plant);
+  const controller::StepResponseModel model = BuildModel(s);
+  const plant::SignalSchedule pattern = PatternFor(c, s.training.seed);
+  TrainedAgainstBaselines result;
+  ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
+  ClosedLoop ffdmc = MakeLoop(s, s.plant, model, ControllerKind::kFeedforwardDmc);
+  Trace dmc_trace, ff_trace;
+  result.dmc_alone = SteadyCycle(dmc, pattern, &dmc_trace);
+  result.feedforward = SteadyCycle(ffdmc, pattern, &ff_trace);
+  ClosedLoop neural = MakeLoop(s, s.plant, model, ControllerKind::kNeuralDmc);
+  result.run = Train(c, neural, pattern, label);
+
+  const std::string folder = Folder(c);
+  WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
+  WriteTraceCsv(ff_trace, names, folder + "/ffdmc.csv");
+  WriteTraceCsv(result.run.first, names, folder + "/nn_first_cycle.csv");
+  WriteTraceCsv(result.run.last, names, folder + "/nn_last_cycle.csv");
+  const std::vector<Eigen::VectorXd> nn_ise = IseOf(result.run.cycles);
+  WriteIsePerCycle(folder + "/ise_per_cycle.csv", names,
+                   {{"nn", nn_ise},
+                    {"dmc_alone", std::vector<Eigen::VectorXd>(nn_ise.size(), result.dmc_alone.ise)},
+                    {"ffdmc", std::vector<Eigen::VectorXd>(nn_ise.size(), result.feedforward.ise)}});
+  const int ny = s.plant.num_outputs();
+  Figure figure{ise_png, ise_title, "training cycle", {}};
+  for (int i = 0; i < ny; ++i) {
+    figure.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)], true,
+                             {{"ise_per_cycle.csv", 1, 2 + i, "DMC + NN (learning)"},
+                              {"ise_per_cycle.csv", 1, 2 + ny + i, "DMC alone"},
+                              {"ise_per_cycle.csv", 1, 2 + 2 * ny + i, "feedforward DMC"}}});
+  }
+  MaybeRender(c, figure);
+  return result;
+}
+
+json IsePerCycleJson(const std::vector<CycleStats>& cycles) {
+  json per_cycle = json::array();
+  for (const CycleStats& stats : cycles) per_cycle.push_back(ToJson(stats.ise));
+  return per_cycle;
+}
+
 }  // namespace
 
 long TrainingUnits(const Scenario& s) { return s.training.cycles; }
@@ -184,39 +236,14 @@ long RandomUnits(const Scenario& s) { return s.random ? s.random->cycles : 0; }
 
 ExperimentResult RunTraining(const ExperimentContext& c) {
   const Scenario& s = *c.scenario;
-  const std::string folder = Folder(c);
   const SignalNames names = NamesOf(s.plant);
   const TraceColumns columns = ColumnsOf(s);
-  const controller::StepResponseModel model = BuildModel(s);
-  const plant::SignalSchedule pattern = PatternFor(c, s.training.seed);
+  const TrainedAgainstBaselines trained =
+      TrainAgainstBaselines(c, "training", "fig5_ise_per_cycle.png", "Fig. 5: ISE per training cycle");
+  const CycleStats& dmc_alone = trained.dmc_alone;
+  const CycleStats& feedforward = trained.feedforward;
+  const TrainingRun& run = trained.run;
 
-  ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
-  ClosedLoop ffdmc = MakeLoop(s, s.plant, model, ControllerKind::kFeedforwardDmc);
-  Trace dmc_trace, ff_trace;
-  const CycleStats dmc_alone = SteadyCycle(dmc, pattern, &dmc_trace);
-  const CycleStats feedforward = SteadyCycle(ffdmc, pattern, &ff_trace);
-
-  ClosedLoop neural = MakeLoop(s, s.plant, model, ControllerKind::kNeuralDmc);
-  const TrainingRun run = Train(c, neural, pattern, "training");
-
-  WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
-  WriteTraceCsv(ff_trace, names, folder + "/ffdmc.csv");
-  WriteTraceCsv(run.first, names, folder + "/nn_first_cycle.csv");
-  WriteTraceCsv(run.last, names, folder + "/nn_last_cycle.csv");
-  const std::vector<Eigen::VectorXd> nn_ise = IseOf(run.cycles);
-  WriteIsePerCycle(folder + "/ise_per_cycle.csv", names,
-                   {{"nn", nn_ise},
-                    {"dmc_alone", std::vector<Eigen::VectorXd>(nn_ise.size(), dmc_alone.ise)},
-                    {"ffdmc", std::vector<Eigen::VectorXd>(nn_ise.size(), feedforward.ise)}});
-
-  const int ny = s.plant.num_outputs();
-  Figure fig5{"fig5_ise_per_cycle.png", "Fig. 5: ISE per training cycle", "training cycle", {}};
-  for (int i = 0; i < ny; ++i) {
-    fig5.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)], true,
-                           {{"ise_per_cycle.csv", 1, 2 + i, "DMC + NN (learning)"},
-                            {"ise_per_cycle.csv", 1, 2 + ny + i, "DMC alone"},
-                            {"ise_per_cycle.csv", 1, 2 + 2 * ny + i, "feedforward DMC"}}});
-  }
   Figure fig6{"fig6_delta_u_disturbance.png", "Fig. 6: ΔU_d before vs after learning",
               "time in the cycle", {}};
   Figure fig7{"fig7_uc_vs_un.png", "Fig. 7: U_c vs U_n after learning", "time in the cycle", {}};
@@ -229,7 +256,6 @@ ExperimentResult RunTraining(const ExperimentContext& c) {
                            {{"nn_last_cycle.csv", 1, columns.u_dmc(j), "U_c (DMC)"},
                             {"nn_last_cycle.csv", 1, columns.u_network(j), "U_n (network)"}}});
   }
-  MaybeRender(c, fig5);
   MaybeRender(c, fig6);
   MaybeRender(c, fig7);
   MaybeRender(c, OutputsFigure("outputs.png", "CVs on the training pattern", names,
@@ -238,10 +264,8 @@ ExperimentResult RunTraining(const ExperimentContext& c) {
                                 {"nn_last_cycle.csv", "DMC + NN, last cycle"}},
                                columns, true));
 
-  json ise_per_cycle = json::array();
-  for (const CycleStats& stats : run.cycles) ise_per_cycle.push_back(ToJson(stats.ise));
   json summary;
-  summary["ise_per_cycle"] = ise_per_cycle;
+  summary["ise_per_cycle"] = IsePerCycleJson(run.cycles);
   summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
   summary["ffdmc_ise"] = ToJson(feedforward.ise);
   summary["dud_rms_first_cycle"] = ToJson(run.cycles.front().dud_rms);
@@ -468,51 +492,26 @@ ExperimentResult RunRandom(const ExperimentContext& c) {
 
 ExperimentResult RunWilliamsOtto(const ExperimentContext& c) {
   const Scenario& s = *c.scenario;
-  const std::string folder = Folder(c);
   const SignalNames names = NamesOf(s.plant);
-  const TraceColumns columns = ColumnsOf(s);
-  const controller::StepResponseModel model = BuildModel(s);  // a step test on the plant
-  const plant::SignalSchedule pattern = PatternFor(c, s.training.seed);
+  const TrainedAgainstBaselines trained =  // the model is a step test on the plant
+      TrainAgainstBaselines(c, "williams-otto: training", "ise_per_cycle.png",
+                            "Williams-Otto: ISE per training cycle");
+  const CycleStats& dmc_alone = trained.dmc_alone;
+  const CycleStats& feedforward = trained.feedforward;
+  const TrainingRun& run = trained.run;
 
-  ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
-  ClosedLoop ffdmc = MakeLoop(s, s.plant, model, ControllerKind::kFeedforwardDmc);
-  Trace dmc_trace, ff_trace;
-  const CycleStats dmc_alone = SteadyCycle(dmc, pattern, &dmc_trace);
-  const CycleStats feedforward = SteadyCycle(ffdmc, pattern, &ff_trace);
-  ClosedLoop neural = MakeLoop(s, s.plant, model, ControllerKind::kNeuralDmc);
-  const TrainingRun run = Train(c, neural, pattern, "williams-otto: training");
-
-  WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
-  WriteTraceCsv(ff_trace, names, folder + "/ffdmc.csv");
-  WriteTraceCsv(run.last, names, folder + "/trained_nn.csv");
-  const std::vector<Eigen::VectorXd> nn_ise = IseOf(run.cycles);
-  WriteIsePerCycle(folder + "/ise_per_cycle.csv", names,
-                   {{"nn", nn_ise},
-                    {"dmc_alone", std::vector<Eigen::VectorXd>(nn_ise.size(), dmc_alone.ise)},
-                    {"ffdmc", std::vector<Eigen::VectorXd>(nn_ise.size(), feedforward.ise)}});
   MaybeRender(c, OutputsFigure("fig10_williams_otto.png",
                                "Fig. 10: Williams-Otto, DMC vs feedforward DMC vs trained network",
                                names, {{"dmc_alone.csv", "DMC alone"},
                                        {"ffdmc.csv", "feedforward DMC"},
-                                       {"trained_nn.csv", "trained DMC + NN"}},
-                               columns, true));
-  const int ny = s.plant.num_outputs();
-  Figure ise{"ise_per_cycle.png", "Williams-Otto: ISE per training cycle", "training cycle", {}};
-  for (int i = 0; i < ny; ++i) {
-    ise.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)], true,
-                          {{"ise_per_cycle.csv", 1, 2 + i, "DMC + NN (learning)"},
-                           {"ise_per_cycle.csv", 1, 2 + ny + i, "DMC alone"},
-                           {"ise_per_cycle.csv", 1, 2 + 2 * ny + i, "feedforward DMC"}}});
-  }
-  MaybeRender(c, ise);
+                                       {"nn_last_cycle.csv", "trained DMC + NN"}},
+                               ColumnsOf(s), true));
 
   json summary;
   summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
   summary["ffdmc_ise"] = ToJson(feedforward.ise);
   summary["nn_ise"] = ToJson(run.cycles.back().ise);
-  json per_cycle = json::array();
-  for (const CycleStats& stats : run.cycles) per_cycle.push_back(ToJson(stats.ise));
-  summary["ise_per_cycle"] = per_cycle;
+  summary["ise_per_cycle"] = IsePerCycleJson(run.cycles);
   summary["settings"] = SettingsOf(s);
   std::ostringstream report;
   report << "## wo: Williams-Otto reactor (Fig. 10)\n\n"
