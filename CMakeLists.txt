@@ -33,6 +33,7 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(learner)
+add_subdirectory(idl)
 add_subdirectory(plant)
 add_subdirectory(controller)
 add_subdirectory(tools)

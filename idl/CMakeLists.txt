@@ -1,0 +1,64 @@
+# The wire contract: the IDL types (compiled by fastddsgen at build time, into the build
+# tree; the generated code is never committed), the QoS profiles, and the typed RAII layer
+# over participant, writer and reader (namespace neurodmc::dds) that every process uses.
+find_package(fastcdr REQUIRED)
+find_package(fastrtps 2.9 REQUIRED)
+find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
+
+# One concept per file; all of them go through one fastddsgen run (one JVM start).
+set(neurodmc_idl_names
+  measurement
+  disturbance
+  control_action
+  controller_status
+  set_point
+  operator_command
+)
+
+set(neurodmc_idl_generated_dir ${CMAKE_BINARY_DIR}/idl/generated)
+file(MAKE_DIRECTORY ${neurodmc_idl_generated_dir})  # fastddsgen -d needs an existing folder
+
+set(neurodmc_idl_files)
+set(neurodmc_idl_outputs)
+set(neurodmc_idl_sources)
+foreach(name IN LISTS neurodmc_idl_names)
+  list(APPEND neurodmc_idl_files ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
+  list(APPEND neurodmc_idl_sources
+    ${neurodmc_idl_generated_dir}/${name}.cxx
+    ${neurodmc_idl_generated_dir}/${name}PubSubTypes.cxx)
+  list(APPEND neurodmc_idl_outputs
+    ${neurodmc_idl_generated_dir}/${name}.h
+    ${neurodmc_idl_generated_dir}/${name}PubSubTypes.h)
+endforeach()
+list(APPEND neurodmc_idl_outputs ${neurodmc_idl_sources})
+
+# -t: fastddsgen's temporary files go into the build tree (the default /tmp/<name>.idl.cc
+# collides between parallel builds). No -typeros2: types keep their plain names.
+add_custom_command(
+  OUTPUT ${neurodmc_idl_outputs}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${neurodmc_idl_generated_dir}
+  COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -t ${neurodmc_idl_generated_dir}
+          -d ${neurodmc_idl_generated_dir} ${neurodmc_idl_files}
+  DEPENDS ${neurodmc_idl_files}
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  COMMENT "fastddsgen: generating the neurodmc wire types"
+  VERBATIM)
+
+add_library(neurodmc_idl
+  ${neurodmc_idl_sources}
+  participant.cc
+  qos.cc
+  typed_reader.cc
+  typed_writer.cc
+)
+target_include_directories(neurodmc_idl PUBLIC ${neurodmc_idl_generated_dir} ${PROJECT_SOURCE_DIR})
+target_link_libraries(neurodmc_idl PUBLIC fastrtps fastcdr)
+
+# The QoS profiles ship with the build: a copy beside the binaries' folders (build/idl/),
+# which FindQosProfileFile() looks for relative to the running binary, then by the compiled-in
+# paths of that copy and of the source.
+set(neurodmc_qos_build_file ${CMAKE_BINARY_DIR}/idl/neurodmc_qos.xml)
+configure_file(neurodmc_qos.xml ${neurodmc_qos_build_file} COPYONLY)
+target_compile_definitions(neurodmc_idl PRIVATE
+  NEURODMC_QOS_BUILD_FILE="${neurodmc_qos_build_file}"
+  NEURODMC_QOS_SOURCE_FILE="${CMAKE_CURRENT_SOURCE_DIR}/neurodmc_qos.xml")

@@ -1,0 +1,358 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  neurodmc QoS profiles (Fast DDS 2.9 XML). Loaded explicitly by neurodmc::dds::LoadQosProfiles
+  (FASTDDS_DEFAULT_PROFILES_FILE is not honoured in 2.9). The file is found by
+  neurodmc::dds::FindQosProfileFile: an explicit path, else $NEURODMC_QOS_FILE, else the copy
+  next to the binary (build/idl/neurodmc_qos.xml), else this source file.
+
+  The profile names are constants in idl/qos.h; change both together.
+
+  Classes of traffic:
+    control path   Measurement, Disturbance, ControlAction   RELIABLE, VOLATILE, KEEP_LAST 16
+    status         ControllerStatus                          RELIABLE, VOLATILE, KEEP_LAST 32
+    set point      SetPoint                                  RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
+    command        OperatorCommand                           RELIABLE, VOLATILE, KEEP_LAST 16
+
+  Silent peers: the control path and the status carry a 2 s DEADLINE (the reader hears of a
+  writer that stops writing; the writer hears that it stopped), and every endpoint has
+  AUTOMATIC LIVELINESS with a 2 s lease, asserted every 0.5 s (the reader hears of a writer
+  whose process died or hangs). Depths and limits are per instance, i.e. per loop_id.
+
+  Compatibility rules when overriding in code (TypedWriter/TypedReader options): a writer
+  may offer a SHORTER deadline than its readers request, never a longer one, or they do not
+  match (Fast DDS then reports an incompatible QoS on both sides). The same holds for the
+  liveliness lease. RELIABLE readers need RELIABLE writers; TRANSIENT_LOCAL readers need
+  TRANSIENT_LOCAL writers.
+
+  Resource limits: up to 64 loops (instances) per endpoint; Fast DDS requires
+  max_samples >= max_instances * max_samples_per_instance and depth <= max_samples_per_instance.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>neurodmc_udpv4</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <!-- Every process: the default transports (shared memory between processes on one host,
+         UDPv4 otherwise; intra-process delivery inside one process). -->
+    <participant profile_name="neurodmc_participant">
+      <rtps>
+        <name>neurodmc</name>
+      </rtps>
+    </participant>
+
+    <!-- UDPv4 only: no shared-memory segments, so a process killed with -9 leaves nothing
+         in /dev/shm. For tests that kill processes, and for transport comparisons. -->
+    <participant profile_name="neurodmc_participant_udp">
+      <rtps>
+        <name>neurodmc</name>
+        <userTransports>
+          <transport_id>neurodmc_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Control path: Measurement, Disturbance, ControlAction. -->
+    <data_writer profile_name="neurodmc_control_path_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>16</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <deadline>
+          <period>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </period>
+        </deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </announcement_period>
+        </liveliness>
+        <publishMode>
+          <kind>SYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="neurodmc_control_path_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>16</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <deadline>
+          <period>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </period>
+        </deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- ControllerStatus: like the control path, with room for a slower monitor. -->
+    <data_writer profile_name="neurodmc_status_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>2048</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <deadline>
+          <period>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </period>
+        </deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </announcement_period>
+        </liveliness>
+        <publishMode>
+          <kind>SYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="neurodmc_status_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>32</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>2048</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>32</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <deadline>
+          <period>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </period>
+        </deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- SetPoint: a late joiner gets the latest value of every loop. No deadline: set points
+         change rarely. -->
+    <data_writer profile_name="neurodmc_set_point_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </announcement_period>
+        </liveliness>
+        <publishMode>
+          <kind>SYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="neurodmc_set_point_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>64</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- OperatorCommand: every command is delivered to the controllers present; a controller
+         started later does not replay old commands (VOLATILE). A short-lived sender should
+         WaitForMatch before writing and WaitForAcknowledgments before exiting. -->
+    <data_writer profile_name="neurodmc_command_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>16</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </announcement_period>
+        </liveliness>
+        <publishMode>
+          <kind>SYNCHRONOUS</kind>
+        </publishMode>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="neurodmc_command_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>16</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>1024</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>2</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+  </profiles>
+</dds>

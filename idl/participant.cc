@@ -1,0 +1,152 @@
+#include "idl/participant.h"
+
+#include <climits>
+#include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/dds/topic/qos/TopicQos.hpp>
+#include <mutex>
+#include <stdexcept>
+
+namespace neurodmc::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+// Loads the QoS file of a participant. Fast DDS keeps the first definition of a profile
+// name and only logs an error for a later file that redefines it, so a process whose
+// participants asked for two different files would silently run on the first: refuse that.
+void UseQosFile(const std::string& path) {
+  static std::mutex mutex;
+  static std::string in_use;  // canonical path of the file loaded first
+  char buffer[PATH_MAX];
+  const std::string canonical = realpath(path.c_str(), buffer) != nullptr ? buffer : path;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (!in_use.empty() && in_use != canonical) {
+    throw std::runtime_error("this process already uses the QoS profiles of '" + in_use +
+                             "'; it cannot switch to '" + path +
+                             "' (Fast DDS keeps the first definition of each profile)");
+  }
+  LoadQosProfiles(path);
+  in_use = canonical;
+}
+
+}  // namespace
+
+namespace detail {
+
+eprosima::fastrtps::Duration_t ToDdsDuration(std::chrono::nanoseconds d) {
+  if (d.count() < 0) d = std::chrono::nanoseconds(0);
+  const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(d);
+  const auto nanoseconds = d - seconds;
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(seconds.count()),
+                                        static_cast<uint32_t>(nanoseconds.count()));
+}
+
+void ParticipantCore::ParticipantDeleter::operator()(fdds::DomainParticipant* p) const {
+  if (p == nullptr) return;
+  // Readers and writers first (inside delete_contained_entities), then the participant:
+  // delete_participant refuses a participant that still has entities.
+  p->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
+}
+
+ParticipantCore::ParticipantCore(int domain_id, const ParticipantOptions& options)
+    : domain_id_(domain_id) {
+  if (domain_id < 0 || domain_id > kMaxDomainId) {
+    throw std::runtime_error("DDS domain id " + std::to_string(domain_id) +
+                             " is out of range: it must be in 0.." + std::to_string(kMaxDomainId));
+  }
+  qos_file_ = FindQosProfileFile(options.qos_file);
+  UseQosFile(qos_file_);
+
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("no participant QoS profile '" + options.profile + "' in " +
+                             qos_file_);
+  }
+  if (!options.name.empty()) qos.name(options.name);
+
+  participant_.reset(factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos));
+  if (!participant_) {
+    throw std::runtime_error("Fast DDS could not create a participant on domain " +
+                             std::to_string(domain_id) + " with profile '" + options.profile +
+                             "' from " + qos_file_ + " (see the Fast DDS log above)");
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  if (publisher_ == nullptr) {
+    throw std::runtime_error("Fast DDS could not create a publisher on domain " +
+                             std::to_string(domain_id));
+  }
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (subscriber_ == nullptr) {
+    throw std::runtime_error("Fast DDS could not create a subscriber on domain " +
+                             std::to_string(domain_id));
+  }
+}
+
+ParticipantCore::~ParticipantCore() = default;
+
+fdds::Topic* ParticipantCore::AcquireTopic(const std::string& topic_name,
+                                           const fdds::TypeSupport& type) {
+  const std::string& type_name = type.get_type_name();
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = topics_.find(topic_name);
+  if (it != topics_.end()) {
+    if (it->second.topic->get_type_name() != type_name) {
+      throw std::runtime_error("topic '" + topic_name + "' already has type '" +
+                               it->second.topic->get_type_name() + "', not '" + type_name + "'");
+    }
+    ++it->second.users;
+    return it->second.topic;
+  }
+  if (participant_->find_type(type_name).empty()) {
+    // The participant keeps its own reference to the type support.
+    if (type.register_type(participant_.get()) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS could not register type '" + type_name + "'");
+    }
+  }
+  fdds::Topic* topic = participant_->create_topic(topic_name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) {
+    throw std::runtime_error("Fast DDS could not create topic '" + topic_name + "' of type '" +
+                             type_name + "'");
+  }
+  topics_.emplace(topic_name, TopicEntry{topic, 1});
+  return topic;
+}
+
+void ParticipantCore::ReleaseTopic(fdds::Topic* topic) {
+  if (topic == nullptr) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto it = topics_.begin(); it != topics_.end(); ++it) {
+    if (it->second.topic != topic) continue;
+    if (--it->second.users == 0) {
+      participant_->delete_topic(topic);
+      topics_.erase(it);
+    }
+    return;
+  }
+}
+
+}  // namespace detail
+
+Participant::Participant(int domain_id, const ParticipantOptions& options)
+    : core_(std::make_shared<detail::ParticipantCore>(domain_id, options)) {}
+
+}  // namespace neurodmc::dds
+
+#if defined(__SANITIZE_ADDRESS__)
+// Fast DDS 2.9 deletes its statistics writer through a base pointer of another size
+// (StatisticsWriterImpl, inside delete_datawriter), which AddressSanitizer reports as a
+// new-delete-type-mismatch and aborts on. It is in the library, not in our code, and every
+// process that deletes a writer hits it, so ASan builds of anything that links neurodmc_idl
+// skip that one check. Weak: a binary that defines its own options wins.
+extern "C" __attribute__((weak)) const char* __asan_default_options() {
+  return "new_delete_type_mismatch=0";
+}
+#endif

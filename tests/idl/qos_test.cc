@@ -1,0 +1,213 @@
+// Finding and loading idl/neurodmc_qos.xml, and the settings of its profiles.
+#include "idl/qos.h"
+
+#include <gtest/gtest.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <climits>
+#include <cstdio>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fstream>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+
+#include "idl/participant.h"
+#include "idl/typed_reader.h"
+#include "idl/typed_writer.h"
+#include "idl/types.h"
+#include "tests/idl/test_support.h"
+
+namespace neurodmc::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::Duration_t;
+
+std::string RealPath(const std::string& path) {
+  char buffer[PATH_MAX];
+  return realpath(path.c_str(), buffer) != nullptr ? std::string(buffer) : std::string();
+}
+
+// Sets an environment variable for one test and restores it afterwards.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    if (value != nullptr) {
+      setenv(name, value, 1);
+    } else {
+      unsetenv(name);
+    }
+  }
+  ~ScopedEnv() {
+    if (old_.empty()) {
+      unsetenv(name_);
+    } else {
+      setenv(name_, old_.c_str(), 1);
+    }
+  }
+
+ private:
+  const char* name_;
+  std::string old_;
+};
+
+// A file in /tmp with the given content, removed at the end of the test.
+class TempFile {
+ public:
+  explicit TempFile(const std::string& content) {
+    char name[] = "/tmp/neurodmc_qos_test_XXXXXX";
+    const int fd = mkstemp(name);
+    if (fd < 0) throw std::runtime_error("mkstemp failed");
+    close(fd);
+    path_ = name;
+    std::ofstream(path_) << content;
+  }
+  ~TempFile() { std::remove(path_.c_str()); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+std::string SourceQosFile() { return std::string(NEURODMC_SOURCE_DIR) + "/idl/neurodmc_qos.xml"; }
+std::string BuildQosFile() { return std::string(NEURODMC_BINARY_DIR) + "/idl/neurodmc_qos.xml"; }
+
+TEST(FindQosProfileFile, PrefersTheExplicitPath) {
+  ScopedEnv env(kQosFileEnvVar, BuildQosFile().c_str());
+  EXPECT_EQ(FindQosProfileFile(SourceQosFile()), SourceQosFile());
+}
+
+TEST(FindQosProfileFile, RefusesAMissingExplicitPath) {
+  try {
+    FindQosProfileFile("/nonexistent/qos.xml");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/qos.xml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(FindQosProfileFile, UsesTheEnvironmentVariableNext) {
+  ScopedEnv env(kQosFileEnvVar, SourceQosFile().c_str());
+  EXPECT_EQ(FindQosProfileFile(), SourceQosFile());
+}
+
+TEST(FindQosProfileFile, RefusesAnEnvironmentVariableNamingNothing) {
+  ScopedEnv env(kQosFileEnvVar, "/nonexistent/env.xml");
+  try {
+    FindQosProfileFile();
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/env.xml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(kQosFileEnvVar), std::string::npos) << e.what();
+  }
+}
+
+TEST(FindQosProfileFile, FindsTheBuildTreeCopyNextToTheBinary) {
+  ScopedEnv env(kQosFileEnvVar, nullptr);
+  // This binary runs from build/tests/, so the copy is ../idl/neurodmc_qos.xml from it.
+  EXPECT_EQ(RealPath(FindQosProfileFile()), RealPath(BuildQosFile()));
+}
+
+TEST(LoadQosProfiles, RefusesAFileThatIsNotProfiles) {
+  TempFile broken("<dds><profiles><participant profile_name=\"x\"><rtps>");
+  EXPECT_THROW(LoadQosProfiles(broken.path()), std::runtime_error);
+}
+
+TEST(LoadQosProfiles, LoadsTheShippedFileOnceAndAgainWithoutComplaint) {
+  LoadQosProfiles(BuildQosFile());
+  LoadQosProfiles(BuildQosFile());
+}
+
+// Every endpoint profile, as the XML header documents it.
+struct EndpointProfile {
+  const char* writer;
+  const char* reader;
+  fdds::DurabilityQosPolicyKind durability;
+  int depth;
+  Duration_t deadline;
+};
+
+// Names the test instance (and the value gtest prints) after the writer profile.
+void PrintTo(const EndpointProfile& e, std::ostream* os) { *os << e.writer; }
+
+class ShippedProfiles : public ::testing::TestWithParam<EndpointProfile> {
+ protected:
+  void SetUp() override { LoadQosProfiles(FindQosProfileFile()); }
+};
+
+TEST_P(ShippedProfiles, HaveTheDocumentedSettings) {
+  const EndpointProfile& e = GetParam();
+  Participant participant(testing::TestDomain());
+  fdds::DataWriterQos w;
+  fdds::Publisher* publisher = participant.core()->publisher();
+  fdds::Subscriber* subscriber = participant.core()->subscriber();
+  ASSERT_EQ(publisher->get_datawriter_qos_from_profile(e.writer, w),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  fdds::DataReaderQos r;
+  ASSERT_EQ(subscriber->get_datareader_qos_from_profile(e.reader, r),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+
+  for (const auto* reliability : {&w.reliability(), &r.reliability()}) {
+    EXPECT_EQ(reliability->kind, fdds::RELIABLE_RELIABILITY_QOS);
+  }
+  EXPECT_EQ(w.durability().kind, e.durability);
+  EXPECT_EQ(r.durability().kind, e.durability);
+  EXPECT_EQ(w.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
+  EXPECT_EQ(r.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
+  EXPECT_EQ(w.history().depth, e.depth);
+  EXPECT_EQ(r.history().depth, e.depth);
+  EXPECT_EQ(w.resource_limits().max_instances, 64);
+  EXPECT_EQ(r.resource_limits().max_instances, 64);
+  EXPECT_EQ(w.deadline().period, e.deadline);
+  EXPECT_EQ(r.deadline().period, e.deadline);
+  EXPECT_EQ(w.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
+  EXPECT_EQ(r.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
+  EXPECT_EQ(w.liveliness().lease_duration, Duration_t(2, 0));
+  EXPECT_EQ(r.liveliness().lease_duration, Duration_t(2, 0));
+  EXPECT_EQ(w.liveliness().announcement_period, Duration_t(0, 500000000));
+  // XCDR1: Fast DDS's default, and the only one the @final types use with other vendors.
+  EXPECT_TRUE(w.representation().m_value.empty() ||
+              w.representation().m_value.front() == fdds::XCDR_DATA_REPRESENTATION);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllEndpoints, ShippedProfiles,
+    ::testing::Values(EndpointProfile{kControlPathWriterProfile, kControlPathReaderProfile,
+                                      fdds::VOLATILE_DURABILITY_QOS, 16, Duration_t(2, 0)},
+                      EndpointProfile{kStatusWriterProfile, kStatusReaderProfile,
+                                      fdds::VOLATILE_DURABILITY_QOS, 32, Duration_t(2, 0)},
+                      EndpointProfile{kSetPointWriterProfile, kSetPointReaderProfile,
+                                      fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1,
+                                      eprosima::fastrtps::c_TimeInfinite},
+                      EndpointProfile{kCommandWriterProfile, kCommandReaderProfile,
+                                      fdds::VOLATILE_DURABILITY_QOS, 16,
+                                      eprosima::fastrtps::c_TimeInfinite}),
+    [](const ::testing::TestParamInfo<EndpointProfile>& info) {
+      return std::string(info.param.writer);
+    });
+
+// The profiles reach the entities: the QoS of a created writer and reader.
+TEST(ShippedProfilesApplied, CreatedEndpointsCarryTheProfile) {
+  Participant participant(testing::TestDomain());
+  TypedWriter<SetPoint> writer(participant);
+  TypedReader<SetPoint> reader(participant);
+  const fdds::DataWriterQos w = writer.native()->get_qos();
+  const fdds::DataReaderQos r = reader.native()->get_qos();
+  EXPECT_EQ(w.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  EXPECT_EQ(r.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  EXPECT_EQ(w.history().depth, 1);
+  EXPECT_EQ(r.history().depth, 1);
+  EXPECT_EQ(r.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+
+  TypedWriter<Measurement> measurement_writer(participant);
+  EXPECT_EQ(measurement_writer.native()->get_qos().deadline().period, Duration_t(2, 0));
+  EXPECT_EQ(measurement_writer.native()->get_qos().history().depth, 16);
+}
+
+}  // namespace
+}  // namespace neurodmc::dds

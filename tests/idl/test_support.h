@@ -1,0 +1,171 @@
+#pragma once
+
+// Helpers shared by the idl/ tests: a domain id per test process, loop ids that no other
+// process uses, samples with exact (and awkward) values, and a bounded wait.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "idl/types.h"
+
+namespace neurodmc::dds::testing {
+
+// ctest runs every test in its own process, so the PID gives each its own domain.
+inline int TestDomain() { return 100 + static_cast<int>(getpid() % 100); }
+
+// Filters out samples of another test process that happens to share the domain.
+inline std::string UniqueLoopId(const std::string& name) {
+  return name + "-" + std::to_string(getpid());
+}
+
+// The longest loop id the wire allows (string<64>).
+inline std::string LongLoopId() { return std::string(64, 'x'); }
+
+// Doubles that a lossy or reordering serialisation would not carry through unchanged.
+inline std::vector<double> AwkwardValues(int k) {
+  return {0.1 * k,
+          -0.0,
+          1.0 / 3.0,
+          std::numeric_limits<double>::denorm_min(),
+          std::numeric_limits<double>::max(),
+          -std::numeric_limits<double>::infinity(),
+          std::nextafter(1.0, 2.0),
+          static_cast<double>(k)};
+}
+
+inline neurodmc::Measurement MakeMeasurement(const std::string& loop, std::uint64_t k) {
+  neurodmc::Measurement m;
+  m.loop_id(loop);
+  m.sequence_number(k);
+  m.sample_time(0.5 * static_cast<double>(k));
+  m.values(AwkwardValues(static_cast<int>(k)));
+  return m;
+}
+
+inline neurodmc::Disturbance MakeDisturbance(const std::string& loop, std::uint64_t k) {
+  neurodmc::Disturbance d;
+  d.loop_id(loop);
+  d.sequence_number(k);
+  d.sample_time(0.25 * static_cast<double>(k));
+  d.values({-1.5, static_cast<double>(k), 1e-300});
+  return d;
+}
+
+inline neurodmc::ControlAction MakeControlAction(const std::string& loop, std::uint64_t k) {
+  neurodmc::ControlAction c;
+  c.loop_id(loop);
+  c.sequence_number(k);
+  c.sample_time(1.0 * static_cast<double>(k));
+  c.u_dmc({0.125, -2.0});
+  c.u_network({1e-9 * static_cast<double>(k), 3.0});
+  c.u({0.125 + 1e-9 * static_cast<double>(k), 1.0});
+  return c;
+}
+
+inline neurodmc::ControllerStatus MakeControllerStatus(const std::string& loop, std::uint64_t k) {
+  neurodmc::ControllerStatus s;
+  s.loop_id(loop);
+  s.sequence_number(k);
+  s.sample_time(2.0 * static_cast<double>(k));
+  s.delta_u_model({0.01, -0.02});
+  s.delta_u_disturbance({-0.003, static_cast<double>(k)});
+  s.disturbance_estimate({0.5, -0.5, 1.0 / 7.0});
+  s.learning(k % 2 == 0);
+  s.auto_mode(k % 3 != 0);
+  s.training_error(1.0 / (1.0 + static_cast<double>(k)));
+  s.compute_time_us(12.75);
+  s.samples(k + 1);
+  s.rejected(k / 2);
+  s.late(std::numeric_limits<std::uint64_t>::max() - k);
+  return s;
+}
+
+inline neurodmc::SetPoint MakeSetPoint(const std::string& loop, std::uint64_t k) {
+  neurodmc::SetPoint p;
+  p.loop_id(loop);
+  p.sample_time(10.0 * static_cast<double>(k));
+  p.values({0.96 + 0.001 * static_cast<double>(k), 0.02});
+  return p;
+}
+
+inline neurodmc::OperatorCommand MakeOperatorCommand(const std::string& loop, std::uint64_t k) {
+  neurodmc::OperatorCommand c;
+  c.loop_id(loop);
+  c.id(k);
+  c.command(static_cast<neurodmc::CommandKind>(k % 6));
+  c.argument(k % 2 == 0 ? std::string() : "weights-" + std::to_string(k) + ".json");
+  return c;
+}
+
+// MakeSample<T>(loop, k) for typed tests.
+template <class T>
+T MakeSample(const std::string& loop, std::uint64_t k);
+template <>
+inline neurodmc::Measurement MakeSample(const std::string& l, std::uint64_t k) {
+  return MakeMeasurement(l, k);
+}
+template <>
+inline neurodmc::Disturbance MakeSample(const std::string& l, std::uint64_t k) {
+  return MakeDisturbance(l, k);
+}
+template <>
+inline neurodmc::ControlAction MakeSample(const std::string& l, std::uint64_t k) {
+  return MakeControlAction(l, k);
+}
+template <>
+inline neurodmc::ControllerStatus MakeSample(const std::string& l, std::uint64_t k) {
+  return MakeControllerStatus(l, k);
+}
+template <>
+inline neurodmc::SetPoint MakeSample(const std::string& l, std::uint64_t k) {
+  return MakeSetPoint(l, k);
+}
+template <>
+inline neurodmc::OperatorCommand MakeSample(const std::string& l, std::uint64_t k) {
+  return MakeOperatorCommand(l, k);
+}
+
+// A collection filled from DDS threads and waited on, with a bound, from the test thread.
+template <class T>
+class Inbox {
+ public:
+  void Push(const T& value) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      items_.push_back(value);
+    }
+    cv_.notify_all();
+  }
+  // Waits until @p n items have arrived; false on timeout.
+  bool WaitFor(std::size_t n, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return items_.size() >= n; });
+  }
+  // Waits until pred(items) holds; false on timeout.
+  template <class Pred>
+  bool WaitUntil(Pred pred, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return pred(items_); });
+  }
+  std::vector<T> items() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return items_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<T> items_;
+};
+
+}  // namespace neurodmc::dds::testing
