@@ -5,3 +5,4 @@ add_library(neurodmc_controller
 )
 target_include_directories(neurodmc_controller PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(neurodmc_controller PUBLIC Eigen3::Eigen neurodmc_learner neurodmc_plant)
+add_subdirectory(app)

@@ -1,4 +1,5 @@
 add_subdirectory(config)
+add_subdirectory(process)
 add_subdirectory(experiment)
 if(NEURODMC_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -1,4 +1,4 @@
-add_library(neurodmc_experiment closed_loop.cc experiments.cc output.cc progress.cc)
+add_library(neurodmc_experiment closed_loop.cc cycle_accumulator.cc experiments.cc output.cc progress.cc)
 target_include_directories(neurodmc_experiment PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(neurodmc_experiment PUBLIC neurodmc_config nlohmann_json::nlohmann_json)
 

@@ -27,7 +27,7 @@ CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, bool lear
   const int samples = schedule.num_samples();
   const int ny = plant_->num_outputs();
   const int nu = plant_->num_inputs();
-  CycleStats stats{Eigen::VectorXd::Zero(ny), Eigen::VectorXd::Zero(nu)};
+  CycleAccumulator cycle(ny, nu, plant_->sample_time());
   if (trace) trace->Resize(samples, ny, nu, plant_->num_disturbances());
   const double sample_time = plant_->sample_time();
   for (int k = 0; k < samples; ++k) {
@@ -38,8 +38,7 @@ CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, bool lear
       throw std::runtime_error("the controller rejected sample " + std::to_string(k) +
                                " (bad size or non-finite value)");
     }
-    stats.ise += sample_time * (r - y).array().square().matrix();
-    stats.dud_rms += action_.dmc.delta_u_disturbance.array().square().matrix();
+    cycle.Add(y, r, action_.dmc.delta_u_disturbance);
     if (trace) {
       trace->time(k) = k * sample_time;  // time within the cycle, so cycles overlay
       trace->y.row(k) = y.transpose();
@@ -57,8 +56,7 @@ CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, bool lear
     }
     time_ += sample_time;
   }
-  stats.dud_rms = (stats.dud_rms / samples).array().sqrt().matrix();
-  return stats;
+  return cycle.Stats();
 }
 
 }  // namespace neurodmc::experiment

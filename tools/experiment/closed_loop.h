@@ -7,6 +7,7 @@
 #include "controller/neural_dmc.h"
 #include "plant/plant.h"
 #include "plant/signal_pattern.h"
+#include "tools/experiment/cycle_accumulator.h"
 
 namespace neurodmc::experiment {
 
@@ -15,13 +16,6 @@ struct Trace {
   Eigen::VectorXd time;  ///< time within the cycle
   Eigen::MatrixXd y, r, d, u, u_dmc, u_network, delta_u_model, delta_u_disturbance;
   void Resize(int samples, int ny, int nu, int nd);
-};
-
-/// What one cycle of a closed loop cost.
-struct CycleStats {
-  Eigen::VectorXd ise;      ///< per CV: T · Σ_k (r(k) − y(k))² over the cycle
-  Eigen::VectorXd dud_rms;  ///< per MV: RMS of the first move of ΔU_d over the cycle
-  double Total() const { return ise.sum(); }
 };
 
 /// A plant and a controller in closed loop, in-process: the same read → step → write as

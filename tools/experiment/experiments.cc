@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "learner/fault_injection.h"
+#include "learner/weight_file.h"
 #include "tools/config/config_node.h"
 #include "tools/experiment/closed_loop.h"
 #include "tools/experiment/output.h"
@@ -175,8 +176,8 @@ std::vector<Eigen::VectorXd> IseOf(const std::vector<CycleStats>& cycles) {
 }
 
 // Both baselines in their periodic regime, and the network trained on the same pattern;
-// writes dmc_alone.csv, ffdmc.csv, nn_first_cycle.csv, nn_last_cycle.csv and
-// ise_per_cycle.csv with its figure.
+// writes dmc_alone.csv, ffdmc.csv, nn_first_cycle.csv, nn_last_cycle.csv,
+// final_weights.txt and ise_per_cycle.csv with its figure.
 struct TrainedAgainstBaselines {
   CycleStats dmc_alone, feedforward;
   TrainingRun run;
@@ -199,6 +200,7 @@ TrainedAgainstBaselines TrainAgainstBaselines(const ExperimentContext& c, const 
   result.run = Train(c, neural, pattern, label);
 
   const std::string folder = Folder(c);
+  learner::SaveWeights(neural.controller().learner().network(), folder + "/final_weights.txt");
   WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
   WriteTraceCsv(ff_trace, names, folder + "/ffdmc.csv");
   WriteTraceCsv(result.run.first, names, folder + "/nn_first_cycle.csv");

@@ -1,0 +1,106 @@
+#include "tools/process/process_support.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <csignal>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "tools/config/config_node.h"
+
+namespace neurodmc::process {
+
+void AddCommonOptions(CLI::App& app, CommonOptions* options, bool config_required) {
+  app.add_option("--domain", options->domain, "DDS domain id (0-232)")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--loop-id", options->loop_id, "the loop (keyed instance) this process serves")
+      ->capture_default_str();
+  auto* config = app.add_option("--config", options->config, "scenario YAML file")
+                     ->check(CLI::ExistingFile);
+  if (config_required) config->required();
+  app.add_option("--log-level", options->log_level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+}
+
+void SetUpLogging(const std::string& process_name, const std::string& level) {
+  auto logger = spdlog::stderr_color_mt(process_name);
+  logger->set_pattern("[%H:%M:%S.%e] [%n " + std::to_string(getpid()) + "] [%^%l%$] %v");
+  logger->set_level(spdlog::level::from_str(level));
+  spdlog::set_default_logger(logger);
+}
+
+namespace {
+
+std::atomic<bool> stop_requested{false};
+std::mutex stop_mutex;
+std::condition_variable stop_changed;
+int wake_pipe[2] = {-1, -1};
+
+// A signal handler may only do async-signal-safe work: it writes one byte to a pipe, and
+// a watcher thread turns that into the flag and the notification.
+void OnSignal(int) {
+  const char byte = 1;
+  [[maybe_unused]] const ssize_t written = write(wake_pipe[1], &byte, 1);
+}
+
+}  // namespace
+
+void ShutdownSignal::Install() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (pipe(wake_pipe) != 0) throw std::runtime_error("cannot create the signal pipe");
+    std::thread([] {
+      char byte = 0;
+      while (read(wake_pipe[0], &byte, 1) == 1) Request();
+    }).detach();
+    struct sigaction action {};
+    action.sa_handler = OnSignal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+  });
+}
+
+bool ShutdownSignal::requested() { return stop_requested.load(); }
+
+void ShutdownSignal::Request() {
+  {
+    std::lock_guard<std::mutex> lock(stop_mutex);
+    stop_requested = true;
+  }
+  stop_changed.notify_all();
+}
+
+bool ShutdownSignal::WaitFor(std::chrono::nanoseconds timeout) {
+  std::unique_lock<std::mutex> lock(stop_mutex);
+  return stop_changed.wait_for(lock, timeout, [] { return stop_requested.load(); });
+}
+
+int RunProcess(const std::string& process_name, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const config::ConfigError& e) {
+    std::cerr << process_name << ": configuration error: " << e.what() << "\n";
+    return kExitBadConfig;
+  } catch (const std::exception& e) {
+    std::cerr << process_name << ": fatal: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
+
+double SecondsPerTimeUnit(const std::string& unit) {
+  if (unit.empty() || unit == "s") return 1.0;
+  if (unit == "min") return 60.0;
+  if (unit == "h") return 3600.0;
+  throw std::invalid_argument("unknown time unit '" + unit + "' (expected s, min or h)");
+}
+
+}  // namespace neurodmc::process

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace neurodmc::process {
+
+/// What every neurodmc process means by its exit code.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,      ///< a run-time failure (a participant, a plant, a file)
+  kExitBadConfig = 2,    ///< a bad scenario or command line, found before any DDS entity
+  kExitTimeout = 3,      ///< a peer did not answer within its bound (lockstep, discovery)
+};
+
+/// The options every process takes: --domain, --loop-id, --config, --log-level.
+struct CommonOptions {
+  int domain = 0;
+  std::string loop_id = "loop1";
+  std::string config;
+  std::string log_level = "info";
+};
+void AddCommonOptions(CLI::App& app, CommonOptions* options, bool config_required = true);
+
+/// spdlog on stderr, each line tagged with the process name and its PID.
+void SetUpLogging(const std::string& process_name, const std::string& level);
+
+/// SIGINT and SIGTERM ask the process to stop; the main loop polls or waits on this.
+class ShutdownSignal {
+ public:
+  static void Install();
+  static bool requested();
+  static void Request();  ///< as if a signal had arrived (for a fatal error in a callback)
+  /// Waits up to `timeout` for a stop request; true if one came.
+  static bool WaitFor(std::chrono::nanoseconds timeout);
+};
+
+/// Runs a process body: parses nothing itself, but turns every escaping exception into a
+/// clear one-line message and an exit code (ConfigError → 2, anything else → 1).
+int RunProcess(const std::string& process_name, const std::function<int()>& body);
+
+/// The plant's time unit in seconds ("s", "min", "h"); 1 for an empty unit.
+/// @throws std::invalid_argument for an unknown unit.
+double SecondsPerTimeUnit(const std::string& unit);
+
+}  // namespace neurodmc::process
