@@ -12,3 +12,4 @@ target_include_directories(neurodmc_plant PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(neurodmc_plant
   PUBLIC Eigen3::Eigen neurodmc_random
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+add_subdirectory(app)

@@ -1,0 +1,258 @@
+// neurodmc-plant: a simulated plant on the DDS contract.
+//
+//   RunSchedule (d(k), r(k)) ──→ Writer<SetPoint>, Writer<Disturbance>
+//   Plant::Advance(u, d) → y ──→ Writer<Measurement>
+//   Reader<ControlAction> → the held u (zero-order hold)
+//
+// --lockstep: sample k+1 is computed only once the control answering sample k has come (a
+// bounded wait; exit 3 on a timeout). Otherwise real time: one sample per
+// sample_time / time-scale of wall clock; a control that misses its sample is counted as
+// late and the plant goes on with the last one it has.
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "idl/participant.h"
+#include "idl/typed_reader.h"
+#include "idl/typed_writer.h"
+#include "idl/types.h"
+#include "idl/wire_vector.h"
+#include "plant/app/run_schedule.h"
+#include "tools/config/config_node.h"
+#include "tools/config/plant_file.h"
+#include "tools/config/scenario.h"
+#include "tools/process/process_support.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using neurodmc::process::kExitFailure;
+using neurodmc::process::kExitOk;
+using neurodmc::process::kExitTimeout;
+
+struct Options {
+  neurodmc::process::CommonOptions common;
+  bool lockstep = false;
+  double time_scale = 600.0;
+  int cycles = 0;
+  long samples = 0;
+  std::string pattern = "training";
+  std::string pattern_csv;
+  std::string plant_file;
+  double timeout = 10.0;
+  double discovery_timeout = 15.0;
+  int wait_readers = 1;
+  std::string qos;
+};
+
+// The latest control received, and a wait for the one answering a given sample.
+class ControlMailbox {
+ public:
+  explicit ControlMailbox(int num_inputs) : u_(Eigen::VectorXd::Zero(num_inputs)) {}
+
+  void Put(const neurodmc::ControlAction& action) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (static_cast<Eigen::Index>(action.u().size()) != u_.size()) {
+        ++bad_;
+        return;
+      }
+      const Eigen::Map<const Eigen::VectorXd> u = neurodmc::dds::FromWire(action.u());
+      if (!u.allFinite()) {
+        ++bad_;
+        return;
+      }
+      if (latest_ && action.sequence_number() < *latest_) return;  // an older one, overtaken
+      u_ = u;
+      latest_ = action.sequence_number();
+    }
+    arrived_.notify_all();
+  }
+
+  // Waits until the control answering `sequence` (or a later one) is in. False on timeout.
+  bool WaitFor(std::uint64_t sequence, std::chrono::nanoseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return arrived_.wait_for(lock, timeout, [&] {
+      return (latest_ && *latest_ >= sequence) || neurodmc::process::ShutdownSignal::requested();
+    }) && latest_ && *latest_ >= sequence;
+  }
+
+  // The held u, and whether it answers `sequence`.
+  bool Current(std::uint64_t sequence, Eigen::VectorXd* u) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    *u = u_;
+    return latest_ && *latest_ >= sequence;
+  }
+  long bad() const { return bad_; }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  Eigen::VectorXd u_;
+  std::optional<std::uint64_t> latest_;
+  long bad_ = 0;
+};
+
+int Run(const Options& options) {
+  const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(options.common.config);
+  const neurodmc::config::PlantFile plant_file =
+      options.plant_file.empty() ? scenario.plant : neurodmc::config::LoadPlantFile(options.plant_file);
+  auto plant = neurodmc::config::MakePlant(plant_file);
+  neurodmc::plant::RunSchedule schedule(
+      scenario, neurodmc::plant::ParsePatternKind(options.pattern), options.pattern_csv);
+  const int cycles = options.cycles > 0 ? options.cycles : scenario.training.cycles;
+  const long total = options.samples > 0 ? options.samples
+                                         : static_cast<long>(cycles) * schedule.cycle_samples();
+  const double period_s = plant_file.sample_time *
+                          neurodmc::process::SecondsPerTimeUnit(plant_file.time_unit) /
+                          options.time_scale;
+
+  neurodmc::dds::Participant participant(
+      options.common.domain, {options.qos, neurodmc::dds::kParticipantProfile, "neurodmc-plant"});
+  neurodmc::dds::TypedWriter<neurodmc::Measurement> measurement_writer(participant);
+  neurodmc::dds::TypedWriter<neurodmc::Disturbance> disturbance_writer(participant);
+  neurodmc::dds::TypedWriter<neurodmc::SetPoint> setpoint_writer(participant);
+  ControlMailbox mailbox(plant->num_inputs());
+  neurodmc::dds::ReaderOptions<neurodmc::ControlAction> on_control;
+  const std::string loop_id = options.common.loop_id;
+  on_control.on_sample = [&](const neurodmc::ControlAction& action, const auto&) {
+    if (action.loop_id() == loop_id) mailbox.Put(action);
+  };
+  neurodmc::dds::TypedReader<neurodmc::ControlAction> control_reader(participant, std::move(on_control));
+
+  // Samples written before discovery are lost: wait for the controller (and the monitor).
+  spdlog::info("{} ({}): waiting for {} reader(s) and a controller on domain {}", plant_file.name,
+               options.lockstep ? "lockstep" : "real time", options.wait_readers,
+               options.common.domain);
+  const auto discovery = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(options.discovery_timeout));
+  if (!measurement_writer.WaitForMatch(discovery, options.wait_readers) ||
+      !disturbance_writer.WaitForMatch(discovery, 1) || !control_reader.WaitForMatch(discovery, 1)) {
+    spdlog::error("no controller found within {} s on domain {}", options.discovery_timeout,
+                  options.common.domain);
+    return kExitTimeout;
+  }
+  spdlog::info("running {} samples ({} cycles of {}), one every {:.3f} s of wall clock", total,
+               cycles, schedule.cycle_samples(), options.lockstep ? 0.0 : period_s);
+
+  neurodmc::Measurement measurement;
+  neurodmc::Disturbance disturbance;
+  neurodmc::SetPoint setpoint;
+  measurement.loop_id(loop_id);
+  disturbance.loop_id(loop_id);
+  setpoint.loop_id(loop_id);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(plant->num_inputs());
+  Eigen::VectorXd last_setpoint;
+  long late = 0;
+  const auto control_timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(options.timeout));
+  Clock::time_point next_tick = Clock::now();
+  const double sample_time = plant->sample_time();
+
+  for (long k = 0; k < total && !neurodmc::process::ShutdownSignal::requested(); ++k) {
+    const int cycle = static_cast<int>(k / schedule.cycle_samples());
+    const neurodmc::plant::SignalSchedule& now = schedule.Cycle(cycle);
+    const int row = static_cast<int>(k % schedule.cycle_samples());
+    const Eigen::VectorXd r = now.setpoint.row(row).transpose();
+    const Eigen::VectorXd d = now.disturbance.row(row).transpose();
+    const double t = k * sample_time;
+    const auto sequence = static_cast<std::uint64_t>(k);
+
+    if (last_setpoint.size() == 0 || r != last_setpoint) {
+      setpoint.sample_time(t);
+      neurodmc::dds::ToWire(r, &setpoint.values());
+      if (!setpoint_writer.Write(setpoint)) spdlog::error("set point write failed");
+      // In lockstep the controller must hold the new set point before this sample's
+      // measurement reaches it.
+      if (options.lockstep && !setpoint_writer.WaitForAcknowledgments(control_timeout)) {
+        spdlog::warn("set point at sample {} not acknowledged", k);
+      }
+      last_setpoint = r;
+    }
+    disturbance.sequence_number(sequence);
+    disturbance.sample_time(t);
+    neurodmc::dds::ToWire(d, &disturbance.values());
+    measurement.sequence_number(sequence);
+    measurement.sample_time(t);
+    neurodmc::dds::ToWire(plant->output(), &measurement.values());
+    if (!disturbance_writer.Write(disturbance) || !measurement_writer.Write(measurement)) {
+      spdlog::error("write failed at sample {}", k);
+      return kExitFailure;
+    }
+
+    if (options.lockstep) {
+      if (!mailbox.WaitFor(sequence, control_timeout)) {
+        if (neurodmc::process::ShutdownSignal::requested()) break;
+        spdlog::error("no control answered sample {} within {} s (is the controller running on "
+                      "domain {} for loop '{}'?)", k, options.timeout, options.common.domain, loop_id);
+        return kExitTimeout;
+      }
+      mailbox.Current(sequence, &u);
+    } else {
+      next_tick += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
+      neurodmc::process::ShutdownSignal::WaitFor(next_tick - Clock::now());
+      if (!mailbox.Current(sequence, &u)) ++late;  // hold the last control we have
+    }
+    const neurodmc::plant::AdvanceStatus status = plant->Advance(u, d);
+    if (status != neurodmc::plant::AdvanceStatus::kOk) {
+      spdlog::error("the plant could not advance at sample {} (status {})", k, static_cast<int>(status));
+      return kExitFailure;
+    }
+    if ((k + 1) % std::max(1L, total / 10) == 0) {
+      spdlog::info("sample {}/{} ({} late)", k + 1, total, late);
+    }
+  }
+  if (!measurement_writer.WaitForAcknowledgments(std::chrono::seconds(5))) {
+    spdlog::warn("not every measurement was acknowledged before exit");
+  }
+  spdlog::info("done: {} late controls, {} malformed controls", late, mailbox.bad());
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"neurodmc-plant: simulates the scenario's plant and publishes its measurements and "
+               "disturbances every sample; holds the last control received."};
+  Options options;
+  neurodmc::process::AddCommonOptions(app, &options.common);
+  app.add_flag("--lockstep", options.lockstep,
+               "advance sample k+1 only once the control answering sample k has come");
+  app.add_option("--time-scale", options.time_scale,
+                 "real time: simulated seconds per wall-clock second")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--cycles", options.cycles, "cycles of the pattern (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--samples", options.samples, "total samples (overrides --cycles)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--pattern", options.pattern, "training, generalization, random or csv")
+      ->capture_default_str();
+  app.add_option("--pattern-csv", options.pattern_csv, "the pattern file for --pattern csv")
+      ->check(CLI::ExistingFile);
+  app.add_option("--plant", options.plant_file,
+                 "simulate this plant file instead of the scenario's (e.g. a mismatched one)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--timeout", options.timeout, "lockstep: seconds to wait for a control")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--discovery-timeout", options.discovery_timeout,
+                 "seconds to wait for the controller (and monitor) to appear")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--wait-readers", options.wait_readers,
+                 "measurement readers to wait for before starting (controller + monitors)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--qos", options.qos, "QoS profile XML (default: the one shipped)");
+  CLI11_PARSE(app, argc, argv);
+  return neurodmc::process::RunProcess("neurodmc-plant", [&] {
+    neurodmc::process::SetUpLogging("plant", options.common.log_level);
+    neurodmc::process::ShutdownSignal::Install();
+    return Run(options);
+  });
+}
