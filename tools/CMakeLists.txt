@@ -1,6 +1,7 @@
 add_subdirectory(config)
 add_subdirectory(process)
 add_subdirectory(experiment)
+add_subdirectory(launch)
 if(NEURODMC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

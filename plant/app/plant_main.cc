@@ -185,7 +185,20 @@ int Run(const Options& options) {
     }
 
     if (options.lockstep) {
-      if (!mailbox.WaitFor(sequence, control_timeout)) {
+      // A controller that restarts has missed this sample: offer it again every second.
+      const Clock::time_point give_up = Clock::now() + control_timeout;
+      bool answered = mailbox.WaitFor(sequence, std::min<std::chrono::nanoseconds>(
+                                                    control_timeout, std::chrono::seconds(1)));
+      while (!answered && Clock::now() < give_up && !neurodmc::process::ShutdownSignal::requested()) {
+        spdlog::debug("sample {} not answered yet: publishing it again", k);
+        if (!disturbance_writer.Write(disturbance) || !measurement_writer.Write(measurement)) {
+          spdlog::error("write failed at sample {}", k);
+          return kExitFailure;
+        }
+        answered = mailbox.WaitFor(sequence, std::min<std::chrono::nanoseconds>(
+                                                 give_up - Clock::now(), std::chrono::seconds(1)));
+      }
+      if (!answered) {
         if (neurodmc::process::ShutdownSignal::requested()) break;
         spdlog::error("no control answered sample {} within {} s (is the controller running on "
                       "domain {} for loop '{}'?)", k, options.timeout, options.common.domain, loop_id);

@@ -1,0 +1,2 @@
+add_executable(neurodmc-launch launch_main.cc)
+target_link_libraries(neurodmc-launch PRIVATE neurodmc_process nlohmann_json::nlohmann_json)
