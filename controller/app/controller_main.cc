@@ -136,8 +136,9 @@ class ControllerProcess {
       const double compute_us =
           std::chrono::duration<double, std::micro>(Clock::now() - start).count();
       if (out->rejection != Rejection::kNone) {
-        spdlog::warn("measurement {} rejected: {} (MVs held)", out->sequence_number,
-                     neurodmc::controller::ToString(out->rejection));
+        spdlog::warn("measurement {} rejected: {}{}", out->sequence_number,
+                     neurodmc::controller::ToString(out->rejection),
+                     out->publish_control ? " (MVs held)" : "");
       }
       publish_control = out->publish_control;
       if (publish_control) neurodmc::controller::FillControlAction(*out, options_.common.loop_id, &control);
@@ -193,7 +194,7 @@ class ControllerProcess {
     if (path.empty() || !node_.controller().has_learner()) return;
     try {
       neurodmc::learner::SaveWeights(node_.controller().learner().network(), path);
-      spdlog::debug("weights saved to {} ({})", path, why);
+      spdlog::info("weights saved to {} at sample {} ({})", path, node_.counters().samples, why);
     } catch (const std::exception& e) {
       spdlog::error("cannot save weights: {}", e.what());
     }

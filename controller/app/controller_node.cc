@@ -34,12 +34,13 @@ bool ControllerNode::OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values)
 std::optional<NodeOutput> ControllerNode::OnDisturbance(
     std::uint64_t sequence_number, const Eigen::Ref<const Eigen::VectorXd>& values) {
   if (values.size() != nd_ || !values.allFinite()) {
-    // A bad disturbance makes its measurement unusable too.
+    // A bad disturbance makes its measurement unusable too, whichever comes first.
+    const Rejection why = values.size() != nd_ ? Rejection::kWrongLength : Rejection::kNonFinite;
     if (pending_measurement_ && *pending_measurement_ == sequence_number) {
       pending_measurement_.reset();
-      return Reject(sequence_number, pending_sample_time_,
-                    values.size() != nd_ ? Rejection::kWrongLength : Rejection::kNonFinite, true);
+      return Reject(sequence_number, pending_sample_time_, why, true);
     }
+    bad_disturbance_ = std::make_pair(sequence_number, why);
     return std::nullopt;
   }
   disturbance_ = values;
@@ -69,6 +70,9 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
   if (pending_measurement_) {
     superseded = Reject(*pending_measurement_, pending_sample_time_, Rejection::kSuperseded, false);
     pending_measurement_.reset();
+  }
+  if (bad_disturbance_ && bad_disturbance_->first == sequence_number) {
+    return Reject(sequence_number, sample_time, bad_disturbance_->second, true);
   }
   if (nd_ == 0 || (disturbance_sequence_ && *disturbance_sequence_ == sequence_number)) {
     return Step(sequence_number, sample_time);

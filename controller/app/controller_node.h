@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include <Eigen/Core>
 
@@ -81,6 +82,7 @@ class ControllerNode {
   Eigen::VectorXd disturbance_;
   std::optional<std::uint64_t> disturbance_sequence_;
   std::optional<std::uint64_t> pending_measurement_;
+  std::optional<std::pair<std::uint64_t, Rejection>> bad_disturbance_;
   double pending_sample_time_ = 0.0;
   std::optional<std::uint64_t> last_used_;
   ControlAction action_;

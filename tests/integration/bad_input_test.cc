@@ -1,0 +1,160 @@
+// A test publisher plays the plant and sends the real controller measurements it must
+// reject: wrong lengths, NaN, duplicates and out-of-order sequence numbers.
+#include <cmath>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+
+#include <gtest/gtest.h>
+
+#include "idl/participant.h"
+#include "idl/typed_reader.h"
+#include "idl/typed_writer.h"
+#include "idl/types.h"
+#include "tests/integration/process_test_support.h"
+
+namespace neurodmc::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Every control and status the controller sends, in arrival order.
+struct Received {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::map<std::uint64_t, neurodmc::ControlAction> controls;
+  std::vector<neurodmc::ControllerStatus> statuses;
+
+  bool WaitFor(const std::function<bool()>& condition, std::chrono::seconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex);
+    return changed.wait_for(lock, timeout, condition);
+  }
+};
+
+class BadInputTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = TestFolder("bad_input");
+    loop_ = TestLoopId("bad");
+    controller_.emplace(std::vector<std::string>{
+        Binary("neurodmc-controller"), "--config", WoodBerryScenario(), "--domain",
+        std::to_string(TestDomain()), "--loop-id", loop_, "--checkpoint-every", "0"},
+        folder_ + "/controller.log");
+    participant_.emplace(TestDomain());
+    measurements_.emplace(*participant_);
+    disturbances_.emplace(*participant_);
+    commands_.emplace(*participant_);
+    dds::ReaderOptions<neurodmc::ControlAction> on_control;
+    on_control.on_sample = [this](const neurodmc::ControlAction& c, const auto&) {
+      if (c.loop_id() != loop_) return;
+      std::lock_guard<std::mutex> lock(received_.mutex);
+      received_.controls[c.sequence_number()] = c;
+      received_.changed.notify_all();
+    };
+    dds::ReaderOptions<neurodmc::ControllerStatus> on_status;
+    on_status.on_sample = [this](const neurodmc::ControllerStatus& s, const auto&) {
+      if (s.loop_id() != loop_) return;
+      std::lock_guard<std::mutex> lock(received_.mutex);
+      received_.statuses.push_back(s);
+      received_.changed.notify_all();
+    };
+    controls_.emplace(*participant_, std::move(on_control));
+    statuses_.emplace(*participant_, std::move(on_status));
+    ASSERT_TRUE(measurements_->WaitForMatch(20s)) << ReadFile(folder_ + "/controller.log");
+    ASSERT_TRUE(disturbances_->WaitForMatch(20s));
+    ASSERT_TRUE(commands_->WaitForMatch(20s));
+    ASSERT_TRUE(controls_->WaitForMatch(20s));
+    ASSERT_TRUE(statuses_->WaitForMatch(20s));
+  }
+
+  void TearDown() override {
+    if (controller_) {
+      EXPECT_EQ(controller_->Stop(), 0) << ReadFile(folder_ + "/controller.log");
+    }
+  }
+
+  void Send(std::uint64_t k, std::vector<double> y, std::vector<double> d = {0.3}) {
+    neurodmc::Disturbance disturbance;
+    disturbance.loop_id(loop_);
+    disturbance.sequence_number(k);
+    disturbance.values(std::move(d));
+    neurodmc::Measurement measurement;
+    measurement.loop_id(loop_);
+    measurement.sequence_number(k);
+    measurement.sample_time(3.0 * static_cast<double>(k));
+    measurement.values(std::move(y));
+    ASSERT_TRUE(disturbances_->Write(disturbance));
+    ASSERT_TRUE(measurements_->Write(measurement));
+  }
+
+  std::size_t StatusCount() {
+    std::lock_guard<std::mutex> lock(received_.mutex);
+    return received_.statuses.size();
+  }
+
+  // Asks the controller to save its weights to `path` and waits until the file is there.
+  std::string SaveWeights(const std::string& name, std::uint64_t id) {
+    const std::string path = folder_ + "/" + name;
+    neurodmc::OperatorCommand command;
+    command.loop_id(loop_);
+    command.id(id);
+    command.command(neurodmc::SAVE_WEIGHTS);
+    command.argument(path);
+    EXPECT_TRUE(commands_->Write(command));
+    EXPECT_TRUE(WaitUntil([&] { return std::filesystem::exists(path); }, 10s));
+    return ReadFile(path);
+  }
+
+  std::string folder_, loop_;
+  std::optional<process::ChildProcess> controller_;
+  std::optional<dds::Participant> participant_;
+  std::optional<dds::TypedWriter<neurodmc::Measurement>> measurements_;
+  std::optional<dds::TypedWriter<neurodmc::Disturbance>> disturbances_;
+  std::optional<dds::TypedWriter<neurodmc::OperatorCommand>> commands_;
+  Received received_;
+  std::optional<dds::TypedReader<neurodmc::ControlAction>> controls_;
+  std::optional<dds::TypedReader<neurodmc::ControllerStatus>> statuses_;
+};
+
+TEST_F(BadInputTest, RejectsEachBadSampleHoldsTheMvsAndLearnsNothingFromThem) {
+  // Twenty good samples of a disturbance the network learns from.
+  for (std::uint64_t k = 0; k < 20; ++k) {
+    Send(k, {0.05 * static_cast<double>(k), -0.02 * static_cast<double>(k)});
+    ASSERT_TRUE(received_.WaitFor([&] { return received_.controls.count(k) > 0; }, 10s)) << k;
+  }
+  const std::string before = SaveWeights("before.txt", 1);
+  const neurodmc::ControlAction last_good = received_.controls.at(19);
+
+  const double nan = std::nan("");
+  Send(20, {0.1, 0.2, 0.3});  // wrong length
+  Send(21, {nan, 0.2});       // NaN
+  Send(22, {0.1, INFINITY});  // infinity
+  Send(23, {0.1, 0.2}, {});   // a disturbance of the wrong length
+  Send(19, {0.1, 0.2});       // duplicate of the last used sequence number
+  Send(5, {0.1, 0.2});        // out of order
+  ASSERT_TRUE(received_.WaitFor(
+      [&] { return !received_.statuses.empty() && received_.statuses.back().rejected() == 6; }, 10s))
+      << ReadFile(folder_ + "/controller.log");
+  const std::string after = SaveWeights("after.txt", 2);
+
+  EXPECT_EQ(before, after) << "a rejected sample changed the weights";
+  std::lock_guard<std::mutex> lock(received_.mutex);
+  for (std::uint64_t k : {20, 21, 22, 23}) {
+    ASSERT_TRUE(received_.controls.count(k)) << "no held control for sample " << k;
+    EXPECT_EQ(received_.controls.at(k).u(), last_good.u()) << "sample " << k << " did not hold";
+  }
+  for (const auto& [k, control] : received_.controls) {
+    for (double u : control.u()) EXPECT_TRUE(std::isfinite(u)) << "sample " << k;
+  }
+  int rejected_statuses = 0;
+  for (const auto& status : received_.statuses) rejected_statuses += status.accepted() ? 0 : 1;
+  EXPECT_EQ(rejected_statuses, 6);
+  const std::string log = ReadFile(folder_ + "/controller.log");
+  for (const char* reason : {"wrong vector length", "NaN or infinity", "duplicate sequence number",
+                             "out-of-order sequence number"}) {
+    EXPECT_NE(log.find(reason), std::string::npos) << reason;
+  }
+}
+
+}  // namespace
+}  // namespace neurodmc::testing

@@ -1,0 +1,116 @@
+// The three processes in closed loop over DDS, started by neurodmc-launch.
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "tests/integration/process_test_support.h"
+
+namespace neurodmc::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct LaunchResult {
+  int exit_code = -1;
+  std::string folder;
+  nlohmann::json summary;  // the monitor's
+};
+
+process::ChildProcess StartLaunch(const std::string& folder, int domain, const std::string& loop,
+                                  const std::vector<std::string>& extra) {
+  std::vector<std::string> argv{Binary("neurodmc-launch"), WoodBerryScenario(), "--domain",
+                                std::to_string(domain), "--loop-id", loop, "--out", folder};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return process::ChildProcess(argv, folder + ".launch.log");
+}
+
+LaunchResult Finish(process::ChildProcess& launch, const std::string& folder,
+                    std::chrono::seconds timeout) {
+  LaunchResult result;
+  result.folder = folder;
+  const auto code = launch.Wait(timeout);
+  result.exit_code = code ? *code : launch.Stop();
+  result.summary = ReadJson(folder + "/plots/summary.json");
+  return result;
+}
+
+std::string Logs(const std::string& folder) {
+  return ReadFile(folder + ".launch.log") + ReadFile(folder + "/plant.log") +
+         ReadFile(folder + "/controller.log");
+}
+
+// wb-train in-process, for the same seeds and cycles.
+nlohmann::json InProcessTraining(const std::string& folder, int cycles) {
+  process::ChildProcess experiment({Binary("neurodmc-experiment"), "wb-train", "--cycles",
+                                    std::to_string(cycles), "--out", folder, "--no-plots", "--quiet"},
+                                   folder + ".log");
+  EXPECT_EQ(experiment.Wait(60s).value_or(-1), 0) << ReadFile(folder + ".log");
+  return ReadJson(folder + "/summary.json")["experiments"]["wb_train"];
+}
+
+TEST(ClosedLoopTest, LockstepOverDdsEqualsInProcessBitForBit) {
+  const int cycles = 4;
+  const std::string folder = TestFolder("lockstep");
+  process::ChildProcess launch = StartLaunch(folder, TestDomain(), TestLoopId("lockstep"),
+                                             {"--lockstep", "--cycles", std::to_string(cycles)});
+  const LaunchResult dds = Finish(launch, folder, 120s);
+  ASSERT_EQ(dds.exit_code, 0) << Logs(folder);
+  const nlohmann::json reference = InProcessTraining(folder + "/in_process", cycles);
+
+  ASSERT_EQ(dds.summary["ise_per_cycle"].size(), static_cast<std::size_t>(cycles)) << dds.summary;
+  for (int c = 0; c < cycles; ++c) {
+    const auto& over_dds = dds.summary["ise_per_cycle"][c];
+    const auto& in_process = reference["ise_per_cycle"][c];
+    ASSERT_EQ(over_dds.size(), in_process.size());
+    for (std::size_t i = 0; i < over_dds.size(); ++i) {
+      EXPECT_EQ(over_dds[i].get<double>(), in_process[i].get<double>())  // exact, not near
+          << "cycle " << c + 1 << " CV " << i;
+    }
+  }
+  const std::string weights = ReadFile(folder + "/weights.txt");
+  ASSERT_FALSE(weights.empty());
+  EXPECT_EQ(weights, ReadFile(folder + "/in_process/wb_train/final_weights.txt"));
+  EXPECT_EQ(dds.summary["rejected"].get<long>(), 0);
+}
+
+TEST(ClosedLoopTest, RealTimeRunLearnsWithNoRejectedSample) {
+  const std::string folder = TestFolder("real_time");
+  // 3-min samples at ×36000: 5 ms each, 6 cycles of 300 samples in about 9 s.
+  process::ChildProcess launch = StartLaunch(folder, TestDomain(), TestLoopId("rt"),
+                                             {"--time-scale", "36000", "--cycles", "6"});
+  const LaunchResult run = Finish(launch, folder, 120s);
+  ASSERT_EQ(run.exit_code, 0) << Logs(folder);
+  const auto& ise = run.summary["ise_per_cycle"];
+  ASSERT_EQ(ise.size(), 6u) << run.summary;
+  auto total = [](const nlohmann::json& v) {
+    double t = 0;
+    for (double x : v) t += x;
+    return t;
+  };
+  EXPECT_LT(total(ise[5]), 0.5 * total(ise[0])) << run.summary;
+  EXPECT_LT(total(ise[5]), total(ise[2]));
+  EXPECT_EQ(run.summary["rejected"].get<long>(), 0);
+}
+
+TEST(ClosedLoopTest, ParallelLaunchesOnTwoDomainsDoNotCrossTalk) {
+  const std::string a = TestFolder("parallel_a"), b = TestFolder("parallel_b");
+  // The same loop id on both: only the domain keeps them apart.
+  const std::string loop = TestLoopId("parallel");
+  process::ChildProcess first = StartLaunch(a, TestDomain(0), loop, {"--lockstep", "--cycles", "3"});
+  process::ChildProcess second = StartLaunch(b, TestDomain(50), loop, {"--lockstep", "--cycles", "3"});
+  const LaunchResult ra = Finish(first, a, 120s);
+  const LaunchResult rb = Finish(second, b, 120s);
+  ASSERT_EQ(ra.exit_code, 0) << Logs(a);
+  ASSERT_EQ(rb.exit_code, 0) << Logs(b);
+  const nlohmann::json reference = InProcessTraining(a + "/in_process", 3);
+  // Cross-talk would show as rejected duplicates or as other numbers.
+  EXPECT_EQ(ra.summary["ise_per_cycle"].dump(), reference["ise_per_cycle"].dump());
+  EXPECT_EQ(rb.summary["ise_per_cycle"].dump(), reference["ise_per_cycle"].dump());
+  EXPECT_EQ(ra.summary["rejected"].get<long>(), 0);
+  EXPECT_EQ(rb.summary["rejected"].get<long>(), 0);
+  EXPECT_EQ(ra.summary["samples"].get<long>(), 900);
+  EXPECT_EQ(rb.summary["samples"].get<long>(), 900);
+}
+
+}  // namespace
+}  // namespace neurodmc::testing

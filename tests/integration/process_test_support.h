@@ -1,0 +1,73 @@
+#pragma once
+
+// Helpers for the tests that start the real processes: a domain and loop id of their own,
+// the binaries, bounded waits, and the files the processes leave.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tools/process/child_process.h"
+
+namespace neurodmc::testing {
+
+// ctest runs each test in its own process; the PID gives each its own domains (1-99, apart
+// from the idl tests' 100-199). `offset` separates the launches within one test.
+inline int TestDomain(int offset = 0) {
+  return 1 + static_cast<int>((getpid() * 3 + offset) % 99);
+}
+
+inline std::string TestLoopId(const std::string& name) {
+  return name + "-" + std::to_string(getpid());
+}
+
+inline std::string Binary(const std::string& name) {
+  return std::string(NEURODMC_BINARY_DIR) + "/bin/" + name;
+}
+
+inline std::string WoodBerryScenario() {
+  return std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml";
+}
+
+inline std::string TestFolder(const std::string& name) {
+  const std::string folder = ::testing::TempDir() + name + "-" + std::to_string(getpid());
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  return folder;
+}
+
+// Polls a condition until it holds or the timeout passes; the condition is an event in
+// another process (a file, a log line, a row), which offers nothing to wait on directly.
+inline bool WaitUntil(const std::function<bool()>& condition, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+inline bool FileContains(const std::string& path, const std::string& fragment) {
+  return ReadFile(path).find(fragment) != std::string::npos;
+}
+
+inline nlohmann::json ReadJson(const std::string& path) {
+  return nlohmann::json::parse(ReadFile(path), nullptr, false);
+}
+
+}  // namespace neurodmc::testing

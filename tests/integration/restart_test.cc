@@ -1,0 +1,70 @@
+// kill -9 of the controller in the middle of a run: restarted from its weights file, the
+// learning continues where the last checkpoint left it.
+#include <gtest/gtest.h>
+
+#include "tests/integration/process_test_support.h"
+
+namespace neurodmc::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+double Total(const nlohmann::json& ise) {
+  double total = 0;
+  for (double v : ise) total += v;
+  return total;
+}
+
+TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
+  const std::string folder = TestFolder("restart");
+  const std::string weights = folder + "/weights.txt";
+  const std::string loop = TestLoopId("restart");
+  const std::vector<std::string> common{"--config", WoodBerryScenario(), "--domain",
+                                        std::to_string(TestDomain()), "--loop-id", loop};
+  auto argv = [&](const std::string& binary, std::vector<std::string> extra) {
+    std::vector<std::string> all{Binary(binary)};
+    all.insert(all.end(), common.begin(), common.end());
+    all.insert(all.end(), extra.begin(), extra.end());
+    return all;
+  };
+  const int cycles = 8, cycle_samples = 300;
+  process::ChildProcess monitor(
+      argv("neurodmc-monitor", {"--db", folder + "/log.sqlite", "--out", folder + "/plots",
+                                "--samples", std::to_string(cycles * cycle_samples),
+                                "--cycle-samples", std::to_string(cycle_samples)}),
+      folder + "/monitor.log");
+  std::optional<process::ChildProcess> controller;
+  controller.emplace(argv("neurodmc-controller", {"--checkpoint", weights, "--checkpoint-every", "150"}),
+                     folder + "/controller_1.log");
+  process::ChildProcess plant(argv("neurodmc-plant", {"--lockstep", "--cycles", std::to_string(cycles),
+                                                      "--wait-readers", "2", "--timeout", "60"}),
+                              folder + "/plant.log");
+
+  // Kill it once it has checkpointed in the middle of cycle 4.
+  ASSERT_TRUE(WaitUntil([&] { return FileContains(folder + "/controller_1.log", "at sample 1050 "); },
+                        60s))
+      << ReadFile(folder + "/controller_1.log") << ReadFile(folder + "/plant.log");
+  EXPECT_EQ(controller->Kill(), 128 + 9);
+  controller.emplace(argv("neurodmc-controller", {"--weights", weights, "--checkpoint", weights}),
+                     folder + "/controller_2.log");
+
+  const auto plant_code = plant.Wait(120s);
+  ASSERT_TRUE(plant_code.has_value()) << ReadFile(folder + "/plant.log");
+  EXPECT_EQ(*plant_code, 0) << ReadFile(folder + "/plant.log");
+  EXPECT_EQ(monitor.Wait(30s).value_or(-1), 0) << ReadFile(folder + "/monitor.log");
+  EXPECT_EQ(controller->Stop(), 0);
+  EXPECT_TRUE(FileContains(folder + "/controller_2.log", "weights loaded from " + weights));
+
+  const nlohmann::json summary = ReadJson(folder + "/plots/summary.json");
+  const auto& ise = summary["ise_per_cycle"];
+  ASSERT_EQ(ise.size(), static_cast<std::size_t>(cycles)) << summary;
+  // Cycle 1 is the untrained network. A controller that started afresh after the kill
+  // would be back near it; one that resumed stays well below it.
+  const double untrained = Total(ise[0]);
+  for (int c = 4; c < cycles; ++c) {
+    EXPECT_LT(Total(ise[c]), 0.5 * untrained) << "cycle " << c + 1 << ": " << summary;
+  }
+}
+
+}  // namespace
+}  // namespace neurodmc::testing
