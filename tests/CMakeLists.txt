@@ -6,16 +6,20 @@ include(GoogleTest)
 add_library(neurodmc_test_support STATIC support/malloc_counter.cc)
 target_include_directories(neurodmc_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 
-# neurodmc_add_test(name SOURCES a.cc b.cc LIBS lib1 lib2): one test binary.
+# neurodmc_add_test(name SOURCES a.cc b.cc LIBS lib1 lib2 [LABEL integration]): one test
+# binary. Tests labelled integration start real processes; the sanitizer run leaves them out.
 function(neurodmc_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NEURODMC_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-    PROPERTIES ENVIRONMENT "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS ${ARG_LABEL})
 endfunction()
 
 neurodmc_add_test(neurodmc_support_test SOURCES support/malloc_counter_test.cc
@@ -26,3 +30,6 @@ add_subdirectory(learner)
 add_subdirectory(controller)
 add_subdirectory(tools)
 add_subdirectory(idl)
+add_subdirectory(integration)
+add_subdirectory(monitor)
+add_subdirectory(bench)

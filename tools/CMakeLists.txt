@@ -1,5 +1,6 @@
 add_subdirectory(config)
 add_subdirectory(process)
+add_subdirectory(monitor)
 add_subdirectory(experiment)
 add_subdirectory(launch)
 if(NEURODMC_BUILD_BENCHMARKS)

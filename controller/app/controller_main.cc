@@ -7,11 +7,15 @@
 //   Reader<OperatorCommand> → learning on/off, reset/save weights, auto/manual
 //
 // Each sample is handled inside the reader's listener (the fastest path on Fast DDS); the
-// node's mutex is never held across a write.
+// node's mutex is never held across a write. A periodic checkpoint only copies the weights
+// there; the main thread writes the file (its fsyncs would stall the control path).
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <mutex>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -87,6 +91,14 @@ class ControllerProcess {
       if (c.loop_id() != options_.common.loop_id) return;
       OnCommand(c);
     };
+    // The periodic checkpoints' copies of the network, made now so that the listener's
+    // copy allocates nothing (same shapes).
+    if (!options_.checkpoint.empty() && options_.checkpoint_every > 0 &&
+        node_.controller().has_learner()) {
+      snapshots_.assign(kQueuedCheckpoints, node_.controller().learner().network());
+      snapshot_samples_.assign(kQueuedCheckpoints, 0);
+      saving_.emplace(node_.controller().learner().network());
+    }
     measurement_reader_.emplace(participant_, std::move(on_measurement));
     disturbance_reader_.emplace(participant_, std::move(on_disturbance));
     setpoint_reader_.emplace(participant_, std::move(on_setpoint));
@@ -96,7 +108,9 @@ class ControllerProcess {
   int Run() {
     spdlog::info("loop '{}' on domain {}: waiting for measurements", options_.common.loop_id,
                  options_.common.domain);
-    while (!neurodmc::process::ShutdownSignal::WaitFor(std::chrono::milliseconds(50))) {
+    while (!neurodmc::process::ShutdownSignal::requested()) {
+      SavePendingCheckpoint(std::chrono::milliseconds(50));
+      if (neurodmc::process::ShutdownSignal::requested()) break;
       if (options_.samples > 0 && handled_.load() >= options_.samples) break;
       if (fatal_.load()) break;
       if (options_.idle_exit > 0.0 && handled_.load() > 0 &&
@@ -110,9 +124,12 @@ class ControllerProcess {
     disturbance_reader_.reset();
     setpoint_reader_.reset();
     command_reader_.reset();
-    if (!status_writer_.WaitForAcknowledgments(std::chrono::seconds(2)) ||
-        !control_writer_.WaitForAcknowledgments(std::chrono::seconds(2))) {
+    if (!status_writer_.WaitForAcknowledgments(std::chrono::seconds(1)) ||
+        !control_writer_.WaitForAcknowledgments(std::chrono::seconds(1))) {
       spdlog::warn("not every sample was acknowledged before exit");
+    }
+    // The queued periodic ones first: the exit one is newer.
+    while (SavePendingCheckpoint(std::chrono::milliseconds(0))) {
     }
     Checkpoint("exit");
     const auto& counters = node_.counters();
@@ -147,16 +164,58 @@ class ControllerProcess {
       if (out->stepped) {
         ++since_checkpoint_;
         checkpoint = options_.checkpoint_every > 0 && since_checkpoint_ >= options_.checkpoint_every;
+        if (checkpoint) checkpoint = TakeSnapshot();
       }
     }
     if (publish_control && !control_writer_.Write(control)) spdlog::error("control write failed");
     if (!status_writer_.Write(status)) spdlog::error("status write failed");
     last_sample_.store(Clock::now());
     handled_.fetch_add(1);
-    if (checkpoint) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      Checkpoint("periodic");
+    if (checkpoint) checkpoint_due_.notify_one();  // the main thread writes the file
+  }
+
+  // Called with mutex_ held, on the control path: copies the weights after this step into
+  // the queue of snapshots (no allocation, no I/O). Returns whether there is a file to write.
+  bool TakeSnapshot() {
+    since_checkpoint_ = 0;
+    if (snapshots_.empty()) return false;
+    std::size_t slot = (first_snapshot_ + queued_snapshots_) % snapshots_.size();
+    if (queued_snapshots_ < snapshots_.size()) {
+      ++queued_snapshots_;
+    } else {  // the file writes are that far behind: this one replaces the newest queued
+      slot = (slot + snapshots_.size() - 1) % snapshots_.size();
+      ++coalesced_snapshots_;
     }
+    snapshots_[slot] = node_.controller().learner().network();
+    snapshot_samples_[slot] = node_.counters().samples;
+    return true;
+  }
+
+  // On the main thread: waits up to @p timeout for a snapshot, and writes the oldest one
+  // (without the mutex, so the control path goes on meanwhile). Returns whether one was due.
+  bool SavePendingCheckpoint(std::chrono::milliseconds timeout) {
+    std::uint64_t samples = 0, coalesced = 0;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!checkpoint_due_.wait_for(lock, timeout, [&] { return queued_snapshots_ > 0; })) {
+        return false;
+      }
+      std::swap(snapshots_[first_snapshot_], *saving_);  // moves: no copy, no allocation
+      samples = snapshot_samples_[first_snapshot_];
+      first_snapshot_ = (first_snapshot_ + 1) % snapshots_.size();
+      --queued_snapshots_;
+      coalesced = std::exchange(coalesced_snapshots_, 0);
+    }
+    if (coalesced > 0) {
+      spdlog::warn("{} checkpoints skipped: the weight file cannot be written as fast", coalesced);
+    }
+    try {
+      neurodmc::learner::SaveWeights(*saving_, options_.checkpoint);
+      spdlog::info("weights saved to {} at sample {} (periodic)", options_.checkpoint, samples);
+    } catch (const std::exception& e) {
+      spdlog::error("cannot save weights: {}", e.what());
+    }
+    return true;
   }
 
   void OnCommand(const neurodmc::OperatorCommand& command) {
@@ -206,6 +265,16 @@ class ControllerProcess {
   ControllerNode node_;
   std::optional<std::uint64_t> last_command_;
   int since_checkpoint_ = 0;
+  // Periodic checkpoints (see TakeSnapshot): a ring of snapshots not yet written, guarded by
+  // mutex_ with its indices; saving_ belongs to the main thread.
+  static constexpr std::size_t kQueuedCheckpoints = 4;
+  std::vector<neurodmc::learner::Mlp> snapshots_;
+  std::vector<std::uint64_t> snapshot_samples_;
+  std::size_t first_snapshot_ = 0;
+  std::size_t queued_snapshots_ = 0;
+  std::uint64_t coalesced_snapshots_ = 0;
+  std::optional<neurodmc::learner::Mlp> saving_;
+  std::condition_variable checkpoint_due_;
   std::atomic<std::uint64_t> handled_{0};
   std::atomic<Clock::time_point> last_sample_{Clock::now()};
   std::atomic<bool> fatal_{false};

@@ -219,7 +219,9 @@ int Run(const Options& options) {
       spdlog::info("sample {}/{} ({} late)", k + 1, total, late);
     }
   }
-  if (!measurement_writer.WaitForAcknowledgments(std::chrono::seconds(5))) {
+  // A normal end lets the readers take the last samples; a stop request does not wait.
+  if (!neurodmc::process::ShutdownSignal::requested() &&
+      !measurement_writer.WaitForAcknowledgments(std::chrono::seconds(5))) {
     spdlog::warn("not every measurement was acknowledged before exit");
   }
   spdlog::info("done: {} late controls, {} malformed controls", late, mailbox.bad());

@@ -158,3 +158,62 @@ TEST_F(BadInputTest, RejectsEachBadSampleHoldsTheMvsAndLearnsNothingFromThem) {
 
 }  // namespace
 }  // namespace neurodmc::testing
+
+namespace neurodmc::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST_F(BadInputTest, ObeysOperatorCommands) {
+  std::uint64_t next = 0;
+  // One good sample; returns its status once its control has come.
+  auto step = [&]() {
+    const std::uint64_t k = next++;
+    Send(k, {0.05 * static_cast<double>(k % 7), -0.03 * static_cast<double>(k % 5)});
+    EXPECT_TRUE(received_.WaitFor(
+        [&] { return received_.controls.count(k) > 0 && received_.statuses.size() >= k + 1; }, 10s))
+        << k;
+    std::lock_guard<std::mutex> lock(received_.mutex);
+    return received_.statuses.back();
+  };
+  // Sends a command, then samples until a status shows it took effect (commands travel on
+  // their own topic, so they need not overtake the next measurement).
+  auto command = [&](neurodmc::CommandKind kind, std::uint64_t id,
+                     const std::function<bool(const neurodmc::ControllerStatus&)>& took_effect) {
+    neurodmc::OperatorCommand c;
+    c.loop_id(loop_);
+    c.id(id);
+    c.command(kind);
+    EXPECT_TRUE(commands_->Write(c));
+    for (int i = 0; i < 100; ++i) {
+      if (took_effect(step())) return true;
+    }
+    return false;
+  };
+  const std::string initial = SaveWeights("initial.txt", 1);
+  ASSERT_TRUE(command(neurodmc::LEARNING_OFF, 2, [](const auto& s) { return !s.learning(); }));
+  const std::string off_start = SaveWeights("off_start.txt", 3);
+  for (int i = 0; i < 10; ++i) step();
+  EXPECT_EQ(SaveWeights("off_end.txt", 4), off_start) << "the weights moved with learning off";
+
+  ASSERT_TRUE(command(neurodmc::LEARNING_ON, 5, [](const auto& s) { return s.learning(); }));
+  for (int i = 0; i < 10; ++i) step();
+  EXPECT_NE(SaveWeights("on.txt", 6), off_start) << "learning on did not learn";
+
+  neurodmc::OperatorCommand reset;
+  reset.loop_id(loop_);
+  reset.id(7);
+  reset.command(neurodmc::RESET_WEIGHTS);
+  ASSERT_TRUE(commands_->Write(reset));
+  ASSERT_TRUE(WaitUntil([&] { return FileContains(folder_ + "/controller.log", "weights reset"); }, 10s));
+  EXPECT_EQ(SaveWeights("reset.txt", 8), initial) << "reset did not restore the seeded weights";
+
+  ASSERT_TRUE(command(neurodmc::MANUAL, 9, [](const auto& s) { return !s.auto_mode(); }));
+  const neurodmc::ControlAction held = received_.controls.rbegin()->second;
+  for (int i = 0; i < 5; ++i) step();
+  EXPECT_EQ(received_.controls.rbegin()->second.u(), held.u()) << "manual did not hold the MVs";
+  ASSERT_TRUE(command(neurodmc::AUTO, 10, [](const auto& s) { return s.auto_mode(); }));
+}
+
+}  // namespace
+}  // namespace neurodmc::testing

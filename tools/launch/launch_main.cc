@@ -89,7 +89,7 @@ int Run(const Options& options) {
             << cycle_samples << " samples, "
             << (options.lockstep ? std::string("lockstep")
                                  : "real time ×" + std::to_string(static_cast<long>(options.time_scale)))
-            << ", domain " << domain << ", results in " << out.string() << "\n";
+            << ", domain " << domain << ", results in " << out.string() << std::endl;
 
   ChildProcess monitor(with("neurodmc-monitor",
                             {"--db", (out / "log.sqlite").string(), "--out", (out / "plots").string(),
@@ -162,7 +162,9 @@ int main(int argc, char** argv) {
   CLI::App app{"neurodmc-launch: starts the monitor, the controller and the plant of a scenario "
                "on a fresh DDS domain, shows the run, and stops them cleanly by PID."};
   Options options;
-  app.add_option("scenario", options.scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
+  app.add_option("scenario,--config", options.scenario, "scenario YAML")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--domain", options.domain, "DDS domain id (default: from the PID)")
       ->check(CLI::Range(0, 232));
   app.add_option("--loop-id", options.loop_id, "loop id")->capture_default_str();

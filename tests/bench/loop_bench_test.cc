@@ -1,0 +1,55 @@
+// Runs the real neurodmc-bench-loop (which starts the real controller and the echo peer)
+// on a few samples and checks its JSON. It checks that the benchmark works, not how fast:
+// timings are never pass/fail.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+const std::string kBinary = std::string(NEURODMC_BINARY_DIR) + "/bin/neurodmc-bench-loop";
+
+struct CommandResult {
+  int exit_code;
+  std::string output;  // stdout only: the JSON (progress goes to stderr, left to ctest's log)
+};
+
+CommandResult RunCommand(const std::string& arguments) {
+  const std::string command = kBinary + " " + arguments;
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[512];
+  while (pipe && std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+TEST(LoopBenchTest, PrintsBothRoundTripsAsJson) {
+  const CommandResult run = RunCommand("--samples 500");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json result = nlohmann::json::parse(run.output, nullptr, false);
+  ASSERT_FALSE(result.is_discarded()) << "not JSON:\n" << run.output;
+  for (const char* series : {"loop_rtt_us", "raw_rtt_us"}) {
+    ASSERT_TRUE(result.contains(series)) << series;
+    const nlohmann::json& s = result[series];
+    ASSERT_TRUE(s.contains("p50") && s.contains("p99")) << s.dump();
+    EXPECT_GT(s["p50"].get<double>(), 0.0) << series;
+    EXPECT_GE(s["p99"].get<double>(), s["p50"].get<double>()) << series;
+  }
+  ASSERT_TRUE(result.contains("ratio_p50"));
+  EXPECT_GT(result["ratio_p50"].get<double>(), 0.0);
+  EXPECT_EQ(result["samples"].get<long>(), 500);
+}
+
+TEST(LoopBenchTest, MissingControllerFailsCleanly) {
+  const CommandResult run = RunCommand("--samples 10 --controller /nonexistent/neurodmc-controller "
+                                       "2>/dev/null");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_TRUE(run.output.empty()) << run.output;
+}
+
+}  // namespace

@@ -1,0 +1,95 @@
+// A monitor that joins a running loop late still gets the current set point and records
+// from then on; killed with -9 it leaves a readable log of every sample up to the kill.
+#include <sqlite3.h>
+
+#include <gtest/gtest.h>
+
+#include "tests/integration/process_test_support.h"
+
+namespace neurodmc::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+// A read-only look at the monitor's database while (or after) it is written.
+class Database {
+ public:
+  explicit Database(const std::string& path) {
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+      sqlite3_close(db_);
+      db_ = nullptr;
+    }
+  }
+  ~Database() { sqlite3_close(db_); }
+  bool ok() const { return db_ != nullptr; }
+
+  // The first column of each row of a query, as text ("" on an error).
+  std::vector<std::string> Column(const std::string& sql) const {
+    std::vector<std::string> values;
+    sqlite3_stmt* statement = nullptr;
+    if (!db_ || sqlite3_prepare_v2(db_, sql.c_str(), -1, &statement, nullptr) != SQLITE_OK) {
+      return values;
+    }
+    while (sqlite3_step(statement) == SQLITE_ROW) {
+      const unsigned char* text = sqlite3_column_text(statement, 0);
+      values.emplace_back(text ? reinterpret_cast<const char*>(text) : "");
+    }
+    sqlite3_finalize(statement);
+    return values;
+  }
+  long Number(const std::string& sql) const {
+    const auto values = Column(sql);
+    return values.empty() || values[0].empty() ? -1 : std::stol(values[0]);
+  }
+
+ private:
+  sqlite3* db_ = nullptr;
+};
+
+TEST(LateJoinerTest, LateMonitorGetsTheSetPointAndSurvivesKillMinus9) {
+  const std::string folder = TestFolder("late_joiner");
+  const std::string loop = TestLoopId("late");
+  const std::string db = folder + "/log.sqlite";
+  const std::vector<std::string> common{"--config", WoodBerryScenario(), "--domain",
+                                        std::to_string(TestDomain()), "--loop-id", loop};
+  auto argv = [&](const std::string& binary, std::vector<std::string> extra) {
+    std::vector<std::string> all{Binary(binary)};
+    all.insert(all.end(), common.begin(), common.end());
+    all.insert(all.end(), extra.begin(), extra.end());
+    return all;
+  };
+  process::ChildProcess controller(argv("neurodmc-controller", {}), folder + "/controller.log");
+  // Real time, 5 ms a sample; the set point is published once, at sample 0.
+  process::ChildProcess plant(
+      argv("neurodmc-plant", {"--time-scale", "36000", "--cycles", "10", "--wait-readers", "1"}),
+      folder + "/plant.log");
+  ASSERT_TRUE(WaitUntil([&] { return FileContains(folder + "/plant.log", "sample 300/3000"); }, 60s))
+      << ReadFile(folder + "/plant.log");
+
+  process::ChildProcess monitor(argv("neurodmc-monitor", {"--db", db, "--udp", "--view", "none",
+                                                          "--no-plots"}),
+                                folder + "/monitor.log");
+  ASSERT_TRUE(WaitUntil([&] {
+    const Database log(db);
+    return log.Number("SELECT COUNT(*) FROM measurement") >= 200;
+  }, 60s)) << ReadFile(folder + "/monitor.log");
+  EXPECT_EQ(monitor.Kill(), 128 + 9);
+
+  const Database log(db);
+  ASSERT_TRUE(log.ok());
+  EXPECT_EQ(log.Column("PRAGMA integrity_check"), std::vector<std::string>{"ok"});
+  // The set point went out before the monitor existed; TRANSIENT_LOCAL brought it.
+  EXPECT_GE(log.Number("SELECT COUNT(*) FROM set_point WHERE loop_id = '" + loop + "'"), 1);
+  const long first = log.Number("SELECT MIN(seq) FROM measurement WHERE loop_id = '" + loop + "'");
+  const long last = log.Number("SELECT MAX(seq) FROM measurement WHERE loop_id = '" + loop + "'");
+  const long count = log.Number("SELECT COUNT(*) FROM measurement WHERE loop_id = '" + loop + "'");
+  EXPECT_GE(first, 300) << "the monitor joined after sample 300";
+  EXPECT_GE(count, 200);
+  EXPECT_EQ(last - first + 1, count) << "a sample is missing between the join and the kill";
+
+  EXPECT_EQ(plant.Stop(), 0);
+  EXPECT_EQ(controller.Stop(), 0);
+}
+
+}  // namespace
+}  // namespace neurodmc::testing

@@ -1,0 +1,222 @@
+// The neurodmc-monitor binary: exit codes, a run that stops by itself at --samples, a kill
+// -9 in the middle of a run, and --export.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "idl/participant.h"
+#include "idl/typed_writer.h"
+#include "idl/wire_vector.h"
+#include "tests/monitor/monitor_test_support.h"
+#include "tools/experiment/cycle_accumulator.h"
+#include "tools/monitor/log_reader.h"
+#include "tools/monitor/sqlite_db.h"
+#include "tools/process/child_process.h"
+
+namespace neurodmc::monitor {
+namespace {
+
+using namespace std::chrono_literals;
+using process::ChildProcess;
+using testing::MakeControlAction;
+using testing::MakeDisturbance;
+using testing::MakeMeasurement;
+using testing::MakeSetPoint;
+using testing::MakeStatus;
+using testing::TestDomain;
+using testing::TestFolder;
+using testing::WaitUntil;
+
+const std::string kBinary = std::string(NEURODMC_BINARY_DIR) + "/bin/neurodmc-monitor";
+const std::string kScenario = std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml";
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  return nlohmann::json::parse(ReadFile(path), nullptr, false);
+}
+
+int RunMonitor(std::vector<std::string> args, const std::string& log) {
+  args.insert(args.begin(), kBinary);
+  ChildProcess child(args, log);
+  return child.Wait(60s).value_or(-1);
+}
+
+std::int64_t Rows(const std::string& path, const std::string& table) {
+  if (!std::filesystem::exists(path)) return -1;
+  try {
+    SqliteDb db(path, SqliteDb::Mode::kReadOnly);
+    return std::stoll(db.QueryText("SELECT COUNT(*) FROM " + table));
+  } catch (const std::exception&) {
+    return -1;  // not created yet
+  }
+}
+
+// A plant and a controller in the test process, publishing Wood-Berry-sized samples.
+struct Publisher {
+  explicit Publisher(int domain)
+      : participant(domain),
+        measurement(participant),
+        disturbance(participant),
+        set_point(participant),
+        control(participant),
+        status(participant) {}
+  bool WaitForMonitor(std::chrono::seconds timeout) {
+    return measurement.WaitForMatch(timeout) && disturbance.WaitForMatch(timeout) &&
+           set_point.WaitForMatch(timeout) && control.WaitForMatch(timeout) &&
+           status.WaitForMatch(timeout);
+  }
+  void Publish(const std::string& loop, std::uint64_t k) {
+    ASSERT_TRUE(disturbance.Write(MakeDisturbance(loop, k)));
+    ASSERT_TRUE(measurement.Write(MakeMeasurement(loop, k)));
+    ASSERT_TRUE(control.Write(MakeControlAction(loop, k)));
+    ASSERT_TRUE(status.Write(MakeStatus(loop, k)));
+  }
+  // Publishes sample k and waits until the monitor has recorded it: paced like a lockstep
+  // loop. (Unpaced, a KEEP_LAST writer may overwrite samples that a reader in another
+  // process dropped because it had not matched the writer yet, before they are repaired.)
+  void PublishAndWait(const std::string& loop, std::uint64_t k, const std::string& db) {
+    Publish(loop, k);
+    const auto n = static_cast<std::int64_t>(k + 1);
+    ASSERT_TRUE(WaitUntil(
+        [&] {
+          return Rows(db, "measurement") == n && Rows(db, "disturbance") == n &&
+                 Rows(db, "control_action") == n && Rows(db, "controller_status") == n;
+        },
+        20000ms))
+        << "sample " << k << ": " << Rows(db, "measurement") << " measurements";
+  }
+  dds::Participant participant;
+  dds::TypedWriter<neurodmc::Measurement> measurement;
+  dds::TypedWriter<neurodmc::Disturbance> disturbance;
+  dds::TypedWriter<neurodmc::SetPoint> set_point;
+  dds::TypedWriter<neurodmc::ControlAction> control;
+  dds::TypedWriter<neurodmc::ControllerStatus> status;
+};
+
+TEST(MonitorCliTest, ExitCodesSayWhatWentWrong) {
+  const std::string folder = TestFolder("cli_codes");
+  EXPECT_EQ(RunMonitor({"--help"}, folder + "/help.log"), 0);
+  EXPECT_NE(ReadFile(folder + "/help.log").find("--cycle-samples"), std::string::npos);
+
+  EXPECT_EQ(RunMonitor({"--db", folder + "/a.sqlite"}, folder + "/no_config.log"), 2);
+  EXPECT_NE(ReadFile(folder + "/no_config.log").find("--config is required"), std::string::npos);
+
+  std::ofstream(folder + "/bad.yaml") << "plant: nowhere.yaml\n";
+  EXPECT_EQ(RunMonitor({"--config", folder + "/bad.yaml", "--db", folder + "/b.sqlite"},
+                       folder + "/bad_config.log"),
+            2);
+  EXPECT_NE(ReadFile(folder + "/bad_config.log").find("configuration error"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(folder + "/b.sqlite"));  // nothing made before the check
+
+  // A participant that cannot be made (its QoS file does not exist).
+  EXPECT_EQ(RunMonitor({"--config", kScenario, "--db", folder + "/c.sqlite", "--qos",
+                        folder + "/missing.xml", "--domain", std::to_string(TestDomain())},
+                       folder + "/no_participant.log"),
+            1);
+  EXPECT_NE(ReadFile(folder + "/no_participant.log").find("fatal"), std::string::npos);
+
+  EXPECT_NE(RunMonitor({"--export", folder + "/missing.sqlite"}, folder + "/no_db.log"), 0);
+}
+
+TEST(MonitorCliTest, StopsAtSamplesFlushesExportsAndExitsZero) {
+  const std::string folder = TestFolder("cli_run");
+  const std::string loop = "cli-" + std::to_string(getpid());
+  const int n = 4, samples = 12;
+  Publisher publisher(TestDomain());
+  ChildProcess monitor(
+      {kBinary, "--config", kScenario, "--domain", std::to_string(TestDomain()), "--loop-id", loop,
+       "--samples", std::to_string(samples), "--cycle-samples", std::to_string(n), "--db",
+       folder + "/log.sqlite", "--out", folder + "/out", "--view", "plain", "--no-plots"},
+      folder + "/monitor.log");
+  ASSERT_TRUE(publisher.WaitForMonitor(15s)) << ReadFile(folder + "/monitor.log");
+  ASSERT_TRUE(publisher.set_point.Write(MakeSetPoint(loop, 0.0, 0.5, 0.25)));
+  for (std::uint64_t k = 0; k + 1 < samples; ++k)
+    publisher.PublishAndWait(loop, k, folder + "/log.sqlite");
+  publisher.Publish(loop, samples - 1);  // the monitor may stop and export at once
+  ASSERT_EQ(monitor.Wait(30s).value_or(-1), 0) << ReadFile(folder + "/monitor.log");
+
+  const std::string out = ReadFile(folder + "/monitor.log");
+  EXPECT_NE(out.find("database: " + folder + "/log.sqlite"), std::string::npos) << out;
+  EXPECT_NE(out.find("summary: " + folder + "/out/summary.json"), std::string::npos) << out;
+  EXPECT_EQ(Rows(folder + "/log.sqlite", "measurement"), samples);
+  EXPECT_EQ(Rows(folder + "/log.sqlite", "cycle_ise"), samples / n);
+
+  const nlohmann::json summary = ReadJson(folder + "/out/summary.json");
+  ASSERT_FALSE(summary.is_discarded()) << out;
+  EXPECT_EQ(summary["loop_id"], loop);
+  EXPECT_EQ(summary["samples"], samples);
+  EXPECT_EQ(summary["rejected"], 0);
+  EXPECT_EQ(summary["finished"], true);
+  EXPECT_EQ(summary["outputs"], nlohmann::json::array({"x_D", "x_B"}));
+  const double sample_time = summary["sample_time"].get<double>();
+  EXPECT_EQ(sample_time, 3.0);  // Wood-Berry's
+  experiment::CycleAccumulator reference(2, 2, sample_time);
+  ASSERT_EQ(summary["ise_per_cycle"].size(), static_cast<std::size_t>(samples / n));
+  for (int c = 0; c < samples / n; ++c) {
+    reference.Reset();
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::uint64_t>(c * n + i);
+      reference.Add(dds::FromWire(MakeMeasurement(loop, k).values()),
+                    dds::FromWire(MakeStatus(loop, k).setpoint()),
+                    dds::FromWire(MakeStatus(loop, k).delta_u_disturbance()));
+    }
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(summary["ise_per_cycle"][static_cast<std::size_t>(c)][static_cast<std::size_t>(i)]
+                    .get<double>(),
+                reference.Stats().ise(i));  // exact through JSON
+    }
+  }
+
+  // --export again, elsewhere, without DDS or a scenario: the same numbers.
+  ASSERT_EQ(
+      RunMonitor({"--export", folder + "/log.sqlite", "--out", folder + "/again", "--no-plots"},
+                 folder + "/export.log"),
+      0)
+      << ReadFile(folder + "/export.log");
+  const nlohmann::json again = ReadJson(folder + "/again/summary.json");
+  EXPECT_EQ(again["ise_per_cycle"], summary["ise_per_cycle"]);
+  EXPECT_EQ(again["samples"], samples);
+}
+
+TEST(MonitorCliTest, AMonitorKilledWithMinus9LeavesEverySampleUpToTheKill) {
+  const std::string folder = TestFolder("cli_kill");
+  const std::string loop = "kill-" + std::to_string(getpid());
+  const std::string db = folder + "/log.sqlite";
+  Publisher publisher(TestDomain());
+  ChildProcess monitor(
+      {kBinary, "--config", kScenario, "--domain", std::to_string(TestDomain()), "--loop-id", loop,
+       "--cycle-samples", "4", "--db", db, "--view", "none", "--udp"},
+      folder + "/monitor.log");
+  ASSERT_TRUE(publisher.WaitForMonitor(15s)) << ReadFile(folder + "/monitor.log");
+  for (std::uint64_t k = 0; k < 30; ++k) publisher.PublishAndWait(loop, k, db);
+  // Every sample sent is in the database: kill it.
+  EXPECT_EQ(monitor.Kill(), 128 + 9);
+
+  const SampleLogContents contents = ReadSampleLog(db);
+  EXPECT_EQ(contents.meta_rows.count("finished_at"), 0u);
+  std::uint64_t measurements = 0;
+  for (const LogRecord& r : contents.records) {
+    measurements += std::holds_alternative<neurodmc::Measurement>(r.item) ? 1 : 0;
+  }
+  EXPECT_EQ(measurements, 30u);
+  EXPECT_EQ(Rows(db, "cycle_ise"), 7);
+  // The cut-short log still exports.
+  ASSERT_EQ(RunMonitor({"--export", db, "--no-plots"}, folder + "/export.log"), 0)
+      << ReadFile(folder + "/export.log");
+  const nlohmann::json summary = ReadJson(folder + "/log/summary.json");
+  EXPECT_EQ(summary["finished"], false);
+  EXPECT_EQ(summary["samples"], 30);
+  EXPECT_EQ(summary["ise_per_cycle"].size(), 7u);
+}
+
+}  // namespace
+}  // namespace neurodmc::monitor

@@ -1,0 +1,96 @@
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "tests/monitor/monitor_test_support.h"
+#include "tools/monitor/log_reader.h"
+#include "tools/monitor/monitor.h"
+
+namespace neurodmc::monitor {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::MakeControlAction;
+using testing::MakeDisturbance;
+using testing::MakeMeasurement;
+using testing::MakeSetPoint;
+using testing::MakeStatus;
+using testing::SmallMeta;
+using testing::SmallShape;
+using testing::TestFolder;
+
+void Feed(Monitor& monitor, const std::string& loop, std::uint64_t k) {
+  monitor.Receive(MakeDisturbance(loop, k));
+  monitor.Receive(MakeMeasurement(loop, k));
+  monitor.Receive(MakeControlAction(loop, k));
+  monitor.Receive(MakeStatus(loop, k));
+}
+
+TEST(MonitorTest, TakesOnlyItsLoopAndLogsEverySampleAndEveryCycle) {
+  const std::string path = TestFolder("hub") + "/log.sqlite";
+  {
+    SampleLog log(path, SmallMeta("mine"));
+    Monitor monitor({"mine", false, SmallShape(4)}, &log);
+    monitor.Receive(MakeSetPoint("mine", 0.0, 1.0, 2.0));
+    monitor.Receive(MakeSetPoint("other", 0.0, 1.0, 2.0));
+    for (std::uint64_t k = 0; k < 10; ++k) {
+      Feed(monitor, "mine", k);
+      Feed(monitor, "other", k);
+    }
+    monitor.Finish();
+    EXPECT_EQ(monitor.measurements(), 10u);
+    EXPECT_EQ(monitor.LastMeasurements(), (std::map<std::string, std::uint64_t>{{"mine", 9}}));
+    EXPECT_TRUE(monitor.JoinedThrough(monitor.LastMeasurements()));
+    ASSERT_EQ(monitor.Cycles("mine").size(), 2u);
+    EXPECT_TRUE(monitor.Cycles("other").empty());
+    const MonitorSnapshot snapshot = monitor.Snapshot(1);
+    ASSERT_EQ(snapshot.loops.size(), 1u);
+    EXPECT_EQ(snapshot.loops[0].loop_id, "mine");
+    EXPECT_EQ(snapshot.loops[0].cycles, 2u);
+    ASSERT_EQ(snapshot.loops[0].recent_cycles.size(), 1u);
+    EXPECT_EQ(snapshot.loops[0].recent_cycles[0].cycle, 2u);
+    EXPECT_EQ(snapshot.logged, 1u + 40u + 2u);  // set point, 4 topics × 10, 2 cycles
+  }
+  const SampleLogContents contents = ReadSampleLog(path);
+  EXPECT_EQ(contents.records.size(), 43u);
+  EXPECT_EQ(contents.LoopIds(), std::vector<std::string>{"mine"});
+  std::vector<CycleRecord> cycles;
+  for (const LogRecord& r : contents.records) {
+    if (const auto* c = std::get_if<CycleRecord>(&r.item)) cycles.push_back(*c);
+  }
+  ASSERT_EQ(cycles.size(), 2u);
+  EXPECT_EQ(cycles[1].cycle, 2u);
+  EXPECT_EQ(cycles[1].first_sequence, 4u);
+  EXPECT_EQ(cycles[1].samples, 4);
+}
+
+TEST(MonitorTest, AllLoopsKeepsEachLoopApartUnderConcurrentCallers) {
+  Monitor monitor({"", true, SmallShape(4)}, nullptr);
+  std::vector<std::thread> threads;
+  for (const std::string loop : {"a", "b", "c"}) {
+    // Each topic from its own thread, like the DDS listener threads.
+    threads.emplace_back([&monitor, loop] {
+      for (std::uint64_t k = 0; k < 40; ++k) monitor.Receive(MakeMeasurement(loop, k));
+    });
+    threads.emplace_back([&monitor, loop] {
+      for (std::uint64_t k = 0; k < 40; ++k) monitor.Receive(MakeStatus(loop, k));
+    });
+    threads.emplace_back([&monitor, loop] {
+      for (std::uint64_t k = 0; k < 40; ++k) {
+        monitor.Receive(MakeControlAction(loop, k));
+        monitor.Receive(MakeDisturbance(loop, k));
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(monitor.measurements(), 120u);
+  EXPECT_TRUE(monitor.JoinedThrough(monitor.LastMeasurements()));
+  for (const std::string loop : {"a", "b", "c"}) {
+    const auto cycles = monitor.Cycles(loop);
+    ASSERT_EQ(cycles.size(), 10u) << loop;
+    EXPECT_EQ(cycles[3].stats.ise, monitor.Cycles("a")[3].stats.ise);  // same samples
+  }
+}
+
+}  // namespace
+}  // namespace neurodmc::monitor

@@ -1,0 +1,203 @@
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "tests/monitor/monitor_test_support.h"
+#include "tools/monitor/log_reader.h"
+#include "tools/monitor/sample_log.h"
+#include "tools/monitor/sqlite_db.h"
+
+namespace neurodmc::monitor {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::MakeControlAction;
+using testing::MakeDisturbance;
+using testing::MakeMeasurement;
+using testing::MakeSetPoint;
+using testing::MakeStatus;
+using testing::SmallMeta;
+using testing::TestFolder;
+
+std::int64_t Count(SqliteDb& db, const std::string& table) {
+  return std::stoll(db.QueryText("SELECT COUNT(*) FROM " + table));
+}
+
+TEST(SampleLogTest, WritesEveryRowInWalModeReadableByASecondConnectionWhileOpen) {
+  const std::string path = TestFolder("rows") + "/log.sqlite";
+  SampleLog log(path, SmallMeta("loop-a"));
+  for (std::uint64_t k = 0; k < 50; ++k) {
+    log.Append(MakeMeasurement("loop-a", k));
+    log.Append(MakeDisturbance("loop-a", k));
+    log.Append(MakeControlAction("loop-a", k));
+    log.Append(MakeStatus("loop-a", k));
+  }
+  log.Append(MakeSetPoint("loop-a", 0.0, 0.5, -0.5));
+  ASSERT_TRUE(log.Flush(10s)) << log.error();
+  EXPECT_EQ(log.written(), 201u);
+
+  // Another connection, while the writer still has the file open.
+  SqliteDb reader(path, SqliteDb::Mode::kReadOnly);
+  EXPECT_EQ(reader.QueryText("PRAGMA journal_mode"), "wal");
+  EXPECT_EQ(Count(reader, "measurement"), 50);
+  EXPECT_EQ(Count(reader, "disturbance"), 50);
+  EXPECT_EQ(Count(reader, "control_action"), 50);
+  EXPECT_EQ(Count(reader, "controller_status"), 50);
+  EXPECT_EQ(Count(reader, "set_point"), 1);
+  EXPECT_EQ(reader.QueryText("SELECT value FROM meta WHERE key = 'loop_id'"), "loop-a");
+  // Vectors are JSON that SQLite itself can take apart.
+  EXPECT_EQ(reader.QueryText("SELECT json_extract(r, '$[1]') FROM set_point"), "-0.5");
+  EXPECT_EQ(reader.QueryText("SELECT seq FROM measurement ORDER BY rx DESC LIMIT 1"), "49");
+  // rx is the arrival order across every table.
+  EXPECT_EQ(reader.QueryText("SELECT rx FROM controller_status WHERE seq = 0"), "4");
+  EXPECT_EQ(log.error(), "");
+}
+
+TEST(SampleLogTest, ReadsBackEverySampleExactlyInArrivalOrder) {
+  const std::string path = TestFolder("read_back") + "/log.sqlite";
+  std::vector<LogItem> items;
+  for (std::uint64_t k = 0; k < 10; ++k) {
+    items.emplace_back(MakeMeasurement("loop-a", k));
+    items.emplace_back(MakeStatus("loop-a", k, k % 3 != 0));
+    items.emplace_back(MakeControlAction("loop-b", k));
+    items.emplace_back(MakeDisturbance("loop-a", k));
+  }
+  items.emplace_back(MakeSetPoint("loop-a", 1.5, 1.0 / 3.0, -0.0));
+  // Values that SQLite cannot keep as REAL or JSON numbers go through too.
+  neurodmc::Measurement odd = MakeMeasurement("loop-a", std::numeric_limits<std::uint64_t>::max());
+  odd.values({std::nan(""), std::numeric_limits<double>::infinity(), -0.0});
+  odd.sample_time(std::nan(""));
+  items.emplace_back(odd);
+  {
+    SampleLog log(path, SmallMeta("loop-a"));
+    for (const LogItem& item : items) log.Append(item);
+  }  // the destructor commits everything and closes
+  const SampleLogContents contents = ReadSampleLog(path);
+  EXPECT_EQ(contents.meta.loop_id, "loop-a");
+  EXPECT_EQ(contents.meta.shape.cycle_samples, 4);
+  EXPECT_EQ(contents.meta.names.outputs, (std::vector<std::string>{"x_d", "x_b"}));
+  EXPECT_EQ(contents.meta_rows.count("finished_at"), 1u);
+  ASSERT_EQ(contents.records.size(), items.size());
+  for (std::size_t i = 0; i + 1 < items.size(); ++i) {
+    EXPECT_EQ(contents.records[i].rx, i + 1);
+    EXPECT_TRUE(contents.records[i].item == items[i]) << "record " << i;
+  }
+  const auto& back = std::get<neurodmc::Measurement>(contents.records.back().item);
+  EXPECT_EQ(back.sequence_number(), std::numeric_limits<std::uint64_t>::max());
+  EXPECT_TRUE(std::isnan(back.sample_time()));
+  ASSERT_EQ(back.values().size(), 3u);
+  EXPECT_TRUE(std::isnan(back.values()[0]));
+  EXPECT_EQ(back.values()[1], std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::signbit(back.values()[2]));
+  EXPECT_EQ(contents.LoopIds(), (std::vector<std::string>{"loop-a", "loop-b"}));
+  EXPECT_EQ(ReadSampleLog(path, "loop-b").records.size(), 10u);
+}
+
+TEST(SampleLogTest, AKilledWriterLeavesEveryCommittedSampleReadable) {
+  const std::string path = TestFolder("kill") + "/log.sqlite";
+  int pipe_fds[2];
+  ASSERT_EQ(pipe(pipe_fds), 0);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // The child records one sample at a time, tells the parent each time one is committed,
+    // and never closes the log: the parent kills it with -9.
+    close(pipe_fds[0]);
+    SampleLog log(path, SmallMeta("loop-a"));
+    for (std::uint64_t k = 0;; ++k) {
+      log.Append(MakeMeasurement("loop-a", k));
+      log.Append(MakeStatus("loop-a", k));
+      if (!log.Flush(10s)) _exit(1);
+      const std::uint64_t committed = k + 1;
+      if (write(pipe_fds[1], &committed, sizeof committed) != sizeof committed) _exit(1);
+    }
+  }
+  close(pipe_fds[1]);
+  std::uint64_t committed = 0;
+  while (committed < 200) {
+    ASSERT_EQ(read(pipe_fds[0], &committed, sizeof committed),
+              static_cast<ssize_t>(sizeof committed));
+  }
+  ASSERT_EQ(kill(child, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(WTERMSIG(status), SIGKILL);
+  close(pipe_fds[0]);
+
+  // The writer never closed the file: the WAL is still there, and SQLite recovers it.
+  EXPECT_TRUE(std::filesystem::exists(path + "-wal"));
+  const SampleLogContents contents = ReadSampleLog(path);
+  EXPECT_EQ(contents.meta_rows.count("finished_at"), 0u);
+  std::uint64_t measurements = 0;
+  for (const LogRecord& record : contents.records) {
+    if (const auto* m = std::get_if<neurodmc::Measurement>(&record.item)) {
+      EXPECT_EQ(m->sequence_number(), measurements);  // none missing, none out of order
+      ++measurements;
+    }
+  }
+  EXPECT_GE(measurements, committed);
+  SqliteDb db(path, SqliteDb::Mode::kReadOnly);
+  EXPECT_EQ(db.QueryText("PRAGMA integrity_check"), "ok");
+}
+
+TEST(SampleLogTest, TwoLogsNeverShareAFile) {
+  const std::string path = TestFolder("lock") + "/log.sqlite";
+  SampleLog first(path, SmallMeta("loop-a"));
+  try {
+    SampleLog second(path, SmallMeta("loop-a"));
+    FAIL() << "a second log opened the same file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("another monitor"), std::string::npos) << e.what();
+  }
+  first.Append(MakeMeasurement("loop-a", 0));
+  EXPECT_TRUE(first.Flush(10s));
+}
+
+TEST(SampleLogTest, ANewLogReplacesAnOldOne) {
+  const std::string path = TestFolder("replace") + "/sub/dir/log.sqlite";  // folders made
+  {
+    SampleLog log(path, SmallMeta("old"));
+    for (std::uint64_t k = 0; k < 5; ++k) log.Append(MakeMeasurement("old", k));
+  }
+  {
+    SampleLog log(path, SmallMeta("new"));
+    log.Append(MakeMeasurement("new", 0));
+  }
+  const SampleLogContents contents = ReadSampleLog(path);
+  EXPECT_EQ(contents.meta.loop_id, "new");
+  ASSERT_EQ(contents.records.size(), 1u);
+}
+
+TEST(SampleLogTest, RecordsCyclesAndRefusesWhatIsNotALog) {
+  const std::string folder = TestFolder("cycles");
+  {
+    SampleLog log(folder + "/log.sqlite", SmallMeta("loop-a"));
+    CycleRecord cycle{
+        "loop-a", 3, 8, 4, Eigen::Vector2d(0.1, 1.0 / 3.0), Eigen::Vector2d(0.5, 0.25)};
+    log.Append(cycle);
+  }
+  SqliteDb db(folder + "/log.sqlite", SqliteDb::Mode::kReadOnly);
+  EXPECT_EQ(db.QueryText("SELECT ise FROM cycle_ise"), "[0.1,0.3333333333333333]");
+  EXPECT_EQ(db.QueryText("SELECT cycle || ',' || first_seq || ',' || samples FROM cycle_ise"),
+            "3,8,4");
+  const auto contents = ReadSampleLog(folder + "/log.sqlite");
+  ASSERT_EQ(contents.records.size(), 1u);
+  const auto& back = std::get<CycleRecord>(contents.records[0].item);
+  EXPECT_EQ(back.ise(1), 1.0 / 3.0);
+  EXPECT_EQ(back.cycle, 3u);
+
+  {
+    SqliteDb other(folder + "/other.sqlite", SqliteDb::Mode::kCreate);
+    other.Exec("CREATE TABLE t(x)");
+  }
+  EXPECT_THROW(ReadSampleLog(folder + "/other.sqlite"), std::runtime_error);
+  EXPECT_THROW(ReadSampleLog(folder + "/missing.sqlite"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace neurodmc::monitor

@@ -1,0 +1,25 @@
+# The monitor: records every sample of a loop (or of all loops) to SQLite, joins the topics
+# by sequence number for the ISE per cycle, shows a live view, and exports CSV, PNG plots and
+# a summary. Everything but the shell is in a library, so the tests drive it without a
+# process (and, except monitor_subscriber, without DDS).
+find_package(SQLite3 REQUIRED)
+
+add_library(neurodmc_monitor
+  vector_text.cc
+  sqlite_db.cc
+  log_meta.cc
+  sample_log.cc
+  log_reader.cc
+  loop_view.cc
+  monitor.cc
+  monitor_subscriber.cc
+  log_export.cc
+  terminal_view.cc
+)
+target_include_directories(neurodmc_monitor PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(neurodmc_monitor
+  PUBLIC neurodmc_idl neurodmc_experiment neurodmc_process nlohmann_json::nlohmann_json
+  PRIVATE SQLite::SQLite3 spdlog::spdlog)
+
+add_executable(neurodmc-monitor app/monitor_main.cc)
+target_link_libraries(neurodmc-monitor PRIVATE neurodmc_monitor neurodmc_process neurodmc_config)

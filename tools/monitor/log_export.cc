@@ -1,0 +1,256 @@
+#include "tools/monitor/log_export.h"
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "tools/experiment/output.h"
+#include "tools/monitor/log_reader.h"
+#include "tools/monitor/vector_text.h"
+
+namespace neurodmc::monitor {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Names for n signals: the recorded ones when they fit, else prefix1..prefixn.
+std::vector<std::string> NamesOr(const std::vector<std::string>& names, int n,
+                                 const std::string& prefix) {
+  if (static_cast<int>(names.size()) == n) return names;
+  std::vector<std::string> generic;
+  for (int i = 0; i < n; ++i) generic.push_back(prefix + std::to_string(i + 1));
+  return generic;
+}
+
+// n fields of v, or n empty fields when v has not n values.
+void AppendFields(std::string& line, const Eigen::VectorXd& v, int n) {
+  for (int i = 0; i < n; ++i) {
+    line += ',';
+    if (v.size() == n) line += FormatExact(v(i));
+  }
+}
+
+// Column numbers (1-based, as gnuplot counts) of trace.csv.
+struct Columns {
+  int ny, nu, nd;
+  int time() const { return 2; }
+  int y(int i) const { return 3 + i; }
+  int r(int i) const { return 3 + ny + i; }
+  int u(int i) const { return 3 + 2 * ny + nd + i; }
+  int u_dmc(int i) const { return u(0) + nu + i; }
+  int u_network(int i) const { return u(0) + 2 * nu + i; }
+};
+
+std::string TraceCsv(const std::vector<JoinedSample>& samples, const std::vector<std::string>& y,
+                     const std::vector<std::string>& u, const std::vector<std::string>& d) {
+  const int ny = static_cast<int>(y.size());
+  const int nu = static_cast<int>(u.size());
+  const int nd = static_cast<int>(d.size());
+  std::string text = "seq,time";
+  auto add = [&](const std::string& prefix, const std::vector<std::string>& names) {
+    for (const std::string& name : names) text += "," + prefix + ":" + name;
+  };
+  add("y", y);
+  add("r", y);
+  add("d", d);
+  add("u", u);
+  add("u_dmc", u);
+  add("u_network", u);
+  add("delta_u_model", u);
+  add("delta_u_disturbance", u);
+  add("d_hat", y);
+  text += ",accepted,in_ise\n";
+  for (const JoinedSample& s : samples) {
+    std::string line = std::to_string(s.sequence_number) + "," + FormatExact(s.sample_time);
+    AppendFields(line, s.y, ny);
+    AppendFields(line, s.r, ny);
+    AppendFields(line, s.d, nd);
+    AppendFields(line, s.u, nu);
+    AppendFields(line, s.u_dmc, nu);
+    AppendFields(line, s.u_network, nu);
+    AppendFields(line, s.delta_u_model, nu);
+    AppendFields(line, s.delta_u_disturbance, nu);
+    AppendFields(line, s.disturbance_estimate, ny);
+    line += s.has_status ? (s.accepted ? ",1" : ",0") : ",";
+    line += s.in_ise ? ",1\n" : ",0\n";
+    text += line;
+  }
+  return text;
+}
+
+std::string IseCsv(const std::vector<CycleResult>& cycles, const std::vector<std::string>& y) {
+  std::string text = "cycle,first_seq";
+  for (const std::string& name : y) text += ",ise:" + name;
+  text += ",total\n";
+  for (const CycleResult& c : cycles) {
+    text += std::to_string(c.cycle) + "," + std::to_string(c.first_sequence);
+    for (Eigen::Index i = 0; i < c.stats.ise.size(); ++i) text += "," + FormatExact(c.stats.ise(i));
+    text += "," + FormatExact(c.stats.Total()) + "\n";
+  }
+  return text;
+}
+
+Json ToJson(const Eigen::VectorXd& v) {
+  Json array = Json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) array.push_back(v(i));
+  return array;
+}
+
+std::vector<std::string> DrawPlots(const std::string& folder, const std::string& loop_id,
+                                   const std::vector<std::string>& y,
+                                   const std::vector<std::string>& u, int nd,
+                                   const std::string& time_unit, bool have_samples,
+                                   const std::vector<CycleResult>& cycles) {
+  std::vector<std::string> drawn;
+  const Columns col{static_cast<int>(y.size()), static_cast<int>(u.size()), nd};
+  const std::string xlabel = time_unit.empty() ? "time" : "time [" + time_unit + "]";
+  auto draw = [&](const experiment::Figure& figure) {
+    if (experiment::RenderFigure(figure, folder)) drawn.push_back(folder + "/" + figure.png);
+  };
+  if (have_samples) {
+    experiment::Figure cvs{"cvs.png", loop_id + ": CVs against set points", xlabel, {}};
+    for (int i = 0; i < col.ny; ++i) {
+      cvs.panels.push_back({y[static_cast<std::size_t>(i)],
+                            false,
+                            {{"trace.csv", col.time(), col.y(i), "y"},
+                             {"trace.csv", col.time(), col.r(i), "set point r"}}});
+    }
+    draw(cvs);
+    experiment::Figure mvs{"mvs.png", loop_id + ": MVs, U = U_c + U_n", xlabel, {}};
+    for (int i = 0; i < col.nu; ++i) {
+      mvs.panels.push_back({u[static_cast<std::size_t>(i)],
+                            false,
+                            {{"trace.csv", col.time(), col.u(i), "U"},
+                             {"trace.csv", col.time(), col.u_dmc(i), "U_c (DMC)"},
+                             {"trace.csv", col.time(), col.u_network(i), "U_n (network)"}}});
+    }
+    draw(mvs);
+  }
+  if (!cycles.empty()) {
+    bool positive = true;
+    for (const CycleResult& c : cycles) positive = positive && (c.stats.ise.array() > 0.0).all();
+    experiment::Figure ise{"ise_per_cycle.png", loop_id + ": ISE per cycle", "cycle", {}};
+    for (int i = 0; i < col.ny; ++i) {
+      ise.panels.push_back({"ISE " + y[static_cast<std::size_t>(i)],
+                            positive,
+                            {{"ise_per_cycle.csv", 1, 3 + i, "ISE"}}});
+    }
+    draw(ise);
+  }
+  return drawn;
+}
+
+LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& contents,
+                      const LoopShape& shape, const std::string& loop_id, const std::string& folder,
+                      bool plots) {
+  std::vector<JoinedSample> joined;
+  LoopView view(shape, [&](const JoinedSample& s) { joined.push_back(s); });
+  std::string scratch;
+  for (const LogRecord& record : contents.records) {
+    std::visit(
+        [&](const auto& item) {
+          using T = std::decay_t<decltype(item)>;
+          if constexpr (!std::is_same_v<T, CycleRecord> && !std::is_same_v<T, MetaRecord>) {
+            if (item.loop_id().to_string() == loop_id) view.Add(item);
+          }
+        },
+        record.item);
+  }
+  view.Finish();
+
+  const LogMeta& meta = contents.meta;
+  const auto y = NamesOr(meta.names.outputs, shape.num_outputs, "y");
+  const auto u = NamesOr(meta.names.inputs, shape.num_inputs, "u");
+  const auto d = NamesOr(meta.names.disturbances, shape.num_disturbances, "d");
+
+  std::filesystem::create_directories(folder);
+  LoopExport out;
+  out.loop_id = loop_id;
+  out.folder = folder;
+  out.trace_csv = folder + "/trace.csv";
+  out.ise_csv = folder + "/ise_per_cycle.csv";
+  out.summary_json = folder + "/summary.json";
+  out.cycles = view.cycles();
+  experiment::WriteTextFile(out.trace_csv, TraceCsv(joined, y, u, d));
+  experiment::WriteTextFile(out.ise_csv, IseCsv(out.cycles, y));
+  if (plots) {
+    out.plots = DrawPlots(folder, loop_id, y, u, shape.num_disturbances, meta.time_unit,
+                          !joined.empty(), out.cycles);
+  }
+
+  const LoopCounters& n = view.counters();
+  Json cycle_numbers = Json::array(), ise = Json::array(), totals = Json::array();
+  for (const CycleResult& c : out.cycles) {
+    cycle_numbers.push_back(c.cycle);
+    ise.push_back(ToJson(c.stats.ise));
+    totals.push_back(c.stats.Total());
+  }
+  Json& s = out.summary;
+  s["loop_id"] = loop_id;
+  s["domain"] = meta.domain;
+  s["samples"] = n.measurements;
+  s["rejected"] = n.rejected;
+  s["late"] = n.late;
+  s["not_accepted"] = n.not_accepted;
+  s["invalid_measurements"] = n.invalid_measurements;
+  s["stale"] = n.stale;
+  s["joined"] = n.joined;
+  s["in_ise"] = n.in_ise;
+  s["cycle_samples"] = shape.cycle_samples;
+  s["sample_time"] = shape.sample_time;
+  s["time_unit"] = meta.time_unit;
+  s["outputs"] = y;
+  s["cycles"] = cycle_numbers;
+  s["ise_per_cycle"] = ise;
+  s["ise_total_per_cycle"] = totals;
+  s["finished"] = contents.meta_rows.count("finished_at") > 0;
+  s["db"] = db_path;
+  s["trace_csv"] = out.trace_csv;
+  s["ise_csv"] = out.ise_csv;
+  experiment::WriteTextFile(out.summary_json, s.dump(2) + "\n");
+  return out;
+}
+
+}  // namespace
+
+std::string SafeFileName(const std::string& loop_id) {
+  std::string name = loop_id.empty() ? std::string("_") : loop_id;
+  for (char& c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '.' || c == '_' || c == '-';
+    if (!ok) c = '_';
+  }
+  if (name == "." || name == "..") name = "_";
+  return name;
+}
+
+ExportResult ExportSampleLog(const std::string& db_path, const ExportOptions& options) {
+  const bool one_loop = !options.loop_id.empty();
+  SampleLogContents contents = ReadSampleLog(db_path, options.loop_id);
+  LoopShape shape = contents.meta.shape;
+  if (options.cycle_samples > 0) shape.cycle_samples = options.cycle_samples;
+  std::filesystem::create_directories(options.out_dir);
+
+  ExportResult result;
+  result.summary_json = options.out_dir + "/summary.json";
+  if (one_loop || !contents.meta.all_loops) {
+    const std::string loop_id = one_loop ? options.loop_id : contents.meta.loop_id;
+    LoopExport loop = ExportLoop(db_path, contents, shape, loop_id, options.out_dir, options.plots);
+    result.loops.push_back(std::move(loop));
+    return result;  // its summary is out_dir/summary.json already
+  }
+  Json all;
+  all["db"] = db_path;
+  all["loops"] = Json::array();
+  for (const std::string& loop_id : contents.LoopIds()) {
+    LoopExport loop = ExportLoop(db_path, contents, shape, loop_id,
+                                 options.out_dir + "/" + SafeFileName(loop_id), options.plots);
+    all["loops"].push_back(loop.summary);
+    result.loops.push_back(std::move(loop));
+  }
+  experiment::WriteTextFile(result.summary_json, all.dump(2) + "\n");
+  return result;
+}
+
+}  // namespace neurodmc::monitor

@@ -1,0 +1,61 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tools/monitor/loop_view.h"
+
+namespace neurodmc::monitor {
+
+struct ExportOptions {
+  std::string out_dir;
+  /// Only this loop, with its files directly in out_dir. Empty: as recorded (the one loop,
+  /// or with --all-loops every loop, each in out_dir/<loop id>/).
+  std::string loop_id;
+  /// Overrides the recorded cycle length when > 0.
+  int cycle_samples = 0;
+  bool plots = true;
+};
+
+/// What was written for one loop.
+struct LoopExport {
+  std::string loop_id;
+  std::string folder;
+  std::string trace_csv;           ///< the joined time series
+  std::string ise_csv;             ///< ISE per complete cycle
+  std::string summary_json;        ///< this loop's summary
+  std::vector<std::string> plots;  ///< the PNGs that were drawn
+  std::vector<CycleResult> cycles;
+  nlohmann::ordered_json summary;
+};
+
+struct ExportResult {
+  std::vector<LoopExport> loops;
+  std::string summary_json;  ///< out_dir/summary.json
+};
+
+/// Replays a sample log (in arrival order, through the same LoopView as the live monitor,
+/// so the ISE per cycle is the same bit for bit) and writes, per loop:
+///   trace.csv          seq, time, y:*, r:*, d:*, u:*, u_dmc:*, u_network:*, delta_u_model:*,
+///                      delta_u_disturbance:*, d_hat:*, accepted, in_ise; one row per joined
+///                      sample in sequence order; numbers exact (shortest round-trip text), an
+///                      empty field where a topic did not arrive
+///   ise_per_cycle.csv  cycle, first_seq, ise:* (per CV), total
+///   cvs.png, mvs.png, ise_per_cycle.png   (gnuplot; skipped with a warning if it fails)
+///   summary.json       {"loop_id", "domain", "samples" (measurements recorded), "rejected",
+///                      "late" (the controller's counters, summed over its restarts),
+///                      "not_accepted", "invalid_measurements", "stale", "joined", "in_ise",
+///                      "cycle_samples", "sample_time", "time_unit", "outputs", "cycles" (the
+///                      1-based numbers of the complete cycles), "ise_per_cycle" ([per CV] for
+///                      each of them), "ise_total_per_cycle", "finished" (the log was closed
+///                      cleanly), "db", "trace_csv", "ise_csv"}
+/// and out_dir/summary.json: the loop's summary, or {"loops": [...]} with several loops.
+/// @throws std::runtime_error when the log cannot be read or a file cannot be written.
+ExportResult ExportSampleLog(const std::string& db_path, const ExportOptions& options);
+
+/// A loop id as a file name: characters other than [A-Za-z0-9._-] become '_'.
+std::string SafeFileName(const std::string& loop_id);
+
+}  // namespace neurodmc::monitor

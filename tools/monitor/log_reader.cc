@@ -1,0 +1,172 @@
+#include "tools/monitor/log_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+
+#include "tools/monitor/sqlite_db.h"
+#include "tools/monitor/vector_text.h"
+
+namespace neurodmc::monitor {
+
+namespace {
+
+// SQLite stores a NaN REAL as NULL.
+double RealOrNan(const SqliteStatement& q, int column) {
+  return q.ColumnIsNull(column) ? std::nan("") : q.ColumnDouble(column);
+}
+
+std::uint64_t AsUint64(std::int64_t value) { return static_cast<std::uint64_t>(value); }
+
+Eigen::VectorXd ToEigen(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+const std::string& LoopIdOf(const LogItem& item, std::string& scratch) {
+  return std::visit(
+      [&](const auto& x) -> const std::string& {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, CycleRecord>) {
+          return x.loop_id;
+        } else if constexpr (std::is_same_v<T, MetaRecord>) {
+          scratch.clear();
+          return scratch;
+        } else {
+          scratch = x.loop_id().to_string();
+          return scratch;
+        }
+      },
+      item);
+}
+
+// Runs "SELECT ... FROM table [WHERE loop_id = ?]" and hands each row to read.
+template <class Read>
+void ReadTable(SqliteDb& db, const std::string& columns, const std::string& table,
+               const std::string& loop_id, std::vector<LogRecord>* out, Read&& read) {
+  SqliteStatement q(db, "SELECT rx, received_at, " + columns + " FROM " + table +
+                            (loop_id.empty() ? "" : " WHERE loop_id = ?"));
+  if (!loop_id.empty()) q.Bind(1, loop_id);
+  while (q.Step()) {
+    LogRecord record;
+    record.rx = AsUint64(q.ColumnInt(0));
+    record.received_at = q.ColumnDouble(1);
+    record.item = read(q);
+    out->push_back(std::move(record));
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> SampleLogContents::LoopIds() const {
+  std::set<std::string> ids;
+  std::string scratch;
+  for (const LogRecord& record : records) {
+    if (std::holds_alternative<MetaRecord>(record.item)) continue;
+    ids.insert(LoopIdOf(record.item, scratch));
+  }
+  return {ids.begin(), ids.end()};
+}
+
+SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop_id) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
+  // Read-write, so that SQLite can recover the WAL of a writer that was killed; read-only
+  // when the file is not ours to write.
+  std::unique_ptr<SqliteDb> db;
+  try {
+    db = std::make_unique<SqliteDb>(path, SqliteDb::Mode::kReadWrite);
+  } catch (const std::runtime_error&) {
+    db = std::make_unique<SqliteDb>(path, SqliteDb::Mode::kReadOnly);
+  }
+  if (!db->HasTable("meta") || !db->HasTable("measurement")) {
+    throw std::runtime_error(path + ": not a neurodmc-monitor sample log");
+  }
+  SampleLogContents contents;
+  // One read transaction: a consistent snapshot even while a monitor is writing.
+  db->Exec("BEGIN");
+  {
+    SqliteStatement q(*db, "SELECT key, value FROM meta");
+    while (q.Step()) contents.meta_rows[q.ColumnText(0)] = q.ColumnText(1);
+  }
+  try {
+    contents.meta = LogMeta::FromRows(contents.meta_rows);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  auto& out = contents.records;
+  ReadTable(*db, "loop_id, seq, t, y", "measurement", loop_id, &out, [](const SqliteStatement& q) {
+    neurodmc::Measurement m;
+    m.loop_id(q.ColumnText(2));
+    m.sequence_number(AsUint64(q.ColumnInt(3)));
+    m.sample_time(RealOrNan(q, 4));
+    m.values(DecodeVector(q.ColumnText(5)));
+    return LogItem{std::move(m)};
+  });
+  ReadTable(*db, "loop_id, seq, t, d", "disturbance", loop_id, &out, [](const SqliteStatement& q) {
+    neurodmc::Disturbance d;
+    d.loop_id(q.ColumnText(2));
+    d.sequence_number(AsUint64(q.ColumnInt(3)));
+    d.sample_time(RealOrNan(q, 4));
+    d.values(DecodeVector(q.ColumnText(5)));
+    return LogItem{std::move(d)};
+  });
+  ReadTable(*db, "loop_id, t, r", "set_point", loop_id, &out, [](const SqliteStatement& q) {
+    neurodmc::SetPoint p;
+    p.loop_id(q.ColumnText(2));
+    p.sample_time(RealOrNan(q, 3));
+    p.values(DecodeVector(q.ColumnText(4)));
+    return LogItem{std::move(p)};
+  });
+  ReadTable(*db, "loop_id, seq, t, u, u_dmc, u_network", "control_action", loop_id, &out,
+            [](const SqliteStatement& q) {
+              neurodmc::ControlAction c;
+              c.loop_id(q.ColumnText(2));
+              c.sequence_number(AsUint64(q.ColumnInt(3)));
+              c.sample_time(RealOrNan(q, 4));
+              c.u(DecodeVector(q.ColumnText(5)));
+              c.u_dmc(DecodeVector(q.ColumnText(6)));
+              c.u_network(DecodeVector(q.ColumnText(7)));
+              return LogItem{std::move(c)};
+            });
+  ReadTable(*db,
+            "loop_id, seq, t, delta_u_model, delta_u_disturbance, disturbance_estimate, setpoint, "
+            "accepted, learning, auto_mode, training_error, compute_time_us, samples, rejected, "
+            "late",
+            "controller_status", loop_id, &out, [](const SqliteStatement& q) {
+              neurodmc::ControllerStatus s;
+              s.loop_id(q.ColumnText(2));
+              s.sequence_number(AsUint64(q.ColumnInt(3)));
+              s.sample_time(RealOrNan(q, 4));
+              s.delta_u_model(DecodeVector(q.ColumnText(5)));
+              s.delta_u_disturbance(DecodeVector(q.ColumnText(6)));
+              s.disturbance_estimate(DecodeVector(q.ColumnText(7)));
+              s.setpoint(DecodeVector(q.ColumnText(8)));
+              s.accepted(q.ColumnInt(9) != 0);
+              s.learning(q.ColumnInt(10) != 0);
+              s.auto_mode(q.ColumnInt(11) != 0);
+              s.training_error(RealOrNan(q, 12));
+              s.compute_time_us(RealOrNan(q, 13));
+              s.samples(AsUint64(q.ColumnInt(14)));
+              s.rejected(AsUint64(q.ColumnInt(15)));
+              s.late(AsUint64(q.ColumnInt(16)));
+              return LogItem{std::move(s)};
+            });
+  ReadTable(*db, "loop_id, cycle, first_seq, samples, ise, dud_rms", "cycle_ise", loop_id, &out,
+            [](const SqliteStatement& q) {
+              CycleRecord c;
+              c.loop_id = q.ColumnText(2);
+              c.cycle = AsUint64(q.ColumnInt(3));
+              c.first_sequence = AsUint64(q.ColumnInt(4));
+              c.samples = static_cast<int>(q.ColumnInt(5));
+              c.ise = ToEigen(DecodeVector(q.ColumnText(6)));
+              c.dud_rms = ToEigen(DecodeVector(q.ColumnText(7)));
+              return LogItem{std::move(c)};
+            });
+  db->Exec("COMMIT");
+  std::sort(out.begin(), out.end(),
+            [](const LogRecord& a, const LogRecord& b) { return a.rx < b.rx; });
+  return contents;
+}
+
+}  // namespace neurodmc::monitor

@@ -1,0 +1,94 @@
+#include "tools/monitor/monitor.h"
+
+#include <algorithm>
+
+namespace neurodmc::monitor {
+
+Monitor::Monitor(MonitorOptions options, SampleLog* log) : options_(std::move(options)), log_(log) {
+  options_.shape.Check();
+}
+
+LoopView& Monitor::ViewFor(const std::string& loop_id) {
+  auto it = views_.find(loop_id);
+  if (it == views_.end()) {
+    auto on_cycle = [this, loop_id](const CycleResult& c) {
+      if (log_ == nullptr) return;
+      log_->Append(CycleRecord{loop_id, c.cycle, c.first_sequence, options_.shape.cycle_samples,
+                               c.stats.ise, c.stats.dud_rms});
+    };
+    it = views_.emplace(loop_id, std::make_unique<LoopView>(options_.shape, nullptr, on_cycle))
+             .first;
+  }
+  return *it->second;
+}
+
+template <class T>
+void Monitor::Take(const T& sample) {
+  const std::string loop_id = sample.loop_id().to_string();
+  if (!options_.all_loops && loop_id != options_.loop_id) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (log_ != nullptr) log_->Append(sample);
+  ViewFor(loop_id).Add(sample);
+  if constexpr (std::is_same_v<T, neurodmc::Measurement>) {
+    auto [it, inserted] = last_measurement_.try_emplace(loop_id, sample.sequence_number());
+    if (!inserted) it->second = std::max(it->second, sample.sequence_number());
+    measurements_.fetch_add(1);
+  }
+}
+
+void Monitor::Receive(const neurodmc::Measurement& m) { Take(m); }
+void Monitor::Receive(const neurodmc::Disturbance& d) { Take(d); }
+void Monitor::Receive(const neurodmc::SetPoint& p) { Take(p); }
+void Monitor::Receive(const neurodmc::ControlAction& c) { Take(c); }
+void Monitor::Receive(const neurodmc::ControllerStatus& s) { Take(s); }
+
+void Monitor::Finish() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto& [id, view] : views_) view->Finish();
+}
+
+std::map<std::string, std::uint64_t> Monitor::LastMeasurements() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return last_measurement_;
+}
+
+bool Monitor::JoinedThrough(const std::map<std::string, std::uint64_t>& marks) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& [id, mark] : marks) {
+    const auto it = views_.find(id);
+    if (it != views_.end() && !it->second->JoinedThrough(mark)) return false;
+  }
+  return true;
+}
+
+MonitorSnapshot Monitor::Snapshot(std::size_t recent_cycles) const {
+  MonitorSnapshot snapshot;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, view] : views_) {
+      LoopSnapshot loop;
+      loop.loop_id = id;
+      loop.counters = view->counters();
+      loop.latest = view->latest();
+      const auto& cycles = view->cycles();
+      const std::size_t first = cycles.size() > recent_cycles ? cycles.size() - recent_cycles : 0;
+      loop.recent_cycles.assign(cycles.begin() + static_cast<std::ptrdiff_t>(first), cycles.end());
+      loop.cycles = cycles.size();
+      loop.pending = view->pending();
+      snapshot.loops.push_back(std::move(loop));
+    }
+  }
+  if (log_ != nullptr) {
+    snapshot.logged = log_->appended();
+    snapshot.written = log_->written();
+  }
+  return snapshot;
+}
+
+std::vector<CycleResult> Monitor::Cycles(const std::string& loop_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = views_.find(loop_id);
+  return it == views_.end() ? std::vector<CycleResult>{} : it->second->cycles();
+}
+
+}  // namespace neurodmc::monitor

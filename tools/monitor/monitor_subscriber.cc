@@ -1,0 +1,40 @@
+#include "tools/monitor/monitor_subscriber.h"
+
+namespace neurodmc::monitor {
+
+template <class T>
+dds::ReaderOptions<T> MonitorSubscriber::OptionsFor(Monitor& monitor, bool long_deadline) {
+  dds::ReaderOptions<T> options;
+  options.on_sample = [&monitor](const T& sample, const eprosima::fastdds::dds::SampleInfo&) {
+    monitor.Receive(sample);
+  };
+  // A finite deadline on the set point reader would refuse its writers, which offer none.
+  if (long_deadline) options.deadline = kDeadline;
+  return options;
+}
+
+MonitorSubscriber::MonitorSubscriber(const dds::Participant& participant, Monitor& monitor) {
+  // The set point first: a late joiner gets the current one (TRANSIENT_LOCAL) before the
+  // samples it applies to.
+  set_point_.emplace(participant, OptionsFor<neurodmc::SetPoint>(monitor, false));
+  status_.emplace(participant, OptionsFor<neurodmc::ControllerStatus>(monitor, true));
+  control_action_.emplace(participant, OptionsFor<neurodmc::ControlAction>(monitor, true));
+  disturbance_.emplace(participant, OptionsFor<neurodmc::Disturbance>(monitor, true));
+  measurement_.emplace(participant, OptionsFor<neurodmc::Measurement>(monitor, true));
+}
+
+bool MonitorSubscriber::WaitForWriters(std::chrono::nanoseconds timeout, bool measurement,
+                                       bool disturbance, bool set_point, bool control_action,
+                                       bool status) const {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto left = [&] {
+    return std::max(std::chrono::nanoseconds(0), deadline - std::chrono::steady_clock::now());
+  };
+  return (!measurement || measurement_->WaitForMatch(left())) &&
+         (!disturbance || disturbance_->WaitForMatch(left())) &&
+         (!set_point || set_point_->WaitForMatch(left())) &&
+         (!control_action || control_action_->WaitForMatch(left())) &&
+         (!status || status_->WaitForMatch(left()));
+}
+
+}  // namespace neurodmc::monitor

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <chrono>
+#include <optional>
+
+#include "idl/participant.h"
+#include "idl/typed_reader.h"
+#include "idl/types.h"
+#include "tools/monitor/monitor.h"
+
+namespace neurodmc::monitor {
+
+/// The DDS side of the monitor: a reader per topic of a loop (Measurement, Disturbance,
+/// SetPoint, ControlAction, ControllerStatus), each handing its samples to the Monitor from
+/// its listener.
+///
+/// The readers of the deadline-bound topics (all but SetPoint, whose profile has none) ask
+/// for a deadline of a day instead of the profile's 2 s: a reader matches only writers that
+/// offer no longer a deadline than it asks, and the monitor should hear every loop, however
+/// slow its writers are configured to be.
+class MonitorSubscriber {
+ public:
+  static constexpr std::chrono::hours kDeadline{24};
+
+  /// @p monitor must outlive this object. Destroying it stops every callback.
+  /// @throws std::runtime_error when Fast DDS refuses a reader.
+  MonitorSubscriber(const dds::Participant& participant, Monitor& monitor);
+
+  /// Waits until each of the given readers has a writer, at most @p timeout (for tests).
+  [[nodiscard]] bool WaitForWriters(std::chrono::nanoseconds timeout, bool measurement,
+                                    bool disturbance, bool set_point, bool control_action,
+                                    bool status) const;
+
+ private:
+  template <class T>
+  static dds::ReaderOptions<T> OptionsFor(Monitor& monitor, bool long_deadline);
+
+  std::optional<dds::TypedReader<neurodmc::Measurement>> measurement_;
+  std::optional<dds::TypedReader<neurodmc::Disturbance>> disturbance_;
+  std::optional<dds::TypedReader<neurodmc::SetPoint>> set_point_;
+  std::optional<dds::TypedReader<neurodmc::ControlAction>> control_action_;
+  std::optional<dds::TypedReader<neurodmc::ControllerStatus>> status_;
+};
+
+}  // namespace neurodmc::monitor

@@ -1,0 +1,310 @@
+#include "tools/monitor/sample_log.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include <spdlog/spdlog.h>
+
+#include "tools/monitor/sqlite_db.h"
+#include "tools/monitor/vector_text.h"
+
+namespace neurodmc::monitor {
+
+namespace {
+
+constexpr char kSchema[] = R"sql(
+CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE measurement(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
+  loop_id TEXT NOT NULL, seq INTEGER NOT NULL, t REAL, y TEXT NOT NULL);
+CREATE TABLE disturbance(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
+  loop_id TEXT NOT NULL, seq INTEGER NOT NULL, t REAL, d TEXT NOT NULL);
+CREATE TABLE set_point(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
+  loop_id TEXT NOT NULL, t REAL, r TEXT NOT NULL);
+CREATE TABLE control_action(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
+  loop_id TEXT NOT NULL, seq INTEGER NOT NULL, t REAL,
+  u TEXT NOT NULL, u_dmc TEXT NOT NULL, u_network TEXT NOT NULL);
+CREATE TABLE controller_status(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
+  loop_id TEXT NOT NULL, seq INTEGER NOT NULL, t REAL,
+  delta_u_model TEXT NOT NULL, delta_u_disturbance TEXT NOT NULL,
+  disturbance_estimate TEXT NOT NULL, setpoint TEXT NOT NULL,
+  accepted INTEGER NOT NULL, learning INTEGER NOT NULL, auto_mode INTEGER NOT NULL,
+  training_error REAL, compute_time_us REAL,
+  samples INTEGER NOT NULL, rejected INTEGER NOT NULL, late INTEGER NOT NULL);
+CREATE TABLE cycle_ise(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
+  loop_id TEXT NOT NULL, cycle INTEGER NOT NULL, first_seq INTEGER NOT NULL,
+  samples INTEGER NOT NULL, ise TEXT NOT NULL, ise_total REAL, dud_rms TEXT NOT NULL);
+CREATE INDEX measurement_loop_seq ON measurement(loop_id, seq);
+CREATE INDEX disturbance_loop_seq ON disturbance(loop_id, seq);
+CREATE INDEX set_point_loop ON set_point(loop_id);
+CREATE INDEX control_action_loop_seq ON control_action(loop_id, seq);
+CREATE INDEX controller_status_loop_seq ON controller_status(loop_id, seq);
+CREATE INDEX cycle_ise_loop_cycle ON cycle_ise(loop_id, cycle);
+)sql";
+
+// uint64 → SQLite's int64, bit for bit (values ≥ 2^63 read back negative in SQL).
+std::int64_t AsInt64(std::uint64_t value) { return static_cast<std::int64_t>(value); }
+
+std::vector<double> ToStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+double WallClockSeconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+struct SampleLog::Statements {
+  explicit Statements(SqliteDb& db)
+      : begin(db, "BEGIN"),
+        commit(db, "COMMIT"),
+        meta(db, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)"),
+        measurement(db, "INSERT INTO measurement VALUES (?, ?, ?, ?, ?, ?)"),
+        disturbance(db, "INSERT INTO disturbance VALUES (?, ?, ?, ?, ?, ?)"),
+        set_point(db, "INSERT INTO set_point VALUES (?, ?, ?, ?, ?)"),
+        control_action(db, "INSERT INTO control_action VALUES (?, ?, ?, ?, ?, ?, ?, ?)"),
+        controller_status(db,
+                          "INSERT INTO controller_status VALUES "
+                          "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+        cycle_ise(db, "INSERT INTO cycle_ise VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)") {}
+  SqliteStatement begin, commit, meta, measurement, disturbance, set_point, control_action,
+      controller_status, cycle_ise;
+};
+
+SampleLog::SampleLog(const std::string& path, const LogMeta& meta) : path_(path) {
+  const std::filesystem::path file(path);
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  // Two monitors writing one file would corrupt each other's record: the lock says who owns
+  // it. flock is released by the kernel when the process dies, even by kill -9.
+  const std::string lock_path = path + ".lock";
+  lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) {
+    throw std::runtime_error(lock_path + ": cannot create the lock file: " + std::strerror(errno));
+  }
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(lock_fd_);
+    throw std::runtime_error(path + " is being recorded by another monitor (lock " + lock_path +
+                             "); give this one another --db");
+  }
+  try {
+    // A fresh log per run: an old one of the same name would mix two runs.
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+      std::filesystem::remove(path + suffix);
+    db_ = std::make_unique<SqliteDb>(path, SqliteDb::Mode::kCreate);
+    if (db_->QueryText("PRAGMA journal_mode=WAL") != "wal") {
+      throw std::runtime_error(path + ": SQLite refused WAL mode");
+    }
+    db_->Exec("PRAGMA synchronous=NORMAL");
+    db_->Exec("BEGIN");
+    db_->Exec(kSchema);
+    statements_ = std::make_unique<Statements>(*db_);
+    for (const auto& [key, value] : meta.ToRows()) {
+      statements_->meta.Bind(1, key);
+      statements_->meta.Bind(2, value);
+      statements_->meta.Step();
+      statements_->meta.Reset();
+    }
+    db_->Exec("COMMIT");
+  } catch (...) {
+    statements_.reset();
+    db_.reset();
+    ::close(lock_fd_);
+    throw;
+  }
+  writer_ = std::thread([this] { WriterLoop(); });
+}
+
+SampleLog::~SampleLog() { Close(); }
+
+std::uint64_t SampleLog::Append(LogItem item) {
+  const double now = WallClockSeconds();
+  std::uint64_t rx = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stopping_) return 0;
+    rx = ++appended_;
+    queue_.push_back(LogRecord{rx, now, std::move(item)});
+  }
+  queued_.notify_one();
+  return rx;
+}
+
+bool SampleLog::Flush(std::chrono::nanoseconds timeout) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const std::uint64_t target = appended_;
+  const bool done = written_.wait_for(lock, timeout, [&] { return written_count_ >= target; });
+  return done && error_.empty();
+}
+
+void SampleLog::Close() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (closed_) return;
+    closed_ = true;
+    // The last row of a run that ended cleanly; a log without it was cut short.
+    queue_.push_back(LogRecord{0, WallClockSeconds(), MetaRecord{"finished_at", NowIso8601()}});
+    stopping_ = true;
+  }
+  queued_.notify_one();
+  if (writer_.joinable()) writer_.join();
+  statements_.reset();
+  db_.reset();  // the last connection: SQLite checkpoints the WAL into the main file
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+  lock_fd_ = -1;
+}
+
+std::uint64_t SampleLog::appended() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return appended_;
+}
+
+std::uint64_t SampleLog::written() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return written_count_;
+}
+
+std::string SampleLog::error() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return error_;
+}
+
+void SampleLog::WriterLoop() {
+  std::vector<LogRecord> batch;
+  while (true) {
+    bool stop = false;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      queued_.wait(lock, [&] { return !queue_.empty() || stopping_; });
+      batch.swap(queue_);
+      stop = stopping_;
+    }
+    if (!batch.empty()) {
+      try {
+        WriteBatch(batch);
+      } catch (const std::exception& e) {
+        try {
+          db_->Exec("ROLLBACK");
+        } catch (const std::exception&) {
+        }
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (error_.empty()) {
+          error_ = e.what();
+          spdlog::error("sample log: {} (later samples may be lost)", error_);
+        }
+      }
+      std::uint64_t samples = 0;
+      for (const LogRecord& record : batch) samples += record.rx > 0 ? 1 : 0;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        written_count_ += samples;
+      }
+      written_.notify_all();
+      batch.clear();
+    }
+    if (stop) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (queue_.empty()) break;
+    }
+  }
+}
+
+void SampleLog::WriteBatch(const std::vector<LogRecord>& batch) {
+  Statements& s = *statements_;
+  s.begin.Step();
+  s.begin.Reset();
+  for (const LogRecord& record : batch) {
+    const auto rx = AsInt64(record.rx);
+    auto run = [](SqliteStatement& statement) {
+      statement.Step();
+      statement.Reset();
+    };
+    std::visit(
+        [&](const auto& item) {
+          using T = std::decay_t<decltype(item)>;
+          if constexpr (std::is_same_v<T, neurodmc::Measurement>) {
+            SqliteStatement& q = s.measurement;
+            q.Bind(1, rx);
+            q.Bind(2, record.received_at);
+            q.Bind(3, item.loop_id().to_string());
+            q.Bind(4, AsInt64(item.sequence_number()));
+            q.Bind(5, item.sample_time());
+            q.Bind(6, EncodeVector(item.values()));
+            run(q);
+          } else if constexpr (std::is_same_v<T, neurodmc::Disturbance>) {
+            SqliteStatement& q = s.disturbance;
+            q.Bind(1, rx);
+            q.Bind(2, record.received_at);
+            q.Bind(3, item.loop_id().to_string());
+            q.Bind(4, AsInt64(item.sequence_number()));
+            q.Bind(5, item.sample_time());
+            q.Bind(6, EncodeVector(item.values()));
+            run(q);
+          } else if constexpr (std::is_same_v<T, neurodmc::SetPoint>) {
+            SqliteStatement& q = s.set_point;
+            q.Bind(1, rx);
+            q.Bind(2, record.received_at);
+            q.Bind(3, item.loop_id().to_string());
+            q.Bind(4, item.sample_time());
+            q.Bind(5, EncodeVector(item.values()));
+            run(q);
+          } else if constexpr (std::is_same_v<T, neurodmc::ControlAction>) {
+            SqliteStatement& q = s.control_action;
+            q.Bind(1, rx);
+            q.Bind(2, record.received_at);
+            q.Bind(3, item.loop_id().to_string());
+            q.Bind(4, AsInt64(item.sequence_number()));
+            q.Bind(5, item.sample_time());
+            q.Bind(6, EncodeVector(item.u()));
+            q.Bind(7, EncodeVector(item.u_dmc()));
+            q.Bind(8, EncodeVector(item.u_network()));
+            run(q);
+          } else if constexpr (std::is_same_v<T, neurodmc::ControllerStatus>) {
+            SqliteStatement& q = s.controller_status;
+            q.Bind(1, rx);
+            q.Bind(2, record.received_at);
+            q.Bind(3, item.loop_id().to_string());
+            q.Bind(4, AsInt64(item.sequence_number()));
+            q.Bind(5, item.sample_time());
+            q.Bind(6, EncodeVector(item.delta_u_model()));
+            q.Bind(7, EncodeVector(item.delta_u_disturbance()));
+            q.Bind(8, EncodeVector(item.disturbance_estimate()));
+            q.Bind(9, EncodeVector(item.setpoint()));
+            q.Bind(10, std::int64_t{item.accepted()});
+            q.Bind(11, std::int64_t{item.learning()});
+            q.Bind(12, std::int64_t{item.auto_mode()});
+            q.Bind(13, item.training_error());
+            q.Bind(14, item.compute_time_us());
+            q.Bind(15, AsInt64(item.samples()));
+            q.Bind(16, AsInt64(item.rejected()));
+            q.Bind(17, AsInt64(item.late()));
+            run(q);
+          } else if constexpr (std::is_same_v<T, CycleRecord>) {
+            SqliteStatement& q = s.cycle_ise;
+            q.Bind(1, rx);
+            q.Bind(2, record.received_at);
+            q.Bind(3, item.loop_id);
+            q.Bind(4, AsInt64(item.cycle));
+            q.Bind(5, AsInt64(item.first_sequence));
+            q.Bind(6, std::int64_t{item.samples});
+            q.Bind(7, EncodeVector(ToStd(item.ise)));
+            q.Bind(8, item.ise.sum());
+            q.Bind(9, EncodeVector(ToStd(item.dud_rms)));
+            run(q);
+          } else {
+            static_assert(std::is_same_v<T, MetaRecord>);
+            s.meta.Bind(1, item.key);
+            s.meta.Bind(2, item.value);
+            run(s.meta);
+          }
+        },
+        record.item);
+  }
+  s.commit.Step();
+  s.commit.Reset();
+}
+
+}  // namespace neurodmc::monitor
