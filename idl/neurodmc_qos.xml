@@ -24,6 +24,10 @@
   liveliness lease. RELIABLE readers need RELIABLE writers; TRANSIENT_LOCAL readers need
   TRANSIENT_LOCAL writers.
 
+  History: the control path and the status keep 1024 samples per loop, so a reader that
+  falls behind for a moment (a monitor writing SQLite on a loaded machine) is caught up by
+  the reliable protocol instead of losing the samples that a short KEEP_LAST overwrote.
+
   Resource limits: up to 64 loops (instances) per endpoint; Fast DDS requires
   max_samples >= max_instances * max_samples_per_instance and depth <= max_samples_per_instance.
 -->
@@ -41,6 +45,14 @@
     <participant profile_name="neurodmc_participant">
       <rtps>
         <name>neurodmc</name>
+        <builtin>
+          <!-- A participant that dies without saying so (kill -9) is dropped after 4 s
+               instead of Fast DDS's default 20 s, so a restarted peer takes its place. -->
+          <discovery_config>
+            <leaseDuration><sec>4</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
       </rtps>
     </participant>
 
@@ -49,6 +61,14 @@
     <participant profile_name="neurodmc_participant_udp">
       <rtps>
         <name>neurodmc</name>
+        <builtin>
+          <!-- A participant that dies without saying so (kill -9) is dropped after 4 s
+               instead of Fast DDS's default 20 s, so a restarted peer takes its place. -->
+          <discovery_config>
+            <leaseDuration><sec>4</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
         <userTransports>
           <transport_id>neurodmc_udpv4</transport_id>
         </userTransports>
@@ -61,12 +81,12 @@
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>16</depth>
+          <depth>1024</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>1024</max_samples>
+          <max_samples>65536</max_samples>
           <max_instances>64</max_instances>
-          <max_samples_per_instance>16</max_samples_per_instance>
+          <max_samples_per_instance>1024</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -104,12 +124,12 @@
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>16</depth>
+          <depth>1024</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>1024</max_samples>
+          <max_samples>65536</max_samples>
           <max_instances>64</max_instances>
-          <max_samples_per_instance>16</max_samples_per_instance>
+          <max_samples_per_instance>1024</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -141,12 +161,12 @@
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>32</depth>
+          <depth>1024</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>2048</max_samples>
+          <max_samples>65536</max_samples>
           <max_instances>64</max_instances>
-          <max_samples_per_instance>32</max_samples_per_instance>
+          <max_samples_per_instance>1024</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -184,12 +204,12 @@
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>32</depth>
+          <depth>1024</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>2048</max_samples>
+          <max_samples>65536</max_samples>
           <max_instances>64</max_instances>
-          <max_samples_per_instance>32</max_samples_per_instance>
+          <max_samples_per_instance>1024</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>

@@ -49,6 +49,7 @@ struct Options {
   std::uint64_t samples = 0;
   double idle_exit = 0.0;
   std::string qos;
+  bool udp = false;
 };
 
 class ControllerProcess {
@@ -57,8 +58,11 @@ class ControllerProcess {
       : options_(options),
         scenario_(scenario),
         node_(std::move(node)),
-        participant_(options.common.domain, {options.qos, neurodmc::dds::kParticipantProfile,
-                                             "neurodmc-controller"}),
+        participant_(options.common.domain,
+                     {options.qos,
+                      options.udp ? neurodmc::dds::kParticipantUdpProfile
+                                  : neurodmc::dds::kParticipantProfile,
+                      "neurodmc-controller"}),
         control_writer_(participant_),
         status_writer_(participant_) {
     using neurodmc::dds::ReaderOptions;
@@ -119,6 +123,11 @@ class ControllerProcess {
         break;
       }
     }
+    {  // A callback waiting for room in the checkpoint queue must not hold up the readers.
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    checkpoint_room_.notify_all();
     // Stop the readers first, so that no callback runs while we checkpoint and exit.
     measurement_reader_.reset();
     disturbance_reader_.reset();
@@ -164,37 +173,41 @@ class ControllerProcess {
       if (out->stepped) {
         ++since_checkpoint_;
         checkpoint = options_.checkpoint_every > 0 && since_checkpoint_ >= options_.checkpoint_every;
-        if (checkpoint) checkpoint = TakeSnapshot();
       }
     }
     if (publish_control && !control_writer_.Write(control)) spdlog::error("control write failed");
     if (!status_writer_.Write(status)) spdlog::error("status write failed");
     last_sample_.store(Clock::now());
     handled_.fetch_add(1);
-    if (checkpoint) checkpoint_due_.notify_one();  // the main thread writes the file
+    if (checkpoint) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (TakeSnapshot(lock)) {
+        lock.unlock();
+        checkpoint_due_.notify_one();  // the main thread writes the file
+      }
+    }
   }
 
-  // Called with mutex_ held, on the control path: copies the weights after this step into
-  // the queue of snapshots (no allocation, no I/O). Returns whether there is a file to write.
-  bool TakeSnapshot() {
+  // On the control path, with @p lock held: queues a copy of the weights for the main thread
+  // to write (no allocation, no I/O). Should the file writes be that far behind that the
+  // queue is full, it waits for room, as the synchronous write it replaces did: no
+  // checkpoint is ever skipped. Returns whether one was queued.
+  bool TakeSnapshot(std::unique_lock<std::mutex>& lock) {
     since_checkpoint_ = 0;
     if (snapshots_.empty()) return false;
-    std::size_t slot = (first_snapshot_ + queued_snapshots_) % snapshots_.size();
-    if (queued_snapshots_ < snapshots_.size()) {
-      ++queued_snapshots_;
-    } else {  // the file writes are that far behind: this one replaces the newest queued
-      slot = (slot + snapshots_.size() - 1) % snapshots_.size();
-      ++coalesced_snapshots_;
-    }
+    checkpoint_room_.wait(lock, [&] { return queued_snapshots_ < snapshots_.size() || stopping_; });
+    if (queued_snapshots_ == snapshots_.size()) return false;  // stopping: the exit one follows
+    const std::size_t slot = (first_snapshot_ + queued_snapshots_) % snapshots_.size();
     snapshots_[slot] = node_.controller().learner().network();
     snapshot_samples_[slot] = node_.counters().samples;
+    ++queued_snapshots_;
     return true;
   }
 
   // On the main thread: waits up to @p timeout for a snapshot, and writes the oldest one
   // (without the mutex, so the control path goes on meanwhile). Returns whether one was due.
   bool SavePendingCheckpoint(std::chrono::milliseconds timeout) {
-    std::uint64_t samples = 0, coalesced = 0;
+    std::uint64_t samples = 0;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       if (!checkpoint_due_.wait_for(lock, timeout, [&] { return queued_snapshots_ > 0; })) {
@@ -204,11 +217,8 @@ class ControllerProcess {
       samples = snapshot_samples_[first_snapshot_];
       first_snapshot_ = (first_snapshot_ + 1) % snapshots_.size();
       --queued_snapshots_;
-      coalesced = std::exchange(coalesced_snapshots_, 0);
     }
-    if (coalesced > 0) {
-      spdlog::warn("{} checkpoints skipped: the weight file cannot be written as fast", coalesced);
-    }
+    checkpoint_room_.notify_one();
     try {
       neurodmc::learner::SaveWeights(*saving_, options_.checkpoint);
       spdlog::info("weights saved to {} at sample {} (periodic)", options_.checkpoint, samples);
@@ -266,15 +276,16 @@ class ControllerProcess {
   std::optional<std::uint64_t> last_command_;
   int since_checkpoint_ = 0;
   // Periodic checkpoints (see TakeSnapshot): a ring of snapshots not yet written, guarded by
-  // mutex_ with its indices; saving_ belongs to the main thread.
-  static constexpr std::size_t kQueuedCheckpoints = 4;
+  // mutex_ with its indices and stopping_; saving_ belongs to the main thread.
+  static constexpr std::size_t kQueuedCheckpoints = 2;
   std::vector<neurodmc::learner::Mlp> snapshots_;
   std::vector<std::uint64_t> snapshot_samples_;
   std::size_t first_snapshot_ = 0;
   std::size_t queued_snapshots_ = 0;
-  std::uint64_t coalesced_snapshots_ = 0;
+  bool stopping_ = false;
   std::optional<neurodmc::learner::Mlp> saving_;
-  std::condition_variable checkpoint_due_;
+  std::condition_variable checkpoint_due_;   // a snapshot was queued
+  std::condition_variable checkpoint_room_;  // a snapshot was taken off the queue
   std::atomic<std::uint64_t> handled_{0};
   std::atomic<Clock::time_point> last_sample_{Clock::now()};
   std::atomic<bool> fatal_{false};
@@ -311,6 +322,8 @@ int main(int argc, char** argv) {
   app.add_option("--idle-exit", options.idle_exit,
                  "stop when no measurement has come for this many seconds (0: never)");
   app.add_option("--qos", options.qos, "QoS profile XML (default: the one shipped)");
+  app.add_flag("--udp", options.udp,
+               "UDPv4 only (no shared-memory segments left behind if the process is killed)");
   CLI11_PARSE(app, argc, argv);
   if (options.checkpoint.empty()) options.checkpoint = options.weights;
 

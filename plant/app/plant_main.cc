@@ -47,6 +47,7 @@ struct Options {
   double discovery_timeout = 15.0;
   int wait_readers = 1;
   std::string qos;
+  bool udp = false;
 };
 
 // The latest control received, and a wait for the one answering a given sample.
@@ -112,7 +113,10 @@ int Run(const Options& options) {
                           options.time_scale;
 
   neurodmc::dds::Participant participant(
-      options.common.domain, {options.qos, neurodmc::dds::kParticipantProfile, "neurodmc-plant"});
+      options.common.domain,
+      {options.qos,
+       options.udp ? neurodmc::dds::kParticipantUdpProfile : neurodmc::dds::kParticipantProfile,
+       "neurodmc-plant"});
   neurodmc::dds::TypedWriter<neurodmc::Measurement> measurement_writer(participant);
   neurodmc::dds::TypedWriter<neurodmc::Disturbance> disturbance_writer(participant);
   neurodmc::dds::TypedWriter<neurodmc::SetPoint> setpoint_writer(participant);
@@ -131,7 +135,8 @@ int Run(const Options& options) {
   const auto discovery = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(options.discovery_timeout));
   if (!measurement_writer.WaitForMatch(discovery, options.wait_readers) ||
-      !disturbance_writer.WaitForMatch(discovery, 1) || !control_reader.WaitForMatch(discovery, 1)) {
+      !disturbance_writer.WaitForMatch(discovery, options.wait_readers) ||
+      !control_reader.WaitForMatch(discovery, 1)) {
     spdlog::error("no controller found within {} s on domain {}", options.discovery_timeout,
                   options.common.domain);
     return kExitTimeout;
@@ -264,6 +269,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--qos", options.qos, "QoS profile XML (default: the one shipped)");
+  app.add_flag("--udp", options.udp,
+               "UDPv4 only (no shared-memory segments left behind if the process is killed)");
   CLI11_PARSE(app, argc, argv);
   return neurodmc::process::RunProcess("neurodmc-plant", [&] {
     neurodmc::process::SetUpLogging("plant", options.common.log_level);

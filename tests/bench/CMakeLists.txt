@@ -1,9 +1,10 @@
 # A functional smoke test of neurodmc-bench-loop: it runs and prints sensible JSON. The
-# timings themselves are a benchmark, never a pass/fail test.
+# timings themselves are a benchmark, never a pass/fail test. It starts real processes.
 if(TARGET neurodmc-bench-loop)
   neurodmc_add_test(neurodmc_bench_loop_test
     SOURCES loop_bench_test.cc
-    LIBS nlohmann_json::nlohmann_json)
+    LIBS nlohmann_json::nlohmann_json
+    LABEL integration)
   add_dependencies(neurodmc_bench_loop_test neurodmc-bench-loop neurodmc-bench-echo
                    neurodmc-controller)
 endif()

@@ -178,9 +178,9 @@ TEST_P(ShippedProfiles, HaveTheDocumentedSettings) {
 INSTANTIATE_TEST_SUITE_P(
     AllEndpoints, ShippedProfiles,
     ::testing::Values(EndpointProfile{kControlPathWriterProfile, kControlPathReaderProfile,
-                                      fdds::VOLATILE_DURABILITY_QOS, 16, Duration_t(2, 0)},
+                                      fdds::VOLATILE_DURABILITY_QOS, 1024, Duration_t(2, 0)},
                       EndpointProfile{kStatusWriterProfile, kStatusReaderProfile,
-                                      fdds::VOLATILE_DURABILITY_QOS, 32, Duration_t(2, 0)},
+                                      fdds::VOLATILE_DURABILITY_QOS, 1024, Duration_t(2, 0)},
                       EndpointProfile{kSetPointWriterProfile, kSetPointReaderProfile,
                                       fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1,
                                       eprosima::fastrtps::c_TimeInfinite},
@@ -206,7 +206,7 @@ TEST(ShippedProfilesApplied, CreatedEndpointsCarryTheProfile) {
 
   TypedWriter<Measurement> measurement_writer(participant);
   EXPECT_EQ(measurement_writer.native()->get_qos().deadline().period, Duration_t(2, 0));
-  EXPECT_EQ(measurement_writer.native()->get_qos().history().depth, 16);
+  EXPECT_EQ(measurement_writer.native()->get_qos().history().depth, 1024);
 }
 
 }  // namespace

@@ -28,16 +28,23 @@ TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
     return all;
   };
   const int cycles = 8, cycle_samples = 300;
+  // UDP only: a process killed with -9 leaves no shared-memory port behind.
+  const std::string ready = folder + "/monitor.ready";
   process::ChildProcess monitor(
       argv("neurodmc-monitor", {"--db", folder + "/log.sqlite", "--out", folder + "/plots",
                                 "--samples", std::to_string(cycles * cycle_samples),
-                                "--cycle-samples", std::to_string(cycle_samples)}),
+                                "--cycle-samples", std::to_string(cycle_samples), "--udp",
+                                "--ready-file", ready}),
       folder + "/monitor.log");
   std::optional<process::ChildProcess> controller;
-  controller.emplace(argv("neurodmc-controller", {"--checkpoint", weights, "--checkpoint-every", "150"}),
+  controller.emplace(argv("neurodmc-controller", {"--checkpoint", weights, "--checkpoint-every",
+                                                  "150", "--udp"}),
                      folder + "/controller_1.log");
+  ASSERT_TRUE(WaitUntil([&] { return std::filesystem::exists(ready); }, 30s))
+      << ReadFile(folder + "/monitor.log");
   process::ChildProcess plant(argv("neurodmc-plant", {"--lockstep", "--cycles", std::to_string(cycles),
-                                                      "--wait-readers", "2", "--timeout", "60"}),
+                                                      "--wait-readers", "2", "--timeout", "60",
+                                                      "--udp"}),
                               folder + "/plant.log");
 
   // Kill it once it has checkpointed in the middle of cycle 4.
@@ -45,7 +52,8 @@ TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
                         60s))
       << ReadFile(folder + "/controller_1.log") << ReadFile(folder + "/plant.log");
   EXPECT_EQ(controller->Kill(), 128 + 9);
-  controller.emplace(argv("neurodmc-controller", {"--weights", weights, "--checkpoint", weights}),
+  controller.emplace(argv("neurodmc-controller", {"--weights", weights, "--checkpoint", weights,
+                                                  "--udp"}),
                      folder + "/controller_2.log");
 
   const auto plant_code = plant.Wait(120s);

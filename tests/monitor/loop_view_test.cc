@@ -243,6 +243,13 @@ TEST(LoopViewTest, LatestValuesFollowEachTopic) {
   EXPECT_TRUE(v.learning);
 }
 
+TEST(LoopViewTest, RepeatsAndStragglersAreNotNewSamples) {
+  LoopView view(SmallShape(4));
+  for (std::uint64_t k : {0, 1, 1, 2, 0, 3}) view.Add(MakeMeasurement(kLoop, k));
+  EXPECT_EQ(view.counters().measurements, 6u);
+  EXPECT_EQ(view.counters().samples, 4u);
+}
+
 TEST(LoopViewTest, RefusesABadShape) {
   LoopShape shape = SmallShape(4);
   shape.cycle_samples = 0;

@@ -127,6 +127,23 @@ TEST(MonitorCliTest, ExitCodesSayWhatWentWrong) {
   EXPECT_NE(RunMonitor({"--export", folder + "/missing.sqlite"}, folder + "/no_db.log"), 0);
 }
 
+TEST(MonitorCliTest, SigtermStopsItCleanlyAndItStillExports) {
+  const std::string folder = TestFolder("cli_sigterm");
+  const std::string db = folder + "/log.sqlite";
+  ChildProcess monitor({kBinary, "--config", kScenario, "--domain", std::to_string(TestDomain()),
+                        "--db", db, "--view", "plain", "--no-plots", "--udp"},
+                       folder + "/monitor.log");
+  // The database exists once the signal handler is in place.
+  ASSERT_TRUE(WaitUntil([&] { return Rows(db, "measurement") == 0; }, 20000ms))
+      << ReadFile(folder + "/monitor.log");
+  EXPECT_EQ(monitor.Stop(), 0) << ReadFile(folder + "/monitor.log");
+  const nlohmann::json summary = ReadJson(folder + "/log/summary.json");
+  EXPECT_EQ(summary["samples"], 0) << ReadFile(folder + "/monitor.log");
+  EXPECT_EQ(summary["finished"], true);
+  EXPECT_EQ(summary["cycle_samples"], 300);  // Wood-Berry's 900-min cycle of 3-min samples
+  EXPECT_EQ(summary["loop_id"], "loop1");
+}
+
 TEST(MonitorCliTest, StopsAtSamplesFlushesExportsAndExitsZero) {
   const std::string folder = TestFolder("cli_run");
   const std::string loop = "cli-" + std::to_string(getpid());

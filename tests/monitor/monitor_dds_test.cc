@@ -82,7 +82,7 @@ TEST(MonitorDdsTest, RecordsEverySampleOfItsLoopAndSumsTheIsePerCycle) {
       },
       20000ms))
       << Rows(path, "measurement") << " measurements, " << Rows(path, "cycle_ise") << " cycles";
-  EXPECT_EQ(monitor.measurements(), static_cast<std::uint64_t>(samples));
+  EXPECT_EQ(monitor.samples(), static_cast<std::uint64_t>(samples));
 
   // The ISE per cycle is CycleAccumulator's over the same samples, bit for bit.
   const auto cycles = monitor.Cycles(loop);

@@ -38,7 +38,7 @@ TEST(MonitorTest, TakesOnlyItsLoopAndLogsEverySampleAndEveryCycle) {
       Feed(monitor, "other", k);
     }
     monitor.Finish();
-    EXPECT_EQ(monitor.measurements(), 10u);
+    EXPECT_EQ(monitor.samples(), 10u);
     EXPECT_EQ(monitor.LastMeasurements(), (std::map<std::string, std::uint64_t>{{"mine", 9}}));
     EXPECT_TRUE(monitor.JoinedThrough(monitor.LastMeasurements()));
     ASSERT_EQ(monitor.Cycles("mine").size(), 2u);
@@ -83,7 +83,7 @@ TEST(MonitorTest, AllLoopsKeepsEachLoopApartUnderConcurrentCallers) {
     });
   }
   for (auto& t : threads) t.join();
-  EXPECT_EQ(monitor.measurements(), 120u);
+  EXPECT_EQ(monitor.samples(), 120u);
   EXPECT_TRUE(monitor.JoinedThrough(monitor.LastMeasurements()));
   for (const std::string loop : {"a", "b", "c"}) {
     const auto cycles = monitor.Cycles(loop);

@@ -15,9 +15,20 @@
 // the same sizes from inside its listener and computes nothing: the ratio of the medians is
 // what the controller process costs on top of Fast DDS.
 //
+// What is fair: the bare ping-pong is the control path alone (Measurement + Disturbance
+// out, ControlAction back, the same sizes, topics, QoS profiles and participant profile).
+// The controller's ControllerStatus write is part of what the controller process costs, so
+// by default the echo does not publish one and the ratio charges the controller for it.
+// --echo-status makes the echo publish one too (the like-for-like comparison), and
+// --status-reader subscribes to the statuses as a monitor would (and checks that every
+// sample got one).
+//
 // Both peers run at once, each on a domain of its own, and are driven alternately in
 // blocks of samples (after a warm-up of each), so drifts in the load of a noisy machine
-// fall on both series alike. The loop is a real lockstep closed loop: the scenario's
+// fall on both series alike. By default this process is pinned to one CPU and both peers
+// to another (--no-pin: the scheduler decides): unpinned, each peer process keeps the
+// placement it happened to get for the whole run, and on 2 cores that alone moved the
+// ratio by ±15 % from run to run. The loop is a real lockstep closed loop: the scenario's
 // plant (Wood-Berry: 2 CVs, 2 MVs, 1 disturbance) is advanced with each control received,
 // under the scenario's training disturbance pattern.
 //
@@ -524,8 +535,9 @@ int Run(const Options& options) {
 
   const double sample_time = plant->sample_time();
   Eigen::VectorXd last_setpoint = schedule.Cycle(0).setpoint.row(0).transpose();
+  Eigen::VectorXd last_disturbance = schedule.Cycle(0).disturbance.row(0).transpose();
   {
-    const Eigen::VectorXd d0 = schedule.Cycle(0).disturbance.row(0).transpose();
+    const Eigen::VectorXd& d0 = last_disturbance;
     if (!loop_end->StartHandshake(0, d0, &last_setpoint) || !echo_end->StartHandshake(0, d0, nullptr)) {
       spdlog::error("the first writes failed");
       return kExitFailure;
@@ -553,6 +565,7 @@ int Run(const Options& options) {
 
   // One closed-loop sample of the real plant against the controller.
   const auto loop_sample = [&](bool record) -> bool {
+    if (neurodmc::process::ShutdownSignal::requested()) return false;
     const int cycle = static_cast<int>(loop_k / schedule.cycle_samples());
     const neurodmc::plant::SignalSchedule& now = schedule.Cycle(cycle);
     const int row = static_cast<int>(loop_k % schedule.cycle_samples());
@@ -584,6 +597,7 @@ int Run(const Options& options) {
       spdlog::error("the plant could not advance at sample {}", loop_k);
       return false;
     }
+    last_disturbance = d;
     if (*rtt > 10000.0) spdlog::debug("loop sample {}: {:.0f} us", loop_k, *rtt);
     if (record) loop_rtt.push_back(*rtt);
     ++loop_k;
@@ -591,10 +605,10 @@ int Run(const Options& options) {
   };
   // One bare ping-pong with the echo: messages of the same sizes (the loop's latest values).
   const auto echo_sample = [&](bool record) -> bool {
-    const int row = static_cast<int>(echo_k % schedule.cycle_samples());
-    const Eigen::VectorXd d = schedule.Cycle(0).disturbance.row(row).transpose();
+    if (neurodmc::process::ShutdownSignal::requested()) return false;
     const double t = static_cast<double>(echo_k) * sample_time;
-    const std::optional<double> rtt = echo_end->Exchange(echo_k, t, plant->output(), d, timeout, &u);
+    const std::optional<double> rtt =
+        echo_end->Exchange(echo_k, t, plant->output(), last_disturbance, timeout, &u);
     if (!rtt) {
       if (!neurodmc::process::ShutdownSignal::requested()) {
         spdlog::error("no echo answered sample {} within {} s (echo: {})", echo_k, options.timeout,
@@ -608,9 +622,13 @@ int Run(const Options& options) {
     return true;
   };
 
+  const auto failed = [] {
+    if (neurodmc::process::ShutdownSignal::requested()) spdlog::warn("interrupted: stopping the peers");
+    return kExitFailure;
+  };
   spdlog::info("warm-up: {} samples each", options.warmup);
   for (long i = 0; i < options.warmup; ++i) {
-    if (!echo_sample(false) || !loop_sample(false)) return kExitFailure;
+    if (!echo_sample(false) || !loop_sample(false)) return failed();
   }
   spdlog::info("measuring {} samples each, alternating in blocks of {}", options.samples,
                options.block);
@@ -621,10 +639,10 @@ int Run(const Options& options) {
   while (static_cast<long>(loop_rtt.size()) < options.samples) {
     const long block = std::min<long>(options.block, options.samples - static_cast<long>(loop_rtt.size()));
     for (long i = 0; i < block; ++i) {
-      if (!echo_sample(true)) return kExitFailure;
+      if (!echo_sample(true)) return failed();
     }
     for (long i = 0; i < block; ++i) {
-      if (!loop_sample(true)) return kExitFailure;
+      if (!loop_sample(true)) return failed();
     }
     if (static_cast<long>(loop_rtt.size()) >= next_report) {
       spdlog::info("{}/{} samples", loop_rtt.size(), options.samples);

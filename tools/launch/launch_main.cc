@@ -91,16 +91,29 @@ int Run(const Options& options) {
                                  : "real time ×" + std::to_string(static_cast<long>(options.time_scale)))
             << ", domain " << domain << ", results in " << out.string() << std::endl;
 
+  const fs::path ready = out / "monitor.ready";
+  fs::remove(ready);
   ChildProcess monitor(with("neurodmc-monitor",
                             {"--db", (out / "log.sqlite").string(), "--out", (out / "plots").string(),
                              "--samples", std::to_string(samples), "--cycle-samples",
-                             std::to_string(cycle_samples)}));
+                             std::to_string(cycle_samples), "--ready-file", ready.string()}));
   std::vector<std::string> controller_args{"--kind", options.kind, "--checkpoint", weights};
   if (!options.weights.empty()) {
     controller_args.insert(controller_args.end(), {"--weights", options.weights});
   }
   ChildProcess controller(with("neurodmc-controller", controller_args),
                           (out / "controller.log").string());
+  // The plant starts once the monitor hears the controller: no sample is lost to discovery.
+  const auto discovery_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!fs::exists(ready)) {
+    if (controller.Finished() || monitor.Finished() ||
+        std::chrono::steady_clock::now() > discovery_deadline ||
+        neurodmc::process::ShutdownSignal::WaitFor(std::chrono::milliseconds(20))) {
+      std::cerr << "the monitor and the controller did not find each other (see " << out.string()
+                << "/controller.log)\n";
+      return neurodmc::process::kExitTimeout;
+    }
+  }
   std::vector<std::string> plant_args{"--cycles", std::to_string(cycles), "--pattern",
                                       options.pattern, "--wait-readers", "2"};
   if (options.lockstep) {
@@ -124,7 +137,9 @@ int Run(const Options& options) {
       status = 130;
       break;
     }
-    if (controller.Finished() || monitor.Finished()) {
+    // The monitor may finish first (it stops at its sample count); only a failure counts.
+    const bool monitor_failed = monitor.Finished() && monitor.Wait(std::chrono::seconds(0)) != 0;
+    if (controller.Finished() || monitor_failed) {
       std::cerr << "\na process ended early (see " << out.string() << "/*.log)\n";
       status = 1;
       break;

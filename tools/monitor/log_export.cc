@@ -189,7 +189,8 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
   Json& s = out.summary;
   s["loop_id"] = loop_id;
   s["domain"] = meta.domain;
-  s["samples"] = n.measurements;
+  s["samples"] = n.samples;
+  s["measurements"] = n.measurements;
   s["rejected"] = n.rejected;
   s["late"] = n.late;
   s["not_accepted"] = n.not_accepted;

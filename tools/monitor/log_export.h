@@ -44,7 +44,8 @@ struct ExportResult {
 ///                      empty field where a topic did not arrive
 ///   ise_per_cycle.csv  cycle, first_seq, ise:* (per CV), total
 ///   cvs.png, mvs.png, ise_per_cycle.png   (gnuplot; skipped with a warning if it fails)
-///   summary.json       {"loop_id", "domain", "samples" (measurements recorded), "rejected",
+///   summary.json       {"loop_id", "domain", "samples" (LoopCounters::samples),
+///                      "measurements" (all, repeats included), "rejected",
 ///                      "late" (the controller's counters, summed over its restarts),
 ///                      "not_accepted", "invalid_measurements", "stale", "joined", "in_ise",
 ///                      "cycle_samples", "sample_time", "time_unit", "outputs", "cycles" (the

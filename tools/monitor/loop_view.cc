@@ -56,6 +56,10 @@ LoopView::Row* LoopView::RowFor(std::uint64_t k) {
 void LoopView::Add(const neurodmc::Measurement& m) {
   ++counters_.measurements;
   const std::uint64_t k = m.sequence_number();
+  if (!max_any_measurement_ || k > *max_any_measurement_) {
+    max_any_measurement_ = k;
+    ++counters_.samples;
+  }
   if (!Valid(m.values(), shape_.num_outputs)) {
     ++counters_.invalid_measurements;
     return;

@@ -38,7 +38,10 @@ struct CycleResult {
 /// Counts of one loop.
 struct LoopCounters {
   std::uint64_t measurements = 0, disturbances = 0, set_points = 0, control_actions = 0,
-                statuses = 0;              ///< samples received per topic
+                statuses = 0;  ///< samples received per topic
+  /// Measurements with a sequence number above every earlier one: the plant's samples, not
+  /// counting repeats (a lockstep plant re-offers an unanswered sample) or stragglers.
+  std::uint64_t samples = 0;
   std::uint64_t invalid_measurements = 0;  ///< wrong length or not finite: not joined
   std::uint64_t stale = 0;                 ///< for a sample already joined (ignored)
   std::uint64_t joined = 0;                ///< samples handed on (JoinedSample)
@@ -128,6 +131,7 @@ class LoopView {
   std::optional<std::uint64_t> last_emitted_;
   // The largest sequence number seen per topic (see the class comment for which items count).
   std::optional<std::uint64_t> max_measurement_, max_status_, max_control_, max_disturbance_;
+  std::optional<std::uint64_t> max_any_measurement_;  // valid or not, for counters_.samples
   Eigen::VectorXd set_point_topic_;
   experiment::CycleAccumulator accumulator_;
   std::optional<std::uint64_t> accumulating_cycle_;  // 0-based index of the cycle being summed

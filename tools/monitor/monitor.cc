@@ -28,11 +28,13 @@ void Monitor::Take(const T& sample) {
   if (!options_.all_loops && loop_id != options_.loop_id) return;
   std::lock_guard<std::mutex> lock(mutex_);
   if (log_ != nullptr) log_->Append(sample);
-  ViewFor(loop_id).Add(sample);
+  LoopView& view = ViewFor(loop_id);
+  const std::uint64_t samples_before = view.counters().samples;
+  view.Add(sample);
   if constexpr (std::is_same_v<T, neurodmc::Measurement>) {
     auto [it, inserted] = last_measurement_.try_emplace(loop_id, sample.sequence_number());
     if (!inserted) it->second = std::max(it->second, sample.sequence_number());
-    measurements_.fetch_add(1);
+    samples_.fetch_add(view.counters().samples - samples_before);
   }
 }
 

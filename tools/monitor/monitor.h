@@ -59,8 +59,9 @@ class Monitor {
   /// Samples received later are still logged and joined.
   void Finish();
 
-  /// Measurements taken so far, over all loops (lock-free, for the main loop).
-  std::uint64_t measurements() const { return measurements_.load(); }
+  /// Samples so far (LoopCounters::samples: measurements with a new, higher sequence
+  /// number), over all loops (lock-free, for the main loop).
+  std::uint64_t samples() const { return samples_.load(); }
   /// The largest measurement sequence number of each loop so far.
   std::map<std::string, std::uint64_t> LastMeasurements() const;
   /// Whether each loop of @p marks has joined every sample up to its mark.
@@ -83,7 +84,7 @@ class Monitor {
   mutable std::mutex mutex_;
   std::map<std::string, std::unique_ptr<LoopView>> views_;
   std::map<std::string, std::uint64_t> last_measurement_;
-  std::atomic<std::uint64_t> measurements_{0};
+  std::atomic<std::uint64_t> samples_{0};
 };
 
 }  // namespace neurodmc::monitor

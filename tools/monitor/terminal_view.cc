@@ -53,8 +53,9 @@ void RenderLoop(std::ostringstream& out, const LoopSnapshot& loop, const ViewCon
         << (v.learning ? "on" : "off");
   }
   out << "\n";
-  out << "  samples " << n.measurements;
+  out << "  samples " << n.samples;
   if (context.target_samples > 0) out << "/" << context.target_samples;
+  if (n.measurements != n.samples) out << " (" << n.measurements << " measurements)";
   out << "   statuses " << n.statuses << "   actions " << n.control_actions << "   rejected "
       << n.rejected << "   late " << n.late << "   not accepted " << n.not_accepted;
   if (n.invalid_measurements > 0) out << "   invalid " << n.invalid_measurements;
@@ -113,10 +114,10 @@ std::string RenderProgressLine(const MonitorSnapshot& snapshot, const ViewContex
   if (snapshot.loops.empty()) out << "waiting for samples; ";
   for (const LoopSnapshot& loop : snapshot.loops) {
     const LoopCounters& n = loop.counters;
-    out << loop.loop_id << ": " << n.measurements;
+    out << loop.loop_id << ": " << n.samples;
     if (context.target_samples > 0) {
-      out << "/" << context.target_samples << " ("
-          << (100 * n.measurements / context.target_samples) << "%)";
+      out << "/" << context.target_samples << " (" << (100 * n.samples / context.target_samples)
+          << "%)";
     }
     out << " samples, " << loop.cycles << " cycles";
     if (!loop.recent_cycles.empty()) {

@@ -28,6 +28,7 @@
 #include "tools/monitor/monitor.h"
 #include "tools/monitor/monitor_subscriber.h"
 #include "tools/monitor/sample_log.h"
+#include "tools/experiment/output.h"
 #include "tools/monitor/terminal_view.h"
 #include "tools/process/process_support.h"
 
@@ -51,6 +52,7 @@ struct Options {
   std::string view = "auto";
   std::string qos;
   bool udp = false;
+  std::string ready_file;
   bool loop_id_given = false;
 };
 
@@ -162,6 +164,7 @@ int RunLive(const Options& options) {
         options.common.domain, db, shape.cycle_samples);
 
     const Clock::time_point start = Clock::now();
+    bool ready_written = false;
     std::optional<std::map<std::string, std::uint64_t>> marks;
     Clock::time_point linger_until;
     if (live_view) std::cout << "\x1b[2J" << std::flush;
@@ -169,12 +172,19 @@ int RunLive(const Options& options) {
       context.elapsed_seconds = std::chrono::duration<double>(Clock::now() - start).count();
       if (live_view) {
         std::cout << monitor::InPlace(monitor::RenderScreen(hub.Snapshot(), context)) << std::flush;
-      } else if (plain_view && (force || pacer.Due(hub.measurements(), context.elapsed_seconds))) {
+      } else if (plain_view && (force || pacer.Due(hub.samples(), context.elapsed_seconds))) {
         std::cout << monitor::RenderProgressLine(hub.Snapshot(), context) << std::endl;
       }
     };
     // 200 ms: the view's refresh rate (5 Hz) and the delay of every stop condition.
     while (!process::ShutdownSignal::WaitFor(std::chrono::milliseconds(200))) {
+      // Tell a launcher that the controller's actions and statuses reach us, so that it
+      // starts the plant only when no sample can be lost to discovery.
+      if (!options.ready_file.empty() && !ready_written &&
+          subscriber.WaitForWriters(std::chrono::nanoseconds(0), false, false, false, true, true)) {
+        neurodmc::experiment::WriteTextFile(options.ready_file, "ready\n");
+        ready_written = true;
+      }
       if (!log.error().empty()) {
         write_failed = true;
         break;
@@ -184,7 +194,7 @@ int RunLive(const Options& options) {
         spdlog::info("{} s passed: stopping", options.duration);
         break;
       }
-      if (options.samples > 0 && !marks && hub.measurements() >= options.samples) {
+      if (options.samples > 0 && !marks && hub.samples() >= options.samples) {
         // The statuses and actions of the last samples may still be on their way.
         marks = hub.LastMeasurements();
         linger_until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -192,14 +202,14 @@ int RunLive(const Options& options) {
       }
       if (marks) {
         if (hub.JoinedThrough(*marks)) {
-          spdlog::info("{} samples recorded: stopping", hub.measurements());
+          spdlog::info("{} samples recorded: stopping", hub.samples());
           break;
         }
         if (Clock::now() >= linger_until) {
           spdlog::warn(
               "{} samples recorded, but the last ones were not joined within {} s "
               "(a status, action or disturbance did not come): stopping",
-              hub.measurements(), options.linger);
+              hub.samples(), options.linger);
           break;
         }
       }
@@ -244,8 +254,9 @@ int main(int argc, char** argv) {
   process::AddCommonOptions(app, &options.common, /*config_required=*/false);
   app.add_flag("--all-loops", options.all_loops, "record every loop id of the domain");
   app.add_option("--samples", options.samples,
-                 "stop once this many measurements are recorded (over all loops with "
-                 "--all-loops) and joined with their statuses (0: no limit)");
+                 "stop once this many samples (measurements with a new sequence number; "
+                 "repeats do not count) are recorded, over all loops with --all-loops, and "
+                 "joined with their statuses (0: no limit)");
   app.add_option("--duration", options.duration, "stop after this many seconds (0: no limit)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--cycle-samples", options.cycle_samples,
@@ -273,6 +284,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "live", "plain", "none"}))
       ->capture_default_str();
   app.add_option("--qos", options.qos, "QoS profile XML (default: the one shipped)");
+  app.add_option("--ready-file", options.ready_file,
+                 "write this file once the controller's actions and statuses reach the monitor");
   app.add_flag("--udp", options.udp,
                "UDPv4 only (no shared-memory segments left behind if the monitor is killed)");
   CLI11_PARSE(app, argc, argv);
