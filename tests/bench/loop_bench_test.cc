@@ -9,27 +9,19 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/run_command.h"
+
 namespace {
 
 const std::string kBinary = std::string(NEURODMC_BINARY_DIR) + "/bin/neurodmc-bench-loop";
 
-struct CommandResult {
-  int exit_code;
-  std::string output;  // stdout only: the JSON (progress goes to stderr, left to ctest's log)
-};
-
-CommandResult RunCommand(const std::string& arguments) {
-  const std::string command = kBinary + " " + arguments;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[512];
-  while (pipe && std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+// stdout only: the JSON (progress goes to stderr, left to ctest's log).
+neurodmc::testing::CommandResult RunCommand(const std::string& arguments) {
+  return neurodmc::testing::RunCommand(kBinary + " " + arguments, /*merge_stderr=*/false);
 }
 
 TEST(LoopBenchTest, PrintsBothRoundTripsAsJson) {
-  const CommandResult run = RunCommand("--samples 500");
+  const auto run = RunCommand("--samples 500");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json result = nlohmann::json::parse(run.output, nullptr, false);
   ASSERT_FALSE(result.is_discarded()) << "not JSON:\n" << run.output;
@@ -46,7 +38,7 @@ TEST(LoopBenchTest, PrintsBothRoundTripsAsJson) {
 }
 
 TEST(LoopBenchTest, MissingControllerFailsCleanly) {
-  const CommandResult run = RunCommand("--samples 10 --controller /nonexistent/neurodmc-controller "
+  const auto run = RunCommand("--samples 10 --controller /nonexistent/neurodmc-controller "
                                        "2>/dev/null");
   EXPECT_NE(run.exit_code, 0);
   EXPECT_TRUE(run.output.empty()) << run.output;

@@ -50,14 +50,7 @@ TEST(LateJoinerTest, LateMonitorGetsTheSetPointAndSurvivesKillMinus9) {
   const std::string folder = TestFolder("late_joiner");
   const std::string loop = TestLoopId("late");
   const std::string db = folder + "/log.sqlite";
-  const std::vector<std::string> common{"--config", WoodBerryScenario(), "--domain",
-                                        std::to_string(TestDomain()), "--loop-id", loop};
-  auto argv = [&](const std::string& binary, std::vector<std::string> extra) {
-    std::vector<std::string> all{Binary(binary)};
-    all.insert(all.end(), common.begin(), common.end());
-    all.insert(all.end(), extra.begin(), extra.end());
-    return all;
-  };
+  const LoopCommand argv(TestDomain(), loop);
   process::ChildProcess controller(argv("neurodmc-controller", {}), folder + "/controller.log");
   // Real time, 5 ms a sample; the set point is published once, at sample 0.
   process::ChildProcess plant(

@@ -37,6 +37,25 @@ inline std::string WoodBerryScenario() {
   return std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml";
 }
 
+// The command line of one process of a loop: the binary, the loop's --config, --domain and
+// --loop-id, then the process's own arguments.
+class LoopCommand {
+ public:
+  LoopCommand(int domain, std::string loop_id)
+      : common_{"--config", WoodBerryScenario(), "--domain", std::to_string(domain), "--loop-id",
+                std::move(loop_id)} {}
+  std::vector<std::string> operator()(const std::string& binary,
+                                      const std::vector<std::string>& extra = {}) const {
+    std::vector<std::string> all{Binary(binary)};
+    all.insert(all.end(), common_.begin(), common_.end());
+    all.insert(all.end(), extra.begin(), extra.end());
+    return all;
+  }
+
+ private:
+  std::vector<std::string> common_;
+};
+
 inline std::string TestFolder(const std::string& name) {
   const std::string folder = ::testing::TempDir() + name + "-" + std::to_string(getpid());
   std::filesystem::remove_all(folder);

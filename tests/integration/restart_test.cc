@@ -19,14 +19,7 @@ TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
   const std::string folder = TestFolder("restart");
   const std::string weights = folder + "/weights.txt";
   const std::string loop = TestLoopId("restart");
-  const std::vector<std::string> common{"--config", WoodBerryScenario(), "--domain",
-                                        std::to_string(TestDomain()), "--loop-id", loop};
-  auto argv = [&](const std::string& binary, std::vector<std::string> extra) {
-    std::vector<std::string> all{Binary(binary)};
-    all.insert(all.end(), common.begin(), common.end());
-    all.insert(all.end(), extra.begin(), extra.end());
-    return all;
-  };
+  const LoopCommand argv(TestDomain(), loop);
   const int cycles = 8, cycle_samples = 300;
   // UDP only: a process killed with -9 leaves no shared-memory port behind.
   const std::string ready = folder + "/monitor.ready";

@@ -9,28 +9,19 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/run_command.h"
+
 namespace {
 
 const std::string kBinary = std::string(NEURODMC_BINARY_DIR) + "/bin/neurodmc-experiment";
 
-struct CommandResult {
-  int exit_code;
-  std::string output;
-};
-
-CommandResult RunCommand(const std::string& arguments) {
-  const std::string command = kBinary + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[512];
-  while (pipe && std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+neurodmc::testing::CommandResult RunCommand(const std::string& arguments) {
+  return neurodmc::testing::RunCommand(kBinary + " " + arguments, /*merge_stderr=*/true);
 }
 
 TEST(ExperimentCliTest, AllWritesEveryExperimentToSummary) {
   const std::string out = ::testing::TempDir() + "cli_all";
-  const CommandResult run = RunCommand("all --out " + out + " --no-plots --quiet");
+  const auto run = RunCommand("all --out " + out + " --no-plots --quiet");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   std::ifstream in(out + "/summary.json");
   const nlohmann::json summary = nlohmann::json::parse(in);
@@ -54,7 +45,7 @@ TEST(ExperimentCliTest, BadScenarioStopsWithFileKeyAndReason) {
     text.replace(at, 11, models);
   }
   std::ofstream(path) << text;
-  const CommandResult run = RunCommand("wb-train --quiet --no-plots --out " + ::testing::TempDir() +
+  const auto run = RunCommand("wb-train --quiet --no-plots --out " + ::testing::TempDir() +
                              "cli_bad_out --scenario " + path);
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("cli_bad.yaml: key 'dmc.prediction_horizon': must be a positive"),
@@ -63,7 +54,7 @@ TEST(ExperimentCliTest, BadScenarioStopsWithFileKeyAndReason) {
 }
 
 TEST(ExperimentCliTest, UnknownSubcommandIsAnError) {
-  const CommandResult run = RunCommand("wb-everything");
+  const auto run = RunCommand("wb-everything");
   EXPECT_NE(run.exit_code, 0);
 }
 
