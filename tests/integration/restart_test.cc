@@ -1,5 +1,7 @@
 // kill -9 of the controller in the middle of a run: restarted from its weights file, the
 // learning continues where the last checkpoint left it.
+#include <map>
+
 #include <gtest/gtest.h>
 
 #include "tests/integration/process_test_support.h"
@@ -57,13 +59,17 @@ TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
   EXPECT_TRUE(FileContains(folder + "/controller_2.log", "weights loaded from " + weights));
 
   const nlohmann::json summary = ReadJson(folder + "/plots/summary.json");
-  const auto& ise = summary["ise_per_cycle"];
-  ASSERT_EQ(ise.size(), static_cast<std::size_t>(cycles)) << summary;
+  // The cycle of the kill may lack a sample (killed between a control and its status), so
+  // the monitor leaves it out; every other cycle is there.
+  std::map<int, double> ise;
+  for (std::size_t i = 0; i < summary["cycles"].size(); ++i) {
+    ise[summary["cycles"][i].get<int>()] = Total(summary["ise_per_cycle"][i]);
+  }
+  for (int c : {1, 2, 3, 5, 6, 7, 8}) ASSERT_TRUE(ise.count(c)) << "cycle " << c << ": " << summary;
   // Cycle 1 is the untrained network. A controller that started afresh after the kill
-  // would be back near it; one that resumed stays well below it.
-  const double untrained = Total(ise[0]);
-  for (int c = 4; c < cycles; ++c) {
-    EXPECT_LT(Total(ise[c]), 0.5 * untrained) << "cycle " << c + 1 << ": " << summary;
+  // would be back near it in cycle 5; one that resumed stays well below it.
+  for (int c = 5; c <= cycles; ++c) {
+    EXPECT_LT(ise[c], 0.5 * ise[1]) << "cycle " << c << ": " << summary;
   }
 }
 
