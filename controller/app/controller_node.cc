@@ -67,7 +67,9 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
   if (!values.allFinite()) return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
   measurement_ = values;
   std::optional<NodeOutput> superseded;
-  if (pending_measurement_) {
+  // The same sample offered again (a plant re-offers what was not answered) replaces the
+  // waiting one; only a newer one supersedes it.
+  if (pending_measurement_ && *pending_measurement_ != sequence_number) {
     superseded = Reject(*pending_measurement_, pending_sample_time_, Rejection::kSuperseded, false);
     pending_measurement_.reset();
   }

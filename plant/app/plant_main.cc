@@ -189,7 +189,10 @@ int Run(const Options& options) {
       return kExitFailure;
     }
 
-    if (options.lockstep) {
+    // Sample 0 is a handshake in both modes: discovery is not symmetric, and the first
+    // samples can reach a controller whose readers have not matched yet. Real time starts
+    // its clock once the controller has answered.
+    if (options.lockstep || k == 0) {
       // A controller that restarts has missed this sample: offer it again every second.
       const Clock::time_point give_up = Clock::now() + control_timeout;
       bool answered = mailbox.WaitFor(sequence, std::min<std::chrono::nanoseconds>(
@@ -210,6 +213,7 @@ int Run(const Options& options) {
         return kExitTimeout;
       }
       mailbox.Current(sequence, &u);
+      next_tick = Clock::now();
     } else {
       next_tick += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
       neurodmc::process::ShutdownSignal::WaitFor(next_tick - Clock::now());

@@ -62,6 +62,14 @@ TEST(ControllerNodeTest, NewerMeasurementSupersedesOneStillWaiting) {
   EXPECT_TRUE(node.OnDisturbance(1, kD)->stepped);
 }
 
+TEST(ControllerNodeTest, ReofferedSampleReplacesTheWaitingOne) {
+  ControllerNode node = MakeNode();
+  EXPECT_FALSE(node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0)).has_value());
+  EXPECT_FALSE(node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0)).has_value());  // again
+  EXPECT_TRUE(node.OnDisturbance(0, kD)->stepped);
+  EXPECT_EQ(node.counters().rejected, 0u);
+}
+
 TEST(ControllerNodeTest, ManualHoldsAndSetPointIsChecked) {
   ControllerNode node = MakeNode();
   EXPECT_FALSE(node.OnSetPoint(Eigen::Vector3d(1, 2, 3)));
