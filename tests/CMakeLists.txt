@@ -19,8 +19,15 @@ function(neurodmc_add_test name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NEURODMC_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  # Multi-process tests run one at a time: real-time runs on 2 cores must not compete
+  # with each other for the CPU, or their controls come late.
+  set(serial FALSE)
+  if(ARG_LABEL STREQUAL "integration")
+    set(serial TRUE)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-    PROPERTIES ENVIRONMENT "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS ${ARG_LABEL})
+    PROPERTIES ENVIRONMENT "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS ${ARG_LABEL}
+               RUN_SERIAL ${serial})
 endfunction()
 
 neurodmc_add_test(neurodmc_support_test SOURCES support/malloc_counter_test.cc

@@ -175,6 +175,12 @@ class ControllerProcess {
         checkpoint = options_.checkpoint_every > 0 && since_checkpoint_ >= options_.checkpoint_every;
       }
     }
+    // Discovery is not symmetric: the plant may see our writer before our writer sees its
+    // reader, and a control written then is lost. Only the first samples can wait here.
+    if (publish_control && control_writer_.matched_readers() == 0 &&
+        !control_writer_.WaitForMatch(std::chrono::seconds(5))) {
+      spdlog::warn("no reader for the control of sample {}", control.sequence_number());
+    }
     if (publish_control && !control_writer_.Write(control)) spdlog::error("control write failed");
     if (!status_writer_.Write(status)) spdlog::error("status write failed");
     last_sample_.store(Clock::now());

@@ -56,7 +56,9 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
     std::uint64_t sequence_number, double sample_time,
     const Eigen::Ref<const Eigen::VectorXd>& values) {
   if (last_used_ && sequence_number == *last_used_) {
-    return Reject(sequence_number, sample_time, Rejection::kDuplicate, false);
+    // Answer it again with the same control: a plant that re-offers a sample lost the
+    // answer. It is not used twice.
+    return Reject(sequence_number, sample_time, Rejection::kDuplicate, true);
   }
   if (last_used_ && sequence_number < *last_used_) {
     return Reject(sequence_number, sample_time, Rejection::kOutOfOrder, false);

@@ -42,7 +42,8 @@ TEST(ControllerNodeTest, RejectsBadSamplesAndHoldsTheMvs) {
   EXPECT_EQ(node.OnMeasurement(2, 6.0, Eigen::Vector2d(NAN, 0))->rejection, Rejection::kNonFinite);
   const auto duplicate = node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0));
   EXPECT_EQ(duplicate->rejection, Rejection::kDuplicate);
-  EXPECT_FALSE(duplicate->publish_control);
+  EXPECT_FALSE(duplicate->stepped);
+  EXPECT_TRUE(duplicate->publish_control);  // the same answer again, for a plant that lost it
   node.OnDisturbance(5, kD);
   ASSERT_TRUE(node.OnMeasurement(5, 15.0, Eigen::Vector2d(0, 0))->stepped);
   EXPECT_EQ(node.OnMeasurement(4, 12.0, Eigen::Vector2d(0, 0))->rejection, Rejection::kOutOfOrder);

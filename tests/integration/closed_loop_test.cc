@@ -75,9 +75,9 @@ TEST(ClosedLoopTest, LockstepOverDdsEqualsInProcessBitForBit) {
 
 TEST(ClosedLoopTest, RealTimeRunLearnsWithNoRejectedSample) {
   const std::string folder = TestFolder("real_time");
-  // 3-min samples at ×36000: 5 ms each, 6 cycles of 300 samples in about 9 s.
+  // 3-min samples at ×18000: 10 ms each, 6 cycles of 300 samples in about 18 s.
   process::ChildProcess launch = StartLaunch(folder, TestDomain(), TestLoopId("rt"),
-                                             {"--time-scale", "36000", "--cycles", "6"});
+                                             {"--time-scale", "18000", "--cycles", "6"});
   const LaunchResult run = Finish(launch, folder, 120s);
   ASSERT_EQ(run.exit_code, 0) << Logs(folder);
   const auto& ise = run.summary["ise_per_cycle"];
