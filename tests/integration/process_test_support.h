@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/support/wait_until.h"
 #include "tools/process/child_process.h"
 
 namespace neurodmc::testing {
@@ -61,17 +62,6 @@ inline std::string TestFolder(const std::string& name) {
   std::filesystem::remove_all(folder);
   std::filesystem::create_directories(folder);
   return folder;
-}
-
-// Polls a condition until it holds or the timeout passes; the condition is an event in
-// another process (a file, a log line, a row), which offers nothing to wait on directly.
-inline bool WaitUntil(const std::function<bool()>& condition, std::chrono::seconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!condition()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
 }
 
 inline std::string ReadFile(const std::string& path) {

@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/wait_until.h"
 #include "idl/types.h"
 #include "tools/monitor/log_meta.h"
 #include "tools/monitor/loop_shape.h"
@@ -130,15 +131,6 @@ inline neurodmc::ControllerStatus MakeStatus(const std::string& loop, std::uint6
   return s;
 }
 
-// Polls until the condition holds or the timeout passes (for events in another thread or
-// process that offer nothing to wait on).
-inline bool WaitUntil(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (!condition()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
+using neurodmc::testing::WaitUntil;
 
 }  // namespace neurodmc::monitor::testing
