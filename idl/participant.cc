@@ -71,6 +71,9 @@ ParticipantCore::ParticipantCore(int domain_id, const ParticipantOptions& option
                              qos_file_);
   }
   if (!options.name.empty()) qos.name(options.name);
+  if (!options.discovery_server.empty()) {
+    throw std::runtime_error("discovery through a Discovery Server is not available yet");
+  }
 
   participant_.reset(factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos));
   if (!participant_) {

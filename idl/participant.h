@@ -29,6 +29,9 @@ struct ParticipantOptions {
   std::string profile = kParticipantProfile;
   /// The participant name that discovery tools show; empty: the profile's ("neurodmc").
   std::string name;
+  /// "address:port" of a Fast DDS Discovery Server to discover peers through, as a client
+  /// (no multicast); empty: the profile's discovery (multicast on the loopback/LAN).
+  std::string discovery_server;
 };
 
 namespace detail {

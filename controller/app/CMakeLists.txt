@@ -4,4 +4,4 @@ target_include_directories(neurodmc_controller_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(neurodmc_controller_app PUBLIC neurodmc_controller neurodmc_idl)
 
 add_executable(neurodmc-controller controller_main.cc)
-target_link_libraries(neurodmc-controller PRIVATE neurodmc_controller_app neurodmc_process)
+target_link_libraries(neurodmc-controller PRIVATE neurodmc_controller_app neurodmc_transport)

@@ -31,6 +31,7 @@
 #include "tools/config/config_node.h"
 #include "tools/config/scenario.h"
 #include "tools/process/process_support.h"
+#include "tools/process/transport_options.h"
 
 namespace {
 
@@ -48,8 +49,7 @@ struct Options {
   bool no_learning = false;
   std::uint64_t samples = 0;
   double idle_exit = 0.0;
-  std::string qos;
-  bool udp = false;
+  neurodmc::process::TransportOptions transport;
 };
 
 class ControllerProcess {
@@ -59,10 +59,7 @@ class ControllerProcess {
         scenario_(scenario),
         node_(std::move(node)),
         participant_(options.common.domain,
-                     {options.qos,
-                      options.udp ? neurodmc::dds::kParticipantUdpProfile
-                                  : neurodmc::dds::kParticipantProfile,
-                      "neurodmc-controller"}),
+                     neurodmc::process::ToParticipantOptions(options.transport, "neurodmc-controller")),
         control_writer_(participant_),
         status_writer_(participant_) {
     using neurodmc::dds::ReaderOptions;
@@ -327,9 +324,7 @@ int main(int argc, char** argv) {
   app.add_option("--samples", options.samples, "stop after this many samples (0: run until a signal)");
   app.add_option("--idle-exit", options.idle_exit,
                  "stop when no measurement has come for this many seconds (0: never)");
-  app.add_option("--qos", options.qos, "QoS profile XML (default: the one shipped)");
-  app.add_flag("--udp", options.udp,
-               "UDPv4 only (no shared-memory segments left behind if the process is killed)");
+  neurodmc::process::AddTransportOptions(app, &options.transport);
   CLI11_PARSE(app, argc, argv);
   if (options.checkpoint.empty()) options.checkpoint = options.weights;
 

@@ -4,4 +4,4 @@ target_include_directories(neurodmc_plant_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(neurodmc_plant_app PUBLIC neurodmc_config)
 
 add_executable(neurodmc-plant plant_main.cc)
-target_link_libraries(neurodmc-plant PRIVATE neurodmc_plant_app neurodmc_idl neurodmc_process)
+target_link_libraries(neurodmc-plant PRIVATE neurodmc_plant_app neurodmc_idl neurodmc_transport)

@@ -26,6 +26,7 @@
 #include "tools/config/plant_file.h"
 #include "tools/config/scenario.h"
 #include "tools/process/process_support.h"
+#include "tools/process/transport_options.h"
 
 namespace {
 
@@ -46,8 +47,7 @@ struct Options {
   double timeout = 10.0;
   double discovery_timeout = 15.0;
   int wait_readers = 1;
-  std::string qos;
-  bool udp = false;
+  neurodmc::process::TransportOptions transport;
 };
 
 // The latest control received, and a wait for the one answering a given sample.
@@ -114,9 +114,7 @@ int Run(const Options& options) {
 
   neurodmc::dds::Participant participant(
       options.common.domain,
-      {options.qos,
-       options.udp ? neurodmc::dds::kParticipantUdpProfile : neurodmc::dds::kParticipantProfile,
-       "neurodmc-plant"});
+      neurodmc::process::ToParticipantOptions(options.transport, "neurodmc-plant"));
   neurodmc::dds::TypedWriter<neurodmc::Measurement> measurement_writer(participant);
   neurodmc::dds::TypedWriter<neurodmc::Disturbance> disturbance_writer(participant);
   neurodmc::dds::TypedWriter<neurodmc::SetPoint> setpoint_writer(participant);
@@ -272,9 +270,7 @@ int main(int argc, char** argv) {
                  "measurement readers to wait for before starting (controller + monitors)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--qos", options.qos, "QoS profile XML (default: the one shipped)");
-  app.add_flag("--udp", options.udp,
-               "UDPv4 only (no shared-memory segments left behind if the process is killed)");
+  neurodmc::process::AddTransportOptions(app, &options.transport);
   CLI11_PARSE(app, argc, argv);
   return neurodmc::process::RunProcess("neurodmc-plant", [&] {
     neurodmc::process::SetUpLogging("plant", options.common.log_level);

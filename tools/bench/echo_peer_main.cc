@@ -35,7 +35,7 @@ class EchoPeer {
   explicit EchoPeer(const Options& options)
       : options_(options),
         participant_(options.common.domain,
-                     {options.qos, neurodmc::dds::kParticipantProfile, "neurodmc-bench-echo"}),
+                     {options.qos, neurodmc::dds::kParticipantProfile, "neurodmc-bench-echo", ""}),
         control_writer_(participant_),
         status_writer_(participant_) {
     neurodmc::dds::ReaderOptions<neurodmc::Measurement> on_measurement;

@@ -289,7 +289,7 @@ class PlantEnd {
   PlantEnd(std::string name, int domain, const std::string& qos, const std::string& loop_id,
            bool status_reader)
       : name_(std::move(name)),
-        participant_(domain, {qos, neurodmc::dds::kParticipantProfile, "neurodmc-bench-loop"}),
+        participant_(domain, {qos, neurodmc::dds::kParticipantProfile, "neurodmc-bench-loop", ""}),
         control_reader_(participant_, ControlOptions(loop_id, &mailbox_)),
         measurement_writer_(participant_),
         disturbance_writer_(participant_),

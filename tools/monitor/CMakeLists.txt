@@ -22,4 +22,4 @@ target_link_libraries(neurodmc_monitor
   PRIVATE SQLite::SQLite3 spdlog::spdlog)
 
 add_executable(neurodmc-monitor app/monitor_main.cc)
-target_link_libraries(neurodmc-monitor PRIVATE neurodmc_monitor neurodmc_process neurodmc_config)
+target_link_libraries(neurodmc-monitor PRIVATE neurodmc_monitor neurodmc_transport neurodmc_config)

@@ -31,6 +31,7 @@
 #include "tools/experiment/output.h"
 #include "tools/monitor/terminal_view.h"
 #include "tools/process/process_support.h"
+#include "tools/process/transport_options.h"
 
 namespace {
 
@@ -50,8 +51,7 @@ struct Options {
   bool no_plots = false;
   double linger = 5.0;
   std::string view = "auto";
-  std::string qos;
-  bool udp = false;
+  neurodmc::process::TransportOptions transport;
   std::string ready_file;
   bool loop_id_given = false;
 };
@@ -154,9 +154,7 @@ int RunLive(const Options& options) {
   {
     neurodmc::dds::Participant participant(
         options.common.domain,
-        {options.qos,
-         options.udp ? neurodmc::dds::kParticipantUdpProfile : neurodmc::dds::kParticipantProfile,
-         "neurodmc-monitor"});
+        neurodmc::process::ToParticipantOptions(options.transport, "neurodmc-monitor"));
     monitor::MonitorSubscriber subscriber(participant, hub);
     spdlog::info(
         "recording {} on domain {} into {} ({} samples per cycle)",
@@ -283,11 +281,9 @@ int main(int argc, char** argv) {
                  "auto (live view on a terminal, else progress lines), live, plain or none")
       ->check(CLI::IsMember({"auto", "live", "plain", "none"}))
       ->capture_default_str();
-  app.add_option("--qos", options.qos, "QoS profile XML (default: the one shipped)");
+  neurodmc::process::AddTransportOptions(app, &options.transport);
   app.add_option("--ready-file", options.ready_file,
                  "write this file once the controller's actions and statuses reach the monitor");
-  app.add_flag("--udp", options.udp,
-               "UDPv4 only (no shared-memory segments left behind if the monitor is killed)");
   CLI11_PARSE(app, argc, argv);
   options.loop_id_given = app.count("--loop-id") > 0;
 
