@@ -13,3 +13,4 @@ target_link_libraries(neurodmc_plant
   PUBLIC Eigen3::Eigen neurodmc_random
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 add_subdirectory(app)
+add_subdirectory(cyclone)
