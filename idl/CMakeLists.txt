@@ -62,3 +62,32 @@ configure_file(neurodmc_qos.xml ${neurodmc_qos_build_file} COPYONLY)
 target_compile_definitions(neurodmc_idl PRIVATE
   NEURODMC_QOS_BUILD_FILE="${neurodmc_qos_build_file}"
   NEURODMC_QOS_SOURCE_FILE="${CMAKE_CURRENT_SOURCE_DIR}/neurodmc_qos.xml")
+
+# Install the contract for processes built outside this project (tools/examples/): the IDL
+# files and the QoS profiles to share/neurodmc/idl, and a package file, so that
+# find_package(neurodmcIdl) gives neurodmcIdl_IDL_FILES, neurodmcIdl_IDL_DIR and
+# neurodmcIdl_QOS_FILE. `cmake --install <build> --component neurodmc_idl` installs only these.
+include(CMakePackageConfigHelpers)
+set(neurodmc_idl_install_dir share/neurodmc/idl)
+set(neurodmc_idl_config_install_dir share/cmake/neurodmcIdl)
+install(FILES ${neurodmc_idl_files} neurodmc_qos.xml
+        DESTINATION ${neurodmc_idl_install_dir} COMPONENT neurodmc_idl)
+list(JOIN neurodmc_idl_names " " neurodmc_idl_names_text)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/neurodmcIdlConfig.cmake @ONLY CONTENT [[
+# neurodmcIdl @PROJECT_VERSION@: the neurodmc wire contract (IDL files, Fast DDS QoS profiles).
+# Compile the IDL with fastddsgen (-replace -t <dir> -d <dir>, no -typeros2) and load the
+# profiles with DomainParticipantFactory::load_XML_profiles_file(neurodmcIdl_QOS_FILE).
+get_filename_component(neurodmcIdl_IDL_DIR
+  "${CMAKE_CURRENT_LIST_DIR}/../../../@neurodmc_idl_install_dir@" ABSOLUTE)
+set(neurodmcIdl_IDL_FILES)
+foreach(_neurodmc_idl_name @neurodmc_idl_names_text@)
+  list(APPEND neurodmcIdl_IDL_FILES "${neurodmcIdl_IDL_DIR}/${_neurodmc_idl_name}.idl")
+endforeach()
+unset(_neurodmc_idl_name)
+set(neurodmcIdl_QOS_FILE "${neurodmcIdl_IDL_DIR}/neurodmc_qos.xml")
+]])
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/neurodmcIdlConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/neurodmcIdlConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/neurodmcIdlConfigVersion.cmake
+        DESTINATION ${neurodmc_idl_config_install_dir} COMPONENT neurodmc_idl)
