@@ -1,5 +1,7 @@
 #include "idl/participant.h"
 
+#include <arpa/inet.h>
+
 #include <climits>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -7,6 +9,8 @@
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <mutex>
 #include <stdexcept>
 
@@ -33,6 +37,51 @@ void UseQosFile(const std::string& path) {
   }
   LoadQosProfiles(path);
   in_use = canonical;
+}
+
+// "a.b.c.d:port" as the locator of a Discovery Server; throws for anything else. Only a
+// numeric IPv4 address: a name would need a resolver and could mean several hosts.
+eprosima::fastrtps::rtps::Locator_t ParseServerLocator(const std::string& text) {
+  const auto error = [&](const std::string& why) {
+    return std::runtime_error("malformed discovery server address '" + text + "': " + why +
+                              " (expected IPV4ADDRESS:PORT, e.g. 127.0.0.1:11811)");
+  };
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string::npos) throw error("no ':PORT'");
+  const std::string address = text.substr(0, colon);
+  const std::string port_text = text.substr(colon + 1);
+  in_addr parsed{};
+  if (address.empty() || inet_pton(AF_INET, address.c_str(), &parsed) != 1) {
+    throw error("'" + address + "' is not a numeric IPv4 address");
+  }
+  if (port_text.empty() || port_text.size() > 5 ||
+      port_text.find_first_not_of("0123456789") != std::string::npos) {
+    throw error("'" + port_text + "' is not a port number");
+  }
+  const long port = std::stol(port_text);
+  if (port < 1 || port > 65535) throw error("port " + port_text + " is outside 1..65535");
+  eprosima::fastrtps::rtps::Locator_t locator;  // UDPv4 by default
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
+  eprosima::fastrtps::rtps::IPLocator::setPhysicalPort(locator, static_cast<uint16_t>(port));
+  return locator;
+}
+
+// Makes the participant a Discovery Server CLIENT of the server at @p address: it announces
+// itself to that server only and learns its peers from it, with no multicast discovery.
+// The server is the one `fastdds discovery -i 0 -l ADDRESS -p PORT` starts: the CLI gives
+// server id N the GUID prefix 44.53.<N>.5f.45.50.52.4f.53.49.4d.41, and a client must name
+// the server's prefix to be answered.
+void UseDiscoveryServer(const std::string& address, fdds::DomainParticipantQos* qos) {
+  namespace frtps = eprosima::fastrtps::rtps;
+  eprosima::fastdds::rtps::RemoteServerAttributes server;
+  server.metatrafficUnicastLocatorList.push_back(ParseServerLocator(address));
+  if (!eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix)) {
+    throw std::runtime_error("Fast DDS has no default GUID prefix for discovery server id 0");
+  }
+  auto& discovery = qos->wire_protocol().builtin.discovery_config;
+  discovery.discoveryProtocol = frtps::DiscoveryProtocol_t::CLIENT;
+  discovery.m_DiscoveryServers.clear();
+  discovery.m_DiscoveryServers.push_back(server);
 }
 
 }  // namespace
@@ -71,9 +120,7 @@ ParticipantCore::ParticipantCore(int domain_id, const ParticipantOptions& option
                              qos_file_);
   }
   if (!options.name.empty()) qos.name(options.name);
-  if (!options.discovery_server.empty()) {
-    throw std::runtime_error("discovery through a Discovery Server is not available yet");
-  }
+  if (!options.discovery_server.empty()) UseDiscoveryServer(options.discovery_server, &qos);
 
   participant_.reset(factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos));
   if (!participant_) {

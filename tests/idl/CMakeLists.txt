@@ -11,3 +11,4 @@ neurodmc_add_test(neurodmc_idl_test
 add_dependencies(neurodmc_idl_test neurodmc_idl_test_writer)
 target_compile_definitions(neurodmc_idl_test PRIVATE
   NEURODMC_IDL_TEST_WRITER="$<TARGET_FILE:neurodmc_idl_test_writer>")
+neurodmc_add_test(neurodmc_discovery_server_test SOURCES discovery_server_test.cc LIBS neurodmc_idl neurodmc_process LABEL integration)
