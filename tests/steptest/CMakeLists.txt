@@ -3,3 +3,6 @@
 neurodmc_add_test(neurodmc_steptest_test
   SOURCES step_test_plan_test.cc step_response_identification_test.cc
   LIBS neurodmc_controller)
+neurodmc_add_test(neurodmc_steptest_recorder_test
+  SOURCES step_test_recorder_test.cc
+  LIBS neurodmc_steptest)
