@@ -1,7 +1,8 @@
 # The controller process: a thin shell around the core (ControllerNode + adapters).
-add_library(neurodmc_controller_app controller_node.cc control_adapter.cc)
+add_library(neurodmc_controller_app controller_node.cc clocked_inputs.cc control_adapter.cc
+  loop_instance.cc)
 target_include_directories(neurodmc_controller_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(neurodmc_controller_app PUBLIC neurodmc_controller neurodmc_idl)
+target_link_libraries(neurodmc_controller_app PUBLIC neurodmc_controller neurodmc_idl spdlog::spdlog)
 
 add_executable(neurodmc-controller controller_main.cc)
 target_link_libraries(neurodmc-controller PRIVATE neurodmc_controller_app neurodmc_transport)

@@ -9,7 +9,7 @@ void FillControlAction(const NodeOutput& out, const std::string& loop_id,
   wire->loop_id(loop_id);
   wire->sequence_number(out.sequence_number);
   wire->sample_time(out.sample_time);
-  dds::ToWire(out.action->u, &wire->u());
+  dds::ToWire(*out.u, &wire->u());  // absolute: operating point + U_c + U_n
   dds::ToWire(out.action->dmc.u_dmc, &wire->u_dmc());
   dds::ToWire(out.action->u_network, &wire->u_network());
 }

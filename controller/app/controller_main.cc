@@ -1,27 +1,29 @@
-// neurodmc-controller: DMC + neural network, learning online, over DDS.
+// neurodmc-controller: DMC + neural network, learning online, over DDS, for one loop or many.
 //
-//   Reader<Measurement> ─┐
-//   Reader<Disturbance> ─┼→ ControllerNode (pairs by sequence number, rejects bad samples)
-//   Reader<SetPoint>    ─┘        → NeuralDmc (Dmc + Mlp, Eqs. 9-13)
-//                                 → ControlAdapter → Writer<ControlAction>, Writer<ControllerStatus>
-//   Reader<OperatorCommand> → learning on/off, reset/save weights, auto/manual
+//   Reader<Measurement> ─┐                  ┌→ LoopInstance "a" (ControllerNode: Dmc + Mlp)
+//   Reader<Disturbance> ─┼→ by loop_id ─────┼→ LoopInstance "b"
+//   Reader<SetPoint>    ─┤                  └→ ...
+//   Reader<OperatorCommand>┘  → Writer<ControlAction>, Writer<ControllerStatus>
 //
-// Each sample is handled inside the reader's listener (the fastest path on Fast DDS); the
-// node's mutex is never held across a write. A periodic checkpoint only copies the weights
-// there; the main thread writes the file (its fsyncs would stall the control path).
+// Triggered mode (default): each measurement is answered inside the reader's listener (the
+// fastest path on Fast DDS), once its disturbance of the same sequence number is in.
+// Clocked mode (--clocked): a clock thread steps every loop once per period on the newest
+// measurement and disturbance, each within its age limit.
+// A loop's lock is never held across a write. Checkpoints are copied on the control path and
+// written by the main thread (their fsyncs would stall the control path).
+#include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
-#include <filesystem>
-#include <mutex>
+#include <memory>
+#include <string_view>
+#include <thread>
 #include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "controller/app/control_adapter.h"
-#include "controller/app/controller_node.h"
+#include "controller/app/loop_instance.h"
 #include "idl/participant.h"
 #include "idl/typed_reader.h"
 #include "idl/typed_writer.h"
@@ -35,13 +37,13 @@
 
 namespace {
 
-using neurodmc::controller::ControllerNode;
-using neurodmc::controller::NodeOutput;
-using neurodmc::controller::Rejection;
+using neurodmc::controller::LoopInstance;
+using neurodmc::controller::LoopOutcome;
 using Clock = std::chrono::steady_clock;
 
 struct Options {
   neurodmc::process::CommonOptions common;
+  std::vector<std::string> loops;  // ID or ID=SCENARIO
   std::string weights;
   std::string checkpoint;
   int checkpoint_every = 100;
@@ -49,57 +51,126 @@ struct Options {
   bool no_learning = false;
   std::uint64_t samples = 0;
   double idle_exit = 0.0;
+  bool clocked = false;
+  double period = 0.0;
+  double time_scale = 1.0;
+  double max_age = 0.0;
+  double max_measurement_age = 0.0;
+  double max_disturbance_age = 0.0;
   neurodmc::process::TransportOptions transport;
 };
 
+// "{loop}" in a path becomes the loop id, so that many loops keep their own weight files.
+std::string ForLoop(std::string path, const std::string& loop_id) {
+  const std::string placeholder = "{loop}";
+  for (auto at = path.find(placeholder); at != std::string::npos; at = path.find(placeholder)) {
+    path.replace(at, placeholder.size(), loop_id);
+  }
+  return path;
+}
+
+double Seconds(Clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+
+// One loop, built from its scenario: everything that can be wrong fails here, before DDS.
+std::unique_ptr<LoopInstance> MakeLoop(const Options& options, const std::string& loop_id,
+                                       const std::string& scenario_path, double* period_s) {
+  const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(scenario_path);
+  const auto model = neurodmc::config::BuildModel(scenario);
+  const auto kind = options.kind == "dmc"     ? neurodmc::config::ControllerKind::kDmc
+                    : options.kind == "ffdmc" ? neurodmc::config::ControllerKind::kFeedforwardDmc
+                                              : neurodmc::config::ControllerKind::kNeuralDmc;
+  neurodmc::controller::NeuralDmc controller = neurodmc::config::BuildController(scenario, model, kind);
+  const std::string weights = ForLoop(options.weights, loop_id);
+  if (!weights.empty() && controller.has_learner()) {
+    neurodmc::learner::Mlp loaded = neurodmc::learner::LoadWeights(weights);
+    const auto& expected = controller.learner().network();
+    if (loaded.layer_sizes() != expected.layer_sizes() || loaded.has_bias() != expected.has_bias()) {
+      throw neurodmc::config::ConfigError(weights, "layer_sizes",
+                                          "the weights do not fit the scenario's network");
+    }
+    controller.mutable_learner().mutable_network() = std::move(loaded);
+    spdlog::info("loop '{}': weights loaded from {}", loop_id, weights);
+  }
+  std::optional<neurodmc::controller::ClockedInputs> clocked;
+  if (options.clocked) {
+    // The DMC's model is sampled at the plant file's sample time: that is the control period.
+    const double period = options.period > 0.0
+                              ? options.period
+                              : scenario.plant.sample_time *
+                                    neurodmc::process::SecondsPerTimeUnit(scenario.plant.time_unit) /
+                                    options.time_scale;
+    if (*period_s > 0.0 && std::abs(period - *period_s) > 1e-9 * period) {
+      throw neurodmc::config::ConfigError(scenario_path, "plant.sample_time",
+                                          "clocked loops of one process share one period");
+    }
+    *period_s = period;
+    const double both = options.max_age > 0.0 ? options.max_age : 2.0 * period;
+    clocked.emplace(scenario.plant.num_outputs(), scenario.plant.num_disturbances(),
+                    options.max_measurement_age > 0.0 ? options.max_measurement_age : both,
+                    options.max_disturbance_age > 0.0 ? options.max_disturbance_age : both);
+  }
+  neurodmc::controller::LoopSettings settings{loop_id, ForLoop(options.checkpoint, loop_id),
+                                              options.checkpoint_every, scenario.learner.seed,
+                                              scenario.learner.initial_weight_scale};
+  neurodmc::controller::ControllerNode node(std::move(controller), !options.no_learning,
+                                            scenario.operating_point);
+  const auto& point = node.operating_point();
+  spdlog::info("loop '{}': {} mode, operating point CVs {}, MVs {}, disturbances {}", loop_id,
+               options.clocked ? "clocked" : "triggered",
+               point.capture_outputs ? "captured at start" : fmt::format("{}", fmt::join(point.outputs, ", ")),
+               fmt::format("{}", fmt::join(point.inputs, ", ")),
+               point.capture_disturbances ? "captured at start"
+                                          : fmt::format("{}", fmt::join(point.disturbances, ", ")));
+  return std::make_unique<LoopInstance>(std::move(settings), std::move(node), std::move(clocked));
+}
+
 class ControllerProcess {
  public:
-  ControllerProcess(const Options& options, ControllerNode node, const neurodmc::config::Scenario& scenario)
+  ControllerProcess(const Options& options, std::vector<std::unique_ptr<LoopInstance>> loops,
+                    double period_s)
       : options_(options),
-        scenario_(scenario),
-        node_(std::move(node)),
+        loops_(std::move(loops)),
+        period_s_(period_s),
         participant_(options.common.domain,
                      neurodmc::process::ToParticipantOptions(options.transport, "neurodmc-controller")),
         control_writer_(participant_),
         status_writer_(participant_) {
+    std::sort(loops_.begin(), loops_.end(),
+              [](const auto& a, const auto& b) { return a->loop_id() < b->loop_id(); });
     using neurodmc::dds::ReaderOptions;
     ReaderOptions<neurodmc::Measurement> on_measurement;
     on_measurement.on_sample = [this](const neurodmc::Measurement& m, const auto&) {
-      if (m.loop_id() != options_.common.loop_id) return;
-      Handle([&] {
-        return node_.OnMeasurement(m.sequence_number(), m.sample_time(),
-                                   neurodmc::dds::FromWire(m.values()));
+      LoopInstance* loop = Find(m.loop_id());
+      if (loop == nullptr) return;
+      Handle(*loop, [&](auto* control, auto* status) {
+        return loop->OnMeasurement(m.sequence_number(), m.sample_time(),
+                                   neurodmc::dds::FromWire(m.values()), Seconds(Clock::now()),
+                                   control, status);
       });
     };
     ReaderOptions<neurodmc::Disturbance> on_disturbance;
     on_disturbance.on_sample = [this](const neurodmc::Disturbance& d, const auto&) {
-      if (d.loop_id() != options_.common.loop_id) return;
-      Handle([&] {
-        return node_.OnDisturbance(d.sequence_number(), neurodmc::dds::FromWire(d.values()));
+      LoopInstance* loop = Find(d.loop_id());
+      if (loop == nullptr) return;
+      Handle(*loop, [&](auto* control, auto* status) {
+        return loop->OnDisturbance(d.sequence_number(), neurodmc::dds::FromWire(d.values()),
+                                   Seconds(Clock::now()), control, status);
       });
     };
     ReaderOptions<neurodmc::SetPoint> on_setpoint;
     on_setpoint.on_sample = [this](const neurodmc::SetPoint& s, const auto&) {
-      if (s.loop_id() != options_.common.loop_id) return;
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (!node_.OnSetPoint(neurodmc::dds::FromWire(s.values()))) {
-        spdlog::warn("set point rejected: {} values, need {} finite ones", s.values().size(),
-                     node_.controller().dmc().num_outputs());
+      LoopInstance* loop = Find(s.loop_id());
+      if (loop != nullptr && !loop->OnSetPoint(neurodmc::dds::FromWire(s.values()))) {
+        spdlog::warn("loop '{}': set point rejected ({} values, or not all finite)", loop->loop_id(),
+                     s.values().size());
       }
     };
     ReaderOptions<neurodmc::OperatorCommand> on_command;
     on_command.on_sample = [this](const neurodmc::OperatorCommand& c, const auto&) {
-      if (c.loop_id() != options_.common.loop_id) return;
-      OnCommand(c);
+      if (LoopInstance* loop = Find(c.loop_id())) loop->OnCommand(c);
     };
-    // The periodic checkpoints' copies of the network, made now so that the listener's
-    // copy allocates nothing (same shapes).
-    if (!options_.checkpoint.empty() && options_.checkpoint_every > 0 &&
-        node_.controller().has_learner()) {
-      snapshots_.assign(kQueuedCheckpoints, node_.controller().learner().network());
-      snapshot_samples_.assign(kQueuedCheckpoints, 0);
-      saving_.emplace(node_.controller().learner().network());
-    }
     measurement_reader_.emplace(participant_, std::move(on_measurement));
     disturbance_reader_.emplace(participant_, std::move(on_disturbance));
     setpoint_reader_.emplace(participant_, std::move(on_setpoint));
@@ -107,24 +178,18 @@ class ControllerProcess {
   }
 
   int Run() {
-    spdlog::info("loop '{}' on domain {}: waiting for measurements", options_.common.loop_id,
-                 options_.common.domain);
-    while (!neurodmc::process::ShutdownSignal::requested()) {
-      SavePendingCheckpoint(std::chrono::milliseconds(50));
-      if (neurodmc::process::ShutdownSignal::requested()) break;
-      if (options_.samples > 0 && handled_.load() >= options_.samples) break;
-      if (fatal_.load()) break;
-      if (options_.idle_exit > 0.0 && handled_.load() > 0 &&
-          Clock::now() - last_sample_.load() > std::chrono::duration<double>(options_.idle_exit)) {
-        spdlog::info("no measurement for {} s: stopping", options_.idle_exit);
-        break;
-      }
+    spdlog::info("{} loop(s) on domain {}{}: waiting for measurements", loops_.size(),
+                 options_.common.domain,
+                 period_s_ > 0.0 ? fmt::format(", clocked every {:.6g} s", period_s_) : "");
+    std::thread clock;
+    if (period_s_ > 0.0) clock = std::thread([this] { RunClock(); });
+    while (!neurodmc::process::ShutdownSignal::requested() && !Done()) {
+      bool saved = false;
+      for (auto& loop : loops_) saved |= loop->SavePendingCheckpoint(std::chrono::milliseconds(0));
+      if (!saved) neurodmc::process::ShutdownSignal::WaitFor(std::chrono::milliseconds(20));
     }
-    {  // A callback waiting for room in the checkpoint queue must not hold up the readers.
-      std::lock_guard<std::mutex> lock(mutex_);
-      stopping_ = true;
-    }
-    checkpoint_room_.notify_all();
+    stopping_.store(true);
+    if (clock.joinable()) clock.join();
     // Stop the readers first, so that no callback runs while we checkpoint and exit.
     measurement_reader_.reset();
     disturbance_reader_.reset();
@@ -134,164 +199,77 @@ class ControllerProcess {
         !control_writer_.WaitForAcknowledgments(std::chrono::seconds(1))) {
       spdlog::warn("not every sample was acknowledged before exit");
     }
-    // The queued periodic ones first: the exit one is newer.
-    while (SavePendingCheckpoint(std::chrono::milliseconds(0))) {
-    }
-    Checkpoint("exit");
-    const auto& counters = node_.counters();
-    spdlog::info("stopped after {} samples ({} rejected)", counters.samples, counters.rejected);
-    return fatal_.load() ? neurodmc::process::kExitFailure : neurodmc::process::kExitOk;
+    for (auto& loop : loops_) loop->SaveAtExit();
+    return neurodmc::process::kExitOk;
   }
 
  private:
+  // The loop a sample is for; nullptr for another loop's (a binary search, no allocation).
+  LoopInstance* Find(const eprosima::fastrtps::fixed_string<64>& id) {
+    const std::string_view wanted(id.c_str(), id.size());
+    const auto at = std::lower_bound(loops_.begin(), loops_.end(), wanted,
+                                     [](const auto& loop, std::string_view key) {
+                                       return std::string_view(loop->loop_id()) < key;
+                                     });
+    return at != loops_.end() && (*at)->loop_id() == wanted ? at->get() : nullptr;
+  }
+
+  bool Done() const {
+    if (options_.samples > 0 &&
+        std::all_of(loops_.begin(), loops_.end(),
+                    [&](const auto& loop) { return loop->handled() >= options_.samples; })) {
+      return true;
+    }
+    if (options_.idle_exit > 0.0 && any_sample_.load() &&
+        Clock::now() - last_sample_.load() > std::chrono::duration<double>(options_.idle_exit)) {
+      spdlog::info("no measurement for {} s: stopping", options_.idle_exit);
+      return true;
+    }
+    return false;
+  }
+
+  // Clocked mode: every loop once per period, on an absolute schedule (no drift). A period
+  // missed altogether (the machine stalled) is skipped, not run late in a burst.
+  void RunClock() {
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s_));
+    Clock::time_point next = Clock::now() + period;
+    while (!stopping_.load() && !neurodmc::process::ShutdownSignal::requested()) {
+      std::this_thread::sleep_until(next);
+      const double now = Seconds(Clock::now());
+      for (auto& loop : loops_) {
+        Handle(*loop, [&](auto* control, auto* status) { return loop->Tick(now, control, status); });
+      }
+      next += period;
+      while (next < Clock::now()) next += period;
+    }
+  }
+
   template <class Decide>
-  void Handle(Decide&& decide) {
+  void Handle(LoopInstance& loop, Decide&& decide) {
     // One message of each kind per thread, reused: after the first sample nothing allocates.
     thread_local neurodmc::ControlAction control;
     thread_local neurodmc::ControllerStatus status;
-    bool publish_control = false;
-    bool checkpoint = false;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      const Clock::time_point start = Clock::now();
-      const std::optional<NodeOutput> out = decide();
-      if (!out) return;
-      const double compute_us =
-          std::chrono::duration<double, std::micro>(Clock::now() - start).count();
-      if (out->rejection != Rejection::kNone) {
-        spdlog::warn("measurement {} rejected: {}{}", out->sequence_number,
-                     neurodmc::controller::ToString(out->rejection),
-                     out->publish_control ? " (MVs held)" : "");
-      }
-      publish_control = out->publish_control;
-      if (publish_control) neurodmc::controller::FillControlAction(*out, options_.common.loop_id, &control);
-      neurodmc::controller::FillControllerStatus(*out, node_, options_.common.loop_id, compute_us,
-                                                 0, &status);
-      if (out->stepped) {
-        ++since_checkpoint_;
-        checkpoint = options_.checkpoint_every > 0 && since_checkpoint_ >= options_.checkpoint_every;
-      }
-    }
+    const LoopOutcome outcome = decide(&control, &status);
+    if (!outcome.publish_status && !outcome.publish_control) return;
     // Discovery is not symmetric: the plant may see our writer before our writer sees its
     // reader, and a control written then is lost. Only the first samples can wait here.
-    if (publish_control && control_writer_.matched_readers() == 0 &&
+    if (outcome.publish_control && control_writer_.matched_readers() == 0 &&
         !control_writer_.WaitForMatch(std::chrono::seconds(5))) {
       spdlog::warn("no reader for the control of sample {}", control.sequence_number());
     }
-    if (publish_control && !control_writer_.Write(control)) spdlog::error("control write failed");
-    if (!status_writer_.Write(status)) spdlog::error("status write failed");
+    if (outcome.publish_control && !control_writer_.Write(control)) spdlog::error("control write failed");
+    if (outcome.publish_status && !status_writer_.Write(status)) spdlog::error("status write failed");
     last_sample_.store(Clock::now());
-    handled_.fetch_add(1);
-    if (checkpoint) {
-      std::unique_lock<std::mutex> lock(mutex_);
-      if (TakeSnapshot(lock)) {
-        lock.unlock();
-        checkpoint_due_.notify_one();  // the main thread writes the file
-      }
-    }
-  }
-
-  // On the control path, with @p lock held: queues a copy of the weights for the main thread
-  // to write (no allocation, no I/O). Should the file writes be that far behind that the
-  // queue is full, it waits for room, as the synchronous write it replaces did: no
-  // checkpoint is ever skipped. Returns whether one was queued.
-  bool TakeSnapshot(std::unique_lock<std::mutex>& lock) {
-    since_checkpoint_ = 0;
-    if (snapshots_.empty()) return false;
-    checkpoint_room_.wait(lock, [&] { return queued_snapshots_ < snapshots_.size() || stopping_; });
-    if (queued_snapshots_ == snapshots_.size()) return false;  // stopping: the exit one follows
-    const std::size_t slot = (first_snapshot_ + queued_snapshots_) % snapshots_.size();
-    snapshots_[slot] = node_.controller().learner().network();
-    snapshot_samples_[slot] = node_.counters().samples;
-    ++queued_snapshots_;
-    return true;
-  }
-
-  // On the main thread: waits up to @p timeout for a snapshot, and writes the oldest one
-  // (without the mutex, so the control path goes on meanwhile). Returns whether one was due.
-  bool SavePendingCheckpoint(std::chrono::milliseconds timeout) {
-    std::uint64_t samples = 0;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      if (!checkpoint_due_.wait_for(lock, timeout, [&] { return queued_snapshots_ > 0; })) {
-        return false;
-      }
-      std::swap(snapshots_[first_snapshot_], *saving_);  // moves: no copy, no allocation
-      samples = snapshot_samples_[first_snapshot_];
-      first_snapshot_ = (first_snapshot_ + 1) % snapshots_.size();
-      --queued_snapshots_;
-    }
-    checkpoint_room_.notify_one();
-    try {
-      neurodmc::learner::SaveWeights(*saving_, options_.checkpoint);
-      spdlog::info("weights saved to {} at sample {} (periodic)", options_.checkpoint, samples);
-    } catch (const std::exception& e) {
-      spdlog::error("cannot save weights: {}", e.what());
-    }
-    return true;
-  }
-
-  void OnCommand(const neurodmc::OperatorCommand& command) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (last_command_ && *last_command_ == command.id()) return;  // a repeat of the same command
-    last_command_ = command.id();
-    switch (command.command()) {
-      case neurodmc::LEARNING_ON: node_.set_learning(true); spdlog::info("learning on"); break;
-      case neurodmc::LEARNING_OFF: node_.set_learning(false); spdlog::info("learning off"); break;
-      case neurodmc::AUTO: node_.set_auto(true); spdlog::info("auto"); break;
-      case neurodmc::MANUAL: node_.set_auto(false); spdlog::info("manual: MVs held"); break;
-      case neurodmc::RESET_WEIGHTS: {
-        const auto& learner = scenario_.learner;
-        node_.mutable_controller().mutable_learner().mutable_network().InitializeRandom(
-            learner.seed, learner.initial_weight_scale);
-        spdlog::info("weights reset (seed {})", learner.seed);
-        break;
-      }
-      case neurodmc::SAVE_WEIGHTS: {
-        const std::string argument = command.argument().to_string();
-        const std::string path = argument.empty() ? options_.checkpoint : argument;
-        Save(path, "on request");
-        break;
-      }
-    }
-  }
-
-  // Called with mutex_ held.
-  void Checkpoint(const char* why) {
-    since_checkpoint_ = 0;
-    if (!options_.checkpoint.empty()) Save(options_.checkpoint, why);
-  }
-
-  void Save(const std::string& path, const char* why) {
-    if (path.empty() || !node_.controller().has_learner()) return;
-    try {
-      neurodmc::learner::SaveWeights(node_.controller().learner().network(), path);
-      spdlog::info("weights saved to {} at sample {} ({})", path, node_.counters().samples, why);
-    } catch (const std::exception& e) {
-      spdlog::error("cannot save weights: {}", e.what());
-    }
+    any_sample_.store(true);
+    if (outcome.checkpoint_due) loop.QueueCheckpoint();
   }
 
   const Options& options_;
-  const neurodmc::config::Scenario& scenario_;
-  std::mutex mutex_;
-  ControllerNode node_;
-  std::optional<std::uint64_t> last_command_;
-  int since_checkpoint_ = 0;
-  // Periodic checkpoints (see TakeSnapshot): a ring of snapshots not yet written, guarded by
-  // mutex_ with its indices and stopping_; saving_ belongs to the main thread.
-  static constexpr std::size_t kQueuedCheckpoints = 2;
-  std::vector<neurodmc::learner::Mlp> snapshots_;
-  std::vector<std::uint64_t> snapshot_samples_;
-  std::size_t first_snapshot_ = 0;
-  std::size_t queued_snapshots_ = 0;
-  bool stopping_ = false;
-  std::optional<neurodmc::learner::Mlp> saving_;
-  std::condition_variable checkpoint_due_;   // a snapshot was queued
-  std::condition_variable checkpoint_room_;  // a snapshot was taken off the queue
-  std::atomic<std::uint64_t> handled_{0};
+  std::vector<std::unique_ptr<LoopInstance>> loops_;  // sorted by loop id
+  const double period_s_;                             // 0: triggered
+  std::atomic<bool> stopping_{false};
+  std::atomic<bool> any_sample_{false};
   std::atomic<Clock::time_point> last_sample_{Clock::now()};
-  std::atomic<bool> fatal_{false};
   neurodmc::dds::Participant participant_;
   neurodmc::dds::TypedWriter<neurodmc::ControlAction> control_writer_;
   neurodmc::dds::TypedWriter<neurodmc::ControllerStatus> status_writer_;
@@ -305,14 +283,20 @@ class ControllerProcess {
 
 int main(int argc, char** argv) {
   CLI::App app{"neurodmc-controller: DMC with a neural network in parallel that learns the "
-               "feedforward of the measured disturbances online (Lee & Park, 1992). It answers "
-               "every Measurement of its loop with a ControlAction and a ControllerStatus."};
+               "feedforward of the measured disturbances online (Lee & Park, 1992). It serves one "
+               "loop (--loop-id) or several (--loop), one DMC + network each, and answers every "
+               "Measurement of a loop (or, --clocked, every period) with a ControlAction and a "
+               "ControllerStatus."};
   Options options;
-  neurodmc::process::AddCommonOptions(app, &options.common);
-  app.add_option("--weights", options.weights, "load the network's weights from this file at start")
-      ->check(CLI::ExistingFile);
+  neurodmc::process::AddCommonOptions(app, &options.common, false);
+  app.add_option("--loop", options.loops,
+                 "serve this loop, ID or ID=SCENARIO (default scenario: --config); repeat for "
+                 "several loops (replaces --loop-id)");
+  app.add_option("--weights", options.weights,
+                 "load the network's weights from this file at start ({loop}: the loop id)");
   app.add_option("--checkpoint", options.checkpoint,
-                 "save the weights here periodically and at exit (atomic; default: --weights)");
+                 "save the weights here periodically and at exit (atomic; default: --weights; "
+                 "{loop}: the loop id)");
   app.add_option("--checkpoint-every", options.checkpoint_every,
                  "samples between checkpoints (0: only at exit)")
       ->check(CLI::NonNegativeNumber)
@@ -321,9 +305,31 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"neural", "dmc", "ffdmc"}))
       ->capture_default_str();
   app.add_flag("--no-learning", options.no_learning, "start with learning off");
-  app.add_option("--samples", options.samples, "stop after this many samples (0: run until a signal)");
+  app.add_option("--samples", options.samples,
+                 "stop once every loop has handled this many samples (0: run until a signal)");
   app.add_option("--idle-exit", options.idle_exit,
                  "stop when no measurement has come for this many seconds (0: never)");
+  app.add_flag("--clocked", options.clocked,
+               "step on the controller's own period with the newest measurement and disturbance "
+               "(for plants that publish at their own rate, or from several processes)");
+  app.add_option("--period", options.period,
+                 "clocked: the period in wall-clock seconds (default: the plant's sample time / "
+                 "--time-scale)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--time-scale", options.time_scale,
+                 "clocked: plant seconds per wall-clock second (a simulated plant run faster)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-age", options.max_age,
+                 "clocked: the oldest measurement and disturbance a tick may use, in seconds "
+                 "(default: two periods); a tick with an older one holds the MVs")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-measurement-age", options.max_measurement_age,
+                 "clocked: the age limit of the measurement alone (overrides --max-age)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-disturbance-age", options.max_disturbance_age,
+                 "clocked: the age limit of the disturbance alone (overrides --max-age)")
+      ->check(CLI::PositiveNumber);
   neurodmc::process::AddTransportOptions(app, &options.transport);
   CLI11_PARSE(app, argc, argv);
   if (options.checkpoint.empty()) options.checkpoint = options.weights;
@@ -331,25 +337,34 @@ int main(int argc, char** argv) {
   return neurodmc::process::RunProcess("neurodmc-controller", [&] {
     neurodmc::process::SetUpLogging("controller", options.common.log_level);
     neurodmc::process::ShutdownSignal::Install();
-    // Everything that can be wrong with the configuration fails here, before DDS.
-    const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(options.common.config);
-    const auto model = neurodmc::config::BuildModel(scenario);
-    const auto kind = options.kind == "dmc"     ? neurodmc::config::ControllerKind::kDmc
-                      : options.kind == "ffdmc" ? neurodmc::config::ControllerKind::kFeedforwardDmc
-                                                : neurodmc::config::ControllerKind::kNeuralDmc;
-    neurodmc::controller::NeuralDmc controller = neurodmc::config::BuildController(scenario, model, kind);
-    if (!options.weights.empty() && controller.has_learner()) {
-      neurodmc::learner::Mlp loaded = neurodmc::learner::LoadWeights(options.weights);
-      const auto& expected = controller.learner().network();
-      if (loaded.layer_sizes() != expected.layer_sizes() || loaded.has_bias() != expected.has_bias()) {
-        throw neurodmc::config::ConfigError(options.weights, "layer_sizes",
-                                            "the weights do not fit the scenario's network");
-      }
-      controller.mutable_learner().mutable_network() = std::move(loaded);
-      spdlog::info("weights loaded from {}", options.weights);
+    std::vector<std::pair<std::string, std::string>> specs;  // loop id, scenario
+    for (const std::string& loop : options.loops) {
+      const auto equals = loop.find('=');
+      specs.emplace_back(loop.substr(0, equals),
+                         equals == std::string::npos ? options.common.config : loop.substr(equals + 1));
     }
-    ControllerNode node(std::move(controller), !options.no_learning);
-    ControllerProcess process(options, std::move(node), scenario);
+    if (specs.empty()) specs.emplace_back(options.common.loop_id, options.common.config);
+    for (const auto& [id, scenario] : specs) {
+      if (id.empty() || id.size() > 64) {
+        throw neurodmc::config::ConfigError("--loop", id, "a loop id has 1 to 64 characters");
+      }
+      if (scenario.empty()) {
+        throw neurodmc::config::ConfigError("--config", id, "loop '" + id + "' has no scenario");
+      }
+      if (std::count_if(specs.begin(), specs.end(), [&](const auto& s) { return s.first == id; }) > 1) {
+        throw neurodmc::config::ConfigError("--loop", id, "loop '" + id + "' is given twice");
+      }
+    }
+    for (const std::string* path : {&options.weights, &options.checkpoint}) {
+      if (specs.size() > 1 && !path->empty() && path->find("{loop}") == std::string::npos) {
+        throw neurodmc::config::ConfigError(*path, "",
+                                            "several loops need '{loop}' in the weight file name");
+      }
+    }
+    std::vector<std::unique_ptr<LoopInstance>> loops;
+    double period_s = 0.0;
+    for (const auto& [id, scenario] : specs) loops.push_back(MakeLoop(options, id, scenario, &period_s));
+    ControllerProcess process(options, std::move(loops), period_s);
     return process.Run();
   });
 }

@@ -1,5 +1,7 @@
 #include "controller/app/controller_node.h"
 
+#include <stdexcept>
+
 namespace neurodmc::controller {
 
 const char* ToString(Rejection rejection) {
@@ -10,24 +12,38 @@ const char* ToString(Rejection rejection) {
     case Rejection::kDuplicate: return "duplicate sequence number";
     case Rejection::kOutOfOrder: return "out-of-order sequence number";
     case Rejection::kSuperseded: return "superseded before its disturbance arrived";
+    case Rejection::kMissing: return "no measurement or disturbance yet";
+    case Rejection::kStale: return "measurement or disturbance older than its age limit";
   }
   return "unknown";
 }
 
-ControllerNode::ControllerNode(NeuralDmc controller, bool learning)
+ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoint point)
     : controller_(std::move(controller)),
       learning_(learning),
       ny_(controller_.dmc().num_outputs()),
       nu_(controller_.dmc().num_inputs()),
       nd_(controller_.dmc().num_disturbances()),
-      setpoint_(Eigen::VectorXd::Zero(ny_)),
+      point_(point.outputs.size() == 0 && point.inputs.size() == 0 && point.disturbances.size() == 0
+                 ? OperatingPoint::Zero(ny_, nu_, nd_)
+                 : std::move(point)),
+      outputs_known_(!point_.capture_outputs),
+      disturbances_known_(!point_.capture_disturbances),
+      setpoint_(point_.outputs),
+      setpoint_deviation_(Eigen::VectorXd::Zero(ny_)),
+      u_(point_.inputs),
       measurement_(Eigen::VectorXd::Zero(ny_)),
       disturbance_(Eigen::VectorXd::Zero(nd_)),
-      action_(controller_.MakeAction()) {}
+      action_(controller_.MakeAction()) {
+  if (point_.outputs.size() != ny_ || point_.inputs.size() != nu_ ||
+      point_.disturbances.size() != nd_) {
+    throw std::invalid_argument("the operating point does not fit the controller's sizes");
+  }
+}
 
 bool ControllerNode::OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values) {
   if (values.size() != ny_ || !values.allFinite()) return false;
-  setpoint_ = values;
+  setpoint_absolute_ = values;
   return true;
 }
 
@@ -43,7 +59,11 @@ std::optional<NodeOutput> ControllerNode::OnDisturbance(
     bad_disturbance_ = std::make_pair(sequence_number, why);
     return std::nullopt;
   }
-  disturbance_ = values;
+  if (!disturbances_known_) {
+    point_.disturbances = values;  // bumpless: the first disturbance is the operating one
+    disturbances_known_ = true;
+  }
+  disturbance_ = values - point_.disturbances;
   disturbance_sequence_ = sequence_number;
   if (pending_measurement_ && *pending_measurement_ == sequence_number) {
     pending_measurement_.reset();
@@ -67,7 +87,11 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
     return Reject(sequence_number, sample_time, Rejection::kWrongLength, true);
   }
   if (!values.allFinite()) return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
-  measurement_ = values;
+  if (!outputs_known_) {
+    point_.outputs = values;  // bumpless: the first measurement is the operating one
+    outputs_known_ = true;
+  }
+  measurement_ = values - point_.outputs;
   std::optional<NodeOutput> superseded;
   // The same sample offered again (a plant re-offers what was not answered) replaces the
   // waiting one; only a newer one supersedes it.
@@ -86,22 +110,58 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
   return superseded;
 }
 
+NodeOutput ControllerNode::StepOn(std::uint64_t sequence_number, double sample_time,
+                                  const Eigen::Ref<const Eigen::VectorXd>& measurement,
+                                  const Eigen::Ref<const Eigen::VectorXd>& disturbance) {
+  if (measurement.size() != ny_ || disturbance.size() != nd_) {
+    return Reject(sequence_number, sample_time, Rejection::kWrongLength, true);
+  }
+  if (!measurement.allFinite() || !disturbance.allFinite()) {
+    return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+  }
+  if (!outputs_known_) {
+    point_.outputs = measurement;
+    outputs_known_ = true;
+  }
+  if (!disturbances_known_) {
+    point_.disturbances = disturbance;
+    disturbances_known_ = true;
+  }
+  measurement_ = measurement - point_.outputs;
+  disturbance_ = disturbance - point_.disturbances;
+  return Step(sequence_number, sample_time);
+}
+
+NodeOutput ControllerNode::Hold(std::uint64_t sequence_number, double sample_time, Rejection why) {
+  ++counters_.late;
+  return Reject(sequence_number, sample_time, why, true);
+}
+
 NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_time) {
   NodeOutput out;
   out.sequence_number = sequence_number;
   out.sample_time = sample_time;
-  out.setpoint = &setpoint_;
   out.publish_control = true;
   out.action = &action_;
+  out.u = &u_;
   last_used_ = sequence_number;
+  if (setpoint_absolute_) {
+    setpoint_ = *setpoint_absolute_;
+    setpoint_deviation_ = setpoint_ - point_.outputs;
+  } else {
+    setpoint_ = point_.outputs;
+    setpoint_deviation_.setZero();
+  }
+  out.setpoint = &setpoint_;
   if (!auto_) {  // manual: hold the MVs
     ++counters_.samples;
     return out;
   }
-  if (controller_.Step(measurement_, disturbance_, setpoint_, learning_, &action_) !=
+  if (controller_.Step(measurement_, disturbance_, setpoint_deviation_, learning_, &action_) !=
       DmcStatus::kOk) {
     return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
   }
+  u_ = point_.inputs + action_.u;
   out.stepped = true;
   ++counters_.samples;
   return out;
@@ -116,6 +176,7 @@ NodeOutput ControllerNode::Reject(std::uint64_t sequence_number, double sample_t
   out.rejection = why;
   out.publish_control = publish_control;
   out.action = &action_;  // the held MVs
+  out.u = &u_;
   out.setpoint = &setpoint_;
   return out;
 }

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "controller/neural_dmc.h"
+#include "controller/operating_point.h"
 
 namespace neurodmc::controller {
 
@@ -19,6 +20,8 @@ enum class Rejection {
   kDuplicate,    ///< a sequence number already used
   kOutOfOrder,   ///< a sequence number older than the last one used
   kSuperseded,   ///< a newer measurement came before this one's disturbance
+  kMissing,      ///< clocked: no measurement (or disturbance) has come yet
+  kStale,        ///< clocked: the newest measurement or disturbance is older than its limit
 };
 const char* ToString(Rejection rejection);
 
@@ -29,24 +32,31 @@ struct NodeOutput {
   bool publish_control = false;  ///< false for duplicates and out-of-order samples
   bool stepped = false;          ///< the DMC (and the learner) ran
   Rejection rejection = Rejection::kNone;
-  const ControlAction* action = nullptr;  ///< valid until the next call
-  const Eigen::VectorXd* setpoint = nullptr;  ///< the set point the step used
+  const ControlAction* action = nullptr;  ///< valid until the next call (deviations)
+  const Eigen::VectorXd* u = nullptr;         ///< the absolute MVs to send (held ones on a rejection)
+  const Eigen::VectorXd* setpoint = nullptr;  ///< the absolute set point the step used
 };
 
 /// Counters every status reports.
 struct NodeCounters {
   std::uint64_t samples = 0;   ///< measurements that were stepped
-  std::uint64_t rejected = 0;  ///< measurements that were not
+  std::uint64_t rejected = 0;  ///< measurements (or clocked ticks) that were not
+  std::uint64_t late = 0;      ///< clocked ticks held because an input was missing or stale
 };
 
 /// The controller process's logic without the transport: pairs each measurement with the
 /// disturbance of the same sequence number, rejects what it cannot use, runs the
 /// DMC + network, and holds the MVs when it must. Not thread-safe: the shell serialises.
+///
+/// Everything it takes and gives is absolute (engineering units, as on the wire); the DMC
+/// and the network work in deviations from the operating point. Until a set point comes,
+/// the set point is the operating point's outputs (captured ones: hold where the plant is).
 class ControllerNode {
  public:
-  ControllerNode(NeuralDmc controller, bool learning);
+  /// @p point: the operating point; an empty one means all zeros (the wire carries deviations).
+  ControllerNode(NeuralDmc controller, bool learning, OperatingPoint point = {});
 
-  /// The latest set point; false (and ignored) on a wrong length or a non-finite value.
+  /// The latest absolute set point; false (and ignored) on a wrong length or a non-finite value.
   bool OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values);
 
   /// Disturbance k. Returns a step when measurement k was waiting for it.
@@ -56,6 +66,14 @@ class ControllerNode {
   /// Measurement k. Returns a step (or a rejection) unless it waits for disturbance k.
   std::optional<NodeOutput> OnMeasurement(std::uint64_t sequence_number, double sample_time,
                                           const Eigen::Ref<const Eigen::VectorXd>& values);
+
+  /// Clocked mode: steps once on these (absolute) values, whatever their sequence numbers.
+  /// @p sequence_number and @p sample_time are the measurement's, echoed in the output.
+  NodeOutput StepOn(std::uint64_t sequence_number, double sample_time,
+                    const Eigen::Ref<const Eigen::VectorXd>& measurement,
+                    const Eigen::Ref<const Eigen::VectorXd>& disturbance);
+  /// Clocked mode: a tick that cannot step (@p why: kMissing or kStale) holds the MVs.
+  NodeOutput Hold(std::uint64_t sequence_number, double sample_time, Rejection why);
 
   void set_learning(bool learning) { learning_ = learning; }
   bool learning() const { return learning_; }
@@ -67,6 +85,10 @@ class ControllerNode {
   const NeuralDmc& controller() const { return controller_; }
   NeuralDmc& mutable_controller() { return controller_; }
   const ControlAction& last_action() const { return action_; }
+  /// The absolute MVs last sent (the operating point's before the first step).
+  const Eigen::VectorXd& u() const { return u_; }
+  /// The operating point, with what was captured so far.
+  const OperatingPoint& operating_point() const { return point_; }
 
  private:
   NodeOutput Step(std::uint64_t sequence_number, double sample_time);
@@ -77,7 +99,13 @@ class ControllerNode {
   bool learning_;
   bool auto_ = true;
   int ny_, nu_, nd_;
-  Eigen::VectorXd setpoint_;
+  OperatingPoint point_;
+  bool outputs_known_;       // not waiting for a capture
+  bool disturbances_known_;
+  std::optional<Eigen::VectorXd> setpoint_absolute_;  // none yet: hold the operating point
+  Eigen::VectorXd setpoint_;   // absolute, as the last step used it
+  Eigen::VectorXd setpoint_deviation_;
+  Eigen::VectorXd u_;          // absolute MVs
   Eigen::VectorXd measurement_;
   Eigen::VectorXd disturbance_;
   std::optional<std::uint64_t> disturbance_sequence_;

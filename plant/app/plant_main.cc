@@ -9,6 +9,7 @@
 // sample_time / time-scale of wall clock; a control that misses its sample is counted as
 // late and the plant goes on with the last one it has.
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -22,6 +23,8 @@
 #include "idl/types.h"
 #include "idl/wire_vector.h"
 #include "plant/app/run_schedule.h"
+#include "plant/random.h"
+#include "tools/config/operating_point.h"
 #include "tools/config/config_node.h"
 #include "tools/config/plant_file.h"
 #include "tools/config/scenario.h"
@@ -47,13 +50,16 @@ struct Options {
   double timeout = 10.0;
   double discovery_timeout = 15.0;
   int wait_readers = 1;
+  std::vector<double> measurement_noise;
+  std::uint64_t noise_seed = 1;
   neurodmc::process::TransportOptions transport;
 };
 
 // The latest control received, and a wait for the one answering a given sample.
 class ControlMailbox {
  public:
-  explicit ControlMailbox(int num_inputs) : u_(Eigen::VectorXd::Zero(num_inputs)) {}
+  // @p initial: the absolute MVs held until the first control comes.
+  explicit ControlMailbox(Eigen::VectorXd initial) : u_(std::move(initial)) {}
 
   void Put(const neurodmc::ControlAction& action) {
     {
@@ -82,7 +88,7 @@ class ControlMailbox {
     }) && latest_ && *latest_ >= sequence;
   }
 
-  // The held u, and whether it answers `sequence`.
+  // The held (absolute) u, and whether it answers `sequence`.
   bool Current(std::uint64_t sequence, Eigen::VectorXd* u) {
     std::lock_guard<std::mutex> lock(mutex_);
     *u = u_;
@@ -96,6 +102,41 @@ class ControlMailbox {
   Eigen::VectorXd u_;
   std::optional<std::uint64_t> latest_;
   long bad_ = 0;
+};
+
+// Seeded Gaussian noise on the published CVs (a step test must cope with it).
+class MeasurementNoise {
+ public:
+  MeasurementNoise(const std::vector<double>& sigma, int num_outputs, std::uint64_t seed)
+      : sigma_(Eigen::VectorXd::Zero(num_outputs)), rng_(seed) {
+    if (sigma.size() == 1) {
+      sigma_.setConstant(sigma[0]);
+    } else if (!sigma.empty()) {
+      if (static_cast<int>(sigma.size()) != num_outputs) {
+        throw neurodmc::config::ConfigError("--measurement-noise", "",
+                                            "needs one value or one per CV (" +
+                                                std::to_string(num_outputs) + ")");
+      }
+      sigma_ = Eigen::Map<const Eigen::VectorXd>(sigma.data(), num_outputs);
+    }
+  }
+
+  Eigen::VectorXd Add(Eigen::VectorXd y) {
+    if (sigma_.isZero()) return y;
+    for (Eigen::Index i = 0; i < y.size(); ++i) y[i] += sigma_[i] * StandardNormal();
+    return y;
+  }
+
+ private:
+  // Box-Muller on the platform-fixed uniform draw, so a seed gives the same noise everywhere.
+  double StandardNormal() {
+    const double u1 = 1.0 - neurodmc::UniformReal(rng_, 0.0, 1.0);  // (0, 1]
+    const double u2 = neurodmc::UniformReal(rng_, 0.0, 1.0);
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  }
+
+  Eigen::VectorXd sigma_;
+  neurodmc::Rng rng_;
 };
 
 int Run(const Options& options) {
@@ -118,7 +159,12 @@ int Run(const Options& options) {
   neurodmc::dds::TypedWriter<neurodmc::Measurement> measurement_writer(participant);
   neurodmc::dds::TypedWriter<neurodmc::Disturbance> disturbance_writer(participant);
   neurodmc::dds::TypedWriter<neurodmc::SetPoint> setpoint_writer(participant);
-  ControlMailbox mailbox(plant->num_inputs());
+  // The wire carries absolute engineering values; the simulator works in deviations from
+  // the plant file's steady state.
+  const neurodmc::controller::OperatingPoint steady =
+      neurodmc::config::SteadyStateOperatingPoint(plant_file);
+  MeasurementNoise noise(options.measurement_noise, plant->num_outputs(), options.noise_seed);
+  ControlMailbox mailbox(steady.inputs);
   neurodmc::dds::ReaderOptions<neurodmc::ControlAction> on_control;
   const std::string loop_id = options.common.loop_id;
   on_control.on_sample = [&](const neurodmc::ControlAction& action, const auto&) {
@@ -148,7 +194,7 @@ int Run(const Options& options) {
   measurement.loop_id(loop_id);
   disturbance.loop_id(loop_id);
   setpoint.loop_id(loop_id);
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(plant->num_inputs());
+  Eigen::VectorXd u = steady.inputs;
   Eigen::VectorXd last_setpoint;
   long late = 0;
   const auto control_timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -167,7 +213,7 @@ int Run(const Options& options) {
 
     if (last_setpoint.size() == 0 || r != last_setpoint) {
       setpoint.sample_time(t);
-      neurodmc::dds::ToWire(r, &setpoint.values());
+      neurodmc::dds::ToWire(steady.outputs + r, &setpoint.values());
       if (!setpoint_writer.Write(setpoint)) spdlog::error("set point write failed");
       // In lockstep the controller must hold the new set point before this sample's
       // measurement reaches it.
@@ -178,10 +224,10 @@ int Run(const Options& options) {
     }
     disturbance.sequence_number(sequence);
     disturbance.sample_time(t);
-    neurodmc::dds::ToWire(d, &disturbance.values());
+    neurodmc::dds::ToWire(steady.disturbances + d, &disturbance.values());
     measurement.sequence_number(sequence);
     measurement.sample_time(t);
-    neurodmc::dds::ToWire(plant->output(), &measurement.values());
+    neurodmc::dds::ToWire(noise.Add(steady.outputs + plant->output()), &measurement.values());
     if (!disturbance_writer.Write(disturbance) || !measurement_writer.Write(measurement)) {
       spdlog::error("write failed at sample {}", k);
       return kExitFailure;
@@ -217,7 +263,7 @@ int Run(const Options& options) {
       neurodmc::process::ShutdownSignal::WaitFor(next_tick - Clock::now());
       if (!mailbox.Current(sequence, &u)) ++late;  // hold the last control we have
     }
-    const neurodmc::plant::AdvanceStatus status = plant->Advance(u, d);
+    const neurodmc::plant::AdvanceStatus status = plant->Advance(u - steady.inputs, d);
     if (status != neurodmc::plant::AdvanceStatus::kOk) {
       spdlog::error("the plant could not advance at sample {} (status {})", k, static_cast<int>(status));
       return kExitFailure;
@@ -252,7 +298,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--samples", options.samples, "total samples (overrides --cycles)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--pattern", options.pattern, "training, generalization, random or csv")
+  app.add_option("--pattern", options.pattern, "training, generalization, random, csv or hold")
       ->capture_default_str();
   app.add_option("--pattern-csv", options.pattern_csv, "the pattern file for --pattern csv")
       ->check(CLI::ExistingFile);
@@ -269,6 +315,12 @@ int main(int argc, char** argv) {
   app.add_option("--wait-readers", options.wait_readers,
                  "measurement readers to wait for before starting (controller + monitors)")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--measurement-noise", options.measurement_noise,
+                 "Gaussian noise on the published CVs: one standard deviation (CV units) for "
+                 "all, or one per CV")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--noise-seed", options.noise_seed, "seed of the measurement noise")
       ->capture_default_str();
   neurodmc::process::AddTransportOptions(app, &options.transport);
   CLI11_PARSE(app, argc, argv);

@@ -9,8 +9,9 @@ PatternKind ParsePatternKind(const std::string& name) {
   if (name == "generalization") return PatternKind::kGeneralization;
   if (name == "random") return PatternKind::kRandom;
   if (name == "csv") return PatternKind::kCsv;
+  if (name == "hold") return PatternKind::kHold;
   throw config::ConfigError("--pattern", "", "unknown pattern '" + name +
-                                                 "' (expected training, generalization, random or csv)");
+                                                 "' (expected training, generalization, random, csv or hold)");
 }
 
 RunSchedule::RunSchedule(const config::Scenario& s, PatternKind kind, const std::string& csv_path)
@@ -41,6 +42,12 @@ RunSchedule::RunSchedule(const config::Scenario& s, PatternKind kind, const std:
         throw config::ConfigError(csv_path, "", e.what());
       }
       break;
+    case PatternKind::kHold: {  // a training cycle's length of zero deviations
+      const int samples = s.SamplesIn(s.training.cycle_duration);
+      current_.disturbance = Eigen::MatrixXd::Zero(samples, s.plant.num_disturbances());
+      current_.setpoint = Eigen::MatrixXd::Zero(samples, ny);
+      break;
+    }
   }
   cycle_samples_ = current_.num_samples();
 }

@@ -14,6 +14,7 @@ enum class PatternKind {
   kGeneralization,  ///< the same kind of pattern from the generalization seed (Fig. 4b)
   kRandom,          ///< new random set-point and disturbance steps every cycle (Fig. 9)
   kCsv,             ///< a pattern file, repeated
+  kHold,            ///< disturbances and set points held at the operating point (step tests)
 };
 
 /// @throws config::ConfigError for an unknown name.

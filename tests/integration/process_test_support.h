@@ -5,7 +5,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -77,6 +81,56 @@ inline bool FileContains(const std::string& path, const std::string& fragment) {
 
 inline nlohmann::json ReadJson(const std::string& path) {
   return nlohmann::json::parse(ReadFile(path), nullptr, false);
+}
+
+// The wire carries absolute engineering values, so the DDS loop computes with (y_op + y) − y_op
+// where the in-process run has y: the two agree to round-off, not to the bit. This bounds
+// that round-off after a few cycles of learning (measured: below 1e-12).
+inline constexpr double kWireRoundOff = 1e-9;
+
+inline double RelativeDifference(double a, double b) {
+  const double scale = std::max({std::abs(a), std::abs(b), 1e-300});
+  return std::abs(a - b) / scale;
+}
+
+// The largest relative difference of two number lists; infinity if their lengths differ.
+inline double MaxRelativeDifference(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return std::numeric_limits<double>::infinity();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, RelativeDifference(a[i], b[i]));
+  return worst;
+}
+
+inline std::vector<double> JsonNumbers(const nlohmann::json& array) {
+  std::vector<double> values;
+  if (!array.is_array()) return values;
+  for (const auto& v : array) values.push_back(v.get<double>());
+  return values;
+}
+
+// ise_per_cycle ([[cycle 1 CV 1, CV 2, ...], ...]) of a summary.json, flattened.
+inline std::vector<double> IsePerCycle(const nlohmann::json& summary) {
+  std::vector<double> values;
+  if (!summary.contains("ise_per_cycle")) return values;
+  for (const auto& cycle : summary["ise_per_cycle"]) {
+    for (const auto& v : cycle) values.push_back(v.get<double>());
+  }
+  return values;
+}
+
+// Every number of a text file after its first line (a weight file's header).
+inline std::vector<double> NumbersAfterHeader(const std::string& path) {
+  std::istringstream text(ReadFile(path));
+  std::string line;
+  std::getline(text, line);
+  std::vector<double> values;
+  std::string token;
+  while (text >> token) {
+    char* end = nullptr;
+    const double v = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() && *end == '\0') values.push_back(v);
+  }
+  return values;
 }
 
 }  // namespace neurodmc::testing

@@ -82,6 +82,16 @@ PlantFile LoadPlantFile(const std::string& path) {
       if (s.Has("relative_tolerance")) file.tolerances.relative = s["relative_tolerance"].AsPositiveDouble();
       if (s.Has("absolute_tolerance")) file.tolerances.absolute = s["absolute_tolerance"].AsPositiveDouble();
     }
+    // The CVs' operating values are what the reactor settles at with these inputs.
+    try {
+      const plant::WilliamsOttoState steady = plant::SolveWilliamsOttoSteadyState(
+          file.williams_otto, file.inputs[0].steady_state, file.disturbances[0].steady_state,
+          file.inputs[1].steady_state);
+      file.outputs[0].steady_state = steady[plant::kXc];
+      file.outputs[1].steady_state = steady[plant::kXg];
+    } catch (const std::exception& e) {
+      root["inputs"].Fail(std::string("no steady state at these operating inputs: ") + e.what());
+    }
   } else {
     try {
       file.transfer_functions = ReadTransferFunctions(root["transfer_functions"], file);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "tools/config/config_node.h"
+#include "tools/config/operating_point.h"
 
 namespace neurodmc::config {
 
@@ -110,6 +111,9 @@ Scenario LoadScenario(const std::string& path) {
   Scenario scenario;
   scenario.path = path;
   scenario.plant = LoadPlantFile(root["plant"].AsPath());
+  scenario.operating_point = root.Has("operating_point")
+                                 ? ReadOperatingPoint(root["operating_point"], scenario.plant)
+                                 : SteadyStateOperatingPoint(scenario.plant);
   scenario.model = ReadModel(root["model"]);
   scenario.dmc = ReadDmc(root["dmc"], scenario.plant);
   scenario.dmc.feedforward = false;

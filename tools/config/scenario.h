@@ -9,6 +9,7 @@
 
 #include "controller/dmc.h"
 #include "controller/neural_dmc.h"
+#include "controller/operating_point.h"
 #include "controller/step_response_model.h"
 #include "learner/disturbance_error_learner.h"
 #include "tools/config/plant_file.h"
@@ -56,6 +57,9 @@ struct RandomConfig : StepPatternConfig {
 struct Scenario {
   std::string path;
   PlantFile plant;
+  /// What the absolute values on the wire are deviations from (the plant's steady state
+  /// unless the scenario's operating_point section says otherwise).
+  controller::OperatingPoint operating_point;
   ModelSpec model;
   controller::DmcTuning dmc;
   LearnerConfig learner;

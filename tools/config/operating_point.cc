@@ -1,0 +1,47 @@
+#include "tools/config/operating_point.h"
+
+namespace neurodmc::config {
+namespace {
+
+Eigen::VectorXd SteadyStates(const std::vector<SignalInfo>& signals) {
+  Eigen::VectorXd values(static_cast<Eigen::Index>(signals.size()));
+  for (std::size_t i = 0; i < signals.size(); ++i) values[static_cast<Eigen::Index>(i)] = signals[i].steady_state;
+  return values;
+}
+
+// A list of values, or the word `capture` (when allowed). Returns whether it was `capture`.
+bool ReadValuesOrCapture(const ConfigNode& node, int size, bool capture_allowed, Eigen::VectorXd* values) {
+  if (!node.IsSequence()) {
+    if (capture_allowed && node.AsString() == "capture") return true;
+    node.Fail(capture_allowed ? "expected a list of " + std::to_string(size) + " numbers or 'capture'"
+                              : "expected a list of " + std::to_string(size) + " numbers");
+  }
+  *values = node.AsVector(size);
+  return false;
+}
+
+}  // namespace
+
+controller::OperatingPoint SteadyStateOperatingPoint(const PlantFile& plant) {
+  return {SteadyStates(plant.outputs), SteadyStates(plant.inputs), SteadyStates(plant.disturbances),
+          false, false};
+}
+
+controller::OperatingPoint ReadOperatingPoint(const ConfigNode& node, const PlantFile& plant) {
+  controller::OperatingPoint point = SteadyStateOperatingPoint(plant);
+  if (!node.IsMap()) node.Fail("expected a map with outputs, inputs and/or disturbances");
+  if (node.Has("outputs")) {
+    point.capture_outputs =
+        ReadValuesOrCapture(node["outputs"], plant.num_outputs(), true, &point.outputs);
+  }
+  if (node.Has("inputs")) {
+    ReadValuesOrCapture(node["inputs"], plant.num_inputs(), false, &point.inputs);
+  }
+  if (node.Has("disturbances")) {
+    point.capture_disturbances =
+        ReadValuesOrCapture(node["disturbances"], plant.num_disturbances(), true, &point.disturbances);
+  }
+  return point;
+}
+
+}  // namespace neurodmc::config

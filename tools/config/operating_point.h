@@ -1,0 +1,19 @@
+#pragma once
+
+#include "controller/operating_point.h"
+#include "tools/config/config_node.h"
+#include "tools/config/plant_file.h"
+
+namespace neurodmc::config {
+
+/// The plant file's steady state (outputs, inputs, disturbances) as an operating point.
+controller::OperatingPoint SteadyStateOperatingPoint(const PlantFile& plant);
+
+/// A scenario's `operating_point:` section, over the plant file's steady state:
+///   outputs: [96.25, 0.5] | capture      (capture: the first measurement, bumpless)
+///   inputs: [1.95, 1.71]
+///   disturbances: [2.45] | capture
+/// Each key is optional. @throws ConfigError for a wrong length or a non-number.
+controller::OperatingPoint ReadOperatingPoint(const ConfigNode& node, const PlantFile& plant);
+
+}  // namespace neurodmc::config
