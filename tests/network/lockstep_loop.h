@@ -1,0 +1,188 @@
+#pragma once
+
+// One lockstep run of the Wood-Berry loop made of separate processes (monitor, controller,
+// plant), each placed where the test says (a namespace, or here) and with the transport
+// arguments it says, and the in-process reference to compare it with.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/integration/process_test_support.h"
+
+namespace neurodmc::testing {
+
+// Where each process runs: an argv prefix (e.g. `ip netns exec NAME`; empty: here), and the
+// arguments every process gets on top of the loop's (e.g. --udp, --discovery-server).
+struct LoopPlacement {
+  std::vector<std::string> plant;
+  std::vector<std::string> controller;
+  std::vector<std::string> monitor;
+  std::vector<std::string> transport;
+};
+
+// What a run left: the exit codes, the monitor's summary, and every log for messages.
+struct LoopResult {
+  std::optional<int> plant_exit;      // nothing: it did not end within the bound
+  std::optional<int> monitor_exit;
+  int controller_exit = -1;           // after SIGTERM: it saves its weights, then exits 0
+  bool controller_heard = false;      // the monitor heard the controller before the plant started
+  nlohmann::json summary;             // the monitor's plots/summary.json
+  std::string logs;
+};
+
+// The command of one process: its placement prefix, then the binary and its arguments.
+inline std::vector<std::string> Placed(std::vector<std::string> prefix,
+                                       const std::vector<std::string>& command) {
+  prefix.insert(prefix.end(), command.begin(), command.end());
+  return prefix;
+}
+
+// Runs `cycles` cycles in lockstep: the monitor and the controller first, the plant once the
+// monitor hears the controller (no sample lost to discovery), then waits, bounded, for the
+// plant and the monitor to end by themselves. Every process is ended by PID on return.
+// @p check_started runs on each started process (e.g. that it runs in its namespace).
+inline LoopResult RunLockstepLoop(
+    const std::string& folder, int domain, const std::string& loop_id, int cycles,
+    const LoopPlacement& where, std::chrono::seconds discovery_timeout = std::chrono::seconds(30),
+    const std::function<void(const std::string& name, process::ChildProcess&)>& check_started = {}) {
+  using namespace std::chrono_literals;
+  const LoopCommand command(domain, loop_id);
+  const int cycle_samples = 300;  // wood_berry.yaml: 15 h cycles of 3 min
+  const std::string ready = folder + "/monitor.ready";
+  auto with_transport = [&](std::vector<std::string> args) {
+    args.insert(args.end(), where.transport.begin(), where.transport.end());
+    return args;
+  };
+  LoopResult result;
+  auto logs = [&] {
+    return "--- monitor\n" + ReadFile(folder + "/monitor.log") + "--- controller\n" +
+           ReadFile(folder + "/controller.log") + "--- plant\n" + ReadFile(folder + "/plant.log");
+  };
+  process::ChildProcess monitor(
+      Placed(where.monitor,
+             command("neurodmc-monitor",
+                     with_transport({"--db", folder + "/log.sqlite", "--out", folder + "/plots",
+                                     "--samples", std::to_string(cycles * cycle_samples),
+                                     "--cycle-samples", std::to_string(cycle_samples),
+                                     "--ready-file", ready, "--view", "none"}))),
+      folder + "/monitor.log");
+  process::ChildProcess controller(
+      Placed(where.controller,
+             command("neurodmc-controller",
+                     with_transport({"--checkpoint", folder + "/weights.txt"}))),
+      folder + "/controller.log");
+  if (check_started) {
+    check_started("neurodmc-monitor", monitor);
+    check_started("neurodmc-controller", controller);
+  }
+  result.controller_heard = WaitUntil(
+      [&] { return std::filesystem::exists(ready) || monitor.Finished() || controller.Finished(); },
+      discovery_timeout) && std::filesystem::exists(ready);
+  if (!result.controller_heard) {
+    result.logs = logs();
+    return result;
+  }
+  process::ChildProcess plant(
+      Placed(where.plant,
+             command("neurodmc-plant",
+                     with_transport({"--lockstep", "--cycles", std::to_string(cycles),
+                                     "--wait-readers", "2"}))),
+      folder + "/plant.log");
+  if (check_started) check_started("neurodmc-plant", plant);
+  result.plant_exit = plant.Wait(120s);
+  if (result.plant_exit) result.monitor_exit = monitor.Wait(30s);
+  plant.Stop();
+  monitor.Stop();
+  result.controller_exit = controller.Stop();
+  result.summary = ReadJson(folder + "/plots/summary.json");
+  result.logs = logs();
+  return result;
+}
+
+// wb-train in-process for the same cycles: what the loop over DDS must equal, bit for bit.
+inline nlohmann::json InProcessReference(const std::string& folder, int cycles) {
+  using namespace std::chrono_literals;
+  process::ChildProcess experiment({Binary("neurodmc-experiment"), "wb-train", "--cycles",
+                                    std::to_string(cycles), "--out", folder, "--no-plots",
+                                    "--quiet"},
+                                   folder + ".log");
+  EXPECT_EQ(experiment.Wait(60s).value_or(-1), 0) << ReadFile(folder + ".log");
+  return ReadJson(folder + "/summary.json")["experiments"]["wb_train"];
+}
+
+// How close the loop over DDS must come to the in-process run. The wire carries absolute
+// values (u_operating + deviation), and adding and then removing the operating point rounds
+// in the last bits (measured: about 1e-15 relative); a lost, repeated or reordered sample
+// changes the ISE in the third digit or earlier.
+inline constexpr double kRelativeTolerance = 1e-9;
+
+inline void ExpectNearRelative(double actual, double expected, const std::string& what) {
+  EXPECT_NEAR(actual, expected, kRelativeTolerance * std::max(1.0, std::abs(expected))) << what;
+}
+
+// Two weight files with the same layout, and numbers within the tolerance.
+inline void ExpectSameWeights(const std::string& actual, const std::string& expected) {
+  std::istringstream a(actual), e(expected);
+  std::string word_a, word_e;
+  int index = 0;
+  while (e >> word_e) {
+    ASSERT_TRUE(a >> word_a) << "the weight file ends early, at word " << index;
+    char* end_a = nullptr;
+    char* end_e = nullptr;
+    const double value_e = std::strtod(word_e.c_str(), &end_e);
+    const double value_a = std::strtod(word_a.c_str(), &end_a);
+    if (*end_e == '\0' && *end_a == '\0') {
+      ExpectNearRelative(value_a, value_e, "weight word " + std::to_string(index));
+    } else {
+      ASSERT_EQ(word_a, word_e) << "weight file layout, word " << index;
+    }
+    ++index;
+  }
+  EXPECT_FALSE(a >> word_a) << "the weight file has more than the reference";
+  EXPECT_GT(index, 10);
+}
+
+// The loop ran to its end and equals the in-process reference (the ISE of every cycle and
+// CV, and the learned weights, within kRelativeTolerance), no sample was lost or rejected,
+// and the ISE fell.
+inline void ExpectEqualsInProcess(const LoopResult& run, const std::string& folder, int cycles) {
+  ASSERT_TRUE(run.controller_heard) << "the monitor never heard the controller\n" << run.logs;
+  ASSERT_EQ(run.plant_exit, 0) << run.logs;
+  ASSERT_EQ(run.monitor_exit, 0) << run.logs;
+  ASSERT_EQ(run.controller_exit, 0) << run.logs;
+  const nlohmann::json reference = InProcessReference(folder + "/in_process", cycles);
+  const nlohmann::json& ise = run.summary["ise_per_cycle"];
+  const nlohmann::json& expected = reference["ise_per_cycle"];
+  ASSERT_EQ(ise.size(), static_cast<std::size_t>(cycles)) << run.summary << "\n" << run.logs;
+  ASSERT_EQ(expected.size(), static_cast<std::size_t>(cycles)) << reference;
+  for (int c = 0; c < cycles; ++c) {
+    ASSERT_EQ(ise[c].size(), expected[c].size());
+    for (std::size_t i = 0; i < ise[c].size(); ++i) {
+      ExpectNearRelative(ise[c][i].get<double>(), expected[c][i].get<double>(),
+                         "ISE of cycle " + std::to_string(c + 1) + ", CV " + std::to_string(i));
+    }
+  }
+  EXPECT_EQ(run.summary["samples"].get<long>(), cycles * 300L);
+  EXPECT_EQ(run.summary["rejected"].get<long>(), 0);
+  ExpectSameWeights(ReadFile(folder + "/weights.txt"),
+                    ReadFile(folder + "/in_process/wb_train/final_weights.txt"));
+  auto total = [](const nlohmann::json& v) {
+    double t = 0;
+    for (double x : v) t += x;
+    return t;
+  };
+  EXPECT_LT(total(ise[cycles - 1]), total(ise[0])) << "learning did not lower the ISE: " << ise;
+}
+
+}  // namespace neurodmc::testing
