@@ -1,1 +1,11 @@
-# (filled in by the work on issue 4)
+# The Cyclone DDS plant with the Fast DDS controller. Only when plant/cyclone found Cyclone.
+if(NOT TARGET neurodmc-cyclone-plant)
+  message(STATUS "Cyclone DDS not found: the Cyclone interoperability tests are not added")
+  return()
+endif()
+neurodmc_add_test(neurodmc_cyclone_test
+  SOURCES cyclone_plant_test.cc cyclone_control_reader_test.cc
+  LIBS neurodmc_cyclone neurodmc_config neurodmc_process nlohmann_json::nlohmann_json
+  LABEL integration)
+add_dependencies(neurodmc_cyclone_test neurodmc-cyclone-plant neurodmc-controller
+                 neurodmc-experiment)

@@ -1,0 +1,135 @@
+// neurodmc-cyclone-plant (Cyclone DDS) in closed loop with neurodmc-controller (Fast DDS).
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "tests/integration/process_test_support.h"
+
+namespace neurodmc::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+double Total(const nlohmann::json& ise) {
+  double total = 0;
+  for (double x : ise) total += x;
+  return total;
+}
+
+// Its exit code; one still running after `timeout` is stopped (and fails the test).
+int ExitCode(process::ChildProcess& child, std::chrono::seconds timeout) {
+  const std::optional<int> code = child.Wait(timeout);
+  return code ? *code : child.Stop();
+}
+
+// wb-train in-process, for the same seeds and cycles.
+nlohmann::json InProcessTraining(const std::string& folder, int cycles) {
+  process::ChildProcess experiment({Binary("neurodmc-experiment"), "wb-train", "--cycles",
+                                    std::to_string(cycles), "--out", folder, "--no-plots", "--quiet"},
+                                   folder + ".log");
+  EXPECT_EQ(experiment.Wait(60s).value_or(-1), 0) << ReadFile(folder + ".log");
+  return ReadJson(folder + "/summary.json")["experiments"]["wb_train"];
+}
+
+TEST(CyclonePlantTest, LockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess) {
+  const int cycles = 4;
+  const int samples = cycles * 300;  // 900-min cycles of 3-min samples
+  const std::string folder = TestFolder("cyclone_lockstep");
+  const LoopCommand command(TestDomain(), TestLoopId("cyclone"));
+  process::ChildProcess controller(
+      command("neurodmc-controller", {"--samples", std::to_string(samples), "--checkpoint-every", "0"}),
+      folder + "/controller.log");
+  process::ChildProcess plant(
+      command("neurodmc-cyclone-plant", {"--lockstep", "--cycles", std::to_string(cycles),
+                                         "--summary", folder + "/summary.json"}),
+      folder + "/plant.log");
+  ASSERT_EQ(ExitCode(plant, 120s), 0) << ReadFile(folder + "/plant.log");
+  ASSERT_EQ(ExitCode(controller, 30s), 0) << ReadFile(folder + "/controller.log");
+  EXPECT_TRUE(FileContains(folder + "/controller.log", "stopped after 1200 samples (0 rejected"))
+      << ReadFile(folder + "/controller.log");
+
+  const nlohmann::json run = ReadJson(folder + "/summary.json");
+  ASSERT_FALSE(run.is_discarded()) << ReadFile(folder + "/plant.log");
+  EXPECT_EQ(run["samples"].get<long>(), samples);
+  EXPECT_EQ(run["late"].get<long>(), 0);
+  EXPECT_EQ(run["malformed_controls"].get<long>(), 0);
+  std::cout << "discovery (Cyclone plant started after the controller): "
+            << run["discovery_seconds"].get<double>() << " s\n";
+
+  // The same samples as wb-train in-process: the same ISE, up to the rounding of the
+  // absolute values on the wire (deviation + steady state, and back in the controller).
+  const nlohmann::json reference = InProcessTraining(folder + "/in_process", cycles);
+  const nlohmann::json& ise = run["ise_per_cycle"];
+  ASSERT_EQ(ise.size(), static_cast<std::size_t>(cycles)) << run.dump();
+  for (int c = 0; c < cycles; ++c) {
+    const auto& expected = reference["ise_per_cycle"][c];
+    ASSERT_EQ(ise[c].size(), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      const double want = expected[i].get<double>();
+      EXPECT_NEAR(ise[c][i].get<double>(), want, 1e-9 * std::abs(want)) << "cycle " << c + 1 << " CV " << i;
+    }
+  }
+  // Learning on the repeated pattern: the last cycle costs well under half the first.
+  EXPECT_LT(Total(ise[cycles - 1]), 0.5 * Total(ise[0])) << ise.dump();
+
+  // The CVs end at their set points (x_D 96.25, x_B 0.5 mol%): within 0.02 mol%, against
+  // disturbance excursions of a few tenths.
+  const nlohmann::json &y = run["final_output"], &r = run["final_setpoint"];
+  ASSERT_EQ(y.size(), 2u);
+  EXPECT_DOUBLE_EQ(r[0].get<double>(), 96.25);
+  EXPECT_DOUBLE_EQ(r[1].get<double>(), 0.5);
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    EXPECT_NEAR(y[i].get<double>(), r[i].get<double>(), 0.02) << "CV " << i;
+  }
+}
+
+TEST(CyclonePlantTest, RealTimeLoopWithFastDdsControllerLearns) {
+  const int cycles = 3;
+  const std::string folder = TestFolder("cyclone_real_time");
+  const LoopCommand command(TestDomain(), TestLoopId("cyclone-rt"));
+  process::ChildProcess controller(
+      command("neurodmc-controller", {"--idle-exit", "2", "--checkpoint-every", "0"}),
+      folder + "/controller.log");
+  // 3-min samples at x18000: 10 ms each, 3 cycles of 300 samples in about 9 s.
+  process::ChildProcess plant(
+      command("neurodmc-cyclone-plant", {"--time-scale", "18000", "--cycles", std::to_string(cycles),
+                                         "--summary", folder + "/summary.json"}),
+      folder + "/plant.log");
+  ASSERT_EQ(ExitCode(plant, 120s), 0) << ReadFile(folder + "/plant.log");
+  ASSERT_EQ(ExitCode(controller, 30s), 0) << ReadFile(folder + "/controller.log");
+  const nlohmann::json run = ReadJson(folder + "/summary.json");
+  ASSERT_FALSE(run.is_discarded()) << ReadFile(folder + "/plant.log");
+  const nlohmann::json& ise = run["ise_per_cycle"];
+  ASSERT_EQ(ise.size(), static_cast<std::size_t>(cycles)) << run.dump();
+  EXPECT_EQ(run["malformed_controls"].get<long>(), 0);
+  // A late control (a busy machine) is held, not fatal: reported, never asserted.
+  std::cout << "real time at x18000: " << run["late"].get<long>() << " late controls of "
+            << run["samples"].get<long>() << "\n";
+  // In-process the later cycles cost 0.36 and 0.26 of the first; wall-clock timing on a
+  // shared machine can disturb one cycle, so the better of the two counts.
+  EXPECT_LT(std::min(Total(ise[1]), Total(ise[2])), 0.5 * Total(ise[0])) << ise.dump();
+}
+
+TEST(CyclonePlantTest, UnknownPatternIsAConfigErrorBeforeAnyDdsEntity) {
+  const std::string folder = TestFolder("cyclone_bad_pattern");
+  process::ChildProcess plant(
+      LoopCommand(TestDomain(), TestLoopId("bad"))("neurodmc-cyclone-plant", {"--pattern", "zigzag"}),
+      folder + "/plant.log");
+  EXPECT_EQ(ExitCode(plant, 30s), 2);
+  const std::string log = ReadFile(folder + "/plant.log");
+  EXPECT_NE(log.find("unknown pattern 'zigzag'"), std::string::npos) << log;
+  EXPECT_EQ(log.find("waiting for"), std::string::npos) << log;  // failed before DDS
+}
+
+TEST(CyclonePlantTest, NoControllerIsATimeout) {
+  const std::string folder = TestFolder("cyclone_no_controller");
+  process::ChildProcess plant(LoopCommand(TestDomain(), TestLoopId("alone"))(
+                                  "neurodmc-cyclone-plant", {"--lockstep", "--discovery-timeout", "1"}),
+                              folder + "/plant.log");
+  EXPECT_EQ(ExitCode(plant, 30s), 3);
+  const std::string log = ReadFile(folder + "/plant.log");
+  EXPECT_NE(log.find("no controller found within 1 s"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace neurodmc::testing
