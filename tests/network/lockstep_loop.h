@@ -4,14 +4,10 @@
 // plant), each placed where the test says (a namespace, or here) and with the transport
 // arguments it says, and the in-process reference to compare it with.
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -121,41 +117,10 @@ inline nlohmann::json InProcessReference(const std::string& folder, int cycles) 
   return ReadJson(folder + "/summary.json")["experiments"]["wb_train"];
 }
 
-// How close the loop over DDS must come to the in-process run. The wire carries absolute
-// values (u_operating + deviation), and adding and then removing the operating point rounds
-// in the last bits (measured: about 1e-15 relative); a lost, repeated or reordered sample
-// changes the ISE in the third digit or earlier.
-inline constexpr double kRelativeTolerance = 1e-9;
-
-inline void ExpectNearRelative(double actual, double expected, const std::string& what) {
-  EXPECT_NEAR(actual, expected, kRelativeTolerance * std::max(1.0, std::abs(expected))) << what;
-}
-
-// Two weight files with the same layout, and numbers within the tolerance.
-inline void ExpectSameWeights(const std::string& actual, const std::string& expected) {
-  std::istringstream a(actual), e(expected);
-  std::string word_a, word_e;
-  int index = 0;
-  while (e >> word_e) {
-    ASSERT_TRUE(a >> word_a) << "the weight file ends early, at word " << index;
-    char* end_a = nullptr;
-    char* end_e = nullptr;
-    const double value_e = std::strtod(word_e.c_str(), &end_e);
-    const double value_a = std::strtod(word_a.c_str(), &end_a);
-    if (*end_e == '\0' && *end_a == '\0') {
-      ExpectNearRelative(value_a, value_e, "weight word " + std::to_string(index));
-    } else {
-      ASSERT_EQ(word_a, word_e) << "weight file layout, word " << index;
-    }
-    ++index;
-  }
-  EXPECT_FALSE(a >> word_a) << "the weight file has more than the reference";
-  EXPECT_GT(index, 10);
-}
-
-// The loop ran to its end and equals the in-process reference (the ISE of every cycle and
-// CV, and the learned weights, within kRelativeTolerance), no sample was lost or rejected,
-// and the ISE fell.
+// The loop ran to its end and equals the in-process reference to the wire's round-off
+// (kWireRoundOff: the ISE of every cycle and CV, and every learned weight; a lost, repeated
+// or reordered sample changes the ISE in the third digit or earlier), no sample was lost or
+// rejected, and the ISE fell.
 inline void ExpectEqualsInProcess(const LoopResult& run, const std::string& folder, int cycles) {
   ASSERT_TRUE(run.controller_heard) << "the monitor never heard the controller\n" << run.logs;
   ASSERT_EQ(run.plant_exit, 0) << run.logs;
@@ -163,20 +128,17 @@ inline void ExpectEqualsInProcess(const LoopResult& run, const std::string& fold
   ASSERT_EQ(run.controller_exit, 0) << run.logs;
   const nlohmann::json reference = InProcessReference(folder + "/in_process", cycles);
   const nlohmann::json& ise = run.summary["ise_per_cycle"];
-  const nlohmann::json& expected = reference["ise_per_cycle"];
   ASSERT_EQ(ise.size(), static_cast<std::size_t>(cycles)) << run.summary << "\n" << run.logs;
-  ASSERT_EQ(expected.size(), static_cast<std::size_t>(cycles)) << reference;
-  for (int c = 0; c < cycles; ++c) {
-    ASSERT_EQ(ise[c].size(), expected[c].size());
-    for (std::size_t i = 0; i < ise[c].size(); ++i) {
-      ExpectNearRelative(ise[c][i].get<double>(), expected[c][i].get<double>(),
-                         "ISE of cycle " + std::to_string(c + 1) + ", CV " + std::to_string(i));
-    }
-  }
+  ASSERT_EQ(IsePerCycle(reference).size(), static_cast<std::size_t>(cycles) * 2) << reference;
+  EXPECT_LE(MaxRelativeDifference(IsePerCycle(run.summary), IsePerCycle(reference)), kWireRoundOff)
+      << run.summary << "\n" << reference;
   EXPECT_EQ(run.summary["samples"].get<long>(), cycles * 300L);
   EXPECT_EQ(run.summary["rejected"].get<long>(), 0);
-  ExpectSameWeights(ReadFile(folder + "/weights.txt"),
-                    ReadFile(folder + "/in_process/wb_train/final_weights.txt"));
+  const std::vector<double> weights = NumbersAfterHeader(folder + "/weights.txt");
+  EXPECT_GT(weights.size(), 10u);
+  EXPECT_LE(MaxRelativeDifference(
+                weights, NumbersAfterHeader(folder + "/in_process/wb_train/final_weights.txt")),
+            kWireRoundOff);
   auto total = [](const nlohmann::json& v) {
     double t = 0;
     for (double x : v) t += x;
