@@ -160,7 +160,7 @@ class Replayer {
                  recording_.loop_id.empty() ? "" : " (loop '" + recording_.loop_id + "')", loop_id_,
                  options_.common.domain,
                  options_.lockstep ? std::string("lockstep")
-                                   : "×" + std::to_string(options_.speed) + " the recorded pace",
+                                   : fmt::format("×{} the recorded pace", options_.speed),
                  options_.wait_readers);
     // Samples written before discovery are lost: wait for the controller, as the plant does.
     const auto discovery = Seconds(options_.discovery_timeout);
@@ -200,17 +200,20 @@ class Replayer {
       }
     }
     // Real time: the last controls may still be on their way.
+    bool last_answered = options_.lockstep;
     if (!options_.lockstep && sent_ > 0 && !ShutdownSignal::requested()) {
       const ReplaySample& last = recording_.samples[sent_ - 1];
-      if (!inbox_.WaitForAnswer(last.sequence_number, last.recorded_u.has_value(),
-                                Seconds(options_.linger))) {
-        spdlog::warn("the last sample was not answered within {} s", options_.linger);
-      }
+      last_answered = inbox_.WaitForAnswer(last.sequence_number, last.recorded_u.has_value(),
+                                           Seconds(options_.linger));
+      if (!last_answered) spdlog::warn("the last sample was not answered within {} s", options_.linger);
     }
-    if (!ShutdownSignal::requested() &&
+    // An answered last sample reached the controller; other readers (monitors) may still
+    // be taking theirs. (The acknowledgment of the last one can take a heartbeat period.)
+    if ((!last_answered || options_.wait_readers > 1) && !ShutdownSignal::requested() &&
         !measurement_writer_.WaitForAcknowledgments(std::chrono::seconds(5))) {
       spdlog::warn("not every measurement was acknowledged before exit");
     }
+    spdlog::info("done: {} samples sent, {} answers to re-offered samples", sent_, inbox_.repeats());
     return kExitOk;
   }
 
