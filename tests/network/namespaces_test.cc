@@ -30,8 +30,8 @@ LoopPlacement Across(const NetworkNamespacePair& hosts, std::vector<std::string>
   where.plant = hosts.In(hosts.a());
   where.monitor = hosts.In(hosts.a());
   where.controller = hosts.In(hosts.b());
-  // --udp everywhere: shared memory (/dev/shm is common to all namespaces) would let the
-  // processes talk past the network under test.
+  // --udp everywhere: the namespaces share /dev/shm, so the shared-memory transport could
+  // carry the data past the network under test.
   where.transport = {"--udp"};
   where.transport.insert(where.transport.end(), transport.begin(), transport.end());
   return where;
