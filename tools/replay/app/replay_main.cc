@@ -394,7 +394,7 @@ int main(int argc, char** argv) {
                "ones."};
   Options options;
   neurodmc::process::AddCommonOptions(app, &options.common, /*config_required=*/false);
-  app.get_option("--loop-id")->description("the loop to replay into (default: the recorded one)");
+  app.get_option("--loop-id")->description("the loop to replay into (default: the recorded one; loop1 for a CSV)");
   app.get_option("--config")->description(
       "scenario YAML: only its plant's time unit is used, for a CSV without --time-unit");
   app.add_option("recording,--input", options.input, "the sample log (.sqlite) or CSV to replay")
