@@ -83,6 +83,42 @@ TEST(CyclonePlantTest, LockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess
   }
 }
 
+// A second Fast DDS reader of the Cyclone plant's topics: the monitor joins the Cyclone
+// measurements and set points with the controller's statuses, and its ISE is the plant's.
+TEST(CyclonePlantTest, FastDdsMonitorRecordsTheCycloneLoop) {
+  const int cycles = 2;
+  const std::string samples = std::to_string(cycles * 300);
+  const std::string folder = TestFolder("cyclone_monitor");
+  const LoopCommand command(TestDomain(), TestLoopId("cyclone-mon"));
+  process::ChildProcess monitor(
+      command("neurodmc-monitor", {"--samples", samples, "--db", folder + "/monitor.sqlite",
+                                   "--no-plots", "--view", "none"}),
+      folder + "/monitor.log");
+  process::ChildProcess controller(
+      command("neurodmc-controller", {"--samples", samples, "--checkpoint-every", "0"}),
+      folder + "/controller.log");
+  process::ChildProcess plant(
+      command("neurodmc-cyclone-plant", {"--lockstep", "--cycles", std::to_string(cycles),
+                                         "--wait-readers", "2", "--summary", folder + "/summary.json"}),
+      folder + "/plant.log");
+  ASSERT_EQ(ExitCode(plant, 120s), 0) << ReadFile(folder + "/plant.log");
+  ASSERT_EQ(ExitCode(controller, 30s), 0) << ReadFile(folder + "/controller.log");
+  ASSERT_EQ(ExitCode(monitor, 60s), 0) << ReadFile(folder + "/monitor.log");
+  const nlohmann::json plant_view = ReadJson(folder + "/summary.json")["ise_per_cycle"];
+  const nlohmann::json monitor_view = ReadJson(folder + "/monitor/summary.json")["ise_per_cycle"];
+  ASSERT_EQ(plant_view.size(), static_cast<std::size_t>(cycles)) << plant_view.dump();
+  ASSERT_EQ(monitor_view.size(), plant_view.size()) << ReadFile(folder + "/monitor.log");
+  for (int c = 0; c < cycles; ++c) {
+    ASSERT_EQ(monitor_view[c].size(), plant_view[c].size());
+    for (std::size_t i = 0; i < plant_view[c].size(); ++i) {
+      const double want = plant_view[c][i].get<double>();
+      // The monitor sums (r - y)^2 of the absolute values: the same up to their rounding.
+      EXPECT_NEAR(monitor_view[c][i].get<double>(), want, 1e-9 * std::abs(want))
+          << "cycle " << c + 1 << " CV " << i;
+    }
+  }
+}
+
 TEST(CyclonePlantTest, RealTimeLoopWithFastDdsControllerLearns) {
   const int cycles = 3;
   const std::string folder = TestFolder("cyclone_real_time");
