@@ -2,10 +2,10 @@
 // CSV it writes.
 #include "tools/replay/control_comparison.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 namespace neurodmc::replay {
 namespace {
@@ -14,7 +14,8 @@ using Values = std::optional<std::vector<double>>;
 
 TEST(ControlComparisonTest, ExactReproductionMatchesWithZeroTolerance) {
   ControlComparison c(0.0, {"R", "S"});
-  EXPECT_EQ(c.Add(0, 0.0, Values{{0.1, 1.0 / 3.0}}, Values{{0.1, 1.0 / 3.0}}), ControlVerdict::kMatch);
+  EXPECT_EQ(c.Add(0, 0.0, Values{{0.1, 1.0 / 3.0}}, Values{{0.1, 1.0 / 3.0}}),
+            ControlVerdict::kMatch);
   // One ulp off is a mismatch at tolerance 0.
   const double third = 1.0 / 3.0;
   const double next = std::nextafter(third, 1.0);
@@ -30,7 +31,8 @@ TEST(ControlComparisonTest, ExactReproductionMatchesWithZeroTolerance) {
 
 TEST(ControlComparisonTest, ToleranceMissingAndUnrecorded) {
   ControlComparison c(1e-6);
-  EXPECT_EQ(c.Add(0, 0, Values{{1.0, 2.0}}, Values{{1.0 + 5e-7, 2.0 - 1e-7}}), ControlVerdict::kMatch);
+  EXPECT_EQ(c.Add(0, 0, Values{{1.0, 2.0}}, Values{{1.0 + 5e-7, 2.0 - 1e-7}}),
+            ControlVerdict::kMatch);
   EXPECT_EQ(c.Add(1, 3, Values{{1.0, 2.0}}, Values{{1.0, 2.5}}), ControlVerdict::kMismatch);
   EXPECT_EQ(c.Add(2, 6, Values{{1.0, 2.0}}, std::nullopt), ControlVerdict::kMissing);
   EXPECT_EQ(c.Add(3, 9, std::nullopt, Values{{1.0, 2.0}}), ControlVerdict::kUnrecorded);
@@ -68,8 +70,9 @@ TEST(ControlComparisonTest, CsvHasExactNumbersAndEmptyFieldsForAbsentControls) {
             "1,3,0.1,0.2,,,,missing\n");
   ControlComparison unnamed(0.0, {"only one"});
   unnamed.Add(0, 0.0, Values{{1.0, 2.0}}, Values{{1.0, 2.0}});
-  EXPECT_EQ(unnamed.Csv().substr(0, unnamed.Csv().find('\n')),
-            "seq,time,u_recorded:u1,u_recorded:u2,u_replayed:u1,u_replayed:u2,max_abs_diff,verdict");
+  EXPECT_EQ(
+      unnamed.Csv().substr(0, unnamed.Csv().find('\n')),
+      "seq,time,u_recorded:u1,u_recorded:u2,u_replayed:u1,u_replayed:u2,max_abs_diff,verdict");
 }
 
 }  // namespace

@@ -3,10 +3,10 @@
 // log it came from, and the errors with file and line.
 #include "tools/replay/csv_recording.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "tests/monitor/monitor_test_support.h"
 #include "tools/monitor/log_export.h"
@@ -117,8 +117,9 @@ TEST(CsvRecordingTest, BadFilesAreErrorsWithTheLine) {
                 .find("rec.csv:3: bad number 'x1' for y:a"),
             std::string::npos)
       << ErrorOf(WriteCsv(folder, "seq,time,y:a\n0,0,1\n1,3,x1\n"));
-  EXPECT_NE(ErrorOf(WriteCsv(folder, "seq,time,y:a,y:b\n0,0,1,\n")).find("1 of the y fields are empty"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(WriteCsv(folder, "seq,time,y:a,y:b\n0,0,1,\n")).find("1 of the y fields are empty"),
+      std::string::npos);
   EXPECT_NE(ErrorOf(WriteCsv(folder, "seq,time,y:a\n0,0,1\n0,3,2\n")).find("appears twice"),
             std::string::npos);
   EXPECT_NE(ErrorOf(WriteCsv(folder, "seq,time,y:a\n-1,0,1\n")).find("non-negative integer"),

@@ -3,9 +3,9 @@
 // clear errors for what cannot be replayed.
 #include "tools/replay/log_recording.h"
 
-#include <fstream>
-
 #include <gtest/gtest.h>
+
+#include <fstream>
 
 #include "tests/monitor/monitor_test_support.h"
 #include "tools/monitor/sample_log.h"
@@ -151,8 +151,7 @@ TEST(LogRecordingTest, WhatCannotBeReplayedIsAClearError) {
 
   const std::string empty = folder + "/empty.sqlite";
   { SampleLog log(empty, SmallMeta("a")); }
-  EXPECT_NE(ErrorOf(empty).find("no measurement of loop 'a'"), std::string::npos)
-      << ErrorOf(empty);
+  EXPECT_NE(ErrorOf(empty).find("no measurement of loop 'a'"), std::string::npos) << ErrorOf(empty);
   // Statuses and controls but not one measurement: still nothing to replay.
   const std::string no_measurement = folder + "/no_measurement.sqlite";
   {

@@ -23,8 +23,9 @@ std::string RecordLockstepRun(const std::string& folder, int cycles) {
                        "--lockstep", "--cycles", std::to_string(cycles), "--out", out},
                       out + ".launch.log");
   const std::optional<int> code = launch.Wait(120s);
-  EXPECT_EQ(code.value_or(launch.Stop()), 0)
-      << ReadFile(out + ".launch.log") + ReadFile(out + "/plant.log") + ReadFile(out + "/controller.log");
+  EXPECT_EQ(code.value_or(launch.Stop()), 0) << ReadFile(out + ".launch.log") +
+                                                    ReadFile(out + "/plant.log") +
+                                                    ReadFile(out + "/controller.log");
   return out + "/log.sqlite";
 }
 
@@ -66,11 +67,12 @@ TEST(ReplayCliTest, LockstepReplayThroughAFreshControllerReproducesTheRecordedCo
   const int domain = TestDomain(1);
   const std::string loop = TestLoopId("replayed");
   const std::string weights = folder + "/replayed_weights.txt";
-  ChildProcess controller(LoopCommand(domain, loop)("neurodmc-controller", {"--checkpoint", weights}),
-                          folder + "/controller.log");
-  const ReplayRun run = RunReplay(folder, "replay", {db, "--domain", std::to_string(domain),
-                                                     "--loop-id", loop, "--lockstep",
-                                                     "--expect-match"});
+  ChildProcess controller(
+      LoopCommand(domain, loop)("neurodmc-controller", {"--checkpoint", weights}),
+      folder + "/controller.log");
+  const ReplayRun run = RunReplay(
+      folder, "replay",
+      {db, "--domain", std::to_string(domain), "--loop-id", loop, "--lockstep", "--expect-match"});
   EXPECT_EQ(controller.Stop(), 0) << ReadFile(folder + "/controller.log");
   ASSERT_EQ(run.exit_code, 0) << ReadFile(run.log) << ReadFile(folder + "/controller.log");
 
@@ -102,9 +104,10 @@ TEST(ReplayCliTest, AnotherControllerIsReportedAsAMismatchAndFailsExpectMatch) {
   // Plain DMC, without the network: other controls from the first sample on.
   ChildProcess controller(LoopCommand(domain, loop)("neurodmc-controller", {"--kind", "dmc"}),
                           folder + "/controller.log");
-  const ReplayRun run = RunReplay(folder, "replay", {db, "--domain", std::to_string(domain),
-                                                     "--loop-id", loop, "--lockstep", "--to", "49",
-                                                     "--tolerance", "1e-9", "--expect-match"});
+  const ReplayRun run =
+      RunReplay(folder, "replay",
+                {db, "--domain", std::to_string(domain), "--loop-id", loop, "--lockstep", "--to",
+                 "49", "--tolerance", "1e-9", "--expect-match"});
   controller.Stop();
   EXPECT_EQ(run.exit_code, 1) << ReadFile(run.log);
   EXPECT_TRUE(FileContains(run.log, "the replayed controls differ from the recorded ones"));
@@ -123,15 +126,15 @@ TEST(ReplayCliTest, PacedReplayDeliversEverySampleInOrder) {
   const LoopCommand command(domain, loop);
   // A second monitor records what the replay puts on the wire.
   const std::string second = folder + "/replayed.sqlite";
-  ChildProcess monitor(command("neurodmc-monitor", {"--db", second, "--samples", "100",
-                                                    "--view", "none", "--no-plots", "--linger", "1"}),
+  ChildProcess monitor(command("neurodmc-monitor", {"--db", second, "--samples", "100", "--view",
+                                                    "none", "--no-plots", "--linger", "1"}),
                        folder + "/monitor.log");
   ChildProcess controller(command("neurodmc-controller"), folder + "/controller.log");
   // 3-min samples at ×36000: 5 ms apart, 100 of them (sequence 100 to 199).
-  const ReplayRun run = RunReplay(folder, "replay", {db, "--domain", std::to_string(domain),
-                                                     "--loop-id", loop, "--speed", "36000",
-                                                     "--from", "100", "--to", "199",
-                                                     "--wait-readers", "2"});
+  const ReplayRun run =
+      RunReplay(folder, "replay",
+                {db, "--domain", std::to_string(domain), "--loop-id", loop, "--speed", "36000",
+                 "--from", "100", "--to", "199", "--wait-readers", "2"});
   ASSERT_EQ(run.exit_code, 0) << ReadFile(run.log);
   EXPECT_EQ(run.summary["samples_sent"], 100) << run.summary;
   EXPECT_EQ(run.summary["mode"], "paced");
@@ -139,13 +142,20 @@ TEST(ReplayCliTest, PacedReplayDeliversEverySampleInOrder) {
   EXPECT_EQ(monitor_code.value_or(monitor.Stop()), 0) << ReadFile(folder + "/monitor.log");
   controller.Stop();
 
-  // What the monitor got, in its arrival order: sequence 100..199, once each, in order,
-  // with the recorded values bit for bit.
+  // What the monitor got, in its arrival order: sequence 100..199, each once, in order, with
+  // the recorded values bit for bit. (An unanswered sample is offered again, so a repeat of
+  // the sample just before is allowed; the replay counts the answers to those.)
   const replay::Recording original = replay::ReadLogRecording(db);
   const monitor::SampleLogContents got = monitor::ReadSampleLog(second, loop);
   std::vector<const neurodmc::Measurement*> measurements;
   for (const monitor::LogRecord& record : got.records) {
-    if (const auto* m = std::get_if<neurodmc::Measurement>(&record.item)) measurements.push_back(m);
+    const auto* m = std::get_if<neurodmc::Measurement>(&record.item);
+    if (m == nullptr) continue;
+    if (!measurements.empty() && m->sequence_number() == measurements.back()->sequence_number()) {
+      EXPECT_EQ(m->values(), measurements.back()->values()) << "a repeat of another value";
+      continue;
+    }
+    measurements.push_back(m);
   }
   ASSERT_EQ(measurements.size(), 100u);
   for (std::size_t i = 0; i < measurements.size(); ++i) {
@@ -177,7 +187,8 @@ TEST(ReplayCliTest, BadInputIsAOneLineErrorWithExitCode2) {
   }
   const ReplayRun no_samples = replay("empty", {empty, "--lockstep"});
   EXPECT_EQ(no_samples.exit_code, 2);
-  EXPECT_TRUE(FileContains(no_samples.log, "no measurement of loop 'loop1'")) << ReadFile(no_samples.log);
+  EXPECT_TRUE(FileContains(no_samples.log, "no measurement of loop 'loop1'"))
+      << ReadFile(no_samples.log);
 
   // A log with samples, but not of the loop asked for.
   const std::string one = folder + "/one.sqlite";

@@ -1,9 +1,9 @@
 // WallClockOffsets: the recorded plant time, in seconds, divided by the speed.
 #include "tools/replay/replay_pace.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace neurodmc::replay {
 namespace {

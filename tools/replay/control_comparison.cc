@@ -10,11 +10,16 @@ namespace neurodmc::replay {
 
 const char* ToString(ControlVerdict verdict) {
   switch (verdict) {
-    case ControlVerdict::kMatch: return "match";
-    case ControlVerdict::kMismatch: return "mismatch";
-    case ControlVerdict::kMissing: return "missing";
-    case ControlVerdict::kUnrecorded: return "unrecorded";
-    case ControlVerdict::kNeither: return "neither";
+    case ControlVerdict::kMatch:
+      return "match";
+    case ControlVerdict::kMismatch:
+      return "mismatch";
+    case ControlVerdict::kMissing:
+      return "missing";
+    case ControlVerdict::kUnrecorded:
+      return "unrecorded";
+    case ControlVerdict::kNeither:
+      return "neither";
   }
   return "?";
 }

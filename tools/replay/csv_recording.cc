@@ -52,7 +52,8 @@ class RowReader {
     char* end = nullptr;
     errno = 0;
     const double value = std::strtod(text.c_str(), &end);
-    if (text.empty() || end != text.c_str() + text.size()) Fail("bad number '" + text + "' for " + what);
+    if (text.empty() || end != text.c_str() + text.size())
+      Fail("bad number '" + text + "' for " + what);
     return value;
   }
   // All of the group's fields, or nothing when all are empty; some empty is an error.
@@ -79,9 +80,8 @@ class RowReader {
 
 // The same values, NaN equal to NaN: a set point that did not change is not sent again.
 bool SameValues(const std::vector<double>& a, const std::vector<double>& b) {
-  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](double x, double y) {
-    return x == y || (std::isnan(x) && std::isnan(y));
-  });
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); });
 }
 
 }  // namespace

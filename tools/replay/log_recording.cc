@@ -82,7 +82,8 @@ Recording ReadLogRecording(const std::string& path, const std::string& loop_id) 
     throw RecordingError(path + ": no measurement of loop '" + loop + "' in the log");
   }
   for (auto& [sequence, sample] : by_sequence) {
-    if (auto d = disturbances.find(sequence); d != disturbances.end()) sample.disturbance = d->second;
+    if (auto d = disturbances.find(sequence); d != disturbances.end())
+      sample.disturbance = d->second;
     if (auto c = controls.find(sequence); c != controls.end()) sample.recorded_u = c->second;
     recording.samples.push_back(std::move(sample));
   }
@@ -93,10 +94,9 @@ Recording ReadLogRecording(const std::string& path, const std::string& loop_id) 
       target = std::find_if(recording.samples.begin(), recording.samples.end(),
                             [&](const ReplaySample& s) { return s.sample_time >= p.sample_time; });
     } else {
-      target = std::find_if(recording.samples.begin(), recording.samples.end(),
-                            [&](const ReplaySample& s) {
-                              return measurement_rx[s.sequence_number] > p.rx;
-                            });
+      target = std::find_if(
+          recording.samples.begin(), recording.samples.end(),
+          [&](const ReplaySample& s) { return measurement_rx[s.sequence_number] > p.rx; });
     }
     if (target != recording.samples.end()) target->set_point = p.values;
   }

@@ -20,7 +20,8 @@ Recording ReadRecording(const std::string& path, const std::string& loop_id) {
   if (std::filesystem::is_directory(path)) throw RecordingError(path + ": is a directory");
   if (IsSqliteFile(path)) return ReadLogRecording(path, loop_id);
   if (!loop_id.empty()) {
-    throw RecordingError(path + ": a CSV recording holds one loop; --source-loop is for sample logs");
+    throw RecordingError(path +
+                         ": a CSV recording holds one loop; --source-loop is for sample logs");
   }
   return ReadCsvRecording(path);
 }

@@ -19,8 +19,8 @@ class RecordingError : public std::runtime_error {
 /// recording's convention was: replay plays what was recorded).
 struct ReplaySample {
   std::uint64_t sequence_number = 0;
-  double sample_time = 0.0;  ///< plant time, in the recording's time unit (NaN if unknown)
-  std::vector<double> measurement;                 ///< Measurement.values (the CVs)
+  double sample_time = 0.0;         ///< plant time, in the recording's time unit (NaN if unknown)
+  std::vector<double> measurement;  ///< Measurement.values (the CVs)
   std::optional<std::vector<double>> disturbance;  ///< Disturbance.values, when recorded
   /// The SetPoint to publish before this sample's measurement, when it changed here.
   std::optional<std::vector<double>> set_point;
@@ -32,10 +32,10 @@ struct ReplaySample {
 /// (the first of each: a lockstep plant re-offers an unanswered sample, a controller may
 /// answer it twice).
 struct Recording {
-  std::string source;   ///< the file it was read from
-  std::string loop_id;  ///< the recorded loop ("" for a CSV, which does not say)
-  std::string time_unit;     ///< "s", "min", "h"; "" when the recording does not say
-  double sample_time = 0.0;  ///< nominal, in time_unit (0 when unknown)
+  std::string source;                    ///< the file it was read from
+  std::string loop_id;                   ///< the recorded loop ("" for a CSV, which does not say)
+  std::string time_unit;                 ///< "s", "min", "h"; "" when the recording does not say
+  double sample_time = 0.0;              ///< nominal, in time_unit (0 when unknown)
   std::vector<std::string> input_names;  ///< the MVs, for the comparison's columns
   std::vector<ReplaySample> samples;
   /// Samples of the file that could not be replayed (a CSV row without a measurement).

@@ -8,17 +8,17 @@
 // --lockstep: sample k+1 is sent only once the controller has answered sample k (a bounded
 // wait; exit 3 on a timeout), so a fresh controller sees exactly the recorded sequence.
 // Otherwise the samples go out at the recorded pace, --speed times faster.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <mutex>
-#include <optional>
-
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
+#include <optional>
 
 #include "idl/participant.h"
 #include "idl/typed_reader.h"
@@ -155,18 +155,21 @@ class Replayer {
 
   int Run() {
     const std::size_t total = recording_.samples.size();
-    spdlog::info("{} samples of {}{} → loop '{}' on domain {} ({}); waiting for {} reader(s) and "
-                 "a controller", total, recording_.source,
-                 recording_.loop_id.empty() ? "" : " (loop '" + recording_.loop_id + "')", loop_id_,
-                 options_.common.domain,
-                 options_.lockstep ? std::string("lockstep")
-                                   : fmt::format("×{} the recorded pace", options_.speed),
-                 options_.wait_readers);
+    spdlog::info(
+        "{} samples of {}{} → loop '{}' on domain {} ({}); waiting for {} reader(s) and "
+        "a controller",
+        total, recording_.source,
+        recording_.loop_id.empty() ? "" : " (loop '" + recording_.loop_id + "')", loop_id_,
+        options_.common.domain,
+        options_.lockstep ? std::string("lockstep")
+                          : fmt::format("×{} the recorded pace", options_.speed),
+        options_.wait_readers);
     // Samples written before discovery are lost: wait for the controller, as the plant does.
     const auto discovery = Seconds(options_.discovery_timeout);
     if (!measurement_writer_.WaitForMatch(discovery, options_.wait_readers) ||
         !disturbance_writer_.WaitForMatch(discovery, options_.wait_readers) ||
-        !setpoint_writer_.WaitForMatch(discovery, 1) || !control_reader_->WaitForMatch(discovery, 1)) {
+        !setpoint_writer_.WaitForMatch(discovery, 1) ||
+        !control_reader_->WaitForMatch(discovery, 1)) {
       if (ShutdownSignal::requested()) return kExitOk;
       spdlog::error("no controller found within {} s on domain {}", options_.discovery_timeout,
                     options_.common.domain);
@@ -205,7 +208,8 @@ class Replayer {
       const ReplaySample& last = recording_.samples[sent_ - 1];
       last_answered = inbox_.WaitForAnswer(last.sequence_number, last.recorded_u.has_value(),
                                            Seconds(options_.linger));
-      if (!last_answered) spdlog::warn("the last sample was not answered within {} s", options_.linger);
+      if (!last_answered)
+        spdlog::warn("the last sample was not answered within {} s", options_.linger);
     }
     // An answered last sample reached the controller; other readers (monitors) may still
     // be taking theirs. (The acknowledgment of the last one can take a heartbeat period.)
@@ -213,7 +217,8 @@ class Replayer {
         !measurement_writer_.WaitForAcknowledgments(std::chrono::seconds(5))) {
       spdlog::warn("not every measurement was acknowledged before exit");
     }
-    spdlog::info("done: {} samples sent, {} answers to re-offered samples", sent_, inbox_.repeats());
+    spdlog::info("done: {} samples sent, {} answers to re-offered samples", sent_,
+                 inbox_.repeats());
     return kExitOk;
   }
 
@@ -286,9 +291,11 @@ class Replayer {
       answered = inbox_.WaitForAnswer(sample.sequence_number, need_control, slice());
     }
     if (answered || ShutdownSignal::requested()) return kExitOk;
-    spdlog::error("no {} answered sample {} within {} s (is a controller running on domain {} "
-                  "for loop '{}'?)", need_control ? "control" : "control or status",
-                  sample.sequence_number, options_.timeout, options_.common.domain, loop_id_);
+    spdlog::error(
+        "no {} answered sample {} within {} s (is a controller running on domain {} "
+        "for loop '{}'?)",
+        need_control ? "control" : "control or status", sample.sequence_number, options_.timeout,
+        options_.common.domain, loop_id_);
     return kExitTimeout;
   }
 
@@ -345,8 +352,9 @@ int Run(const Options& options, const std::string& loop_id_given) {
     if (!options.lockstep) neurodmc::process::SecondsPerTimeUnit(recording.time_unit);
     if (!options.lockstep && recording.time_unit.empty()) {
       throw neurodmc::replay::RecordingError(
-          options.input + ": the recording does not say its time unit: give --time-unit or "
-                          "--config (or replay with --lockstep)");
+          options.input +
+          ": the recording does not say its time unit: give --time-unit or "
+          "--config (or replay with --lockstep)");
     }
   } catch (const std::exception& e) {  // RecordingError, a bad --config or --time-unit
     std::cerr << "neurodmc-replay: " << e.what() << "\n";
@@ -362,10 +370,11 @@ int Run(const Options& options, const std::string& loop_id_given) {
   const neurodmc::replay::ControlComparison comparison = replayer.Compare();
   const auto& s = comparison.summary();
   std::cout << "replayed " << replayer.sent() << " of " << recording.samples.size()
-            << " samples into loop '" << loop_id << "' in " << wall_seconds << " s: "
-            << s.compared << " controls compared, max |du| = " << s.max_abs_diff
-            << (s.max_abs_diff_sequence ? " (sample " + std::to_string(*s.max_abs_diff_sequence) + ")"
-                                        : std::string())
+            << " samples into loop '" << loop_id << "' in " << wall_seconds << " s: " << s.compared
+            << " controls compared, max |du| = " << s.max_abs_diff
+            << (s.max_abs_diff_sequence
+                    ? " (sample " + std::to_string(*s.max_abs_diff_sequence) + ")"
+                    : std::string())
             << ", " << s.mismatched << " beyond the tolerance " << options.tolerance << ", "
             << s.missing << " missing, " << s.unrecorded << " unrecorded" << std::endl;
   if (!options.out.empty()) {
@@ -388,15 +397,18 @@ int Run(const Options& options, const std::string& loop_id_given) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"neurodmc-replay: plays a recorded loop (a neurodmc-monitor SQLite log, or a CSV "
-               "such as the monitor's exported trace.csv) back onto the topics, in lockstep or at "
-               "the recorded pace, and compares the controls that come back with the recorded "
-               "ones."};
+  CLI::App app{
+      "neurodmc-replay: plays a recorded loop (a neurodmc-monitor SQLite log, or a CSV "
+      "such as the monitor's exported trace.csv) back onto the topics, in lockstep or at "
+      "the recorded pace, and compares the controls that come back with the recorded "
+      "ones."};
   Options options;
   neurodmc::process::AddCommonOptions(app, &options.common, /*config_required=*/false);
-  app.get_option("--loop-id")->description("the loop to replay into (default: the recorded one; loop1 for a CSV)");
-  app.get_option("--config")->description(
-      "scenario YAML: only its plant's time unit is used, for a CSV without --time-unit");
+  app.get_option("--loop-id")
+      ->description("the loop to replay into (default: the recorded one; loop1 for a CSV)");
+  app.get_option("--config")
+      ->description(
+          "scenario YAML: only its plant's time unit is used, for a CSV without --time-unit");
   app.add_option("recording,--input", options.input, "the sample log (.sqlite) or CSV to replay")
       ->required();
   app.add_option("--source-loop", options.source_loop,
@@ -436,7 +448,8 @@ int main(int argc, char** argv) {
   neurodmc::process::AddTransportOptions(app, &options.transport);
   CLI11_PARSE(app, argc, argv);
   if (options.from > options.to) {
-    std::cerr << "neurodmc-replay: --from " << options.from << " is after --to " << options.to << "\n";
+    std::cerr << "neurodmc-replay: --from " << options.from << " is after --to " << options.to
+              << "\n";
     return kExitBadConfig;
   }
   const std::string loop_id_given = app.count("--loop-id") > 0 ? options.common.loop_id : "";
