@@ -195,8 +195,8 @@ class ControllerProcess {
     disturbance_reader_.reset();
     setpoint_reader_.reset();
     command_reader_.reset();
-    if (!status_writer_.WaitForAcknowledgments(std::chrono::seconds(1)) ||
-        !control_writer_.WaitForAcknowledgments(std::chrono::seconds(1))) {
+    if (!status_writer_.WaitForAcknowledgments(std::chrono::seconds(5)) ||
+        !control_writer_.WaitForAcknowledgments(std::chrono::seconds(5))) {
       spdlog::warn("not every sample was acknowledged before exit");
     }
     for (auto& loop : loops_) loop->SaveAtExit();

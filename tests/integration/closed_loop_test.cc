@@ -40,15 +40,6 @@ std::string Logs(const std::string& folder) {
          ReadFile(folder + "/controller.log");
 }
 
-// wb-train in-process, for the same seeds and cycles.
-nlohmann::json InProcessTraining(const std::string& folder, int cycles) {
-  process::ChildProcess experiment({Binary("neurodmc-experiment"), "wb-train", "--cycles",
-                                    std::to_string(cycles), "--out", folder, "--no-plots", "--quiet"},
-                                   folder + ".log");
-  EXPECT_EQ(experiment.Wait(60s).value_or(-1), 0) << ReadFile(folder + ".log");
-  return ReadJson(folder + "/summary.json")["experiments"]["wb_train"];
-}
-
 TEST(ClosedLoopTest, LockstepOverDdsEqualsInProcessToRoundOff) {
   const int cycles = 4;
   const std::string folder = TestFolder("lockstep");

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "tests/support/wait_until.h"
@@ -131,6 +132,17 @@ inline std::vector<double> NumbersAfterHeader(const std::string& path) {
     if (end != token.c_str() && *end == '\0') values.push_back(v);
   }
   return values;
+}
+
+// wb-train in-process (neurodmc-experiment), for the same seeds and cycles: the reference a
+// loop over DDS must equal to round-off. Returns summary.json's experiments.wb_train.
+inline nlohmann::json InProcessTraining(const std::string& folder, int cycles) {
+  using namespace std::chrono_literals;
+  process::ChildProcess experiment({Binary("neurodmc-experiment"), "wb-train", "--cycles",
+                                    std::to_string(cycles), "--out", folder, "--no-plots", "--quiet"},
+                                   folder + ".log");
+  EXPECT_EQ(experiment.Wait(60s).value_or(-1), 0) << ReadFile(folder + ".log");
+  return ReadJson(folder + "/summary.json")["experiments"]["wb_train"];
 }
 
 }  // namespace neurodmc::testing
