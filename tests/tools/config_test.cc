@@ -96,6 +96,39 @@ TEST(ConfigTest, BadValuesNameFileKeyAndReason) {
   ExpectConfigError("source: transfer_functions", "source: magic", "model.source", "unknown");
 }
 
+// Writes the Wood-Berry scenario with @p extra appended, and loads it.
+Scenario WoodBerryWith(const std::string& extra) {
+  std::ifstream in(kScenarios + "wood_berry.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text = std::regex_replace(text, std::regex("\\.\\./\\.\\./plant"),
+                            std::string(NEURODMC_SOURCE_DIR) + "/plant");
+  const std::string path = ::testing::TempDir() + "operating_point_scenario.yaml";
+  std::ofstream(path) << text << "\n" << extra;
+  return LoadScenario(path);
+}
+
+TEST(ConfigTest, TheOperatingPointIsThePlantsSteadyStateUnlessTheScenarioSaysOtherwise) {
+  const Scenario wb = LoadScenario(kScenarios + "wood_berry.yaml");
+  EXPECT_EQ(wb.operating_point.outputs, Eigen::Vector2d(96.25, 0.5));
+  EXPECT_EQ(wb.operating_point.inputs, Eigen::Vector2d(1.95, 1.71));
+  EXPECT_EQ(wb.operating_point.disturbances, Eigen::VectorXd::Constant(1, 2.45));
+  EXPECT_FALSE(wb.operating_point.capture_outputs);
+  // Williams-Otto's CVs: the steady state the reactor settles at (Table 1, x_c and x_g).
+  const Scenario wo = LoadScenario(kScenarios + "williams_otto.yaml");
+  EXPECT_NEAR(wo.operating_point.outputs[0], 0.0353, 1e-4);
+  EXPECT_NEAR(wo.operating_point.outputs[1], 0.0163, 1e-4);
+
+  const Scenario given = WoodBerryWith(
+      "operating_point:\n  outputs: capture\n  inputs: [2.0, 1.5]\n  disturbances: [2.5]\n");
+  EXPECT_TRUE(given.operating_point.capture_outputs);
+  EXPECT_FALSE(given.operating_point.capture_disturbances);
+  EXPECT_EQ(given.operating_point.inputs, Eigen::Vector2d(2.0, 1.5));
+  EXPECT_EQ(given.operating_point.disturbances, Eigen::VectorXd::Constant(1, 2.5));
+  EXPECT_THROW(WoodBerryWith("operating_point:\n  inputs: capture\n"), ConfigError);  // MVs: never
+  EXPECT_THROW(WoodBerryWith("operating_point:\n  outputs: [1, 2, 3]\n"), ConfigError);
+  EXPECT_THROW(WoodBerryWith("operating_point: 3\n"), ConfigError);
+}
+
 TEST(ConfigTest, BadPlantFilesNameTheKey) {
   const std::string path = ::testing::TempDir() + "bad_plant.yaml";
   std::ofstream(path) << R"(name: bad
