@@ -9,8 +9,7 @@ using Clock = std::chrono::steady_clock;
 
 dds_entity_t Check(dds_entity_t entity, const std::string& what) {
   if (entity < 0) {
-    throw std::runtime_error("Cyclone DDS: cannot create " + what + ": " +
-                             dds_strretcode(entity));
+    throw std::runtime_error("Cyclone DDS: cannot create " + what + ": " + dds_strretcode(entity));
   }
   return entity;
 }
@@ -22,8 +21,9 @@ dds_duration_t ToDuration(std::chrono::nanoseconds duration) {
 }  // namespace
 
 Participant::Participant(int domain)
-    : participant_(Check(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr),
-                         "a participant on domain " + std::to_string(domain))) {}
+    : participant_(
+          Check(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr),
+                "a participant on domain " + std::to_string(domain))) {}
 
 Participant::~Participant() { dds_delete(participant_); }
 
@@ -33,7 +33,8 @@ Endpoint::Endpoint(const Participant& participant, const dds_topic_descriptor_t*
   const std::string name(topic_name);
   const dds_entity_t pp = participant.handle();
   try {
-    topic_ = Check(dds_create_topic(pp, descriptor, topic_name, qos.get(), nullptr), "topic " + name);
+    topic_ =
+        Check(dds_create_topic(pp, descriptor, topic_name, qos.get(), nullptr), "topic " + name);
     endpoint_ = Check(kind == Kind::kWriter ? dds_create_writer(pp, topic_, qos.get(), nullptr)
                                             : dds_create_reader(pp, topic_, qos.get(), nullptr),
                       (kind == Kind::kWriter ? "a writer of " : "a reader of ") + name);
@@ -92,11 +93,13 @@ bool Endpoint::WaitForMatch(std::chrono::nanoseconds timeout, int count) const {
 }
 
 bool Endpoint::WaitForAcknowledgments(std::chrono::nanoseconds timeout) const {
-  return kind_ == Kind::kWriter && dds_wait_for_acks(endpoint_, ToDuration(timeout)) == DDS_RETCODE_OK;
+  return kind_ == Kind::kWriter &&
+         dds_wait_for_acks(endpoint_, ToDuration(timeout)) == DDS_RETCODE_OK;
 }
 
 bool Endpoint::WaitForData(std::chrono::nanoseconds timeout) const {
-  return kind_ == Kind::kReader && dds_waitset_wait(data_waitset_, nullptr, 0, ToDuration(timeout)) > 0;
+  return kind_ == Kind::kReader &&
+         dds_waitset_wait(data_waitset_, nullptr, 0, ToDuration(timeout)) > 0;
 }
 
 bool Endpoint::WriteUntyped(const void* sample, std::string* error) const {

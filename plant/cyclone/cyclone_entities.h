@@ -98,7 +98,9 @@ class Reader {
   bool WaitForMatch(std::chrono::nanoseconds timeout, int count = 1) const {
     return endpoint_.WaitForMatch(timeout, count);
   }
-  bool WaitForData(std::chrono::nanoseconds timeout) const { return endpoint_.WaitForData(timeout); }
+  bool WaitForData(std::chrono::nanoseconds timeout) const {
+    return endpoint_.WaitForData(timeout);
+  }
 
   /// Takes every sample there is and calls `on_sample(const T&)` for each valid one (an
   /// instance's disposal carries no data). Returns how many valid samples it took.

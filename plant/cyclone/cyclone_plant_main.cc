@@ -57,7 +57,8 @@ struct Options {
 };
 
 std::chrono::nanoseconds Seconds(double seconds) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(seconds));
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(seconds));
 }
 
 // The latest control of our loop: the (absolute) u held until the next one.
@@ -105,19 +106,22 @@ class HeldControl {
   long bad_ = 0;
 };
 
-nlohmann::json ToJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+nlohmann::json ToJson(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
 
 int Run(const Options& options) {
   // Everything that can be wrong with the configuration fails here, before DDS.
   const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(options.common.config);
   const neurodmc::config::PlantFile plant_file =
-      options.plant_file.empty() ? scenario.plant : neurodmc::config::LoadPlantFile(options.plant_file);
+      options.plant_file.empty() ? scenario.plant
+                                 : neurodmc::config::LoadPlantFile(options.plant_file);
   auto plant = neurodmc::config::MakePlant(plant_file);
   neurodmc::plant::RunSchedule schedule(
       scenario, neurodmc::plant::ParsePatternKind(options.pattern), options.pattern_csv);
   const int cycles = options.cycles > 0 ? options.cycles : scenario.training.cycles;
-  const long total = options.samples > 0 ? options.samples
-                                         : static_cast<long>(cycles) * schedule.cycle_samples();
+  const long total =
+      options.samples > 0 ? options.samples : static_cast<long>(cycles) * schedule.cycle_samples();
   const double period_s = plant_file.sample_time *
                           neurodmc::process::SecondsPerTimeUnit(plant_file.time_unit) /
                           options.time_scale;
@@ -144,16 +148,18 @@ int Run(const Options& options) {
   if (!measurement_writer.WaitForMatch(left(), options.wait_readers) ||
       !disturbance_writer.WaitForMatch(left(), options.wait_readers) ||
       !control_reader.WaitForMatch(left(), 1)) {
-    spdlog::error("no controller found within {} s on domain {} (matched: measurement {}, "
-                  "disturbance {}, control {})", options.discovery_timeout, options.common.domain,
-                  measurement_writer.matched_readers(), disturbance_writer.matched_readers(),
-                  control_reader.matched_writers());
+    spdlog::error(
+        "no controller found within {} s on domain {} (matched: measurement {}, "
+        "disturbance {}, control {})",
+        options.discovery_timeout, options.common.domain, measurement_writer.matched_readers(),
+        disturbance_writer.matched_readers(), control_reader.matched_writers());
     return kExitTimeout;
   }
   const double discovery_s = std::chrono::duration<double>(Clock::now() - started).count();
-  spdlog::info("controller discovered in {:.3f} s; running {} samples ({} cycles of {}), one every "
-               "{:.3f} s of wall clock", discovery_s, total, cycles, schedule.cycle_samples(),
-               options.lockstep ? 0.0 : period_s);
+  spdlog::info(
+      "controller discovered in {:.3f} s; running {} samples ({} cycles of {}), one every "
+      "{:.3f} s of wall clock",
+      discovery_s, total, cycles, schedule.cycle_samples(), options.lockstep ? 0.0 : period_s);
 
   neurodmc_Measurement measurement{};
   neurodmc_Disturbance disturbance{};
@@ -170,7 +176,8 @@ int Run(const Options& options) {
 
   neurodmc::experiment::CycleAccumulator cycle_cost(plant->num_outputs(), plant->num_inputs(),
                                                     plant->sample_time());
-  const Eigen::VectorXd no_move = Eigen::VectorXd::Zero(plant->num_inputs());  // ΔU_d: not seen here
+  const Eigen::VectorXd no_move =
+      Eigen::VectorXd::Zero(plant->num_inputs());  // ΔU_d: not seen here
   nlohmann::json ise_per_cycle = nlohmann::json::array();
   Eigen::VectorXd last_setpoint, r, y;
   long late = 0;
@@ -192,7 +199,8 @@ int Run(const Options& options) {
     if (last_setpoint.size() == 0 || r != last_setpoint) {
       setpoint.sample_time = t;
       r_wire = steady.outputs + r;
-      if (!setpoint_writer.Write(setpoint)) spdlog::error("set point write failed: {}", setpoint_writer.error());
+      if (!setpoint_writer.Write(setpoint))
+        spdlog::error("set point write failed: {}", setpoint_writer.error());
       // In lockstep the controller must hold the new set point before this sample's
       // measurement reaches it.
       if (options.lockstep && !setpoint_writer.WaitForAcknowledgments(control_timeout)) {
@@ -207,7 +215,8 @@ int Run(const Options& options) {
     measurement.sample_time = t;
     y_wire = steady.outputs + y;
     auto publish = [&] {
-      if (disturbance_writer.Write(disturbance) && measurement_writer.Write(measurement)) return true;
+      if (disturbance_writer.Write(disturbance) && measurement_writer.Write(measurement))
+        return true;
       spdlog::error("write failed at sample {}: {}{}", k, disturbance_writer.error(),
                     measurement_writer.error());
       return false;
@@ -220,31 +229,38 @@ int Run(const Options& options) {
     if (options.lockstep || k == 0) {
       // A controller that restarts has missed this sample: offer it again every second.
       const Clock::time_point give_up = Clock::now() + control_timeout;
-      bool answered = control.WaitFor(sequence, std::min(give_up, Clock::now() + std::chrono::seconds(1)));
+      bool answered =
+          control.WaitFor(sequence, std::min(give_up, Clock::now() + std::chrono::seconds(1)));
       while (!answered && Clock::now() < give_up && !ShutdownSignal::requested()) {
         spdlog::debug("sample {} not answered yet: publishing it again", k);
         if (!publish()) return kExitFailure;
-        answered = control.WaitFor(sequence, std::min(give_up, Clock::now() + std::chrono::seconds(1)));
+        answered =
+            control.WaitFor(sequence, std::min(give_up, Clock::now() + std::chrono::seconds(1)));
       }
       if (!answered) {
         if (ShutdownSignal::requested()) break;
-        spdlog::error("no control answered sample {} within {} s (is the controller running on "
-                      "domain {} for loop '{}'?)", k, options.timeout, options.common.domain, loop_id);
+        spdlog::error(
+            "no control answered sample {} within {} s (is the controller running on "
+            "domain {} for loop '{}'?)",
+            k, options.timeout, options.common.domain, loop_id);
         return kExitTimeout;
       }
       next_tick = Clock::now();
     } else {
-      next_tick += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
+      next_tick +=
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
       // Take the controls as they come until the tick; then hold the newest one there is.
       while (Clock::now() < next_tick && !ShutdownSignal::requested()) {
-        control_reader.WaitForData(std::min<std::chrono::nanoseconds>(next_tick - Clock::now(), kStopPoll));
+        control_reader.WaitForData(
+            std::min<std::chrono::nanoseconds>(next_tick - Clock::now(), kStopPoll));
         control.Drain();
       }
       if (!control.Answers(sequence)) ++late;
     }
     const neurodmc::plant::AdvanceStatus status = plant->Advance(control.u() - steady.inputs, d);
     if (status != neurodmc::plant::AdvanceStatus::kOk) {
-      spdlog::error("the plant could not advance at sample {} (status {})", k, static_cast<int>(status));
+      spdlog::error("the plant could not advance at sample {} (status {})", k,
+                    static_cast<int>(status));
       return kExitFailure;
     }
     ++done;
@@ -258,20 +274,25 @@ int Run(const Options& options) {
     }
   }
   // A normal end lets the readers take the last samples; a stop request does not wait.
-  if (!ShutdownSignal::requested() && !measurement_writer.WaitForAcknowledgments(std::chrono::seconds(5))) {
+  if (!ShutdownSignal::requested() &&
+      !measurement_writer.WaitForAcknowledgments(std::chrono::seconds(5))) {
     spdlog::warn("not every measurement was acknowledged before exit");
   }
-  spdlog::info("done: {} samples, {} late controls, {} malformed controls", done, late, control.bad());
+  spdlog::info("done: {} samples, {} late controls, {} malformed controls", done, late,
+               control.bad());
   if (!options.summary.empty()) {
     // y and r of the last sample the controller saw, in engineering units.
-    const nlohmann::json summary = {
-        {"plant", plant_file.name},        {"dds", "cyclone"},
-        {"samples", done},                 {"cycle_samples", schedule.cycle_samples()},
-        {"ise_per_cycle", ise_per_cycle},  {"late", late},
-        {"malformed_controls", control.bad()}, {"discovery_seconds", discovery_s},
-        {"final_output", ToJson(steady.outputs + y)},
-        {"final_setpoint", ToJson(steady.outputs + r)},
-        {"final_control", ToJson(control.u())}};
+    const nlohmann::json summary = {{"plant", plant_file.name},
+                                    {"dds", "cyclone"},
+                                    {"samples", done},
+                                    {"cycle_samples", schedule.cycle_samples()},
+                                    {"ise_per_cycle", ise_per_cycle},
+                                    {"late", late},
+                                    {"malformed_controls", control.bad()},
+                                    {"discovery_seconds", discovery_s},
+                                    {"final_output", ToJson(steady.outputs + y)},
+                                    {"final_setpoint", ToJson(steady.outputs + r)},
+                                    {"final_control", ToJson(control.u())}};
     std::ofstream out(options.summary);
     out << summary.dump(2) << '\n';
     if (!out) {
@@ -285,10 +306,11 @@ int Run(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"neurodmc-cyclone-plant: neurodmc-plant's simulation on Eclipse Cyclone DDS. It "
-               "publishes the scenario's measurements and disturbances (absolute engineering "
-               "values) to a neurodmc-controller on Fast DDS, and holds the last control received. "
-               "Cyclone's own settings come from CYCLONEDDS_URI."};
+  CLI::App app{
+      "neurodmc-cyclone-plant: neurodmc-plant's simulation on Eclipse Cyclone DDS. It "
+      "publishes the scenario's measurements and disturbances (absolute engineering "
+      "values) to a neurodmc-controller on Fast DDS, and holds the last control received. "
+      "Cyclone's own settings come from CYCLONEDDS_URI."};
   Options options;
   neurodmc::process::AddCommonOptions(app, &options.common);
   app.add_flag("--lockstep", options.lockstep,
@@ -319,8 +341,9 @@ int main(int argc, char** argv) {
                  "measurement readers to wait for before starting (controller + monitors)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--summary", options.summary,
-                 "write the run's figures (ISE per cycle, final CVs, discovery time) to this JSON file");
+  app.add_option(
+      "--summary", options.summary,
+      "write the run's figures (ISE per cycle, final CVs, discovery time) to this JSON file");
   CLI11_PARSE(app, argc, argv);
   return neurodmc::process::RunProcess("neurodmc-cyclone-plant", [&] {
     neurodmc::process::SetUpLogging("cyclone-plant", options.common.log_level);

@@ -1,8 +1,8 @@
 // A Cyclone DDS reader receives the ControlActions of our Fast DDS neurodmc-controller, and
 // they are the very ones the in-process controller computes for the same samples.
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "plant/cyclone/cyclone_entities.h"
 #include "plant/cyclone/cyclone_wire.h"
@@ -46,8 +46,8 @@ TEST(CycloneControlReaderTest, ReceivesTheFastDdsControllersActionsAsComputedInP
   const config::Scenario scenario = config::LoadScenario(WoodBerryScenario());
   const controller::OperatingPoint steady = config::SteadyStateOperatingPoint(scenario.plant);
   // The independent truth: the same controller in-process, in deviation variables.
-  controller::NeuralDmc reference = config::BuildController(
-      scenario, config::BuildModel(scenario), config::ControllerKind::kNeuralDmc);
+  controller::NeuralDmc reference = config::BuildController(scenario, config::BuildModel(scenario),
+                                                            config::ControllerKind::kNeuralDmc);
   controller::ControlAction expected = reference.MakeAction();
 
   const Clock::time_point started = Clock::now();
@@ -63,7 +63,8 @@ TEST(CycloneControlReaderTest, ReceivesTheFastDdsControllersActionsAsComputedInP
               measurements.WaitForMatch(15s) && controls.WaitForMatch(15s))
       << "matched: set point " << setpoints.matched_readers() << ", disturbance "
       << disturbances.matched_readers() << ", measurement " << measurements.matched_readers()
-      << ", control " << controls.matched_writers() << "\n" << ReadFile(folder + "/controller.log");
+      << ", control " << controls.matched_writers() << "\n"
+      << ReadFile(folder + "/controller.log");
   std::cout << "discovery (controller started after the Cyclone participant): "
             << std::chrono::duration<double>(Clock::now() - started).count() << " s\n";
 
@@ -106,7 +107,8 @@ TEST(CycloneControlReaderTest, ReceivesTheFastDdsControllersActionsAsComputedInP
       control = WaitForControl(controls, loop, static_cast<std::uint64_t>(k),
                                std::min(give_up, Clock::now() + 1s));
     }
-    ASSERT_TRUE(control) << "no control for sample " << k << "\n" << ReadFile(folder + "/controller.log");
+    ASSERT_TRUE(control) << "no control for sample " << k << "\n"
+                         << ReadFile(folder + "/controller.log");
     EXPECT_EQ(control->sample_time, 3.0 * k);
     ASSERT_EQ(control->u.size(), 2);
     ASSERT_EQ(control->u_dmc.size(), 2);
@@ -114,8 +116,10 @@ TEST(CycloneControlReaderTest, ReceivesTheFastDdsControllersActionsAsComputedInP
     // u is absolute (operating point + deviation); u_dmc and u_network are deviations.
     for (int i = 0; i < 2; ++i) {
       EXPECT_NEAR(control->u_dmc[i], expected.dmc.u_dmc[i], 1e-9) << "sample " << k << " MV " << i;
-      EXPECT_NEAR(control->u_network[i], expected.u_network[i], 1e-9) << "sample " << k << " MV " << i;
-      EXPECT_NEAR(control->u[i], steady.inputs[i] + expected.u[i], 1e-9) << "sample " << k << " MV " << i;
+      EXPECT_NEAR(control->u_network[i], expected.u_network[i], 1e-9)
+          << "sample " << k << " MV " << i;
+      EXPECT_NEAR(control->u[i], steady.inputs[i] + expected.u[i], 1e-9)
+          << "sample " << k << " MV " << i;
     }
   }
   // The controls did move: the comparison above is not of zeros.

@@ -1,7 +1,7 @@
 // neurodmc-cyclone-plant (Cyclone DDS) in closed loop with neurodmc-controller (Fast DDS).
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "tests/integration/process_test_support.h"
 
@@ -24,9 +24,10 @@ int ExitCode(process::ChildProcess& child, std::chrono::seconds timeout) {
 
 // wb-train in-process, for the same seeds and cycles.
 nlohmann::json InProcessTraining(const std::string& folder, int cycles) {
-  process::ChildProcess experiment({Binary("neurodmc-experiment"), "wb-train", "--cycles",
-                                    std::to_string(cycles), "--out", folder, "--no-plots", "--quiet"},
-                                   folder + ".log");
+  process::ChildProcess experiment(
+      {Binary("neurodmc-experiment"), "wb-train", "--cycles", std::to_string(cycles), "--out",
+       folder, "--no-plots", "--quiet"},
+      folder + ".log");
   EXPECT_EQ(experiment.Wait(60s).value_or(-1), 0) << ReadFile(folder + ".log");
   return ReadJson(folder + "/summary.json")["experiments"]["wb_train"];
 }
@@ -37,7 +38,8 @@ TEST(CyclonePlantTest, LockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess
   const std::string folder = TestFolder("cyclone_lockstep");
   const LoopCommand command(TestDomain(), TestLoopId("cyclone"));
   process::ChildProcess controller(
-      command("neurodmc-controller", {"--samples", std::to_string(samples), "--checkpoint-every", "0"}),
+      command("neurodmc-controller",
+              {"--samples", std::to_string(samples), "--checkpoint-every", "0"}),
       folder + "/controller.log");
   process::ChildProcess plant(
       command("neurodmc-cyclone-plant", {"--lockstep", "--cycles", std::to_string(cycles),
@@ -66,7 +68,8 @@ TEST(CyclonePlantTest, LockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess
     ASSERT_EQ(ise[c].size(), expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i) {
       const double want = expected[i].get<double>();
-      EXPECT_NEAR(ise[c][i].get<double>(), want, 1e-9 * std::abs(want)) << "cycle " << c + 1 << " CV " << i;
+      EXPECT_NEAR(ise[c][i].get<double>(), want, 1e-9 * std::abs(want))
+          << "cycle " << c + 1 << " CV " << i;
     }
   }
   // Learning on the repeated pattern: the last cycle costs well under half the first.
@@ -98,8 +101,9 @@ TEST(CyclonePlantTest, FastDdsMonitorRecordsTheCycloneLoop) {
       command("neurodmc-controller", {"--samples", samples, "--checkpoint-every", "0"}),
       folder + "/controller.log");
   process::ChildProcess plant(
-      command("neurodmc-cyclone-plant", {"--lockstep", "--cycles", std::to_string(cycles),
-                                         "--wait-readers", "2", "--summary", folder + "/summary.json"}),
+      command("neurodmc-cyclone-plant",
+              {"--lockstep", "--cycles", std::to_string(cycles), "--wait-readers", "2", "--summary",
+               folder + "/summary.json"}),
       folder + "/plant.log");
   ASSERT_EQ(ExitCode(plant, 120s), 0) << ReadFile(folder + "/plant.log");
   ASSERT_EQ(ExitCode(controller, 30s), 0) << ReadFile(folder + "/controller.log");
@@ -127,10 +131,10 @@ TEST(CyclonePlantTest, RealTimeLoopWithFastDdsControllerLearns) {
       command("neurodmc-controller", {"--idle-exit", "2", "--checkpoint-every", "0"}),
       folder + "/controller.log");
   // 3-min samples at x18000: 10 ms each, 3 cycles of 300 samples in about 9 s.
-  process::ChildProcess plant(
-      command("neurodmc-cyclone-plant", {"--time-scale", "18000", "--cycles", std::to_string(cycles),
-                                         "--summary", folder + "/summary.json"}),
-      folder + "/plant.log");
+  process::ChildProcess plant(command("neurodmc-cyclone-plant",
+                                      {"--time-scale", "18000", "--cycles", std::to_string(cycles),
+                                       "--summary", folder + "/summary.json"}),
+                              folder + "/plant.log");
   ASSERT_EQ(ExitCode(plant, 120s), 0) << ReadFile(folder + "/plant.log");
   ASSERT_EQ(ExitCode(controller, 30s), 0) << ReadFile(folder + "/controller.log");
   const nlohmann::json run = ReadJson(folder + "/summary.json");
@@ -148,9 +152,9 @@ TEST(CyclonePlantTest, RealTimeLoopWithFastDdsControllerLearns) {
 
 TEST(CyclonePlantTest, UnknownPatternIsAConfigErrorBeforeAnyDdsEntity) {
   const std::string folder = TestFolder("cyclone_bad_pattern");
-  process::ChildProcess plant(
-      LoopCommand(TestDomain(), TestLoopId("bad"))("neurodmc-cyclone-plant", {"--pattern", "zigzag"}),
-      folder + "/plant.log");
+  process::ChildProcess plant(LoopCommand(TestDomain(), TestLoopId("bad"))("neurodmc-cyclone-plant",
+                                                                           {"--pattern", "zigzag"}),
+                              folder + "/plant.log");
   EXPECT_EQ(ExitCode(plant, 30s), 2);
   const std::string log = ReadFile(folder + "/plant.log");
   EXPECT_NE(log.find("unknown pattern 'zigzag'"), std::string::npos) << log;
@@ -159,9 +163,10 @@ TEST(CyclonePlantTest, UnknownPatternIsAConfigErrorBeforeAnyDdsEntity) {
 
 TEST(CyclonePlantTest, NoControllerIsATimeout) {
   const std::string folder = TestFolder("cyclone_no_controller");
-  process::ChildProcess plant(LoopCommand(TestDomain(), TestLoopId("alone"))(
-                                  "neurodmc-cyclone-plant", {"--lockstep", "--discovery-timeout", "1"}),
-                              folder + "/plant.log");
+  process::ChildProcess plant(
+      LoopCommand(TestDomain(), TestLoopId("alone"))("neurodmc-cyclone-plant",
+                                                     {"--lockstep", "--discovery-timeout", "1"}),
+      folder + "/plant.log");
   EXPECT_EQ(ExitCode(plant, 30s), 3);
   const std::string log = ReadFile(folder + "/plant.log");
   EXPECT_NE(log.find("no controller found within 1 s"), std::string::npos) << log;
