@@ -56,6 +56,7 @@ struct Options {
   double temperature_setpoint = 50.0;
   bool open_loop = false;
   std::string summary;
+  int wait_readers = 1;
   double discovery_timeout = 15.0;
   double first_control_timeout = 10.0;
 };
@@ -94,10 +95,10 @@ int Run(const Options& options) {
       });
 
   if (!options.open_loop) {
-    std::printf("mixing tank '%s': waiting for a controller on domain %d\n", options.loop_id.c_str(),
-                options.domain);
+    std::printf("mixing tank '%s': waiting for a controller and %d reader(s) on domain %d\n",
+                options.loop_id.c_str(), options.wait_readers, options.domain);
     std::fflush(stdout);
-    if (!endpoints.WaitForController(Seconds(options.discovery_timeout))) {
+    if (!endpoints.WaitForController(options.wait_readers, Seconds(options.discovery_timeout))) {
       std::fprintf(stderr, "mixing-tank-plant: no controller for loop '%s' on domain %d within %g s\n",
                    options.loop_id.c_str(), options.domain, options.discovery_timeout);
       return kExitTimeout;
@@ -239,6 +240,9 @@ int main(int argc, char** argv) {
   app.add_flag("--open-loop", options.open_loop,
                "no controller: the flows stay at the operating point (the disturbance's own effect)");
   app.add_option("--summary", options.summary, "write a JSON summary (ISE per cycle, control counts) at exit");
+  app.add_option("--wait-readers", options.wait_readers,
+                 "measurement readers to wait for before the first sample (controller + monitors)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--discovery-timeout", options.discovery_timeout, "seconds to wait for the controller")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--first-control-timeout", options.first_control_timeout,

@@ -123,11 +123,12 @@ void TankEndpoints::DeleteAll() {
   participant_ = nullptr;
 }
 
-bool TankEndpoints::WaitForController(std::chrono::nanoseconds timeout) {
+bool TankEndpoints::WaitForController(int readers, std::chrono::nanoseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  return measurement_matches_.count.WaitFor(1, deadline) &&
-         disturbance_matches_.count.WaitFor(1, deadline) &&
-         setpoint_matches_.count.WaitFor(1, deadline) && control_listener_.count.WaitFor(1, deadline);
+  return measurement_matches_.count.WaitFor(readers, deadline) &&
+         disturbance_matches_.count.WaitFor(readers, deadline) &&
+         setpoint_matches_.count.WaitFor(readers, deadline) &&
+         control_listener_.count.WaitFor(1, deadline);
 }
 
 bool TankEndpoints::SetPointAcknowledged(std::chrono::nanoseconds timeout) {

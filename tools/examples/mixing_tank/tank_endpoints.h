@@ -76,9 +76,9 @@ class TankEndpoints {
   TankEndpoints(const TankEndpoints&) = delete;
   TankEndpoints& operator=(const TankEndpoints&) = delete;
 
-  // Until a controller's readers of our three topics and its ControlAction writer have all
-  // matched ours, or the timeout passes.
-  bool WaitForController(std::chrono::nanoseconds timeout);
+  // Until `readers` readers of each of our three topics (the controller's, and a monitor's)
+  // and a ControlAction writer have all matched ours, or the timeout passes.
+  bool WaitForController(int readers, std::chrono::nanoseconds timeout);
 
   bool Write(neurodmc::Measurement& m) { return measurement_writer_->write(&m); }
   bool Write(neurodmc::Disturbance& d) { return disturbance_writer_->write(&d); }
