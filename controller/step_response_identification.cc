@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/QR>
 
@@ -22,6 +24,52 @@ struct Variable {
 bool Moved(const Eigen::Ref<const Eigen::VectorXd>& values) {
   const double range = values.maxCoeff() - values.minCoeff();
   return range > 1e-9 * std::max(1.0, values.cwiseAbs().maxCoeff());
+}
+
+// Second differences of every variable's S_1..S_N (S_0 = 0), the constant left free.
+Eigen::MatrixXd CurvaturePenalty(int variables, int horizon, int parameters) {
+  Eigen::MatrixXd penalty = Eigen::MatrixXd::Zero(variables * (horizon - 1), parameters);
+  for (int c = 0; c < variables; ++c) {
+    for (int i = 1; i < horizon; ++i) {  // S_{i+1} − 2 S_i + S_{i−1}
+      const int row = c * (horizon - 1) + i - 1;
+      penalty(row, c * horizon + i) = 1.0;
+      penalty(row, c * horizon + i - 1) = -2.0;
+      if (i > 1) penalty(row, c * horizon + i - 2) = 1.0;
+    }
+  }
+  return penalty;
+}
+
+struct RegularizedFit {
+  Eigen::MatrixXd solution;        // parameters × outputs
+  double hat_trace = 0.0;          // tr H: the effective number of fitted parameters
+  Eigen::VectorXd variance_factor; // diag(M⁻¹AᵀAM⁻¹), M = AᵀA + λLᵀL: σ² times it is var θ
+};
+
+// min ‖Y − Aθ‖² + λ‖Lθ‖² by QR of [A; √λ L] (columns scaled by `norms`; full rank).
+RegularizedFit SolveRegularized(const Eigen::MatrixXd& a, const Eigen::MatrixXd& y,
+                                const Eigen::MatrixXd& penalty, double lambda,
+                                const Eigen::VectorXd& norms, bool with_variance) {
+  const auto m = a.rows();
+  const auto p = a.cols();
+  const auto r = lambda > 0.0 ? penalty.rows() : 0;
+  Eigen::MatrixXd augmented(m + r, p);
+  augmented.topRows(m) = a;
+  if (r > 0) augmented.bottomRows(r) = std::sqrt(lambda) * penalty;
+  augmented = augmented * norms.cwiseInverse().asDiagonal();
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(augmented);
+  const Eigen::MatrixXd q = qr.householderQ() * Eigen::MatrixXd::Identity(m + r, p);
+  const auto upper = qr.matrixQR().topLeftCorner(p, p).triangularView<Eigen::Upper>();
+  RegularizedFit fit;
+  fit.solution = norms.cwiseInverse().asDiagonal() *
+                 Eigen::MatrixXd(upper.solve(q.topRows(m).transpose() * y));
+  fit.hat_trace = q.topRows(m).squaredNorm();
+  if (with_variance) {
+    // M⁻¹Aᵀ = R⁻¹Q₁ᵀ in the scaled coordinates.
+    const Eigen::MatrixXd spread = upper.solve(Eigen::MatrixXd(q.topRows(m).transpose()));
+    fit.variance_factor = spread.rowwise().squaredNorm().cwiseQuotient(norms.cwiseAbs2());
+  }
+  return fit;
 }
 
 }  // namespace
@@ -109,33 +157,64 @@ IdentificationResult IdentifyStepResponse(const StepTestRecord& record,
     }
   }
   const Eigen::MatrixXd scaled = regressors * norms.cwiseInverse().asDiagonal();
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(scaled);
-  qr.setThreshold(1e-10);
-  if (qr.rank() < parameters) {
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> rank_check(scaled);
+  rank_check.setThreshold(1e-10);
+  if (rank_check.rank() < parameters) {
     throw std::invalid_argument(
-        "identification: the record determines only " + std::to_string(qr.rank()) + " of " +
-        std::to_string(parameters) + " coefficients per output: hold each step for at least "
-        "the horizon, add repeats, or (for a disturbance) record while it moves more");
+        "identification: the record determines only " + std::to_string(rank_check.rank()) +
+        " of " + std::to_string(parameters) + " coefficients per output: hold each step for at "
+        "least the horizon, add repeats, or (for a disturbance) record while it moves more");
   }
-  const Eigen::MatrixXd solution = norms.cwiseInverse().asDiagonal() * qr.solve(targets);
-  const Eigen::MatrixXd residuals = targets - regressors * solution;
+
+  // Smoothing: the penalty on the curvature of every step response, scaled so that a
+  // relative weight of 1 balances it against the data. Chosen per output by generalised
+  // cross-validation over a grid that includes 0 (plain least squares), unless fixed.
+  const Eigen::MatrixXd penalty = CurvaturePenalty(nv, horizon, parameters);
+  const double balance = regressors.squaredNorm() / penalty.squaredNorm();
+  std::vector<double> grid;
+  if (settings.smoothing < 0.0) {
+    grid = {0.0, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1.0};
+  } else {
+    grid = {settings.smoothing};
+  }
+  std::vector<RegularizedFit> fits;
+  for (double weight : grid) {
+    fits.push_back(SolveRegularized(regressors, targets, penalty, weight * balance, norms, false));
+  }
+  Eigen::MatrixXd solution(parameters, ny);
+  result.smoothing.resize(ny);
+  result.noise_sigma.resize(ny);
+  result.residual_rms.resize(ny);
+  Eigen::MatrixXd variance_factor(parameters, ny);
+  std::map<std::size_t, RegularizedFit> with_variance;
+  for (int o = 0; o < ny; ++o) {
+    std::size_t best = 0;
+    double best_score = 0.0;
+    for (std::size_t g = 0; g < grid.size(); ++g) {
+      const double rss = (targets.col(o) - regressors * fits[g].solution.col(o)).squaredNorm();
+      const double dof = rows - fits[g].hat_trace;
+      const double score = rows * rss / (dof * dof);  // GCV
+      if (g == 0 || score < best_score) {
+        best = g;
+        best_score = score;
+      }
+    }
+    if (with_variance.count(best) == 0) {  // one more solve per distinct weight, not per output
+      with_variance[best] =
+          SolveRegularized(regressors, targets, penalty, grid[best] * balance, norms, true);
+    }
+    const RegularizedFit& chosen = with_variance[best];
+    solution.col(o) = chosen.solution.col(o);
+    variance_factor.col(o) = chosen.variance_factor;
+    const double rss = (targets.col(o) - regressors * solution.col(o)).squaredNorm();
+    result.smoothing(o) = grid[best];
+    result.residual_rms(o) = std::sqrt(rss / rows);
+    result.noise_sigma(o) = std::sqrt(rss / (rows - chosen.hat_trace));
+  }
 
   result.rows = rows;
   result.parameters = parameters;
   result.rest_output = solution.row(parameters - 1).transpose();
-  result.residual_rms = (residuals.colwise().squaredNorm() / rows).cwiseSqrt().transpose();
-
-  // diag((AᵀA)⁻¹) from A·D⁻¹·P = Q·R: the squared row norms of D⁻¹·P·R⁻¹.
-  const Eigen::MatrixXd r_inverse =
-      qr.matrixR().topLeftCorner(parameters, parameters).triangularView<Eigen::Upper>().solve(
-          Eigen::MatrixXd::Identity(parameters, parameters));
-  const Eigen::MatrixXd permuted = qr.colsPermutation() * r_inverse;
-  const Eigen::VectorXd unscaled_variance =
-      permuted.rowwise().squaredNorm().cwiseQuotient(norms.cwiseAbs2());
-  const Eigen::VectorXd noise_variance =
-      residuals.colwise().squaredNorm().transpose() / static_cast<double>(rows - parameters);
-
-  result.noise_sigma = noise_variance.cwiseSqrt();
 
   StepResponseModel& model = result.model;
   model.sample_time = record.sample_time;
@@ -153,7 +232,7 @@ IdentificationResult IdentifyStepResponse(const StepTestRecord& record,
       for (int o = 0; o < ny; ++o) {
         steps((i - 1) * ny + o, v.index) = solution(p, o);
         result.standard_error((i - 1) * ny + o, column) =
-            std::sqrt(noise_variance(o) * unscaled_variance(p));
+            result.noise_sigma(o) * std::sqrt(variance_factor(p, o));
       }
     }
   }

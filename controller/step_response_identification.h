@@ -22,6 +22,12 @@ struct IdentificationSettings {
   /// that moved during the test is a regressor, so that its effect does not bias the MV
   /// columns; without this its columns are written as zero (no feedforward model).
   bool identify_disturbances = false;
+  /// Weight of the penalty on the curvature of the step responses, relative to the data
+  /// (1 balances them): < 0 chooses it per output by generalised cross-validation from
+  /// {0, 1e-6 … 1}, which keeps 0 (plain least squares) for noise-free data; 0 turns it off.
+  /// Off by default: it lowers the RMS error under noise, but biases the coefficients at
+  /// a dead-time kink, and the first coefficients are the ones a DMC is most sensitive to.
+  double smoothing = 0.0;
 };
 
 /// The identified model and how well the record determined it.
@@ -33,16 +39,19 @@ struct IdentificationResult {
   /// The fitted constant: the outputs, settled, with every input at its first recorded value.
   Eigen::VectorXd rest_output;
   Eigen::VectorXd residual_rms;  ///< per output, in the output's units
-  /// σ̂ = √(RSS / (rows − parameters)) per output: the measurement noise's estimated std
-  /// (the residual RMS understates it by the fitted degrees of freedom).
+  /// σ̂ = √(RSS / (rows − tr H)) per output: the measurement noise's estimated std (the
+  /// residual RMS understates it by the effective number of fitted parameters, tr H).
   Eigen::VectorXd noise_sigma;
-  /// σ̂·√diag((AᵀA)⁻¹) of every coefficient, laid out as [input_steps disturbance_steps];
-  /// zero for the columns not written. Under white measurement noise, the standard
-  /// deviation of each coefficient's error.
+  Eigen::VectorXd smoothing;  ///< the relative penalty weight used, per output
+  /// σ̂·√diag(M⁻¹AᵀAM⁻¹), M = AᵀA + λLᵀL, of every coefficient, laid out as
+  /// [input_steps disturbance_steps]; zero for the columns not written. Under white
+  /// measurement noise, the standard deviation of each coefficient's error (without
+  /// smoothing; with it, the spread only, not the smoothing's bias).
   Eigen::MatrixXd standard_error;
 };
 
-/// Least squares on the truncated step-response form of every output (DMC's model):
+/// Least squares (optionally penalised, see IdentificationSettings::smoothing) on the
+/// truncated step-response form of every output (DMC's model):
 ///   y(k) = c + Σ_{i=1}^{N−1} S_i Δv(k−i) + S_N (v(k−N) − v(0)),
 /// v = the MVs and the moving disturbances. Rows are k = N … K−1, so every regressor comes
 /// from the record and nothing is assumed about the plant before it (only that it settles

@@ -6,3 +6,9 @@ neurodmc_add_test(neurodmc_steptest_test
 neurodmc_add_test(neurodmc_steptest_recorder_test
   SOURCES step_test_recorder_test.cc
   LIBS neurodmc_steptest)
+neurodmc_add_test(neurodmc_steptest_integration_test
+  SOURCES steptest_integration_test.cc
+  LIBS neurodmc_config neurodmc_process nlohmann_json::nlohmann_json yaml-cpp
+  LABEL integration)
+add_dependencies(neurodmc_steptest_integration_test neurodmc-steptest neurodmc-plant
+                 neurodmc-experiment)

@@ -133,14 +133,14 @@ struct NoisyFit {
   double rms_z = 0.0;  // RMS of error / stated standard error: ≈ 1 if the statement is right
 };
 
-NoisyFit FitWithNoise(int repeats, std::uint64_t seed, double sigma) {
+NoisyFit FitWithNoise(int repeats, std::uint64_t seed, double sigma, double smoothing = 0.0) {
   plant::TransferFunctionPlant plant(Siso(), 1.0);
   SimulationSettings settings;
   settings.output_base = Eigen::VectorXd::Constant(1, 50.0);
   settings.noise_sigma = sigma;
   settings.seed = seed;
   const StepTestRecord record = SimulateStepTest(plant, SisoPlan(repeats, false), settings);
-  const IdentificationResult result = IdentifyStepResponse(record, {kSisoHorizon, false});
+  const IdentificationResult result = IdentifyStepResponse(record, {kSisoHorizon, false, smoothing});
   const Eigen::MatrixXd error =
       result.model.input_steps - SampleStepResponse(Siso(), 1.0, kSisoHorizon).input_steps;
   NoisyFit fit;
@@ -171,6 +171,28 @@ TEST(StepResponseIdentificationTest, NoiseErrorShrinksWithRepeatsAsStated) {
   // Four times the data: about half the error (1/√4).
   EXPECT_LT(four, 0.7 * one) << "1 repeat " << one << ", 4 repeats " << four;
   EXPECT_GT(four, 0.3 * one);
+}
+
+TEST(StepResponseIdentificationTest, CrossValidatedSmoothingKeepsNoiseFreeDataExact) {
+  const plant::TransferFunctionMatrix tf = testing::WoodBerryPaper();
+  plant::TransferFunctionPlant plant(tf, testing::kWoodBerrySampleTime);
+  const StepTestRecord record = SimulateStepTest(
+      plant, WoodBerryPlan(kWoodBerryHorizon, 1, kWoodBerryHorizon), WoodBerryAtRest());
+  const IdentificationResult result = IdentifyStepResponse(record, {kWoodBerryHorizon, false, -1.0});
+  EXPECT_TRUE(result.smoothing.isZero(0.0));
+  const StepResponseModel truth =
+      SampleStepResponse(tf, testing::kWoodBerrySampleTime, kWoodBerryHorizon);
+  EXPECT_LT(MaxAbs(result.model.input_steps - truth.input_steps), 1e-7);
+}
+
+TEST(StepResponseIdentificationTest, SmoothingLowersTheRmsNoiseError) {
+  double plain = 0.0, smoothed = 0.0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    plain += FitWithNoise(1, seed, 0.05, 0.0).rms_error;
+    smoothed += FitWithNoise(1, seed, 0.05, -1.0).rms_error;
+  }
+  std::printf("RMS coefficient error, sum of 3 seeds: %.4g plain, %.4g smoothed\n", plain, smoothed);
+  EXPECT_LT(smoothed, 0.9 * plain);
 }
 
 // y = L + a·L², L an FOPDT: a stand-in for an even-order nonlinearity.
@@ -206,10 +228,11 @@ TEST(StepResponseIdentificationTest, BothDirectionsCancelAnEvenOrderNonlinearity
   settings.disturbance_base = Eigen::VectorXd(0);
   const StepResponseModel linear = SampleStepResponse(Siso(), 1.0, kSisoHorizon);
   QuadraticOutputPlant plant(0.1);
+  // Plain least squares: the point is what the fit of the data does, not the smoothing.
   const auto up_only = IdentifyStepResponse(SimulateStepTest(plant, SisoPlan(1, false), settings),
-                                            {kSisoHorizon, false});
+                                            {kSisoHorizon, false, 0.0});
   const auto both = IdentifyStepResponse(SimulateStepTest(plant, SisoPlan(1, true), settings),
-                                         {kSisoHorizon, false});
+                                         {kSisoHorizon, false, 0.0});
   // Up only: the gain is that of the chord, K + a·K²·h = 2.4.
   EXPECT_NEAR(up_only.model.input_step(kSisoHorizon)(0, 0), 2.4, 1e-5);
   // Up and down: the linear part exactly (the quadratic part is orthogonal to the regressors).

@@ -65,6 +65,33 @@ TEST(StepTestRecorderTest, RepeatsChangeNothingAndTheEndLeavesTheMvsAtTheBase) {
   EXPECT_EQ(recorder.measurements(), plan.total_samples());
 }
 
+// Real time: the plant advances sample k with the newest control it has when its clock
+// ticks, then writes y(k+1). A control written after that was late; the record says what
+// was really applied.
+TEST(StepTestRecorderTest, LateControlsAreRecordedAsTheMvsThePlantHeld) {
+  const controller::StepTestPlan plan = SmallPlan();  // u1 steps up at sample 1, back at 3
+  StepTestRecorder recorder(plan, 2, 0, 1.0);
+  for (int k = 0; k < plan.total_samples(); ++k) {
+    const double tick = 10.0 * k;  // y(k) written at 10 k s
+    ASSERT_TRUE(recorder.OnMeasurement(k, Y(k), nullptr, tick));
+    // Every control 1 s after its measurement, but those of samples 1 and 5 after the
+    // next tick (the step up and the step of u2 come one sample late; 6 is in time again).
+    recorder.OnControlWritten(k, tick + ((k == 1 || k == 5) ? 10.5 : 1.0));
+  }
+  long late = -1;
+  const controller::StepTestRecord record = recorder.Record(&late);
+  EXPECT_EQ(late, 2);
+  Eigen::MatrixXd applied = plan.inputs();
+  applied.row(1) = plan.inputs().row(0);
+  applied.row(5) = plan.inputs().row(4);
+  EXPECT_EQ(record.inputs, applied);
+  // Without timestamps (or in lockstep, where none is late) the plan is the record.
+  StepTestRecorder untimed(plan, 2, 0, 1.0);
+  for (int k = 0; k < plan.total_samples(); ++k) ASSERT_TRUE(untimed.OnMeasurement(k, Y(k)));
+  EXPECT_EQ(untimed.Record(&late).inputs, plan.inputs());
+  EXPECT_EQ(late, 0);
+}
+
 TEST(StepTestRecorderTest, MalformedAndEarlySamplesAreRefusedWithTheReason) {
   const controller::StepTestPlan plan = SmallPlan();
   StepTestRecorder recorder(plan, 2, 1, 1.0);

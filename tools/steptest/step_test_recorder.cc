@@ -23,11 +23,14 @@ StepTestRecorder::StepTestRecorder(const controller::StepTestPlan& plan, int num
   disturbances_values_.resize(samples, num_disturbances);
   have_output_.assign(static_cast<std::size_t>(samples), false);
   have_disturbance_.assign(static_cast<std::size_t>(samples), num_disturbances == 0);
+  written_.assign(static_cast<std::size_t>(samples), std::nan(""));
+  stamped_.assign(static_cast<std::size_t>(samples), std::nan(""));
   if (num_disturbances == 0) disturbances_ = samples;
 }
 
 std::optional<StepTestRecorder::Answer> StepTestRecorder::OnMeasurement(
-    std::uint64_t sequence, const Eigen::Ref<const Eigen::VectorXd>& values, Refusal* refusal) {
+    std::uint64_t sequence, const Eigen::Ref<const Eigen::VectorXd>& values, Refusal* refusal,
+    double source_time) {
   auto refuse = [&](Refusal why) {
     if (refusal) *refusal = why;
     return std::nullopt;
@@ -47,9 +50,16 @@ std::optional<StepTestRecorder::Answer> StepTestRecorder::OnMeasurement(
   if (index < plan_.total_samples() && !have_output_[static_cast<std::size_t>(index)]) {
     outputs_.row(index) = values.transpose();
     have_output_[static_cast<std::size_t>(index)] = true;
+    stamped_[static_cast<std::size_t>(index)] = source_time;
     ++measurements_;
   }
   return Answer{index, plan_.InputAt(index)};
+}
+
+void StepTestRecorder::OnControlWritten(long index, double time) {
+  if (index >= 0 && index < plan_.total_samples() && std::isnan(written_[static_cast<std::size_t>(index)])) {
+    written_[static_cast<std::size_t>(index)] = time;
+  }
 }
 
 bool StepTestRecorder::OnDisturbance(std::uint64_t sequence,
@@ -77,7 +87,7 @@ bool StepTestRecorder::complete() const {
   return measurements_ == plan_.total_samples() && disturbances_ == plan_.total_samples();
 }
 
-controller::StepTestRecord StepTestRecorder::Record() const {
+controller::StepTestRecord StepTestRecorder::Record(long* late) const {
   if (!complete()) {
     throw std::logic_error("step-test record incomplete: " + std::to_string(measurements_) +
                            " measurements and " + std::to_string(disturbances_) +
@@ -86,6 +96,19 @@ controller::StepTestRecord StepTestRecorder::Record() const {
   controller::StepTestRecord record;
   record.sample_time = sample_time_;
   record.inputs = plan_.inputs();
+  long late_controls = 0;
+  // Over [k, k+1) the plant applied the newest control written before it wrote y(k+1).
+  for (long k = 0; k + 1 < plan_.total_samples(); ++k) {
+    const double deadline = stamped_[static_cast<std::size_t>(k + 1)];
+    if (std::isnan(deadline)) continue;
+    long applied = k;
+    while (applied >= 0 && !(written_[static_cast<std::size_t>(applied)] < deadline)) --applied;
+    if (applied == k) continue;
+    ++late_controls;
+    record.inputs.row(k) = applied >= 0 ? Eigen::VectorXd(plan_.inputs().row(applied).transpose())
+                                        : plan_.settings().base;
+  }
+  if (late) *late = late_controls;
   record.outputs = outputs_;
   record.disturbances = disturbances_values_;
   return record;

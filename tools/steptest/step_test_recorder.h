@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -31,9 +32,14 @@ class StepTestRecorder {
 
   /// Records y(k) (a repeat of a recorded sample changes nothing) and returns the control
   /// to send; nothing, with the reason, for a malformed sample or one before the start.
+  /// @p source_time: when the plant wrote it (seconds on the clock of OnControlWritten),
+  /// NaN if unknown; see Record().
   std::optional<Answer> OnMeasurement(std::uint64_t sequence,
                                       const Eigen::Ref<const Eigen::VectorXd>& values,
-                                      Refusal* refusal = nullptr);
+                                      Refusal* refusal = nullptr,
+                                      double source_time = std::nan(""));
+  /// The control answering plan sample @p index left at @p time (seconds).
+  void OnControlWritten(long index, double time);
   /// Records d(k); a disturbance may come before or after its measurement. Returns false
   /// for a malformed one.
   bool OnDisturbance(std::uint64_t sequence, const Eigen::Ref<const Eigen::VectorXd>& values);
@@ -45,9 +51,12 @@ class StepTestRecorder {
   std::optional<std::uint64_t> first_sequence() const { return first_; }
   int total_samples() const { return plan_.total_samples(); }
 
-  /// The record for the identification.
+  /// The record for the identification. A real-time plant that has no control for sample
+  /// k when it advances holds the last one it has: a control written after the plant wrote
+  /// measurement k+1 (it writes it just after advancing) was late, and the record holds the
+  /// MVs the plant really applied, counted in @p late. In lockstep none can be late.
   /// @throws std::logic_error when not complete().
-  controller::StepTestRecord Record() const;
+  controller::StepTestRecord Record(long* late = nullptr) const;
 
  private:
   bool StoreDisturbance(long index, const Eigen::Ref<const Eigen::VectorXd>& values);
@@ -57,6 +66,7 @@ class StepTestRecorder {
   std::optional<std::uint64_t> first_;
   Eigen::MatrixXd outputs_, disturbances_values_;
   std::vector<bool> have_output_, have_disturbance_;
+  std::vector<double> written_, stamped_;  // control write time, measurement source time
   long measurements_ = 0;
   long disturbances_ = 0;
   // Disturbances that came before the first measurement fixed sample 0 (bounded).

@@ -42,10 +42,15 @@ json ReportJson(const StepTestSummary& summary, const controller::Identification
   report["time_unit"] = summary.time_unit;
   report["horizon"] = model.horizon;
   report["wall_seconds"] = summary.wall_seconds;
+  report["late_controls"] = summary.late_controls;
   report["fit"] = {{"rows", result.rows},
                    {"parameters_per_output", result.parameters},
                    {"residual_rms", ToJson(result.residual_rms)},
                    {"noise_sigma", ToJson(result.noise_sigma)},
+                   {"smoothing", ToJson(result.smoothing)},
+                   {"smoothing_setting", summary.identification.smoothing < 0.0
+                                             ? json("auto")
+                                             : json(summary.identification.smoothing)},
                    {"rest_output", ToJson(result.rest_output)},
                    {"truncation_residual", model.TruncationResidual()}};
   json disturbances = json::array();

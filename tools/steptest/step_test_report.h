@@ -22,6 +22,7 @@ struct StepTestSummary {
   int samples = 0;
   unsigned long long first_sequence = 0;
   double wall_seconds = 0.0;
+  long late_controls = 0;  ///< controls the plant did not have in time (real time only)
   std::string model_csv;  ///< as written
 };
 

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -25,6 +26,8 @@
 
 #include "controller/step_response_identification.h"
 #include "controller/step_test_plan.h"
+#include <fastdds/rtps/common/Time_t.h>
+
 #include "idl/participant.h"
 #include "idl/typed_reader.h"
 #include "idl/typed_writer.h"
@@ -54,6 +57,7 @@ struct Options {
   int settle = -1;
   bool both_directions = false;
   bool identify_disturbance = false;
+  std::string smoothing = "none";
   std::string out;
   std::string report;
   std::string record;
@@ -118,6 +122,18 @@ Settings Check(const Options& options) {
     throw ConfigError("command line", "--horizon", "the scenario gives no model horizon: set one");
   }
   s.identification.identify_disturbances = options.identify_disturbance;
+  if (options.smoothing == "auto") {
+    s.identification.smoothing = -1.0;
+  } else if (options.smoothing == "none") {
+    s.identification.smoothing = 0.0;
+  } else {
+    char* end = nullptr;
+    s.identification.smoothing = std::strtod(options.smoothing.c_str(), &end);
+    if (end == options.smoothing.c_str() || *end != '\0' || !(s.identification.smoothing >= 0.0)) {
+      throw ConfigError("command line", "--smoothing",
+                        "expected auto, none or a weight ≥ 0, got '" + options.smoothing + "'");
+    }
+  }
   if (options.identify_disturbance && plant.num_disturbances() == 0) {
     throw ConfigError("command line", "--identify-disturbance", "the plant has no disturbance");
   }
@@ -132,7 +148,7 @@ Settings Check(const Options& options) {
     silent.inputs = plan.inputs();
     silent.outputs = Eigen::MatrixXd::Zero(plan.total_samples(), plant.num_outputs());
     silent.disturbances.resize(plan.total_samples(), 0);
-    (void)neurodmc::controller::IdentifyStepResponse(silent, {s.identification.horizon, false});
+    (void)neurodmc::controller::IdentifyStepResponse(silent, {s.identification.horizon, false, 0.0});
   } catch (const std::invalid_argument& e) {
     throw ConfigError("command line", "", e.what());
   }
@@ -178,7 +194,7 @@ int Run(const Options& options) {
   neurodmc::dds::TypedWriter<neurodmc::ControlAction> control_writer(participant);
 
   neurodmc::dds::ReaderOptions<neurodmc::Measurement> on_measurement;
-  on_measurement.on_sample = [&](const neurodmc::Measurement& m, const auto&) {
+  on_measurement.on_sample = [&](const neurodmc::Measurement& m, const auto& info) {
     if (m.loop_id() != loop_id) return;
     thread_local neurodmc::ControlAction control;  // reused: no allocation after the first
     std::optional<StepTestRecorder::Answer> answer;
@@ -186,7 +202,7 @@ int Run(const Options& options) {
     {
       std::lock_guard<std::mutex> lock(mutex);
       answer = recorder.OnMeasurement(m.sequence_number(), neurodmc::dds::FromWire(m.values()),
-                                      &refusal);
+                                      &refusal, 1e-9 * static_cast<double>(info.source_timestamp.to_ns()));
       last_sample = Clock::now();
       if (!first_sample) first_sample = last_sample;
     }
@@ -209,7 +225,16 @@ int Run(const Options& options) {
     if (control_writer.matched_readers() == 0 && !control_writer.WaitForMatch(std::chrono::seconds(5))) {
       spdlog::warn("no reader for the control of sample {}", m.sequence_number());
     }
+    // On the clock of the source timestamps, to tell a control that came late (Record).
+    // Taken before the write: a lockstep plant may advance and publish y(k+1) before
+    // Write returns, and causality must never look like lateness.
+    eprosima::fastrtps::rtps::Time_t written;
+    eprosima::fastrtps::rtps::Time_t::now(written);
     if (!control_writer.Write(control)) spdlog::error("control write failed");
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      recorder.OnControlWritten(answer->index, 1e-9 * static_cast<double>(written.to_ns()));
+    }
     if (answer->index < samples) {
       const auto& segments = plan.segments();
       const neurodmc::controller::StepTestSegment& segment = plan.SegmentAt(answer->index);
@@ -294,7 +319,13 @@ int Run(const Options& options) {
   summary.wall_seconds = wall_seconds;
   summary.model_csv = options.out;
   const std::string stem = Stem(options.out);
-  const neurodmc::controller::StepTestRecord record = recorder.Record();
+  long late = 0;
+  const neurodmc::controller::StepTestRecord record = recorder.Record(&late);
+  if (late > 0) {
+    spdlog::warn("{} controls came after the plant had advanced: the record holds the MVs it "
+                 "really applied", late);
+  }
+  summary.late_controls = late;
   // The raw samples first: they stay even if the fit refuses them.
   const std::string record_path = options.record.empty() ? stem + "_record.csv" : options.record;
   neurodmc::steptest::WriteRecordCsv(record, summary, record_path);
@@ -366,6 +397,10 @@ int main(int argc, char** argv) {
   app.add_flag("--identify-disturbance", options.identify_disturbance,
                "write the disturbance columns, fitted from the observed disturbance (the plant "
                "must move it, e.g. neurodmc-plant --pattern training)");
+  app.add_option("--smoothing", options.smoothing,
+                 "penalty on the step responses' curvature: none (plain least squares), auto "
+                 "(chosen by cross-validation), or a weight relative to the data")
+      ->capture_default_str();
   app.add_option("--out", options.out, "the model CSV to write")->required();
   app.add_option("--report", options.report, "the JSON report (default: <out>.json)");
   app.add_option("--record", options.record, "the recorded samples (default: <out>_record.csv)");
