@@ -1,10 +1,13 @@
 // The external example plant (tools/examples/mixing_tank, built by the fixture against the
 // installed IDL, with none of our libraries) in closed loop with neurodmc-controller over
 // Fast DDS, in real time at ×3000 (10 ms of wall clock per 30-s sample).
-#include <cmath>
-#include <string>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "tests/integration/process_test_support.h"
 
@@ -33,13 +36,15 @@ PlantRun RunPlant(const std::string& name, int domain, const std::vector<std::st
   const std::string loop = TestLoopId(name);
   std::optional<process::ChildProcess> controller;
   if (!controller_kind.empty()) {
-    controller.emplace(std::vector<std::string>{Binary("neurodmc-controller"), "--config", Scenario(),
-                                                "--domain", std::to_string(domain), "--loop-id", loop,
-                                                "--kind", controller_kind, "--idle-exit", "30"},
-                       folder + "/controller.log");
+    controller.emplace(
+        std::vector<std::string>{Binary("neurodmc-controller"), "--config", Scenario(), "--domain",
+                                 std::to_string(domain), "--loop-id", loop, "--kind",
+                                 controller_kind, "--idle-exit", "30"},
+        folder + "/controller.log");
   }
-  std::vector<std::string> argv{MIXING_TANK_PLANT, "--domain", std::to_string(domain), "--loop-id",
-                                loop, "--summary", folder + "/summary.json"};
+  std::vector<std::string> argv{
+      MIXING_TANK_PLANT,       "--domain", std::to_string(domain), "--loop-id", loop, "--summary",
+      folder + "/summary.json"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   process::ChildProcess plant(argv, folder + "/plant.log");
   PlantRun run;
@@ -56,7 +61,8 @@ double Cycle(const nlohmann::json& summary, const char* key, int cycle, int cv) 
 }
 
 TEST(MixingTankExampleTest, RefusesBadInputWithExitCode2) {
-  process::ChildProcess plant({MIXING_TANK_PLANT, "--pattern", "ramp"}, TestFolder("bad") + "/plant.log");
+  process::ChildProcess plant({MIXING_TANK_PLANT, "--pattern", "ramp"},
+                              TestFolder("bad") + "/plant.log");
   EXPECT_EQ(plant.Wait(10s).value_or(-1), 2);
 }
 
@@ -65,10 +71,13 @@ TEST(MixingTankExampleTest, OpenLoopFollowsTheLinearisedModel) {
   // cold supply) moves the temperature by the linearised K = 0.5 with τ = 5 min behind the
   // 1-min sensor delay; the largest error, at the end of the 15-min step, is
   // 0.5 · 4 · (1 − e^(−14/5)). The nonlinear plant is within a few percent of it.
-  const PlantRun run = RunPlant("open_loop", TestDomain(), {"--open-loop", "--cycles", "1", "--time-scale", "1e6"});
+  const PlantRun run =
+      RunPlant("open_loop", TestDomain(), {"--open-loop", "--cycles", "1", "--time-scale", "1e6"});
   ASSERT_EQ(run.exit_code, 0) << run.log;
+  ASSERT_EQ(run.summary["max_abs_error_per_cycle"].size(), 1u) << run.summary;
   const double linear_peak = 0.5 * 4.0 * (1.0 - std::exp(-14.0 / 5.0));
-  EXPECT_NEAR(Cycle(run.summary, "max_abs_error_per_cycle", 0, kTemperature), linear_peak, 0.03 * linear_peak)
+  EXPECT_NEAR(Cycle(run.summary, "max_abs_error_per_cycle", 0, kTemperature), linear_peak,
+              0.03 * linear_peak)
       << run.summary;
   EXPECT_EQ(Cycle(run.summary, "max_abs_error_per_cycle", 0, kLevel), 0.0);  // T_c does not move h
 }
@@ -78,23 +87,31 @@ TEST(MixingTankExampleTest, ControllerHoldsTheSetPointsAndLearningReducesTheIse)
   const PlantRun open_loop =
       RunPlant("reference", TestDomain(), {"--open-loop", "--cycles", "1", "--time-scale", "1e6"});
   ASSERT_EQ(open_loop.exit_code, 0) << open_loop.log;
+  ASSERT_EQ(open_loop.summary["ise_per_cycle"].size(), 1u) << open_loop.summary;
   // DMC alone: feedback only, the same error cycle after cycle.
-  const PlantRun dmc = RunPlant("dmc", TestDomain(1), {"--cycles", "2", "--time-scale", "3000"}, "dmc");
+  const PlantRun dmc =
+      RunPlant("dmc", TestDomain(1), {"--cycles", "2", "--time-scale", "3000"}, "dmc");
   ASSERT_EQ(dmc.exit_code, 0) << dmc.log;
+  ASSERT_EQ(dmc.summary["ise_per_cycle"].size(), 2u) << dmc.summary;
   const PlantRun neural =
-      RunPlant("neural", TestDomain(2), {"--cycles", std::to_string(cycles), "--time-scale", "3000"}, "neural");
+      RunPlant("neural", TestDomain(2),
+               {"--cycles", std::to_string(cycles), "--time-scale", "3000"}, "neural");
   ASSERT_EQ(neural.exit_code, 0) << neural.log;
-  ASSERT_EQ(neural.summary["ise_per_cycle"].size(), static_cast<std::size_t>(cycles)) << neural.summary;
+  ASSERT_EQ(neural.summary["ise_per_cycle"].size(), static_cast<std::size_t>(cycles))
+      << neural.summary;
   const int last = cycles - 1;
 
   // Held at the set points: the temperature's mean error well below the disturbance's own
   // effect, and the level (which the disturbance does not move) within a centimetre.
-  const double open_loop_error = Cycle(open_loop.summary, "mean_abs_error_per_cycle", 0, kTemperature);
+  const double open_loop_error =
+      Cycle(open_loop.summary, "mean_abs_error_per_cycle", 0, kTemperature);
   EXPECT_LT(Cycle(dmc.summary, "mean_abs_error_per_cycle", 1, kTemperature), 0.5 * open_loop_error)
       << dmc.summary;
-  EXPECT_LT(Cycle(neural.summary, "mean_abs_error_per_cycle", last, kTemperature), 0.25 * open_loop_error)
+  EXPECT_LT(Cycle(neural.summary, "mean_abs_error_per_cycle", last, kTemperature),
+            0.25 * open_loop_error)
       << neural.summary;
-  EXPECT_LT(Cycle(neural.summary, "mean_abs_error_per_cycle", last, kLevel), 0.01) << neural.summary;
+  EXPECT_LT(Cycle(neural.summary, "mean_abs_error_per_cycle", last, kLevel), 0.01)
+      << neural.summary;
 
   // Learning: without the network the ISE stays; with it, the better of the last two cycles
   // (one may be disturbed by wall-clock timing on a shared machine) is well below the first.
@@ -107,11 +124,12 @@ TEST(MixingTankExampleTest, ControllerHoldsTheSetPointsAndLearningReducesTheIse)
   EXPECT_EQ(neural.summary["malformed_controls"].get<long>(), 0);
 
   // Timing is a benchmark, not a verdict.
-  std::printf("[ bench ] open-loop ISE %.3f, DMC %.3f, neural first %.3f, best of last two %.3f "
-              "degC2.min; late controls %ld, missing %ld of %ld\n",
-              Cycle(open_loop.summary, "ise_per_cycle", 0, kTemperature), dmc_first, first, best_late,
-              neural.summary["late_controls"].get<long>(), neural.summary["missing_controls"].get<long>(),
-              neural.summary["samples"].get<long>());
+  std::printf(
+      "[ bench ] open-loop ISE %.3f, DMC %.3f, neural first %.3f, best of last two %.3f "
+      "degC2.min; late controls %ld, missing %ld of %ld\n",
+      Cycle(open_loop.summary, "ise_per_cycle", 0, kTemperature), dmc_first, first, best_late,
+      neural.summary["late_controls"].get<long>(), neural.summary["missing_controls"].get<long>(),
+      neural.summary["samples"].get<long>());
 }
 
 }  // namespace

@@ -24,7 +24,8 @@ double ColdFeedPattern::At(double t_min) const {
     case PatternKind::kSteps: {
       // Ends at the steady state, so every cycle starts from where the first one did.
       static constexpr std::array<double, 4> kOffsets{4.0, -3.0, 3.0, 0.0};
-      return steady_state_ + kOffsets[static_cast<std::size_t>(phase * kOffsets.size()) % kOffsets.size()];
+      return steady_state_ +
+             kOffsets[static_cast<std::size_t>(phase * kOffsets.size()) % kOffsets.size()];
     }
     case PatternKind::kSine:
       return steady_state_ + 4.0 * std::sin(2.0 * kPi * phase);

@@ -18,7 +18,8 @@ PatternKind ParsePatternKind(const std::string& name);
 
 class ColdFeedPattern {
  public:
-  ColdFeedPattern(PatternKind kind, double steady_state_c) : kind_(kind), steady_state_(steady_state_c) {}
+  ColdFeedPattern(PatternKind kind, double steady_state_c)
+      : kind_(kind), steady_state_(steady_state_c) {}
 
   // The cold-supply temperature from plant time t [min] on, held for one sample.
   double At(double t_min) const;

@@ -35,7 +35,9 @@ std::string Number(double x) {
   return out.str();
 }
 
-std::string Pair(const std::array<double, 2>& v) { return "[" + Number(v[0]) + ", " + Number(v[1]) + "]"; }
+std::string Pair(const std::array<double, 2>& v) {
+  return "[" + Number(v[0]) + ", " + Number(v[1]) + "]";
+}
 
 template <class Get>
 std::string PerCycle(const std::vector<CycleRecord>& cycles, Get get) {
@@ -70,7 +72,8 @@ void WriteSummary(const std::string& path, const RunFacts& facts, const LoopReco
        << "  \"cycle_samples\": " << facts.cycle_samples << ",\n"
        << "  \"samples\": " << facts.samples << ",\n"
        << "  \"setpoint\": " << Pair(facts.setpoint) << ",\n"
-       << "  \"ise_per_cycle\": " << PerCycle(cycles, [](const CycleRecord& c) { return c.ise; }) << ",\n"
+       << "  \"ise_per_cycle\": " << PerCycle(cycles, [](const CycleRecord& c) { return c.ise; })
+       << ",\n"
        << "  \"mean_abs_error_per_cycle\": "
        << PerCycle(cycles, [](const CycleRecord& c) { return c.mean_abs_error; }) << ",\n"
        << "  \"max_abs_error_per_cycle\": "

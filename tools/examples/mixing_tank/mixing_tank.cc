@@ -30,7 +30,8 @@ TankState MixingTank::Derivative(const TankState& x, double hot_flow, double col
   TankState dx;
   dx.level_m = (hot_flow + cold_flow - outflow) / parameters_.area_l_per_m;
   dx.temperature_c = (hot_flow * (parameters_.hot_supply_c - x.temperature_c) +
-                      cold_flow * (cold_supply_c - x.temperature_c)) / volume;
+                      cold_flow * (cold_supply_c - x.temperature_c)) /
+                     volume;
   return dx;
 }
 
@@ -40,7 +41,8 @@ bool MixingTank::Advance(double hot_flow, double cold_flow, double cold_supply_c
   const bool clamped = hot != hot_flow || cold != cold_flow;
   // The outlet temperature at the start of the period enters the sensor's pipe.
   pipe_.push_back(state_.temperature_c);
-  const int steps = std::max(1, static_cast<int>(std::ceil(sample_time_ / parameters_.integration_step_min)));
+  const int steps =
+      std::max(1, static_cast<int>(std::ceil(sample_time_ / parameters_.integration_step_min)));
   const double h = sample_time_ / steps;
   auto plus = [](const TankState& x, const TankState& dx, double factor) {
     return TankState{x.level_m + factor * dx.level_m, x.temperature_c + factor * dx.temperature_c};

@@ -17,11 +17,11 @@
 namespace mixing_tank {
 
 struct TankParameters {
-  double area_l_per_m = 500.0;      // A: litres per metre of level (0.5 m²)
-  double valve_l_per_min = 100.0;   // c_v: outflow at 1 m of level [L/min/√m]
-  double hot_supply_c = 80.0;       // T_h
-  double sensor_delay_min = 1.0;    // outlet pipe to the temperature sensor
-  double max_flow_l_per_min = 150.0;  // a valve fully open; a flow is never below 0
+  double area_l_per_m = 500.0;         // A: litres per metre of level (0.5 m²)
+  double valve_l_per_min = 100.0;      // c_v: outflow at 1 m of level [L/min/√m]
+  double hot_supply_c = 80.0;          // T_h
+  double sensor_delay_min = 1.0;       // outlet pipe to the temperature sensor
+  double max_flow_l_per_min = 150.0;   // a valve fully open; a flow is never below 0
   double integration_step_min = 0.05;  // RK4 step (the fastest time constant is 5 min)
 };
 
@@ -55,7 +55,8 @@ class MixingTank {
   double sample_time() const { return sample_time_; }
 
  private:
-  TankState Derivative(const TankState& x, double hot_flow, double cold_flow, double cold_supply_c) const;
+  TankState Derivative(const TankState& x, double hot_flow, double cold_flow,
+                       double cold_supply_c) const;
 
   TankParameters parameters_;
   double sample_time_;

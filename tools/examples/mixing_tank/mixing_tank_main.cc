@@ -13,14 +13,13 @@
 // mixing_tank_plant.yaml, names the same units and operating point).
 #include <signal.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <thread>
-
-#include <CLI/CLI.hpp>
 
 #include "cold_feed_pattern.h"
 #include "control_hold.h"
@@ -80,8 +79,10 @@ int Run(const Options& options) {
   mixing_tank::MixingTank tank(parameters, operating_point, kSampleTimeMin);
   const mixing_tank::ColdFeedPattern pattern(mixing_tank::ParsePatternKind(options.pattern),
                                              operating_point.cold_supply_c);
-  const int cycle_samples = static_cast<int>(mixing_tank::ColdFeedPattern::kCycleMin / kSampleTimeMin);
-  const std::uint64_t total = static_cast<std::uint64_t>(options.cycles) * cycle_samples;  // 0: no end
+  const int cycle_samples =
+      static_cast<int>(mixing_tank::ColdFeedPattern::kCycleMin / kSampleTimeMin);
+  const std::uint64_t total =
+      static_cast<std::uint64_t>(options.cycles) * cycle_samples;  // 0: no end
   const double time_scale =
       options.period_s > 0.0 ? kSampleTimeMin * 60.0 / options.period_s : options.time_scale;
   const double period_s = kSampleTimeMin * 60.0 / time_scale;
@@ -89,8 +90,9 @@ int Run(const Options& options) {
 
   mixing_tank::ControlHold hold({operating_point.hot_flow, operating_point.cold_flow});
   mixing_tank::TankEndpoints endpoints(
-      options.domain, options.qos_file, options.udp ? "neurodmc_participant_udp" : "neurodmc_participant",
-      options.loop_id, [&](const neurodmc::ControlAction& action) {
+      options.domain, options.qos_file,
+      options.udp ? "neurodmc_participant_udp" : "neurodmc_participant", options.loop_id,
+      [&](const neurodmc::ControlAction& action) {
         hold.Put(action.sequence_number(), action.u());
       });
 
@@ -99,7 +101,8 @@ int Run(const Options& options) {
                 options.loop_id.c_str(), options.wait_readers, options.domain);
     std::fflush(stdout);
     if (!endpoints.WaitForController(options.wait_readers, Seconds(options.discovery_timeout))) {
-      std::fprintf(stderr, "mixing-tank-plant: no controller for loop '%s' on domain %d within %g s\n",
+      std::fprintf(stderr,
+                   "mixing-tank-plant: no controller for loop '%s' on domain %d within %g s\n",
                    options.loop_id.c_str(), options.domain, options.discovery_timeout);
       return kExitTimeout;
     }
@@ -110,12 +113,14 @@ int Run(const Options& options) {
   setpoint_sample.values({setpoint[0], setpoint[1]});
   if (!endpoints.Write(setpoint_sample)) throw std::runtime_error("the set point write failed");
   // The controller must hold the set point before it steps on the first measurement.
-  if (!options.open_loop && !endpoints.SetPointAcknowledged(Seconds(options.first_control_timeout))) {
+  if (!options.open_loop &&
+      !endpoints.SetPointAcknowledged(Seconds(options.first_control_timeout))) {
     std::fprintf(stderr, "mixing-tank-plant: warning: the set point was not acknowledged\n");
   }
   std::printf("running %s, one sample of %g min every %.3f s of wall clock (x%g)%s\n",
               options.cycles > 0 ? (std::to_string(options.cycles) + " cycles of " +
-                                    std::to_string(cycle_samples) + " samples").c_str()
+                                    std::to_string(cycle_samples) + " samples")
+                                       .c_str()
                                  : "until stopped",
               kSampleTimeMin, period_s, time_scale, options.open_loop ? ", open loop" : "");
   std::fflush(stdout);
@@ -148,7 +153,8 @@ int Run(const Options& options) {
     }
 
     if (options.open_loop) {
-      SleepUntil(next_tick += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s)));
+      SleepUntil(next_tick += std::chrono::duration_cast<Clock::duration>(
+                     std::chrono::duration<double>(period_s)));
     } else if (k == 0) {
       // Sample 0 is a handshake: discovery is not symmetric, so the controller's readers may
       // not know our writers yet and drop the first sample. Offer it again every second.
@@ -156,7 +162,8 @@ int Run(const Options& options) {
       while (!hold.WaitFor(0, 1s)) {
         if (g_stop.load()) break;
         if (Clock::now() > give_up) {
-          std::fprintf(stderr, "mixing-tank-plant: no control answered the first sample within %g s\n",
+          std::fprintf(stderr,
+                       "mixing-tank-plant: no control answered the first sample within %g s\n",
                        options.first_control_timeout);
           return kExitTimeout;
         }
@@ -166,17 +173,19 @@ int Run(const Options& options) {
       next_tick = Clock::now();  // the clock starts once the loop is closed
     } else {
       // The plant's own rate: at the tick, it goes on with whatever control it holds.
-      SleepUntil(next_tick += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s)));
+      SleepUntil(next_tick += std::chrono::duration_cast<Clock::duration>(
+                     std::chrono::duration<double>(period_s)));
       if (!hold.Current(k, &flows)) ++unanswered_at_tick;
     }
     if (tank.Advance(flows[0], flows[1], cold_supply)) ++clamped;
 
     if (record.cycle_just_completed()) {
       const mixing_tank::CycleRecord& c = record.cycles().back();
-      std::printf("cycle %zu: ISE level %.4g m2.min, temperature %.4g C2.min; mean |r-y| %.4g m, "
-                  "%.4g C; %llu late or missing controls so far\n",
-                  record.cycles().size(), c.ise[0], c.ise[1], c.mean_abs_error[0], c.mean_abs_error[1],
-                  static_cast<unsigned long long>(unanswered_at_tick));
+      std::printf(
+          "cycle %zu: ISE level %.4g m2.min, temperature %.4g C2.min; mean |r-y| %.4g m, "
+          "%.4g C; %llu late or missing controls so far\n",
+          record.cycles().size(), c.ise[0], c.ise[1], c.mean_abs_error[0], c.mean_abs_error[1],
+          static_cast<unsigned long long>(unanswered_at_tick));
       std::fflush(stdout);
     }
   }
@@ -191,7 +200,9 @@ int Run(const Options& options) {
     }
     const mixing_tank::ControlCounts counts = hold.counts();
     facts.missing_controls = k > counts.answered ? k - counts.answered : 0;
-    facts.late_controls = unanswered_at_tick > facts.missing_controls ? unanswered_at_tick - facts.missing_controls : 0;
+    facts.late_controls = unanswered_at_tick > facts.missing_controls
+                              ? unanswered_at_tick - facts.missing_controls
+                              : 0;
     facts.malformed_controls = counts.malformed;
   }
   facts.loop_id = options.loop_id;
@@ -207,7 +218,8 @@ int Run(const Options& options) {
   facts.final_flows = flows;
   if (!options.summary.empty()) mixing_tank::WriteSummary(options.summary, facts, record);
   std::printf("done: %llu samples, %llu late and %llu missing controls, %llu clamped\n",
-              static_cast<unsigned long long>(k), static_cast<unsigned long long>(facts.late_controls),
+              static_cast<unsigned long long>(k),
+              static_cast<unsigned long long>(facts.late_controls),
               static_cast<unsigned long long>(facts.missing_controls),
               static_cast<unsigned long long>(clamped));
   return kExitOk;
@@ -216,38 +228,58 @@ int Run(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"mixing-tank-plant: a heated blending tank (level and temperature; hot and cold "
-               "flows; measured cold-supply temperature) on the neurodmc DDS contract. Run "
-               "neurodmc-controller with tools/examples/mixing_tank/mixing_tank.yaml beside it."};
+  CLI::App app{
+      "mixing-tank-plant: a heated blending tank (level and temperature; hot and cold "
+      "flows; measured cold-supply temperature) on the neurodmc DDS contract. Run "
+      "neurodmc-controller with tools/examples/mixing_tank/mixing_tank.yaml beside it."};
   Options options;
-  app.add_option("--domain", options.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
-  app.add_option("--loop-id", options.loop_id, "the loop's key on every topic")->capture_default_str();
+  app.add_option("--domain", options.domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--loop-id", options.loop_id, "the loop's key on every topic")
+      ->capture_default_str();
   app.add_option("--qos", options.qos_file, "the neurodmc QoS profile file")
-      ->check(CLI::ExistingFile)->capture_default_str();
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
   app.add_flag("--udp", options.udp, "UDPv4 only (no shared-memory segments)");
   auto* scale = app.add_option("--time-scale", options.time_scale,
                                "plant minutes run this many times faster than the wall clock")
-                    ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--period", options.period_s, "wall-clock seconds per 30-s sample (instead of --time-scale)")
-      ->check(CLI::PositiveNumber)->excludes(scale);
-  app.add_option("--cycles", options.cycles, "60-min cycles of the disturbance pattern (0: until stopped)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+                    ->check(CLI::PositiveNumber)
+                    ->capture_default_str();
+  app.add_option("--period", options.period_s,
+                 "wall-clock seconds per 30-s sample (instead of --time-scale)")
+      ->check(CLI::PositiveNumber)
+      ->excludes(scale);
+  app.add_option("--cycles", options.cycles,
+                 "60-min cycles of the disturbance pattern (0: until stopped)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--pattern", options.pattern, "cold-supply temperature: steps, sine or hold")
-      ->check(CLI::IsMember({"steps", "sine", "hold"}))->capture_default_str();
-  app.add_option("--level-setpoint", options.level_setpoint, "m")->check(CLI::Range(0.1, 1.9))->capture_default_str();
+      ->check(CLI::IsMember({"steps", "sine", "hold"}))
+      ->capture_default_str();
+  app.add_option("--level-setpoint", options.level_setpoint, "m")
+      ->check(CLI::Range(0.1, 1.9))
+      ->capture_default_str();
   app.add_option("--temperature-setpoint", options.temperature_setpoint, "°C")
-      ->check(CLI::Range(25.0, 75.0))->capture_default_str();
-  app.add_flag("--open-loop", options.open_loop,
-               "no controller: the flows stay at the operating point (the disturbance's own effect)");
-  app.add_option("--summary", options.summary, "write a JSON summary (ISE per cycle, control counts) at exit");
+      ->check(CLI::Range(25.0, 75.0))
+      ->capture_default_str();
+  app.add_flag(
+      "--open-loop", options.open_loop,
+      "no controller: the flows stay at the operating point (the disturbance's own effect)");
+  app.add_option("--summary", options.summary,
+                 "write a JSON summary (ISE per cycle, control counts) at exit");
   app.add_option("--wait-readers", options.wait_readers,
                  "measurement readers to wait for before the first sample (controller + monitors)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--discovery-timeout", options.discovery_timeout, "seconds to wait for the controller")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--discovery-timeout", options.discovery_timeout,
+                 "seconds to wait for the controller")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--first-control-timeout", options.first_control_timeout,
                  "seconds to wait for the answer to the first sample")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

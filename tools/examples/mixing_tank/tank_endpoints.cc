@@ -1,13 +1,12 @@
 #include "tank_endpoints.h"
 
-#include <stdexcept>
-
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <stdexcept>
 
 #include "control_actionPubSubTypes.h"
 #include "disturbancePubSubTypes.h"
@@ -34,7 +33,7 @@ constexpr char kSetPointWriter[] = "neurodmc_set_point_writer";
 eprosima::fastrtps::Duration_t ToDuration(std::chrono::nanoseconds d) {
   const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(d);
   return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(seconds.count()),
-                          static_cast<std::uint32_t>((d - seconds).count()));
+                                        static_cast<std::uint32_t>((d - seconds).count()));
 }
 
 fdds::Topic* MakeTopic(fdds::DomainParticipant* participant, const std::string& name,
@@ -42,7 +41,8 @@ fdds::Topic* MakeTopic(fdds::DomainParticipant* participant, const std::string& 
   if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("cannot register the type " + type.get_type_name());
   }
-  fdds::Topic* topic = participant->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* topic =
+      participant->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   if (!topic) throw std::runtime_error("cannot create the topic " + name);
   return topic;
 }
@@ -94,15 +94,16 @@ TankEndpoints::TankEndpoints(int domain, const std::string& qos_file,
                                      fdds::TypeSupport(new neurodmc::ControlActionPubSubType()));
     fdds::Publisher* publisher = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     fdds::Subscriber* subscriber = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    if (!publisher || !subscriber) throw std::runtime_error("cannot create a publisher or subscriber");
+    if (!publisher || !subscriber)
+      throw std::runtime_error("cannot create a publisher or subscriber");
     measurement_writer_ = publisher->create_datawriter_with_profile(measurement, kControlPathWriter,
                                                                     &measurement_matches_);
     disturbance_writer_ = publisher->create_datawriter_with_profile(disturbance, kControlPathWriter,
                                                                     &disturbance_matches_);
-    setpoint_writer_ = publisher->create_datawriter_with_profile(setpoint, kSetPointWriter,
-                                                                 &setpoint_matches_);
-    control_reader_ = subscriber->create_datareader_with_profile(control, kControlPathReader,
-                                                                 &control_listener_);
+    setpoint_writer_ =
+        publisher->create_datawriter_with_profile(setpoint, kSetPointWriter, &setpoint_matches_);
+    control_reader_ =
+        subscriber->create_datareader_with_profile(control, kControlPathReader, &control_listener_);
     if (!measurement_writer_ || !disturbance_writer_ || !setpoint_writer_ || !control_reader_) {
       throw std::runtime_error("cannot create the writers and the reader (are the profiles in " +
                                qos_file + "?)");
@@ -132,11 +133,13 @@ bool TankEndpoints::WaitForController(int readers, std::chrono::nanoseconds time
 }
 
 bool TankEndpoints::SetPointAcknowledged(std::chrono::nanoseconds timeout) {
-  return setpoint_writer_->wait_for_acknowledgments(ToDuration(timeout)) == ReturnCode_t::RETCODE_OK;
+  return setpoint_writer_->wait_for_acknowledgments(ToDuration(timeout)) ==
+         ReturnCode_t::RETCODE_OK;
 }
 
 bool TankEndpoints::MeasurementsAcknowledged(std::chrono::nanoseconds timeout) {
-  return measurement_writer_->wait_for_acknowledgments(ToDuration(timeout)) == ReturnCode_t::RETCODE_OK;
+  return measurement_writer_->wait_for_acknowledgments(ToDuration(timeout)) ==
+         ReturnCode_t::RETCODE_OK;
 }
 
 }  // namespace mixing_tank

@@ -8,15 +8,14 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
-#include <functional>
-#include <mutex>
-#include <string>
-
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <functional>
+#include <mutex>
+#include <string>
 
 #include "control_action.h"
 #include "disturbance.h"
@@ -40,8 +39,9 @@ class MatchCount {
 
 class WriterMatches : public eprosima::fastdds::dds::DataWriterListener {
  public:
-  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
-                              const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
+  void on_publication_matched(
+      eprosima::fastdds::dds::DataWriter*,
+      const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
     count.Set(status.current_count);
   }
   MatchCount count;
@@ -50,11 +50,13 @@ class WriterMatches : public eprosima::fastdds::dds::DataWriterListener {
 // Hands every ControlAction of our loop to `on_control`, in the middleware's thread.
 class ControlListener : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  ControlListener(std::string loop_id, std::function<void(const neurodmc::ControlAction&)> on_control)
+  ControlListener(std::string loop_id,
+                  std::function<void(const neurodmc::ControlAction&)> on_control)
       : loop_id_(std::move(loop_id)), on_control_(std::move(on_control)) {}
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
-  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+  void on_subscription_matched(
+      eprosima::fastdds::dds::DataReader*,
+      const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
     count.Set(status.current_count);
   }
   MatchCount count;
