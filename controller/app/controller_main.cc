@@ -252,11 +252,14 @@ class ControllerProcess {
     const LoopOutcome outcome = decide(&control, &status);
     if (!outcome.publish_status && !outcome.publish_control) return;
     // Discovery is not symmetric: the plant may see our writer before our writer sees its
-    // reader, and a control written then is lost. Only the first samples can wait here.
-    if (outcome.publish_control && control_writer_.matched_readers() == 0 &&
+    // reader, and a control written then is lost. Only the first control waits (a plant that
+    // has gone must not stall the clock or the exit).
+    if (outcome.publish_control && !control_reader_seen_.load() &&
+        control_writer_.matched_readers() == 0 &&
         !control_writer_.WaitForMatch(std::chrono::seconds(5))) {
       spdlog::warn("no reader for the control of sample {}", control.sequence_number());
     }
+    if (outcome.publish_control) control_reader_seen_.store(true);
     if (outcome.publish_control && !control_writer_.Write(control)) spdlog::error("control write failed");
     if (outcome.publish_status && !status_writer_.Write(status)) spdlog::error("status write failed");
     last_sample_.store(Clock::now());
@@ -269,6 +272,7 @@ class ControllerProcess {
   const double period_s_;                             // 0: triggered
   std::atomic<bool> stopping_{false};
   std::atomic<bool> any_sample_{false};
+  std::atomic<bool> control_reader_seen_{false};
   std::atomic<Clock::time_point> last_sample_{Clock::now()};
   neurodmc::dds::Participant participant_;
   neurodmc::dds::TypedWriter<neurodmc::ControlAction> control_writer_;

@@ -95,13 +95,18 @@ LoopOutcome LoopInstance::Tick(double now_s, neurodmc::ControlAction* control, n
   const auto& m = clocked_->measurement();
   const std::uint64_t sequence = m ? m->sequence_number : 0;
   const double sample_time = m ? m->sample_time : 0.0;
+  if (why == Rejection::kNone && holding_) {
+    spdlog::info("loop '{}': fresh inputs again after {} held ticks", settings_.loop_id, held_ticks_);
+  }
+  holding_ = why != Rejection::kNone;
   if (why != Rejection::kNone) {
-    if (why == Rejection::kStale) {
+    if (why == Rejection::kStale && held_ticks_++ == 0) {  // once per outage, not every tick
       spdlog::warn("loop '{}': tick held the MVs: {}", settings_.loop_id, ToString(why));
     }
     return Publish(node_.Hold(sequence, sample_time, why), MicrosecondsSince(start), control,
                    status);
   }
+  held_ticks_ = 0;
   const auto& d = clocked_->disturbance();
   const NodeOutput out =
       node_.StepOn(sequence, sample_time, m->values,

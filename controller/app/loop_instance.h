@@ -80,6 +80,8 @@ class LoopInstance {
   mutable std::mutex mutex_;
   ControllerNode node_;
   std::optional<ClockedInputs> clocked_;
+  bool holding_ = false;        // clocked: the last tick held the MVs
+  std::uint64_t held_ticks_ = 0;  // clocked: ticks held in the current outage
   std::optional<std::uint64_t> last_command_;
   std::uint64_t handled_ = 0;
   int since_checkpoint_ = 0;

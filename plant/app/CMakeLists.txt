@@ -4,4 +4,5 @@ target_include_directories(neurodmc_plant_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(neurodmc_plant_app PUBLIC neurodmc_config)
 
 add_executable(neurodmc-plant plant_main.cc)
-target_link_libraries(neurodmc-plant PRIVATE neurodmc_plant_app neurodmc_idl neurodmc_transport)
+target_link_libraries(neurodmc-plant PRIVATE neurodmc_plant_app neurodmc_idl neurodmc_transport
+                      neurodmc_experiment nlohmann_json::nlohmann_json)

@@ -10,11 +10,13 @@
 // late and the plant goes on with the last one it has.
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include "idl/participant.h"
@@ -28,6 +30,7 @@
 #include "tools/config/config_node.h"
 #include "tools/config/plant_file.h"
 #include "tools/config/scenario.h"
+#include "tools/experiment/cycle_accumulator.h"
 #include "tools/process/process_support.h"
 #include "tools/process/transport_options.h"
 
@@ -51,6 +54,8 @@ struct Options {
   double discovery_timeout = 15.0;
   int wait_readers = 1;
   std::vector<double> measurement_noise;
+  int substeps = 1;
+  std::string summary;
   std::uint64_t noise_seed = 1;
   neurodmc::process::TransportOptions transport;
 };
@@ -143,15 +148,27 @@ int Run(const Options& options) {
   const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(options.common.config);
   const neurodmc::config::PlantFile plant_file =
       options.plant_file.empty() ? scenario.plant : neurodmc::config::LoadPlantFile(options.plant_file);
-  auto plant = neurodmc::config::MakePlant(plant_file);
+  if (options.substeps > 1 && options.lockstep) {
+    throw neurodmc::config::ConfigError("--substeps", "", "publishing between control samples needs real time, not --lockstep");
+  }
+  // --substeps N: the simulator advances, and publishes, N times per sample of the scenario
+  // (a process that publishes faster than its controller's period).
+  neurodmc::config::PlantFile simulated = plant_file;
+  simulated.sample_time = plant_file.sample_time / options.substeps;
+  auto plant = neurodmc::config::MakePlant(simulated);
   neurodmc::plant::RunSchedule schedule(
       scenario, neurodmc::plant::ParsePatternKind(options.pattern), options.pattern_csv);
   const int cycles = options.cycles > 0 ? options.cycles : scenario.training.cycles;
-  const long total = options.samples > 0 ? options.samples
-                                         : static_cast<long>(cycles) * schedule.cycle_samples();
-  const double period_s = plant_file.sample_time *
+  const long substeps = options.substeps;
+  const long total = (options.samples > 0 ? options.samples
+                                          : static_cast<long>(cycles) * schedule.cycle_samples()) *
+                     substeps;
+  const double period_s = simulated.sample_time *
                           neurodmc::process::SecondsPerTimeUnit(plant_file.time_unit) /
                           options.time_scale;
+  neurodmc::experiment::CycleAccumulator cycle_cost(plant->num_outputs(), plant->num_inputs(),
+                                                    simulated.sample_time);
+  std::vector<std::vector<double>> ise_per_cycle;
 
   neurodmc::dds::Participant participant(
       options.common.domain,
@@ -203,9 +220,10 @@ int Run(const Options& options) {
   const double sample_time = plant->sample_time();
 
   for (long k = 0; k < total && !neurodmc::process::ShutdownSignal::requested(); ++k) {
-    const int cycle = static_cast<int>(k / schedule.cycle_samples());
+    const long scheduled = k / substeps;  // the scenario's sample this publication falls in
+    const int cycle = static_cast<int>(scheduled / schedule.cycle_samples());
     const neurodmc::plant::SignalSchedule& now = schedule.Cycle(cycle);
-    const int row = static_cast<int>(k % schedule.cycle_samples());
+    const int row = static_cast<int>(scheduled % schedule.cycle_samples());
     const Eigen::VectorXd r = now.setpoint.row(row).transpose();
     const Eigen::VectorXd d = now.disturbance.row(row).transpose();
     const double t = k * sample_time;
@@ -261,7 +279,15 @@ int Run(const Options& options) {
     } else {
       next_tick += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
       neurodmc::process::ShutdownSignal::WaitFor(next_tick - Clock::now());
-      if (!mailbox.Current(sequence, &u)) ++late;  // hold the last control we have
+      // Hold the last control we have. Between samples (--substeps) a control is not due.
+      if (!mailbox.Current(sequence, &u) && substeps == 1) ++late;
+    }
+    cycle_cost.Add(plant->output(), r, Eigen::VectorXd::Zero(plant->num_inputs()));
+    if ((k + 1) % (schedule.cycle_samples() * substeps) == 0) {
+      const Eigen::VectorXd ise = cycle_cost.Stats().ise;
+      ise_per_cycle.emplace_back(ise.data(), ise.data() + ise.size());
+      spdlog::info("cycle {}: ISE {:.6g} ({} late so far)", ise_per_cycle.size(), ise.sum(), late);
+      cycle_cost.Reset();
     }
     const neurodmc::plant::AdvanceStatus status = plant->Advance(u - steady.inputs, d);
     if (status != neurodmc::plant::AdvanceStatus::kOk) {
@@ -278,6 +304,14 @@ int Run(const Options& options) {
     spdlog::warn("not every measurement was acknowledged before exit");
   }
   spdlog::info("done: {} late controls, {} malformed controls", late, mailbox.bad());
+  if (!options.summary.empty()) {
+    const nlohmann::json summary = {{"plant", plant_file.name},      {"publications", total},
+                                    {"substeps", substeps},          {"late", late},
+                                    {"malformed", mailbox.bad()},    {"ise_per_cycle", ise_per_cycle}};
+    std::ofstream out(options.summary);
+    out << summary.dump(2) << '\n';
+    if (!out) spdlog::error("cannot write the summary to {}", options.summary);
+  }
   return kExitOk;
 }
 
@@ -322,6 +356,14 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--noise-seed", options.noise_seed, "seed of the measurement noise")
       ->capture_default_str();
+  app.add_option("--substeps", options.substeps,
+                 "real time: advance and publish this many times per sample (a plant that "
+                 "publishes faster than the controller's period; see neurodmc-controller --clocked)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--summary", options.summary,
+                 "write a JSON summary at exit: ISE per cycle (deviation from the set point at every "
+                 "publication), late and malformed controls");
   neurodmc::process::AddTransportOptions(app, &options.transport);
   CLI11_PARSE(app, argc, argv);
   return neurodmc::process::RunProcess("neurodmc-plant", [&] {
