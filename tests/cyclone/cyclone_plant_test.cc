@@ -1,7 +1,7 @@
 // neurodmc-cyclone-plant (Cyclone DDS) in closed loop with neurodmc-controller (Fast DDS).
-#include <gtest/gtest.h>
-
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 #include "tests/integration/process_test_support.h"
 
@@ -95,11 +95,16 @@ TEST(CyclonePlantTest, FastDdsMonitorRecordsTheCycloneLoop) {
   const LoopCommand command(TestDomain(), TestLoopId("cyclone-mon"));
   process::ChildProcess monitor(
       command("neurodmc-monitor", {"--samples", samples, "--db", folder + "/monitor.sqlite",
-                                   "--no-plots", "--view", "none"}),
+                                   "--no-plots", "--view", "none", "--ready-file",
+                                   folder + "/monitor.ready"}),
       folder + "/monitor.log");
   process::ChildProcess controller(
       command("neurodmc-controller", {"--samples", samples, "--checkpoint-every", "0"}),
       folder + "/controller.log");
+  // The plant waits for the monitor's readers, but the controller's status of sample 0 is
+  // lost unless the monitor has also matched the controller: wait for that first.
+  ASSERT_TRUE(WaitUntil([&] { return std::filesystem::exists(folder + "/monitor.ready"); }, 30s))
+      << ReadFile(folder + "/monitor.log");
   process::ChildProcess plant(
       command("neurodmc-cyclone-plant",
               {"--lockstep", "--cycles", std::to_string(cycles), "--wait-readers", "2", "--summary",
