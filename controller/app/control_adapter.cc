@@ -16,7 +16,7 @@ void FillControlAction(const NodeOutput& out, const std::string& loop_id,
 
 void FillControllerStatus(const NodeOutput& out, const ControllerNode& node,
                           const std::string& loop_id, double compute_time_us,
-                          std::uint64_t late, neurodmc::ControllerStatus* wire) {
+                          neurodmc::ControllerStatus* wire) {
   wire->loop_id(loop_id);
   wire->sequence_number(out.sequence_number);
   wire->sample_time(out.sample_time);
@@ -32,7 +32,7 @@ void FillControllerStatus(const NodeOutput& out, const ControllerNode& node,
   wire->compute_time_us(compute_time_us);
   wire->samples(node.counters().samples);
   wire->rejected(node.counters().rejected);
-  wire->late(late);
+  wire->late(node.counters().late);
 }
 
 }  // namespace neurodmc::controller

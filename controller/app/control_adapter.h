@@ -17,6 +17,6 @@ void FillControlAction(const NodeOutput& out, const std::string& loop_id,
 /// The status of the same sample: the split, d̂, learning state, counters, compute time.
 void FillControllerStatus(const NodeOutput& out, const ControllerNode& node,
                           const std::string& loop_id, double compute_time_us,
-                          std::uint64_t late, neurodmc::ControllerStatus* wire);
+                          neurodmc::ControllerStatus* wire);
 
 }  // namespace neurodmc::controller

@@ -40,7 +40,7 @@ LoopOutcome LoopInstance::Publish(const NodeOutput& out, double compute_us, neur
   outcome.publish_control = out.publish_control;
   outcome.publish_status = true;
   if (out.publish_control) FillControlAction(out, settings_.loop_id, control);
-  FillControllerStatus(out, node_, settings_.loop_id, compute_us, node_.counters().late, status);
+  FillControllerStatus(out, node_, settings_.loop_id, compute_us, status);
   ++handled_;
   if (out.stepped) {
     ++since_checkpoint_;

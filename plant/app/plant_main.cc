@@ -25,7 +25,7 @@
 #include "idl/types.h"
 #include "idl/wire_vector.h"
 #include "plant/app/run_schedule.h"
-#include "plant/random.h"
+#include "plant/app/measurement_noise.h"
 #include "tools/config/operating_point.h"
 #include "tools/config/config_node.h"
 #include "tools/config/plant_file.h"
@@ -109,41 +109,6 @@ class ControlMailbox {
   long bad_ = 0;
 };
 
-// Seeded Gaussian noise on the published CVs (a step test must cope with it).
-class MeasurementNoise {
- public:
-  MeasurementNoise(const std::vector<double>& sigma, int num_outputs, std::uint64_t seed)
-      : sigma_(Eigen::VectorXd::Zero(num_outputs)), rng_(seed) {
-    if (sigma.size() == 1) {
-      sigma_.setConstant(sigma[0]);
-    } else if (!sigma.empty()) {
-      if (static_cast<int>(sigma.size()) != num_outputs) {
-        throw neurodmc::config::ConfigError("--measurement-noise", "",
-                                            "needs one value or one per CV (" +
-                                                std::to_string(num_outputs) + ")");
-      }
-      sigma_ = Eigen::Map<const Eigen::VectorXd>(sigma.data(), num_outputs);
-    }
-  }
-
-  Eigen::VectorXd Add(Eigen::VectorXd y) {
-    if (sigma_.isZero()) return y;
-    for (Eigen::Index i = 0; i < y.size(); ++i) y[i] += sigma_[i] * StandardNormal();
-    return y;
-  }
-
- private:
-  // Box-Muller on the platform-fixed uniform draw, so a seed gives the same noise everywhere.
-  double StandardNormal() {
-    const double u1 = 1.0 - neurodmc::UniformReal(rng_, 0.0, 1.0);  // (0, 1]
-    const double u2 = neurodmc::UniformReal(rng_, 0.0, 1.0);
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-
-  Eigen::VectorXd sigma_;
-  neurodmc::Rng rng_;
-};
-
 int Run(const Options& options) {
   const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(options.common.config);
   const neurodmc::config::PlantFile plant_file =
@@ -169,6 +134,7 @@ int Run(const Options& options) {
   neurodmc::experiment::CycleAccumulator cycle_cost(plant->num_outputs(), plant->num_inputs(),
                                                     simulated.sample_time);
   std::vector<std::vector<double>> ise_per_cycle;
+  const Eigen::VectorXd no_delta_u = Eigen::VectorXd::Zero(plant->num_inputs());
 
   neurodmc::dds::Participant participant(
       options.common.domain,
@@ -180,7 +146,7 @@ int Run(const Options& options) {
   // the plant file's steady state.
   const neurodmc::controller::OperatingPoint steady =
       neurodmc::config::SteadyStateOperatingPoint(plant_file);
-  MeasurementNoise noise(options.measurement_noise, plant->num_outputs(), options.noise_seed);
+  neurodmc::plant::MeasurementNoise noise(options.measurement_noise, plant->num_outputs(), options.noise_seed);
   ControlMailbox mailbox(steady.inputs);
   neurodmc::dds::ReaderOptions<neurodmc::ControlAction> on_control;
   const std::string loop_id = options.common.loop_id;
@@ -282,7 +248,7 @@ int Run(const Options& options) {
       // Hold the last control we have. Between samples (--substeps) a control is not due.
       if (!mailbox.Current(sequence, &u) && substeps == 1) ++late;
     }
-    cycle_cost.Add(plant->output(), r, Eigen::VectorXd::Zero(plant->num_inputs()));
+    cycle_cost.Add(plant->output(), r, no_delta_u);  // the plant sees no ΔU_d
     if ((k + 1) % (schedule.cycle_samples() * substeps) == 0) {
       const Eigen::VectorXd ise = cycle_cost.Stats().ise;
       ise_per_cycle.emplace_back(ise.data(), ise.data() + ise.size());

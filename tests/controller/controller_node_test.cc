@@ -103,7 +103,7 @@ TEST(ControlAdapterTest, FillsTheWireFromTheNodeOutput) {
   EXPECT_EQ(control.u()[0], out->action->u(0));
   EXPECT_EQ(control.u_dmc()[1], out->action->dmc.u_dmc(1));
   neurodmc::ControllerStatus status;
-  FillControllerStatus(*out, node, "loop-a", 1.5, 0, &status);
+  FillControllerStatus(*out, node, "loop-a", 1.5, &status);
   EXPECT_EQ(status.setpoint(), (std::vector<double>{0.5, -0.5}));
   EXPECT_EQ(status.delta_u_disturbance()[0], out->action->dmc.delta_u_disturbance(0));
   EXPECT_TRUE(status.accepted());
