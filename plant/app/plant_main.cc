@@ -24,6 +24,7 @@
 #include "idl/typed_writer.h"
 #include "idl/types.h"
 #include "idl/wire_vector.h"
+#include "plant/app/plant_run_options.h"
 #include "plant/app/run_schedule.h"
 #include "plant/app/measurement_noise.h"
 #include "tools/config/operating_point.h"
@@ -41,18 +42,7 @@ using neurodmc::process::kExitFailure;
 using neurodmc::process::kExitOk;
 using neurodmc::process::kExitTimeout;
 
-struct Options {
-  neurodmc::process::CommonOptions common;
-  bool lockstep = false;
-  double time_scale = 600.0;
-  int cycles = 0;
-  long samples = 0;
-  std::string pattern = "training";
-  std::string pattern_csv;
-  std::string plant_file;
-  double timeout = 10.0;
-  double discovery_timeout = 15.0;
-  int wait_readers = 1;
+struct Options : neurodmc::plant::PlantRunOptions {
   std::vector<double> measurement_noise;
   int substeps = 1;
   std::string summary;
@@ -287,35 +277,7 @@ int main(int argc, char** argv) {
   CLI::App app{"neurodmc-plant: simulates the scenario's plant and publishes its measurements and "
                "disturbances every sample; holds the last control received."};
   Options options;
-  neurodmc::process::AddCommonOptions(app, &options.common);
-  app.add_flag("--lockstep", options.lockstep,
-               "advance sample k+1 only once the control answering sample k has come");
-  app.add_option("--time-scale", options.time_scale,
-                 "real time: simulated seconds per wall-clock second")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--cycles", options.cycles, "cycles of the pattern (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--samples", options.samples, "total samples (overrides --cycles)")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--pattern", options.pattern, "training, generalization, random, csv or hold")
-      ->capture_default_str();
-  app.add_option("--pattern-csv", options.pattern_csv, "the pattern file for --pattern csv")
-      ->check(CLI::ExistingFile);
-  app.add_option("--plant", options.plant_file,
-                 "simulate this plant file instead of the scenario's (e.g. a mismatched one)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--timeout", options.timeout, "lockstep: seconds to wait for a control")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--discovery-timeout", options.discovery_timeout,
-                 "seconds to wait for the controller (and monitor) to appear")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--wait-readers", options.wait_readers,
-                 "measurement readers to wait for before starting (controller + monitors)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  neurodmc::plant::AddPlantRunOptions(app, &options);
   app.add_option("--measurement-noise", options.measurement_noise,
                  "Gaussian noise on the published CVs: one standard deviation (CV units) for "
                  "all, or one per CV")

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "tools/process/process_support.h"
+
+namespace neurodmc::plant {
+
+/// What a simulated plant process runs, whatever DDS it speaks: neurodmc-plant (Fast DDS)
+/// and neurodmc-cyclone-plant (Cyclone DDS) take the same options.
+struct PlantRunOptions {
+  process::CommonOptions common;
+  bool lockstep = false;
+  double time_scale = 600.0;
+  int cycles = 0;
+  long samples = 0;
+  std::string pattern = "training";
+  std::string pattern_csv;
+  std::string plant_file;
+  double timeout = 10.0;
+  double discovery_timeout = 15.0;
+  int wait_readers = 1;
+};
+
+/// The common options (--domain, --loop-id, --config, --log-level) and the run's.
+void AddPlantRunOptions(CLI::App& app, PlantRunOptions* options);
+
+}  // namespace neurodmc::plant
