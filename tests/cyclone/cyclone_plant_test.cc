@@ -22,16 +22,6 @@ int ExitCode(process::ChildProcess& child, std::chrono::seconds timeout) {
   return code ? *code : child.Stop();
 }
 
-// wb-train in-process, for the same seeds and cycles.
-nlohmann::json InProcessTraining(const std::string& folder, int cycles) {
-  process::ChildProcess experiment(
-      {Binary("neurodmc-experiment"), "wb-train", "--cycles", std::to_string(cycles), "--out",
-       folder, "--no-plots", "--quiet"},
-      folder + ".log");
-  EXPECT_EQ(experiment.Wait(60s).value_or(-1), 0) << ReadFile(folder + ".log");
-  return ReadJson(folder + "/summary.json")["experiments"]["wb_train"];
-}
-
 TEST(CyclonePlantTest, LockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess) {
   const int cycles = 4;
   const int samples = cycles * 300;  // 900-min cycles of 3-min samples

@@ -106,17 +106,6 @@ inline LoopResult RunLockstepLoop(
   return result;
 }
 
-// wb-train in-process for the same cycles: what the loop over DDS must equal, bit for bit.
-inline nlohmann::json InProcessReference(const std::string& folder, int cycles) {
-  using namespace std::chrono_literals;
-  process::ChildProcess experiment({Binary("neurodmc-experiment"), "wb-train", "--cycles",
-                                    std::to_string(cycles), "--out", folder, "--no-plots",
-                                    "--quiet"},
-                                   folder + ".log");
-  EXPECT_EQ(experiment.Wait(60s).value_or(-1), 0) << ReadFile(folder + ".log");
-  return ReadJson(folder + "/summary.json")["experiments"]["wb_train"];
-}
-
 // The loop ran to its end and equals the in-process reference to the wire's round-off
 // (kWireRoundOff: the ISE of every cycle and CV, and every learned weight; a lost, repeated
 // or reordered sample changes the ISE in the third digit or earlier), no sample was lost or
@@ -126,7 +115,7 @@ inline void ExpectEqualsInProcess(const LoopResult& run, const std::string& fold
   ASSERT_EQ(run.plant_exit, 0) << run.logs;
   ASSERT_EQ(run.monitor_exit, 0) << run.logs;
   ASSERT_EQ(run.controller_exit, 0) << run.logs;
-  const nlohmann::json reference = InProcessReference(folder + "/in_process", cycles);
+  const nlohmann::json reference = InProcessTraining(folder + "/in_process", cycles);
   const nlohmann::json& ise = run.summary["ise_per_cycle"];
   ASSERT_EQ(ise.size(), static_cast<std::size_t>(cycles)) << run.summary << "\n" << run.logs;
   ASSERT_EQ(IsePerCycle(reference).size(), static_cast<std::size_t>(cycles) * 2) << reference;
