@@ -39,8 +39,6 @@ class ClockedInputs {
 
   const std::optional<LatestSample>& measurement() const { return measurement_; }
   const std::optional<LatestSample>& disturbance() const { return disturbance_; }
-  double max_measurement_age_s() const { return max_measurement_age_s_; }
-  double max_disturbance_age_s() const { return max_disturbance_age_s_; }
 
  private:
   static Rejection Keep(std::uint64_t sequence_number, double sample_time,

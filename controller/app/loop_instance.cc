@@ -213,9 +213,4 @@ std::uint64_t LoopInstance::handled() const {
   return handled_;
 }
 
-NodeCounters LoopInstance::counters() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return node_.counters();
-}
-
 }  // namespace neurodmc::controller

@@ -42,7 +42,6 @@ class LoopInstance {
   LoopInstance(LoopSettings settings, ControllerNode node, std::optional<ClockedInputs> clocked);
 
   const std::string& loop_id() const { return settings_.loop_id; }
-  bool clocked() const { return clocked_.has_value(); }
 
   /// A measurement / disturbance of this loop; @p now_s on the controller's clock. Triggered
   /// mode may step; clocked mode only keeps it (a bad one is reported in the status).
@@ -68,8 +67,8 @@ class LoopInstance {
   /// Stops queueing (a waiting callback returns), writes what is queued, then the exit one.
   void SaveAtExit();
 
+  /// Samples (and clocked ticks) answered so far.
   std::uint64_t handled() const;
-  NodeCounters counters() const;
 
  private:
   LoopOutcome Publish(const NodeOutput& out, double compute_us, neurodmc::ControlAction* control,
