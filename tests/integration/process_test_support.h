@@ -9,9 +9,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <limits>
+#include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -132,6 +133,28 @@ inline std::vector<double> NumbersAfterHeader(const std::string& path) {
     if (end != token.c_str() && *end == '\0') values.push_back(v);
   }
   return values;
+}
+
+// What a process that does not end is doing: each thread's name and kernel wait channel,
+// and a backtrace of every thread when gdb is installed. For the failure message of a test
+// whose child hangs (a hang seen once at the exit of a plant in a network namespace).
+inline std::string DescribeStuckProcess(pid_t pid) {
+  std::string report = "threads of PID " + std::to_string(pid) + ":\n";
+  const std::string tasks = "/proc/" + std::to_string(pid) + "/task";
+  std::error_code error;
+  for (const auto& task : std::filesystem::directory_iterator(tasks, error)) {
+    std::string name = ReadFile(task.path().string() + "/comm");
+    if (!name.empty() && name.back() == '\n') name.pop_back();
+    report += "  " + task.path().filename().string() + " " + name + " waits in " +
+              ReadFile(task.path().string() + "/wchan") + "\n";
+  }
+  if (std::system("command -v gdb > /dev/null 2>&1") == 0) {
+    const std::string out = ::testing::TempDir() + "stuck-" + std::to_string(pid) + ".txt";
+    const std::string gdb = "gdb -p " + std::to_string(pid) +
+                            " -batch -ex 'thread apply all bt' > " + out + " 2>&1";
+    if (std::system(gdb.c_str()) == 0) report += ReadFile(out);
+  }
+  return report;
 }
 
 // wb-train in-process (neurodmc-experiment), for the same seeds and cycles: the reference a

@@ -98,11 +98,12 @@ inline LoopResult RunLockstepLoop(
   if (check_started) check_started("neurodmc-plant", plant);
   result.plant_exit = plant.Wait(120s);
   if (result.plant_exit) result.monitor_exit = monitor.Wait(30s);
+  const std::string stuck = result.plant_exit ? std::string() : DescribeStuckProcess(plant.pid());
   plant.Stop();
   monitor.Stop();
   result.controller_exit = controller.Stop();
   result.summary = ReadJson(folder + "/plots/summary.json");
-  result.logs = logs();
+  result.logs = logs() + stuck;
   return result;
 }
 
