@@ -33,11 +33,15 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 
+include(GNUInstallDirs)
+include(tools/cmake/neurodmc_headers.cmake)
+
 add_subdirectory(learner)
 add_subdirectory(idl)
 add_subdirectory(plant)
 add_subdirectory(controller)
 add_subdirectory(tools)
+include(tools/cmake/neurodmc_install.cmake)
 
 if(NEURODMC_BUILD_TESTS)
   enable_testing()

@@ -1,3 +1,5 @@
+# Step-response models, DMC, the split of ΔU_c, feedforward DMC, step-test identification.
+# May use the learner; knows no plant (tools/modeling joins the two) and no transport.
 add_library(neurodmc_controller
   step_response_model.cc
   dmc.cc
@@ -5,6 +7,6 @@ add_library(neurodmc_controller
   step_test_plan.cc
   step_response_identification.cc
 )
-target_include_directories(neurodmc_controller PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(neurodmc_controller PUBLIC Eigen3::Eigen neurodmc_learner neurodmc_plant)
+neurodmc_expose_headers(neurodmc_controller FOLDER controller)
+target_link_libraries(neurodmc_controller PUBLIC Eigen3::Eigen neurodmc_learner neurodmc_common)
 add_subdirectory(app)

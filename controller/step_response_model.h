@@ -4,9 +4,6 @@
 
 #include <Eigen/Core>
 
-#include "plant/plant.h"
-#include "plant/transfer_function_matrix.h"
-
 namespace neurodmc::controller {
 
 /// A truncated step-response model: S_i, the response of every output at sample i to a
@@ -37,20 +34,6 @@ struct StepResponseModel {
   /// horizon, or a non-finite coefficient.
   void Validate() const;
 };
-
-/// Samples the analytic step responses of a transfer-function matrix, which a
-/// zero-order hold makes exact at the samples.
-/// @throws std::invalid_argument on a sample time ≤ 0 or a horizon < 1.
-StepResponseModel SampleStepResponse(const plant::TransferFunctionMatrix& model,
-                                     double sample_time, int horizon);
-
-/// Measures the step responses by perturbing a plant around its steady state: for each MV
-/// and each disturbance in turn, Reset(), hold a step of size `step` (the same for every
-/// column, in that column's units) for `horizon` samples, and divide the response by it.
-/// The plant is Reset() afterwards.
-/// @throws std::runtime_error when the plant fails to advance.
-StepResponseModel MeasureStepResponse(plant::Plant& plant, int horizon,
-                                      const Eigen::VectorXd& step);
 
 /// CSV with a header `time,y1:u1,y1:u2,..,y1:d1,..,y2:u1,..` (output-major, MVs before
 /// disturbances, 1-based) and one row per sample time T, 2T, … The sample time is read

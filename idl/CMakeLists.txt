@@ -44,6 +44,11 @@ add_custom_command(
   COMMENT "fastddsgen: generating the neurodmc wire types"
   VERBATIM)
 
+# The topic names alone, without Fast DDS: a peer on another vendor's DDS (plant/cyclone)
+# names the same topics.
+add_library(neurodmc_topics INTERFACE)
+neurodmc_expose_headers(neurodmc_topics FOLDER idl HEADERS topics.h)
+
 add_library(neurodmc_idl
   ${neurodmc_idl_sources}
   participant.cc
@@ -51,8 +56,10 @@ add_library(neurodmc_idl
   typed_reader.cc
   typed_writer.cc
 )
-target_include_directories(neurodmc_idl PUBLIC ${neurodmc_idl_generated_dir} ${PROJECT_SOURCE_DIR})
-target_link_libraries(neurodmc_idl PUBLIC fastrtps fastcdr)
+neurodmc_expose_headers(neurodmc_idl FOLDER idl
+  HEADERS participant.h qos.h typed_reader.h typed_writer.h types.h wire_vector.h)
+target_include_directories(neurodmc_idl PUBLIC $<BUILD_INTERFACE:${neurodmc_idl_generated_dir}>)
+target_link_libraries(neurodmc_idl PUBLIC fastrtps fastcdr neurodmc_topics)
 
 # The QoS profiles ship with the build: a copy beside the binaries' folders (build/idl/),
 # which FindQosProfileFile() looks for relative to the running binary, then by the compiled-in

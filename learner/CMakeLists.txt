@@ -1,3 +1,5 @@
+# The multilayer network, disturbance error learning, the BPP, weight files, fault
+# injection. Depends on nothing of ours but neurodmc_common.
 add_library(neurodmc_learner
   mlp.cc
   bpp.cc
@@ -5,5 +7,5 @@ add_library(neurodmc_learner
   weight_file.cc
   fault_injection.cc
 )
-target_include_directories(neurodmc_learner PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(neurodmc_learner PUBLIC Eigen3::Eigen neurodmc_random)
+neurodmc_expose_headers(neurodmc_learner FOLDER learner)
+target_link_libraries(neurodmc_learner PUBLIC Eigen3::Eigen neurodmc_common)

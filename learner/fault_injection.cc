@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "plant/random.h"
+#include "common/random.h"
 
 namespace neurodmc::learner {
 

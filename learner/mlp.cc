@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "learner/demand.h"
-#include "plant/random.h"
+#include "common/random.h"
 
 namespace neurodmc::learner {
 

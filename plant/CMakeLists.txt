@@ -1,6 +1,5 @@
-add_library(neurodmc_random INTERFACE)
-target_include_directories(neurodmc_random INTERFACE ${PROJECT_SOURCE_DIR})
-
+# The plant models behind one interface, and the disturbance and set-point patterns.
+# Depends on nothing of ours but neurodmc_common (and SUNDIALS, privately).
 add_library(neurodmc_plant
   transfer_function_matrix.cc
   transfer_function_plant.cc
@@ -8,9 +7,9 @@ add_library(neurodmc_plant
   williams_otto_plant.cc
   signal_pattern.cc
 )
-target_include_directories(neurodmc_plant PUBLIC ${PROJECT_SOURCE_DIR})
+neurodmc_expose_headers(neurodmc_plant FOLDER plant)
 target_link_libraries(neurodmc_plant
-  PUBLIC Eigen3::Eigen neurodmc_random
+  PUBLIC Eigen3::Eigen neurodmc_common
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 add_subdirectory(app)
 add_subdirectory(cyclone)

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "plant/random.h"
+#include "common/random.h"
 
 namespace neurodmc::plant {
 

@@ -1,3 +1,6 @@
+add_subdirectory(common)
+add_subdirectory(metrics)
+add_subdirectory(modeling)
 add_subdirectory(config)
 add_subdirectory(process)
 add_subdirectory(monitor)

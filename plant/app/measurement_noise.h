@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "plant/random.h"
+#include "common/random.h"
 #include "tools/config/config_node.h"
 
 namespace neurodmc::plant {

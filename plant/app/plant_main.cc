@@ -27,11 +27,10 @@
 #include "plant/app/plant_run_options.h"
 #include "plant/app/run_schedule.h"
 #include "plant/app/measurement_noise.h"
-#include "tools/config/operating_point.h"
 #include "tools/config/config_node.h"
 #include "tools/config/plant_file.h"
-#include "tools/config/scenario.h"
-#include "tools/experiment/cycle_accumulator.h"
+#include "tools/config/plant_scenario.h"
+#include "tools/metrics/cycle_accumulator.h"
 #include "tools/process/process_support.h"
 #include "tools/process/transport_options.h"
 
@@ -100,7 +99,7 @@ class ControlMailbox {
 };
 
 int Run(const Options& options) {
-  const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(options.common.config);
+  const neurodmc::config::PlantScenario scenario = neurodmc::config::LoadPlantScenario(options.common.config);
   const neurodmc::config::PlantFile plant_file =
       options.plant_file.empty() ? scenario.plant : neurodmc::config::LoadPlantFile(options.plant_file);
   if (options.substeps > 1 && options.lockstep) {
@@ -121,7 +120,7 @@ int Run(const Options& options) {
   const double period_s = simulated.sample_time *
                           neurodmc::process::SecondsPerTimeUnit(plant_file.time_unit) /
                           options.time_scale;
-  neurodmc::experiment::CycleAccumulator cycle_cost(plant->num_outputs(), plant->num_inputs(),
+  neurodmc::metrics::CycleAccumulator cycle_cost(plant->num_outputs(), plant->num_inputs(),
                                                     simulated.sample_time);
   std::vector<std::vector<double>> ise_per_cycle;
   const Eigen::VectorXd no_delta_u = Eigen::VectorXd::Zero(plant->num_inputs());
@@ -134,8 +133,7 @@ int Run(const Options& options) {
   neurodmc::dds::TypedWriter<neurodmc::SetPoint> setpoint_writer(participant);
   // The wire carries absolute engineering values; the simulator works in deviations from
   // the plant file's steady state.
-  const neurodmc::controller::OperatingPoint steady =
-      neurodmc::config::SteadyStateOperatingPoint(plant_file);
+  const neurodmc::config::SteadyState steady = neurodmc::config::SteadyStateOf(plant_file);
   neurodmc::plant::MeasurementNoise noise(options.measurement_noise, plant->num_outputs(), options.noise_seed);
   ControlMailbox mailbox(steady.inputs);
   neurodmc::dds::ReaderOptions<neurodmc::ControlAction> on_control;

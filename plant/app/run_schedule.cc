@@ -14,7 +14,7 @@ PatternKind ParsePatternKind(const std::string& name) {
                                                  "' (expected training, generalization, random, csv or hold)");
 }
 
-RunSchedule::RunSchedule(const config::Scenario& s, PatternKind kind, const std::string& csv_path)
+RunSchedule::RunSchedule(const config::PlantScenario& s, PatternKind kind, const std::string& csv_path)
     : kind_(kind) {
   const int ny = s.plant.num_outputs();
   switch (kind) {

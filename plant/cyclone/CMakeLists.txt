@@ -25,9 +25,10 @@ idlc_generate(TARGET neurodmc_cyclone_idl FILES
 # library compiles them once and passes on only the headers.
 add_library(neurodmc_cyclone cyclone_entities.cc cyclone_qos.cc)
 target_link_libraries(neurodmc_cyclone PRIVATE neurodmc_cyclone_idl PUBLIC CycloneDDS::ddsc
-                      Eigen3::Eigen)
-target_include_directories(neurodmc_cyclone PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+                      Eigen3::Eigen neurodmc_topics)
+neurodmc_expose_headers(neurodmc_cyclone FOLDER plant/cyclone)
+target_include_directories(neurodmc_cyclone PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
 add_executable(neurodmc-cyclone-plant cyclone_plant_main.cc)
 target_link_libraries(neurodmc-cyclone-plant PRIVATE neurodmc_cyclone neurodmc_plant_app
-                      neurodmc_process neurodmc_experiment nlohmann_json::nlohmann_json)
+                      neurodmc_process neurodmc_metrics nlohmann_json::nlohmann_json)

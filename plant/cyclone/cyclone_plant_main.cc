@@ -25,10 +25,9 @@
 #include "plant/app/run_schedule.h"
 #include "plant/cyclone/cyclone_entities.h"
 #include "plant/cyclone/cyclone_wire.h"
-#include "tools/config/operating_point.h"
 #include "tools/config/plant_file.h"
-#include "tools/config/scenario.h"
-#include "tools/experiment/cycle_accumulator.h"
+#include "tools/config/plant_scenario.h"
+#include "tools/metrics/cycle_accumulator.h"
 #include "tools/process/process_support.h"
 
 namespace {
@@ -102,7 +101,7 @@ nlohmann::json ToJson(const Eigen::VectorXd& v) {
 
 int Run(const Options& options) {
   // Everything that can be wrong with the configuration fails here, before DDS.
-  const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(options.common.config);
+  const neurodmc::config::PlantScenario scenario = neurodmc::config::LoadPlantScenario(options.common.config);
   const neurodmc::config::PlantFile plant_file =
       options.plant_file.empty() ? scenario.plant
                                  : neurodmc::config::LoadPlantFile(options.plant_file);
@@ -117,8 +116,7 @@ int Run(const Options& options) {
                           options.time_scale;
   // The wire carries absolute engineering values; the simulator works in deviations from
   // the plant file's steady state.
-  const neurodmc::controller::OperatingPoint steady =
-      neurodmc::config::SteadyStateOperatingPoint(plant_file);
+  const neurodmc::config::SteadyState steady = neurodmc::config::SteadyStateOf(plant_file);
   const std::string& loop_id = options.common.loop_id;
 
   const Clock::time_point started = Clock::now();
@@ -164,7 +162,7 @@ int Run(const Options& options) {
   disturbance.values = neurodmc::cyclone::LendSequence(d_wire);
   setpoint.values = neurodmc::cyclone::LendSequence(r_wire);
 
-  neurodmc::experiment::CycleAccumulator cycle_cost(plant->num_outputs(), plant->num_inputs(),
+  neurodmc::metrics::CycleAccumulator cycle_cost(plant->num_outputs(), plant->num_inputs(),
                                                     plant->sample_time());
   const Eigen::VectorXd no_move =
       Eigen::VectorXd::Zero(plant->num_inputs());  // ΔU_d: not seen here

@@ -6,9 +6,12 @@
 
 #include "controller/app/control_adapter.h"
 #include "tests/controller/wood_berry_fixture.h"
+#include "tools/modeling/plant_step_response.h"
 
 namespace neurodmc::controller {
 namespace {
+
+using modeling::SampleStepResponse;
 
 ControllerNode MakeNode() {
   Dmc dmc(SampleStepResponse(testing::WoodBerryPaper(), testing::kWoodBerrySampleTime, 200),

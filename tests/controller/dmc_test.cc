@@ -9,10 +9,13 @@
 
 #include "plant/transfer_function_plant.h"
 #include "tests/controller/wood_berry_fixture.h"
+#include "tools/modeling/plant_step_response.h"
 #include "tests/support/malloc_counter.h"
 
 namespace neurodmc::controller {
 namespace {
+
+using modeling::SampleStepResponse;
 
 using testing::kWoodBerrySampleTime;
 using testing::WoodBerryPaper;

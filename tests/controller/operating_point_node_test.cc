@@ -3,9 +3,12 @@
 
 #include "controller/app/controller_node.h"
 #include "tests/controller/wood_berry_fixture.h"
+#include "tools/modeling/plant_step_response.h"
 
 namespace neurodmc::controller {
 namespace {
+
+using modeling::SampleStepResponse;
 
 NeuralDmc MakeDmc() {
   Dmc dmc(SampleStepResponse(testing::WoodBerryPaper(), testing::kWoodBerrySampleTime, 200),

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "plant/random.h"
+#include "common/random.h"
 #include "tests/support/malloc_counter.h"
 
 namespace neurodmc::learner {

@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "plant/random.h"
+#include "common/random.h"
 
 namespace neurodmc::learner {
 namespace {

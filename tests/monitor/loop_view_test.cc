@@ -5,7 +5,7 @@
 
 #include "idl/wire_vector.h"
 #include "tests/monitor/monitor_test_support.h"
-#include "tools/experiment/cycle_accumulator.h"
+#include "tools/metrics/cycle_accumulator.h"
 #include "tools/monitor/loop_view.h"
 
 namespace neurodmc::monitor {
@@ -75,8 +75,8 @@ TEST(LoopViewTest, IsBitIdenticalToCycleAccumulatorWhateverTheInterleaving) {
     measurements.push_back(m);
     statuses.push_back(s);
   }
-  experiment::CycleAccumulator reference(2, 2, SmallShape().sample_time);
-  std::vector<experiment::CycleStats> expected;
+  metrics::CycleAccumulator reference(2, 2, SmallShape().sample_time);
+  std::vector<metrics::CycleStats> expected;
   for (int c = 0; c < cycles; ++c) {
     reference.Reset();
     for (int i = 0; i < n; ++i) {

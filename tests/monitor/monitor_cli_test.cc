@@ -11,7 +11,7 @@
 #include "idl/typed_writer.h"
 #include "idl/wire_vector.h"
 #include "tests/monitor/monitor_test_support.h"
-#include "tools/experiment/cycle_accumulator.h"
+#include "tools/metrics/cycle_accumulator.h"
 #include "tools/monitor/log_reader.h"
 #include "tools/monitor/sqlite_db.h"
 #include "tools/process/child_process.h"
@@ -176,7 +176,7 @@ TEST(MonitorCliTest, StopsAtSamplesFlushesExportsAndExitsZero) {
   EXPECT_EQ(summary["outputs"], nlohmann::json::array({"x_D", "x_B"}));
   const double sample_time = summary["sample_time"].get<double>();
   EXPECT_EQ(sample_time, 3.0);  // Wood-Berry's
-  experiment::CycleAccumulator reference(2, 2, sample_time);
+  metrics::CycleAccumulator reference(2, 2, sample_time);
   ASSERT_EQ(summary["ise_per_cycle"].size(), static_cast<std::size_t>(samples / n));
   for (int c = 0; c < samples / n; ++c) {
     reference.Reset();

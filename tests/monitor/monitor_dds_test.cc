@@ -6,7 +6,7 @@
 #include "idl/typed_writer.h"
 #include "idl/wire_vector.h"
 #include "tests/monitor/monitor_test_support.h"
-#include "tools/experiment/cycle_accumulator.h"
+#include "tools/metrics/cycle_accumulator.h"
 #include "tools/monitor/log_reader.h"
 #include "tools/monitor/monitor_subscriber.h"
 #include "tools/monitor/sqlite_db.h"
@@ -87,7 +87,7 @@ TEST(MonitorDdsTest, RecordsEverySampleOfItsLoopAndSumsTheIsePerCycle) {
   // The ISE per cycle is CycleAccumulator's over the same samples, bit for bit.
   const auto cycles = monitor.Cycles(loop);
   ASSERT_EQ(cycles.size(), static_cast<std::size_t>(samples / n));
-  experiment::CycleAccumulator reference(2, 2, SmallShape().sample_time);
+  metrics::CycleAccumulator reference(2, 2, SmallShape().sample_time);
   for (int c = 0; c < samples / n; ++c) {
     reference.Reset();
     for (int i = 0; i < n; ++i) {
@@ -96,7 +96,7 @@ TEST(MonitorDdsTest, RecordsEverySampleOfItsLoopAndSumsTheIsePerCycle) {
       reference.Add(dds::FromWire(MakeMeasurement(loop, k).values()), dds::FromWire(s.setpoint()),
                     dds::FromWire(s.delta_u_disturbance()));
     }
-    const experiment::CycleStats expected = reference.Stats();
+    const metrics::CycleStats expected = reference.Stats();
     EXPECT_EQ(cycles[static_cast<std::size_t>(c)].cycle, static_cast<std::uint64_t>(c + 1));
     EXPECT_EQ(cycles[static_cast<std::size_t>(c)].stats.ise(0), expected.ise(0)) << c;
     EXPECT_EQ(cycles[static_cast<std::size_t>(c)].stats.ise(1), expected.ise(1)) << c;

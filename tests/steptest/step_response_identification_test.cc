@@ -9,10 +9,13 @@
 #include "controller/step_test_plan.h"
 #include "plant/transfer_function_plant.h"
 #include "tests/controller/wood_berry_fixture.h"
+#include "tools/modeling/plant_step_response.h"
 #include "tests/steptest/step_test_simulation.h"
 
 namespace neurodmc::controller {
 namespace {
+
+using modeling::SampleStepResponse;
 
 using testing::SimulateStepTest;
 using testing::SimulationSettings;

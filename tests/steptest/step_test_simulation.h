@@ -13,7 +13,7 @@
 #include "controller/step_response_identification.h"
 #include "controller/step_test_plan.h"
 #include "plant/plant.h"
-#include "plant/random.h"
+#include "common/random.h"
 
 namespace neurodmc::testing {
 

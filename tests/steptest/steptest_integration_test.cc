@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "controller/step_response_model.h"
+#include "tools/modeling/plant_step_response.h"
 #include "tests/integration/process_test_support.h"
 #include "tests/support/run_command.h"
 #include "tools/config/scenario.h"
@@ -272,7 +273,7 @@ TEST(StepTestIntegrationTest, RealTimePlantGivesTheSameModel) {
               done == std::string::npos ? "?" : run.logs.substr(done, 40).c_str(),
               run.report["late_controls"].get<long>());
   const config::Scenario scenario = config::LoadScenario(WoodBerryScenario());
-  const controller::StepResponseModel exact = controller::SampleStepResponse(
+  const controller::StepResponseModel exact = modeling::SampleStepResponse(
       *scenario.plant.transfer_functions, scenario.plant.sample_time, 100);
   const controller::StepResponseModel identified = controller::ReadStepResponseCsv(run.model_csv);
   for (const ElementError& e : InputColumnErrors(identified, exact, run.report)) {

@@ -3,6 +3,7 @@
 
 #include "controller/neural_dmc.h"
 #include "plant/transfer_function_plant.h"
+#include "tools/modeling/plant_step_response.h"
 
 namespace {
 
@@ -19,7 +20,7 @@ neurodmc::plant::TransferFunctionMatrix WoodBerry() {
 // One Wood-Berry control step as the paper runs it: DMC (P = 40, N = 5, model horizon 200)
 // with the ΔU_m/ΔU_d split, one learning step of the 4-10-2 network, and its forward pass.
 void BM_WoodBerryControlStep(benchmark::State& state) {
-  Dmc dmc(neurodmc::controller::SampleStepResponse(WoodBerry(), 3.0, 200),
+  Dmc dmc(neurodmc::modeling::SampleStepResponse(WoodBerry(), 3.0, 200),
           {40, 5, Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(1.0, 1.0)});
   neurodmc::learner::Mlp network({4, 10, 2});
   network.InitializeRandom(1, 0.01);

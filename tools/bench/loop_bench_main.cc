@@ -69,7 +69,7 @@
 #include "idl/wire_vector.h"
 #include "plant/app/run_schedule.h"
 #include "tools/config/plant_file.h"
-#include "tools/config/scenario.h"
+#include "tools/config/plant_scenario.h"
 #include "tools/process/process_support.h"
 
 namespace {
@@ -439,7 +439,7 @@ nlohmann::json Summary(std::vector<double> rtt) {
 
 int Run(const Options& options) {
   // Everything that can be wrong with the configuration fails here, before any process.
-  const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(options.config);
+  const neurodmc::config::PlantScenario scenario = neurodmc::config::LoadPlantScenario(options.config);
   auto plant = neurodmc::config::MakePlant(scenario.plant);
   neurodmc::plant::RunSchedule schedule(scenario, neurodmc::plant::PatternKind::kTraining);
 

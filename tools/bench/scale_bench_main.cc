@@ -37,9 +37,8 @@
 #include "idl/types.h"
 #include "idl/wire_vector.h"
 #include "plant/app/run_schedule.h"
-#include "tools/config/operating_point.h"
 #include "tools/config/plant_file.h"
-#include "tools/config/scenario.h"
+#include "tools/config/plant_scenario.h"
 #include "tools/process/child_process.h"
 
 namespace {
@@ -88,8 +87,8 @@ struct BenchLoop {
 };
 
 nlohmann::json RunSize(const Options& options, int size, int domain) {
-  const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(options.scenario);
-  const auto steady = neurodmc::config::SteadyStateOperatingPoint(scenario.plant);
+  const neurodmc::config::PlantScenario scenario = neurodmc::config::LoadPlantScenario(options.scenario);
+  const auto steady = neurodmc::config::SteadyStateOf(scenario.plant);
   neurodmc::plant::RunSchedule schedule(scenario, neurodmc::plant::PatternKind::kTraining, "");
   const auto periods = static_cast<std::size_t>(options.warmup + options.seconds / options.period + 0.5);
 

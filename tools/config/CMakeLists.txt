@@ -1,4 +1,12 @@
-add_library(neurodmc_config config_node.cc plant_file.cc operating_point.cc scenario.cc)
-target_include_directories(neurodmc_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(neurodmc_config PUBLIC neurodmc_controller neurodmc_plant neurodmc_learner
-                      yaml-cpp)
+# The configuration, in two libraries so that a plant links neither the controller nor the
+# learner: the plant's part (YAML nodes, plant files, the plant's part of a scenario), and the
+# whole scenario (operating point, model, DMC tuning, learner) on top of it.
+add_library(neurodmc_plant_config config_node.cc plant_file.cc plant_scenario.cc)
+neurodmc_expose_headers(neurodmc_plant_config FOLDER tools/config
+  HEADERS config_node.h plant_file.h plant_scenario.h)
+target_link_libraries(neurodmc_plant_config PUBLIC neurodmc_plant neurodmc_common yaml-cpp)
+
+add_library(neurodmc_config operating_point.cc scenario.cc)
+neurodmc_expose_headers(neurodmc_config FOLDER tools/config HEADERS operating_point.h scenario.h)
+target_link_libraries(neurodmc_config PUBLIC neurodmc_plant_config neurodmc_controller
+                      neurodmc_learner PRIVATE neurodmc_modeling)

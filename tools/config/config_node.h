@@ -1,21 +1,14 @@
 #pragma once
 
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
-namespace neurodmc::config {
+#include "common/config_error.h"
 
-/// A configuration mistake: which file, which key, and why. Every process stops on it with
-/// that message, before anything else is set up.
-class ConfigError : public std::runtime_error {
- public:
-  ConfigError(const std::string& file, const std::string& key, const std::string& reason)
-      : std::runtime_error(file + ": " + (key.empty() ? "" : "key '" + key + "': ") + reason) {}
-};
+namespace neurodmc::config {
 
 /// A YAML node that knows its file and its dotted key path, so that every error can say
 /// where it is. Reading a value checks its type, range and finiteness.

@@ -3,12 +3,6 @@
 namespace neurodmc::config {
 namespace {
 
-Eigen::VectorXd SteadyStates(const std::vector<SignalInfo>& signals) {
-  Eigen::VectorXd values(static_cast<Eigen::Index>(signals.size()));
-  for (std::size_t i = 0; i < signals.size(); ++i) values[static_cast<Eigen::Index>(i)] = signals[i].steady_state;
-  return values;
-}
-
 // A list of values, or the word `capture` (when allowed). Returns whether it was `capture`.
 bool ReadValuesOrCapture(const ConfigNode& node, int size, bool capture_allowed, Eigen::VectorXd* values) {
   if (!node.IsSequence()) {
@@ -23,8 +17,8 @@ bool ReadValuesOrCapture(const ConfigNode& node, int size, bool capture_allowed,
 }  // namespace
 
 controller::OperatingPoint SteadyStateOperatingPoint(const PlantFile& plant) {
-  return {SteadyStates(plant.outputs), SteadyStates(plant.inputs), SteadyStates(plant.disturbances),
-          false, false};
+  const SteadyState steady = SteadyStateOf(plant);
+  return {steady.outputs, steady.inputs, steady.disturbances, false, false};
 }
 
 controller::OperatingPoint ReadOperatingPoint(const ConfigNode& node, const PlantFile& plant) {

@@ -50,6 +50,18 @@ plant::TransferFunctionMatrix ReadTransferFunctions(const ConfigNode& rows, cons
 
 }  // namespace
 
+Eigen::VectorXd SteadyStateOf(const std::vector<SignalInfo>& signals) {
+  Eigen::VectorXd values(static_cast<Eigen::Index>(signals.size()));
+  for (std::size_t i = 0; i < signals.size(); ++i) {
+    values[static_cast<Eigen::Index>(i)] = signals[i].steady_state;
+  }
+  return values;
+}
+
+SteadyState SteadyStateOf(const PlantFile& file) {
+  return {SteadyStateOf(file.outputs), SteadyStateOf(file.inputs), SteadyStateOf(file.disturbances)};
+}
+
 PlantFile LoadPlantFile(const std::string& path) {
   const ConfigNode root = ConfigNode::LoadFile(path);
   PlantFile file;

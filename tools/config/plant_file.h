@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "plant/plant.h"
 #include "plant/transfer_function_matrix.h"
 #include "plant/williams_otto_plant.h"
@@ -34,6 +36,16 @@ struct PlantFile {
   int num_inputs() const { return static_cast<int>(inputs.size()); }
   int num_disturbances() const { return static_cast<int>(disturbances.size()); }
 };
+
+/// The steady state of a list of signals, in their order.
+Eigen::VectorXd SteadyStateOf(const std::vector<SignalInfo>& signals);
+
+/// The plant file's steady state: the absolute values its deviation variables are taken
+/// from (a simulated plant publishes steady state + deviation).
+struct SteadyState {
+  Eigen::VectorXd outputs, inputs, disturbances;
+};
+SteadyState SteadyStateOf(const PlantFile& file);
 
 /// @throws ConfigError naming the file, the key and the reason.
 PlantFile LoadPlantFile(const std::string& path);

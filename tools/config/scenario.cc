@@ -4,6 +4,7 @@
 
 #include "tools/config/config_node.h"
 #include "tools/config/operating_point.h"
+#include "tools/modeling/plant_step_response.h"
 
 namespace neurodmc::config {
 
@@ -72,27 +73,6 @@ LearnerConfig ReadLearner(const ConfigNode& node, const PlantFile& plant) {
   return config;
 }
 
-StepPatternConfig ReadStepPattern(const ConfigNode& node, const PlantFile& plant) {
-  StepPatternConfig config;
-  config.cycle_duration = node["cycle_duration"].AsPositiveDouble();
-  config.steps = node["steps"].AsPositiveInt();
-  config.disturbance_amplitude = node["disturbance_amplitude"].AsVector(plant.num_disturbances());
-  if ((config.disturbance_amplitude.array() < 0.0).any()) {
-    node["disturbance_amplitude"].Fail("must be ≥ 0");
-  }
-  config.seed = node["seed"].AsSeed();
-  config.cycles = node["cycles"].AsPositiveInt();
-  return config;
-}
-
-RandomConfig ReadRandom(const ConfigNode& node, const PlantFile& plant) {
-  RandomConfig config;
-  static_cast<StepPatternConfig&>(config) = ReadStepPattern(node, plant);
-  config.setpoint_amplitude = node["setpoint_amplitude"].AsVector(plant.num_outputs());
-  if ((config.setpoint_amplitude.array() < 0.0).any()) node["setpoint_amplitude"].Fail("must be ≥ 0");
-  return config;
-}
-
 void RequireSamePlantShape(const ConfigNode& where, const PlantFile& a, const PlantFile& b) {
   if (a.num_outputs() != b.num_outputs() || a.num_inputs() != b.num_inputs() ||
       a.num_disturbances() != b.num_disturbances() || a.sample_time != b.sample_time) {
@@ -102,15 +82,10 @@ void RequireSamePlantShape(const ConfigNode& where, const PlantFile& a, const Pl
 
 }  // namespace
 
-int Scenario::SamplesIn(double duration) const {
-  return std::max(1, static_cast<int>(std::lround(duration / plant.sample_time)));
-}
-
 Scenario LoadScenario(const std::string& path) {
   const ConfigNode root = ConfigNode::LoadFile(path);
   Scenario scenario;
-  scenario.path = path;
-  scenario.plant = LoadPlantFile(root["plant"].AsPath());
+  static_cast<PlantScenario&>(scenario) = LoadPlantScenario(path);
   scenario.operating_point = root.Has("operating_point")
                                  ? ReadOperatingPoint(root["operating_point"], scenario.plant)
                                  : SteadyStateOperatingPoint(scenario.plant);
@@ -121,11 +96,6 @@ Scenario LoadScenario(const std::string& path) {
 
   if (root.Has("experiments")) {
     const ConfigNode experiments = root["experiments"];
-    scenario.training = ReadStepPattern(experiments["training"], scenario.plant);
-    if (scenario.SamplesIn(scenario.training.cycle_duration) < scenario.training.steps) {
-      experiments["training"]["steps"].Fail("more steps than samples in a cycle");
-    }
-    scenario.generalization_seed = experiments["generalization"]["seed"].AsSeed();
     const ConfigNode fault = experiments["fault"];
     scenario.fault_fraction = fault["fraction"].AsNonNegativeDouble();
     if (scenario.fault_fraction > 1.0) fault["fraction"].Fail("must be in [0, 1]");
@@ -136,9 +106,6 @@ Scenario LoadScenario(const std::string& path) {
       const ConfigNode plant = experiments["mismatch"]["plant"];
       scenario.mismatch_plant = LoadPlantFile(plant.AsPath());
       RequireSamePlantShape(plant, scenario.plant, *scenario.mismatch_plant);
-    }
-    if (experiments.Has("random")) {
-      scenario.random = ReadRandom(experiments["random"], scenario.plant);
     }
   }
   // Build the model and the controllers once now, so that what does not fit fails at
@@ -157,7 +124,7 @@ controller::StepResponseModel BuildModel(const Scenario& scenario) {
     case ModelSpec::Source::kTransferFunctions: {
       const PlantFile source = LoadPlantFile(scenario.model.file);
       if (!source.transfer_functions) where.Fail("'" + source.path + "' has no transfer functions");
-      model = controller::SampleStepResponse(*source.transfer_functions, plant.sample_time,
+      model = modeling::SampleStepResponse(*source.transfer_functions, plant.sample_time,
                                              scenario.model.horizon);
       break;
     }
@@ -167,7 +134,7 @@ controller::StepResponseModel BuildModel(const Scenario& scenario) {
                    std::to_string(plant.num_inputs() + plant.num_disturbances()) + ")");
       }
       const auto simulator = MakePlant(plant);
-      model = controller::MeasureStepResponse(*simulator, scenario.model.horizon,
+      model = modeling::MeasureStepResponse(*simulator, scenario.model.horizon,
                                               scenario.model.step);
       break;
     }

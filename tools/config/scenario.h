@@ -12,7 +12,7 @@
 #include "controller/operating_point.h"
 #include "controller/step_response_model.h"
 #include "learner/disturbance_error_learner.h"
-#include "tools/config/plant_file.h"
+#include "tools/config/plant_scenario.h"
 
 namespace neurodmc::config {
 
@@ -36,42 +36,19 @@ struct LearnerConfig {
   Eigen::VectorXd disturbance_scale;
 };
 
-/// Cycles of random steps: a repeated training pattern (Fig. 4a) of M random disturbance
-/// steps in one cycle, or the base of RandomConfig.
-struct StepPatternConfig {
-  double cycle_duration = 0.0;  ///< in the plant's time unit
-  int steps = 0;
-  Eigen::VectorXd disturbance_amplitude;
-  std::uint64_t seed = 0;
-  int cycles = 0;
-};
-using TrainingConfig = StepPatternConfig;
-
-/// Random set-point and disturbance steps, new every cycle (Fig. 9).
-struct RandomConfig : StepPatternConfig {
-  Eigen::VectorXd setpoint_amplitude;
-};
-
-/// One YAML scenario: the plant, the controller's model and tuning, the learner, and the
-/// experiment settings. Relative paths are relative to the scenario file.
-struct Scenario {
-  std::string path;
-  PlantFile plant;
+/// One YAML scenario: the plant's part (PlantScenario), the controller's model and tuning,
+/// the learner, and the in-process experiments' settings. Relative paths are relative to the
+/// scenario file. Only what links the controller reads this whole; a plant reads PlantScenario.
+struct Scenario : PlantScenario {
   /// What the absolute values on the wire are deviations from (the plant's steady state
   /// unless the scenario's operating_point section says otherwise).
   controller::OperatingPoint operating_point;
   ModelSpec model;
   controller::DmcTuning dmc;
   LearnerConfig learner;
-  TrainingConfig training;
-  std::uint64_t generalization_seed = 0;  ///< a pattern like training's, another seed
   double fault_fraction = 0.5;
   std::vector<std::uint64_t> fault_seeds;
   std::optional<PlantFile> mismatch_plant;  ///< the "real process" of Eq. 15
-  std::optional<RandomConfig> random;
-
-  /// Samples in one cycle of `duration`.
-  int SamplesIn(double duration) const;
 };
 
 /// @throws ConfigError naming the file, the key and the reason, for every bad value.

@@ -6,28 +6,16 @@
 
 namespace neurodmc::experiment {
 
-void Trace::Resize(int samples, int ny, int nu, int nd) {
-  time.resize(samples);
-  y.resize(samples, ny);
-  r.resize(samples, ny);
-  d.resize(samples, nd);
-  u.resize(samples, nu);
-  u_dmc.resize(samples, nu);
-  u_network.resize(samples, nu);
-  delta_u_model.resize(samples, nu);
-  delta_u_disturbance.resize(samples, nu);
-}
-
 ClosedLoop::ClosedLoop(std::unique_ptr<plant::Plant> plant, controller::NeuralDmc controller)
     : plant_(std::move(plant)), controller_(std::move(controller)) {
   action_ = controller_.MakeAction();
 }
 
-CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, bool learn, Trace* trace) {
+metrics::CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, bool learn, metrics::Trace* trace) {
   const int samples = schedule.num_samples();
   const int ny = plant_->num_outputs();
   const int nu = plant_->num_inputs();
-  CycleAccumulator cycle(ny, nu, plant_->sample_time());
+  metrics::CycleAccumulator cycle(ny, nu, plant_->sample_time());
   if (trace) trace->Resize(samples, ny, nu, plant_->num_disturbances());
   const double sample_time = plant_->sample_time();
   for (int k = 0; k < samples; ++k) {

@@ -7,16 +7,10 @@
 #include "controller/neural_dmc.h"
 #include "plant/plant.h"
 #include "plant/signal_pattern.h"
-#include "tools/experiment/cycle_accumulator.h"
+#include "tools/metrics/cycle_accumulator.h"
+#include "tools/metrics/trace.h"
 
 namespace neurodmc::experiment {
-
-/// Every signal of a run, one row per sample (deviation variables).
-struct Trace {
-  Eigen::VectorXd time;  ///< time within the cycle
-  Eigen::MatrixXd y, r, d, u, u_dmc, u_network, delta_u_model, delta_u_disturbance;
-  void Resize(int samples, int ny, int nu, int nd);
-};
 
 /// A plant and a controller in closed loop, in-process: the same read → step → write as
 /// the distributed processes, without the transport. The plant keeps its state from one
@@ -27,7 +21,7 @@ class ClosedLoop {
 
   /// Runs one schedule. With `learn` the network learns online. Fills `trace` when given.
   /// @throws std::runtime_error when the plant or the controller reports a failure.
-  CycleStats RunCycle(const plant::SignalSchedule& schedule, bool learn, Trace* trace = nullptr);
+  metrics::CycleStats RunCycle(const plant::SignalSchedule& schedule, bool learn, metrics::Trace* trace = nullptr);
 
   controller::NeuralDmc& controller() { return controller_; }
   plant::Plant& plant() { return *plant_; }

@@ -7,7 +7,9 @@
 #include "learner/weight_file.h"
 #include "tools/config/config_node.h"
 #include "tools/experiment/closed_loop.h"
-#include "tools/experiment/output.h"
+#include "tools/metrics/csv_file.h"
+#include "tools/metrics/figure.h"
+#include "tools/metrics/atomic_file.h"
 
 namespace neurodmc::experiment {
 
@@ -19,8 +21,8 @@ using nlohmann::json;
 
 json ToJson(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
 
-SignalNames NamesOf(const config::PlantFile& plant) {
-  SignalNames names;
+metrics::SignalNames NamesOf(const config::PlantFile& plant) {
+  metrics::SignalNames names;
   for (const auto& s : plant.outputs) names.outputs.push_back(s.name);
   for (const auto& s : plant.inputs) names.inputs.push_back(s.name);
   for (const auto& s : plant.disturbances) names.disturbances.push_back(s.name);
@@ -78,14 +80,14 @@ void Tick(const ExperimentContext& c, const std::string& label) {
 }
 
 // The cost of a baseline in the periodic regime: the second pass of the pattern.
-CycleStats SteadyCycle(ClosedLoop& loop, const plant::SignalSchedule& pattern, Trace* trace) {
+metrics::CycleStats SteadyCycle(ClosedLoop& loop, const plant::SignalSchedule& pattern, metrics::Trace* trace) {
   loop.RunCycle(pattern, false);
   return loop.RunCycle(pattern, false, trace);
 }
 
 struct TrainingRun {
-  std::vector<CycleStats> cycles;
-  Trace first, last;
+  std::vector<metrics::CycleStats> cycles;
+  metrics::Trace first, last;
 };
 
 TrainingRun Train(const ExperimentContext& c, ClosedLoop& loop, const plant::SignalSchedule& pattern,
@@ -93,7 +95,7 @@ TrainingRun Train(const ExperimentContext& c, ClosedLoop& loop, const plant::Sig
   TrainingRun run;
   const int cycles = c.scenario->training.cycles;
   for (int cycle = 0; cycle < cycles; ++cycle) {
-    Trace* trace = cycle == 0 ? &run.first : cycle + 1 == cycles ? &run.last : nullptr;
+    metrics::Trace* trace = cycle == 0 ? &run.first : cycle + 1 == cycles ? &run.last : nullptr;
     run.cycles.push_back(loop.RunCycle(pattern, true, trace));
     Tick(c, label + " cycle " + std::to_string(cycle + 1) + "/" + std::to_string(cycles));
   }
@@ -102,7 +104,7 @@ TrainingRun Train(const ExperimentContext& c, ClosedLoop& loop, const plant::Sig
 }
 
 // A fresh loop that runs one pattern from rest, for comparisons on a test pattern.
-CycleStats RunFromRest(ClosedLoop& loop, const plant::SignalSchedule& pattern, Trace* trace) {
+metrics::CycleStats RunFromRest(ClosedLoop& loop, const plant::SignalSchedule& pattern, metrics::Trace* trace) {
   loop.plant().Reset();
   loop.controller().Reset();
   return loop.RunCycle(pattern, false, trace);
@@ -118,12 +120,12 @@ std::string FormatIse(const Eigen::VectorXd& ise) {
 }
 
 // Panels of each CV over several traces written to CSV files in the folder.
-Figure OutputsFigure(const std::string& png, const std::string& title, const SignalNames& names,
+metrics::Figure OutputsFigure(const std::string& png, const std::string& title, const metrics::SignalNames& names,
                      const std::vector<std::pair<std::string, std::string>>& csv_and_label,
-                     const TraceColumns& columns, bool with_disturbance) {
-  Figure figure{png, title, "time in the cycle", {}};
+                     const metrics::TraceColumns& columns, bool with_disturbance) {
+  metrics::Figure figure{png, title, "time in the cycle", {}};
   for (std::size_t i = 0; i < names.outputs.size(); ++i) {
-    Panel panel{"Δ" + names.outputs[i], false, {}};
+    metrics::Panel panel{"Δ" + names.outputs[i], false, {}};
     for (const auto& [csv, label] : csv_and_label) {
       panel.series.push_back({csv, columns.time(), columns.y(static_cast<int>(i)), label});
     }
@@ -132,7 +134,7 @@ Figure OutputsFigure(const std::string& png, const std::string& title, const Sig
     figure.panels.push_back(panel);
   }
   if (with_disturbance) {
-    Panel panel{"disturbance", false, {}};
+    metrics::Panel panel{"disturbance", false, {}};
     for (std::size_t j = 0; j < names.disturbances.size(); ++j) {
       panel.series.push_back({csv_and_label.front().first, columns.time(),
                               columns.d(static_cast<int>(j)), "Δ" + names.disturbances[j]});
@@ -142,16 +144,16 @@ Figure OutputsFigure(const std::string& png, const std::string& title, const Sig
   return figure;
 }
 
-TraceColumns ColumnsOf(const Scenario& s) {
+metrics::TraceColumns ColumnsOf(const Scenario& s) {
   return {s.plant.num_outputs(), s.plant.num_inputs(), s.plant.num_disturbances()};
 }
 
-void MaybeRender(const ExperimentContext& c, const Figure& figure) {
-  if (c.plots) RenderFigure(figure, c.folder);
+void MaybeRender(const ExperimentContext& c, const metrics::Figure& figure) {
+  if (c.plots) metrics::RenderFigure(figure, c.folder);
 }
 
 // ISE per cycle as a CSV: cycle, then one column per CV for each named run.
-void WriteIsePerCycle(const std::string& path, const SignalNames& names,
+void WriteIsePerCycle(const std::string& path, const metrics::SignalNames& names,
                       const std::vector<std::pair<std::string, std::vector<Eigen::VectorXd>>>& runs) {
   std::vector<std::string> header{"cycle"};
   for (const auto& [label, _] : runs) {
@@ -166,12 +168,12 @@ void WriteIsePerCycle(const std::string& path, const SignalNames& names,
       rows.block(k, 1 + ny * static_cast<int>(r), 1, ny) = runs[r].second[static_cast<std::size_t>(k)].transpose();
     }
   }
-  WriteTableCsv(header, rows, path);
+  metrics::WriteTableCsv(header, rows, path);
 }
 
-std::vector<Eigen::VectorXd> IseOf(const std::vector<CycleStats>& cycles) {
+std::vector<Eigen::VectorXd> IseOf(const std::vector<metrics::CycleStats>& cycles) {
   std::vector<Eigen::VectorXd> ise;
-  for (const CycleStats& c : cycles) ise.push_back(c.ise);
+  for (const metrics::CycleStats& c : cycles) ise.push_back(c.ise);
   return ise;
 }
 
@@ -179,7 +181,7 @@ std::vector<Eigen::VectorXd> IseOf(const std::vector<CycleStats>& cycles) {
 // writes dmc_alone.csv, ffdmc.csv, nn_first_cycle.csv, nn_last_cycle.csv,
 // final_weights.txt and ise_per_cycle.csv with its figure.
 struct TrainedAgainstBaselines {
-  CycleStats dmc_alone, feedforward;
+  metrics::CycleStats dmc_alone, feedforward;
   TrainingRun run;
 };
 
@@ -187,13 +189,13 @@ TrainedAgainstBaselines TrainAgainstBaselines(const ExperimentContext& c, const 
                                               const std::string& ise_png,
                                               const std::string& ise_title) {
   const Scenario& s = *c.scenario;
-  const SignalNames names = NamesOf(s.plant);
+  const metrics::SignalNames names = NamesOf(s.plant);
   const controller::StepResponseModel model = BuildModel(s);
   const plant::SignalSchedule pattern = PatternFor(c, s.training.seed);
   TrainedAgainstBaselines result;
   ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
   ClosedLoop ffdmc = MakeLoop(s, s.plant, model, ControllerKind::kFeedforwardDmc);
-  Trace dmc_trace, ff_trace;
+  metrics::Trace dmc_trace, ff_trace;
   result.dmc_alone = SteadyCycle(dmc, pattern, &dmc_trace);
   result.feedforward = SteadyCycle(ffdmc, pattern, &ff_trace);
   ClosedLoop neural = MakeLoop(s, s.plant, model, ControllerKind::kNeuralDmc);
@@ -201,17 +203,17 @@ TrainedAgainstBaselines TrainAgainstBaselines(const ExperimentContext& c, const 
 
   const std::string folder = Folder(c);
   learner::SaveWeights(neural.controller().learner().network(), folder + "/final_weights.txt");
-  WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
-  WriteTraceCsv(ff_trace, names, folder + "/ffdmc.csv");
-  WriteTraceCsv(result.run.first, names, folder + "/nn_first_cycle.csv");
-  WriteTraceCsv(result.run.last, names, folder + "/nn_last_cycle.csv");
+  metrics::WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
+  metrics::WriteTraceCsv(ff_trace, names, folder + "/ffdmc.csv");
+  metrics::WriteTraceCsv(result.run.first, names, folder + "/nn_first_cycle.csv");
+  metrics::WriteTraceCsv(result.run.last, names, folder + "/nn_last_cycle.csv");
   const std::vector<Eigen::VectorXd> nn_ise = IseOf(result.run.cycles);
   WriteIsePerCycle(folder + "/ise_per_cycle.csv", names,
                    {{"nn", nn_ise},
                     {"dmc_alone", std::vector<Eigen::VectorXd>(nn_ise.size(), result.dmc_alone.ise)},
                     {"ffdmc", std::vector<Eigen::VectorXd>(nn_ise.size(), result.feedforward.ise)}});
   const int ny = s.plant.num_outputs();
-  Figure figure{ise_png, ise_title, "training cycle", {}};
+  metrics::Figure figure{ise_png, ise_title, "training cycle", {}};
   for (int i = 0; i < ny; ++i) {
     figure.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)], true,
                              {{"ise_per_cycle.csv", 1, 2 + i, "DMC + NN (learning)"},
@@ -222,9 +224,9 @@ TrainedAgainstBaselines TrainAgainstBaselines(const ExperimentContext& c, const 
   return result;
 }
 
-json IsePerCycleJson(const std::vector<CycleStats>& cycles) {
+json IsePerCycleJson(const std::vector<metrics::CycleStats>& cycles) {
   json per_cycle = json::array();
-  for (const CycleStats& stats : cycles) per_cycle.push_back(ToJson(stats.ise));
+  for (const metrics::CycleStats& stats : cycles) per_cycle.push_back(ToJson(stats.ise));
   return per_cycle;
 }
 
@@ -238,17 +240,17 @@ long RandomUnits(const Scenario& s) { return s.random ? s.random->cycles : 0; }
 
 ExperimentResult RunTraining(const ExperimentContext& c) {
   const Scenario& s = *c.scenario;
-  const SignalNames names = NamesOf(s.plant);
-  const TraceColumns columns = ColumnsOf(s);
+  const metrics::SignalNames names = NamesOf(s.plant);
+  const metrics::TraceColumns columns = ColumnsOf(s);
   const TrainedAgainstBaselines trained =
       TrainAgainstBaselines(c, "training", "fig5_ise_per_cycle.png", "Fig. 5: ISE per training cycle");
-  const CycleStats& dmc_alone = trained.dmc_alone;
-  const CycleStats& feedforward = trained.feedforward;
+  const metrics::CycleStats& dmc_alone = trained.dmc_alone;
+  const metrics::CycleStats& feedforward = trained.feedforward;
   const TrainingRun& run = trained.run;
 
-  Figure fig6{"fig6_delta_u_disturbance.png", "Fig. 6: ΔU_d before vs after learning",
+  metrics::Figure fig6{"fig6_delta_u_disturbance.png", "Fig. 6: ΔU_d before vs after learning",
               "time in the cycle", {}};
-  Figure fig7{"fig7_uc_vs_un.png", "Fig. 7: U_c vs U_n after learning", "time in the cycle", {}};
+  metrics::Figure fig7{"fig7_uc_vs_un.png", "Fig. 7: U_c vs U_n after learning", "time in the cycle", {}};
   for (int j = 0; j < s.plant.num_inputs(); ++j) {
     const std::string mv = names.inputs[static_cast<std::size_t>(j)];
     fig6.panels.push_back({"ΔU_d " + mv, false,
@@ -306,17 +308,17 @@ ClosedLoop TrainedLoop(const ExperimentContext& c, const config::PlantFile& plan
 ExperimentResult RunGeneralization(const ExperimentContext& c) {
   const Scenario& s = *c.scenario;
   const std::string folder = Folder(c);
-  const SignalNames names = NamesOf(s.plant);
+  const metrics::SignalNames names = NamesOf(s.plant);
   const controller::StepResponseModel model = BuildModel(s);
   const plant::SignalSchedule test = PatternFor(c, s.generalization_seed);
 
   ClosedLoop neural = TrainedLoop(c, s.plant, model, "generalization: training");
   ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
-  Trace dmc_trace, nn_trace;
-  const CycleStats dmc_alone = RunFromRest(dmc, test, &dmc_trace);
-  const CycleStats nn = RunFromRest(neural, test, &nn_trace);
-  WriteTraceCsv(dmc_trace, names, folder + "/fig8a_dmc_alone.csv");
-  WriteTraceCsv(nn_trace, names, folder + "/fig8b_trained_nn.csv");
+  metrics::Trace dmc_trace, nn_trace;
+  const metrics::CycleStats dmc_alone = RunFromRest(dmc, test, &dmc_trace);
+  const metrics::CycleStats nn = RunFromRest(neural, test, &nn_trace);
+  metrics::WriteTraceCsv(dmc_trace, names, folder + "/fig8a_dmc_alone.csv");
+  metrics::WriteTraceCsv(nn_trace, names, folder + "/fig8b_trained_nn.csv");
   MaybeRender(c, OutputsFigure("fig8ab_generalization.png",
                                "Figs. 8a-b: an unseen pattern, DMC alone vs the trained network",
                                names, {{"fig8a_dmc_alone.csv", "DMC alone"},
@@ -340,15 +342,15 @@ ExperimentResult RunGeneralization(const ExperimentContext& c) {
 ExperimentResult RunFault(const ExperimentContext& c) {
   const Scenario& s = *c.scenario;
   const std::string folder = Folder(c);
-  const SignalNames names = NamesOf(s.plant);
+  const metrics::SignalNames names = NamesOf(s.plant);
   const controller::StepResponseModel model = BuildModel(s);
   const plant::SignalSchedule test = PatternFor(c, s.generalization_seed);
 
   ClosedLoop neural = TrainedLoop(c, s.plant, model, "fault: training");
   ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
-  Trace dmc_trace, nn_trace, damaged_trace;
-  const CycleStats dmc_alone = RunFromRest(dmc, test, &dmc_trace);
-  const CycleStats nn = RunFromRest(neural, test, &nn_trace);
+  metrics::Trace dmc_trace, nn_trace, damaged_trace;
+  const metrics::CycleStats dmc_alone = RunFromRest(dmc, test, &dmc_trace);
+  const metrics::CycleStats nn = RunFromRest(neural, test, &nn_trace);
   const learner::Mlp trained = neural.controller().learner().network();
 
   json damaged = json::array();
@@ -358,14 +360,14 @@ ExperimentResult RunFault(const ExperimentContext& c) {
     learner::Mlp& network = neural.controller().mutable_learner().mutable_network();
     network = trained;
     zeroed = learner::ZeroRandomWeights(&network, s.fault_fraction, s.fault_seeds[i]);
-    const CycleStats stats = RunFromRest(neural, test, i == 0 ? &damaged_trace : nullptr);
+    const metrics::CycleStats stats = RunFromRest(neural, test, i == 0 ? &damaged_trace : nullptr);
     damaged.push_back(ToJson(stats.ise));
     mean += stats.ise / static_cast<double>(s.fault_seeds.size());
     Tick(c, "fault: damage seed " + std::to_string(i + 1));
   }
-  WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
-  WriteTraceCsv(nn_trace, names, folder + "/trained_nn.csv");
-  WriteTraceCsv(damaged_trace, names, folder + "/fig8c_damaged_nn.csv");
+  metrics::WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
+  metrics::WriteTraceCsv(nn_trace, names, folder + "/trained_nn.csv");
+  metrics::WriteTraceCsv(damaged_trace, names, folder + "/fig8c_damaged_nn.csv");
   MaybeRender(c, OutputsFigure("fig8c_fault.png", "Fig. 8c: half of the weights set to zero",
                                names, {{"dmc_alone.csv", "DMC alone"},
                                        {"trained_nn.csv", "trained DMC + NN"},
@@ -394,7 +396,7 @@ ExperimentResult RunMismatch(const ExperimentContext& c) {
   const Scenario& s = *c.scenario;
   if (!s.mismatch_plant) throw config::ConfigError(s.path, "experiments.mismatch", "missing");
   const std::string folder = Folder(c);
-  const SignalNames names = NamesOf(s.plant);
+  const metrics::SignalNames names = NamesOf(s.plant);
   const controller::StepResponseModel model = BuildModel(s);  // the model stays Eq. 14
   const plant::SignalSchedule test = PatternFor(c, s.generalization_seed);
   const config::PlantFile& real = *s.mismatch_plant;
@@ -402,13 +404,13 @@ ExperimentResult RunMismatch(const ExperimentContext& c) {
   ClosedLoop neural = TrainedLoop(c, real, model, "mismatch: training");
   ClosedLoop dmc = MakeLoop(s, real, model, ControllerKind::kDmc);
   ClosedLoop ffdmc = MakeLoop(s, real, model, ControllerKind::kFeedforwardDmc);
-  Trace dmc_trace, nn_trace, ff_trace;
-  const CycleStats dmc_alone = RunFromRest(dmc, test, &dmc_trace);
-  const CycleStats nn = RunFromRest(neural, test, &nn_trace);
-  const CycleStats feedforward = RunFromRest(ffdmc, test, &ff_trace);
-  WriteTraceCsv(dmc_trace, names, folder + "/fig8d_dmc_alone.csv");
-  WriteTraceCsv(nn_trace, names, folder + "/fig8e_trained_nn.csv");
-  WriteTraceCsv(ff_trace, names, folder + "/fig8f_ffdmc.csv");
+  metrics::Trace dmc_trace, nn_trace, ff_trace;
+  const metrics::CycleStats dmc_alone = RunFromRest(dmc, test, &dmc_trace);
+  const metrics::CycleStats nn = RunFromRest(neural, test, &nn_trace);
+  const metrics::CycleStats feedforward = RunFromRest(ffdmc, test, &ff_trace);
+  metrics::WriteTraceCsv(dmc_trace, names, folder + "/fig8d_dmc_alone.csv");
+  metrics::WriteTraceCsv(nn_trace, names, folder + "/fig8e_trained_nn.csv");
+  metrics::WriteTraceCsv(ff_trace, names, folder + "/fig8f_ffdmc.csv");
   MaybeRender(c, OutputsFigure("fig8def_mismatch.png",
                                "Figs. 8d-f: process/model mismatch (plant Eq. 15, model Eq. 14)",
                                names, {{"fig8d_dmc_alone.csv", "DMC alone"},
@@ -437,7 +439,7 @@ ExperimentResult RunRandom(const ExperimentContext& c) {
   if (!s.random) throw config::ConfigError(s.path, "experiments.random", "missing");
   const config::RandomConfig& r = *s.random;
   const std::string folder = Folder(c);
-  const SignalNames names = NamesOf(s.plant);
+  const metrics::SignalNames names = NamesOf(s.plant);
   const controller::StepResponseModel model = BuildModel(s);
   const plant::RandomCycleSpec spec{s.SamplesIn(r.cycle_duration), r.steps, r.disturbance_amplitude,
                                     r.setpoint_amplitude, r.seed};
@@ -459,9 +461,9 @@ ExperimentResult RunRandom(const ExperimentContext& c) {
     Tick(c, "random: cycle " + std::to_string(cycle + 1) + "/" + std::to_string(r.cycles));
   }
   WriteIsePerCycle(folder + "/ise_per_cycle.csv", names, {{"nn", nn_ise}, {"dmc_alone", dmc_ise}});
-  WriteTableCsv({"cycle", "nn_over_dmc_alone"}, ratios, folder + "/ratio_per_cycle.csv");
+  metrics::WriteTableCsv({"cycle", "nn_over_dmc_alone"}, ratios, folder + "/ratio_per_cycle.csv");
   const int ny = s.plant.num_outputs();
-  Figure fig9{"fig9_random_patterns.png", "Fig. 9: ISE per 320-min cycle of random steps",
+  metrics::Figure fig9{"fig9_random_patterns.png", "Fig. 9: ISE per 320-min cycle of random steps",
               "cycle", {}};
   for (int i = 0; i < ny; ++i) {
     fig9.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)], true,
@@ -494,12 +496,12 @@ ExperimentResult RunRandom(const ExperimentContext& c) {
 
 ExperimentResult RunWilliamsOtto(const ExperimentContext& c) {
   const Scenario& s = *c.scenario;
-  const SignalNames names = NamesOf(s.plant);
+  const metrics::SignalNames names = NamesOf(s.plant);
   const TrainedAgainstBaselines trained =  // the model is a step test on the plant
       TrainAgainstBaselines(c, "williams-otto: training", "ise_per_cycle.png",
                             "Williams-Otto: ISE per training cycle");
-  const CycleStats& dmc_alone = trained.dmc_alone;
-  const CycleStats& feedforward = trained.feedforward;
+  const metrics::CycleStats& dmc_alone = trained.dmc_alone;
+  const metrics::CycleStats& feedforward = trained.feedforward;
   const TrainingRun& run = trained.run;
 
   MaybeRender(c, OutputsFigure("fig10_williams_otto.png",

@@ -16,10 +16,11 @@ add_library(neurodmc_monitor
   log_export.cc
   terminal_view.cc
 )
-target_include_directories(neurodmc_monitor PUBLIC ${PROJECT_SOURCE_DIR})
+neurodmc_expose_headers(neurodmc_monitor FOLDER tools/monitor)
 target_link_libraries(neurodmc_monitor
-  PUBLIC neurodmc_idl neurodmc_experiment neurodmc_process nlohmann_json::nlohmann_json
+  PUBLIC neurodmc_idl neurodmc_metrics neurodmc_process nlohmann_json::nlohmann_json
   PRIVATE SQLite::SQLite3 spdlog::spdlog)
 
 add_executable(neurodmc-monitor app/monitor_main.cc)
-target_link_libraries(neurodmc-monitor PRIVATE neurodmc_monitor neurodmc_transport neurodmc_config)
+target_link_libraries(neurodmc-monitor PRIVATE neurodmc_monitor neurodmc_transport
+                      neurodmc_plant_config)

@@ -4,7 +4,8 @@
 #include <map>
 #include <sstream>
 
-#include "tools/experiment/output.h"
+#include "tools/metrics/atomic_file.h"
+#include "tools/metrics/figure.h"
 #include "tools/monitor/log_reader.h"
 #include "tools/monitor/vector_text.h"
 
@@ -105,11 +106,11 @@ std::vector<std::string> DrawPlots(const std::string& folder, const std::string&
   std::vector<std::string> drawn;
   const Columns col{static_cast<int>(y.size()), static_cast<int>(u.size()), nd};
   const std::string xlabel = time_unit.empty() ? "time" : "time [" + time_unit + "]";
-  auto draw = [&](const experiment::Figure& figure) {
-    if (experiment::RenderFigure(figure, folder)) drawn.push_back(folder + "/" + figure.png);
+  auto draw = [&](const metrics::Figure& figure) {
+    if (metrics::RenderFigure(figure, folder)) drawn.push_back(folder + "/" + figure.png);
   };
   if (have_samples) {
-    experiment::Figure cvs{"cvs.png", loop_id + ": CVs against set points", xlabel, {}};
+    metrics::Figure cvs{"cvs.png", loop_id + ": CVs against set points", xlabel, {}};
     for (int i = 0; i < col.ny; ++i) {
       cvs.panels.push_back({y[static_cast<std::size_t>(i)],
                             false,
@@ -117,7 +118,7 @@ std::vector<std::string> DrawPlots(const std::string& folder, const std::string&
                              {"trace.csv", col.time(), col.r(i), "set point r"}}});
     }
     draw(cvs);
-    experiment::Figure mvs{"mvs.png", loop_id + ": MVs, U = U_c + U_n", xlabel, {}};
+    metrics::Figure mvs{"mvs.png", loop_id + ": MVs, U = U_c + U_n", xlabel, {}};
     for (int i = 0; i < col.nu; ++i) {
       mvs.panels.push_back({u[static_cast<std::size_t>(i)],
                             false,
@@ -130,7 +131,7 @@ std::vector<std::string> DrawPlots(const std::string& folder, const std::string&
   if (!cycles.empty()) {
     bool positive = true;
     for (const CycleResult& c : cycles) positive = positive && (c.stats.ise.array() > 0.0).all();
-    experiment::Figure ise{"ise_per_cycle.png", loop_id + ": ISE per cycle", "cycle", {}};
+    metrics::Figure ise{"ise_per_cycle.png", loop_id + ": ISE per cycle", "cycle", {}};
     for (int i = 0; i < col.ny; ++i) {
       ise.panels.push_back({"ISE " + y[static_cast<std::size_t>(i)],
                             positive,
@@ -172,8 +173,8 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
   out.ise_csv = folder + "/ise_per_cycle.csv";
   out.summary_json = folder + "/summary.json";
   out.cycles = view.cycles();
-  experiment::WriteTextFile(out.trace_csv, TraceCsv(joined, y, u, d));
-  experiment::WriteTextFile(out.ise_csv, IseCsv(out.cycles, y));
+  metrics::WriteTextFile(out.trace_csv, TraceCsv(joined, y, u, d));
+  metrics::WriteTextFile(out.ise_csv, IseCsv(out.cycles, y));
   if (plots) {
     out.plots = DrawPlots(folder, loop_id, y, u, shape.num_disturbances, meta.time_unit,
                           !joined.empty(), out.cycles);
@@ -209,7 +210,7 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
   s["db"] = db_path;
   s["trace_csv"] = out.trace_csv;
   s["ise_csv"] = out.ise_csv;
-  experiment::WriteTextFile(out.summary_json, s.dump(2) + "\n");
+  metrics::WriteTextFile(out.summary_json, s.dump(2) + "\n");
   return out;
 }
 
@@ -250,7 +251,7 @@ ExportResult ExportSampleLog(const std::string& db_path, const ExportOptions& op
     all["loops"].push_back(loop.summary);
     result.loops.push_back(std::move(loop));
   }
-  experiment::WriteTextFile(result.summary_json, all.dump(2) + "\n");
+  metrics::WriteTextFile(result.summary_json, all.dump(2) + "\n");
   return result;
 }
 

@@ -3,7 +3,7 @@
 #include <map>
 #include <string>
 
-#include "tools/experiment/output.h"
+#include "tools/metrics/csv_file.h"
 #include "tools/monitor/loop_shape.h"
 
 namespace neurodmc::monitor {
@@ -15,7 +15,7 @@ struct LogMeta {
   std::string loop_id;     ///< the loop recorded; empty with all_loops
   bool all_loops = false;  ///< every loop id of the domain was recorded
   LoopShape shape;
-  experiment::SignalNames names;
+  metrics::SignalNames names;
   std::string time_unit;
   std::string config;      ///< the scenario file, as given
   std::string started_at;  ///< ISO 8601, UTC

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "idl/types.h"
-#include "tools/experiment/cycle_accumulator.h"
+#include "tools/metrics/cycle_accumulator.h"
 #include "tools/monitor/loop_shape.h"
 
 namespace neurodmc::monitor {
@@ -32,7 +32,7 @@ struct JoinedSample {
 struct CycleResult {
   std::uint64_t cycle = 0;  ///< 1-based
   std::uint64_t first_sequence = 0;
-  experiment::CycleStats stats;
+  metrics::CycleStats stats;
 };
 
 /// Counts of one loop.
@@ -133,7 +133,7 @@ class LoopView {
   std::optional<std::uint64_t> max_measurement_, max_status_, max_control_, max_disturbance_;
   std::optional<std::uint64_t> max_any_measurement_;  // valid or not, for counters_.samples
   Eigen::VectorXd set_point_topic_;
-  experiment::CycleAccumulator accumulator_;
+  metrics::CycleAccumulator accumulator_;
   std::optional<std::uint64_t> accumulating_cycle_;  // 0-based index of the cycle being summed
   std::vector<CycleResult> cycles_;
   LoopCounters counters_;

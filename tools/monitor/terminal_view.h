@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 
-#include "tools/experiment/output.h"
+#include "tools/metrics/csv_file.h"
 #include "tools/monitor/monitor.h"
 
 namespace neurodmc::monitor {
@@ -13,7 +13,7 @@ namespace neurodmc::monitor {
 struct ViewContext {
   int domain = 0;
   std::string db;
-  experiment::SignalNames names;
+  metrics::SignalNames names;
   std::string time_unit;
   std::uint64_t target_samples = 0;  ///< --samples (0: none)
   double elapsed_seconds = 0.0;

@@ -12,7 +12,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "tools/config/config_node.h"
+#include "common/config_error.h"
 
 namespace neurodmc::process {
 

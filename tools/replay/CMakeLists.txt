@@ -8,9 +8,9 @@ add_library(neurodmc_replay
   control_comparison.cc
   replay_pace.cc
 )
-target_include_directories(neurodmc_replay PUBLIC ${PROJECT_SOURCE_DIR})
+neurodmc_expose_headers(neurodmc_replay FOLDER tools/replay)
 target_link_libraries(neurodmc_replay PUBLIC neurodmc_monitor)
 
 add_executable(neurodmc-replay app/replay_main.cc)
-target_link_libraries(neurodmc-replay PRIVATE neurodmc_replay neurodmc_transport neurodmc_config
+target_link_libraries(neurodmc-replay PRIVATE neurodmc_replay neurodmc_transport neurodmc_plant_config
                       nlohmann_json::nlohmann_json)

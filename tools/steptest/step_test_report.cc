@@ -2,7 +2,8 @@
 
 #include <filesystem>
 
-#include "tools/experiment/output.h"
+#include "tools/metrics/csv_file.h"
+#include "tools/metrics/figure.h"
 
 namespace neurodmc::steptest {
 
@@ -92,7 +93,7 @@ void WriteRecordCsv(const controller::StepTestRecord& record, const StepTestSumm
   Eigen::MatrixXd rows(samples, static_cast<Eigen::Index>(header.size()));
   rows << Eigen::VectorXd::LinSpaced(samples, 0.0, static_cast<double>(samples - 1)),
       record.inputs, record.disturbances, record.outputs;
-  experiment::WriteTableCsv(header, rows, path);
+  metrics::WriteTableCsv(header, rows, path);
 }
 
 bool PlotStepResponses(const StepTestSummary& summary, bool with_disturbances,
@@ -106,10 +107,10 @@ bool PlotStepResponses(const StepTestSummary& summary, bool with_disturbances,
                                 std::filesystem::absolute(folder)).string();
   const int nu = static_cast<int>(summary.inputs.size());
   const int nd = static_cast<int>(summary.disturbances.size());
-  experiment::Figure figure{png_path.filename().string(),
+  metrics::Figure figure{png_path.filename().string(),
                             "Identified step responses (" + summary.plant + ")", "time (" + summary.time_unit + ")", {}};
   for (std::size_t o = 0; o < summary.outputs.size(); ++o) {
-    experiment::Panel panel{summary.outputs[o] + " per unit step", false, {}};
+    metrics::Panel panel{summary.outputs[o] + " per unit step", false, {}};
     for (int c = 0; c < nu + (with_disturbances ? nd : 0); ++c) {
       // The model CSV is output-major: time, then y_o:u1.., y_o:d1.. for each output o.
       panel.series.push_back({csv, 1, 2 + static_cast<int>(o) * (nu + nd) + c,
@@ -117,7 +118,7 @@ bool PlotStepResponses(const StepTestSummary& summary, bool with_disturbances,
     }
     figure.panels.push_back(panel);
   }
-  return experiment::RenderFigure(figure, folder);
+  return metrics::RenderFigure(figure, folder);
 }
 
 }  // namespace neurodmc::steptest

@@ -16,7 +16,7 @@
 
 #include "tools/config/config_node.h"
 #include "tools/experiment/experiments.h"
-#include "tools/experiment/output.h"
+#include "tools/metrics/atomic_file.h"
 
 namespace {
 
@@ -66,9 +66,9 @@ void WriteSummaries(const std::string& out, const std::vector<ExperimentResult>&
   summary["generator"] = "neurodmc-experiment";
   for (const ExperimentResult& r : results) {
     summary["experiments"][r.name] = r.summary;
-    neurodmc::experiment::WriteTextFile(out + "/" + r.name + "/report_section.md", r.report);
+    neurodmc::metrics::WriteTextFile(out + "/" + r.name + "/report_section.md", r.report);
   }
-  neurodmc::experiment::WriteTextFile(summary_path, summary.dump(2) + "\n");
+  neurodmc::metrics::WriteTextFile(summary_path, summary.dump(2) + "\n");
 
   std::string report =
       "# neurodmc: Lee & Park (1992) reproduced\n\nMade by `neurodmc-experiment`. Every number "
@@ -77,7 +77,7 @@ void WriteSummaries(const std::string& out, const std::vector<ExperimentResult>&
     std::ifstream in(out + "/" + entry.key + "/report_section.md");
     if (in) report.append(std::istreambuf_iterator<char>(in), {});
   }
-  neurodmc::experiment::WriteTextFile(out + "/report.md", report);
+  neurodmc::metrics::WriteTextFile(out + "/report.md", report);
 }
 
 }  // namespace

@@ -23,12 +23,13 @@
 #include <spdlog/spdlog.h>
 
 #include "idl/participant.h"
-#include "tools/config/scenario.h"
+#include "tools/config/plant_scenario.h"
 #include "tools/monitor/log_export.h"
 #include "tools/monitor/monitor.h"
 #include "tools/monitor/monitor_subscriber.h"
 #include "tools/monitor/sample_log.h"
-#include "tools/experiment/output.h"
+#include "tools/metrics/atomic_file.h"
+#include "tools/metrics/csv_file.h"
 #include "tools/monitor/terminal_view.h"
 #include "tools/process/process_support.h"
 #include "tools/process/transport_options.h"
@@ -113,7 +114,7 @@ bool SameCycles(const std::vector<monitor::CycleResult>& a,
 
 int RunLive(const Options& options) {
   // Everything that can be wrong with the configuration fails here, before DDS.
-  const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(options.common.config);
+  const neurodmc::config::PlantScenario scenario = neurodmc::config::LoadPlantScenario(options.common.config);
   monitor::LoopShape shape;
   shape.num_outputs = scenario.plant.num_outputs();
   shape.num_inputs = scenario.plant.num_inputs();
@@ -122,7 +123,7 @@ int RunLive(const Options& options) {
   shape.cycle_samples = options.cycle_samples > 0
                             ? options.cycle_samples
                             : scenario.SamplesIn(scenario.training.cycle_duration);
-  neurodmc::experiment::SignalNames names;
+  neurodmc::metrics::SignalNames names;
   for (const auto& s : scenario.plant.outputs) names.outputs.push_back(s.name);
   for (const auto& s : scenario.plant.inputs) names.inputs.push_back(s.name);
   for (const auto& s : scenario.plant.disturbances) names.disturbances.push_back(s.name);
@@ -180,7 +181,7 @@ int RunLive(const Options& options) {
       // starts the plant only when no sample can be lost to discovery.
       if (!options.ready_file.empty() && !ready_written &&
           subscriber.WaitForWriters(std::chrono::nanoseconds(0), false, false, false, true, true)) {
-        neurodmc::experiment::WriteTextFile(options.ready_file, "ready\n");
+        neurodmc::metrics::WriteTextFile(options.ready_file, "ready\n");
         ready_written = true;
       }
       if (!log.error().empty()) {

@@ -24,8 +24,8 @@
 #include "idl/typed_reader.h"
 #include "idl/typed_writer.h"
 #include "idl/types.h"
-#include "tools/config/scenario.h"
-#include "tools/experiment/output.h"
+#include "tools/config/plant_scenario.h"
+#include "tools/metrics/atomic_file.h"
 #include "tools/process/process_support.h"
 #include "tools/process/transport_options.h"
 #include "tools/replay/control_comparison.h"
@@ -125,7 +125,7 @@ Recording LoadRecording(const Options& options) {
   if (!options.time_unit.empty()) {
     recording.time_unit = options.time_unit;
   } else if (recording.time_unit.empty() && !options.common.config.empty()) {
-    recording.time_unit = neurodmc::config::LoadScenario(options.common.config).plant.time_unit;
+    recording.time_unit = neurodmc::config::LoadPlantScenario(options.common.config).plant.time_unit;
   }
   return recording;
 }
@@ -379,8 +379,8 @@ int Run(const Options& options, const std::string& loop_id_given) {
             << s.missing << " missing, " << s.unrecorded << " unrecorded" << std::endl;
   if (!options.out.empty()) {
     std::filesystem::create_directories(options.out);
-    neurodmc::experiment::WriteTextFile(options.out + "/comparison.csv", comparison.Csv());
-    neurodmc::experiment::WriteTextFile(
+    neurodmc::metrics::WriteTextFile(options.out + "/comparison.csv", comparison.Csv());
+    neurodmc::metrics::WriteTextFile(
         options.out + "/summary.json",
         Summary(options, recording, loop_id, replayer, comparison, wall_seconds).dump(2) + "\n");
   }

@@ -35,7 +35,7 @@
 #include "idl/wire_vector.h"
 #include "tools/config/config_node.h"
 #include "tools/config/scenario.h"
-#include "tools/experiment/output.h"
+#include "tools/metrics/atomic_file.h"
 #include "tools/process/process_support.h"
 #include "tools/process/transport_options.h"
 #include "tools/steptest/step_test_recorder.h"
@@ -74,12 +74,6 @@ std::vector<std::string> Names(const std::vector<neurodmc::config::SignalInfo>& 
   return names;
 }
 
-Eigen::VectorXd SteadyStates(const std::vector<neurodmc::config::SignalInfo>& signals) {
-  Eigen::VectorXd values(static_cast<Eigen::Index>(signals.size()));
-  for (std::size_t i = 0; i < signals.size(); ++i) values(static_cast<Eigen::Index>(i)) = signals[i].steady_state;
-  return values;
-}
-
 Eigen::VectorXd ToVector(const std::vector<double>& values) {
   return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
@@ -112,7 +106,7 @@ Settings Check(const Options& options) {
     throw ConfigError("command line", "--step", "need one step per MV (" + std::to_string(nu) +
                                                     "), got " + std::to_string(s.plan.step.size()));
   }
-  s.plan.base = options.base.empty() ? SteadyStates(plant.inputs) : ToVector(options.base);
+  s.plan.base = options.base.empty() ? neurodmc::config::SteadyStateOf(plant.inputs) : ToVector(options.base);
   if (s.plan.base.size() != nu) {
     throw ConfigError("command line", "--base", "need one value per MV (" + std::to_string(nu) +
                                                     "), got " + std::to_string(s.plan.base.size()));
@@ -177,7 +171,7 @@ int Run(const Options& options) {
   if (!out_folder.empty()) std::filesystem::create_directories(out_folder);
 
   // The MVs the deviations on the wire (u_dmc) are taken from: the plant's steady state.
-  const Eigen::VectorXd operating_inputs = SteadyStates(plant.inputs);
+  const Eigen::VectorXd operating_inputs = neurodmc::config::SteadyStateOf(plant.inputs);
   const std::vector<std::string> input_names = Names(plant.inputs);
   StepTestRecorder recorder(plan, plant.num_outputs(), plant.num_disturbances(), plant.sample_time);
   std::mutex mutex;  // guards recorder, last_sample, first_sample
@@ -341,7 +335,7 @@ int Run(const Options& options) {
   neurodmc::controller::WriteStepResponseCsv(result.model, options.out);
   const nlohmann::json report = neurodmc::steptest::ReportJson(summary, result);
   const std::string report_path = options.report.empty() ? stem + ".json" : options.report;
-  neurodmc::experiment::WriteTextFile(report_path, report.dump(2) + "\n");
+  neurodmc::metrics::WriteTextFile(report_path, report.dump(2) + "\n");
   for (const auto& element : report["elements"]) {
     spdlog::info("{} / {}: gain {:.6g} (largest standard error {:.2g})",
                  element["output"].get<std::string>(), element["column"].get<std::string>(),

@@ -1,6 +1,6 @@
-#include "tools/experiment/cycle_accumulator.h"
+#include "tools/metrics/cycle_accumulator.h"
 
-namespace neurodmc::experiment {
+namespace neurodmc::metrics {
 
 CycleAccumulator::CycleAccumulator(int num_outputs, int num_inputs, double sample_time)
     : sample_time_(sample_time),
@@ -27,4 +27,4 @@ void CycleAccumulator::Reset() {
   samples_ = 0;
 }
 
-}  // namespace neurodmc::experiment
+}  // namespace neurodmc::metrics

@@ -2,7 +2,7 @@
 
 #include <Eigen/Core>
 
-namespace neurodmc::experiment {
+namespace neurodmc::metrics {
 
 /// What one cycle of a closed loop cost.
 struct CycleStats {
@@ -33,4 +33,4 @@ class CycleAccumulator {
   int samples_ = 0;
 };
 
-}  // namespace neurodmc::experiment
+}  // namespace neurodmc::metrics

@@ -1,35 +1,12 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
+#include "tools/metrics/trace.h"
 
-#include "tools/experiment/closed_loop.h"
-
-namespace neurodmc::experiment {
-
-/// One curve of a panel: column `y_column` against column `x_column` of a CSV file.
-struct Series {
-  std::string csv;
-  int x_column = 1;  ///< 1-based, as gnuplot counts
-  int y_column = 2;
-  std::string label;
-};
-
-struct Panel {
-  std::string ylabel;
-  bool log_y = false;
-  std::vector<Series> series;
-};
-
-/// A PNG of one or more panels stacked vertically, sharing the x axis.
-struct Figure {
-  std::string png;
-  std::string title;
-  std::string xlabel;
-  std::vector<Panel> panels;
-};
+namespace neurodmc::metrics {
 
 /// Names of the plant's signals, for CSV headers and plot labels.
 struct SignalNames {
@@ -57,11 +34,4 @@ void WriteTraceCsv(const Trace& trace, const SignalNames& names, const std::stri
 void WriteTableCsv(const std::vector<std::string>& header, const Eigen::MatrixXd& rows,
                    const std::string& path);
 
-/// Renders the figure with gnuplot (pngcairo). Returns false, with a warning on stderr,
-/// when gnuplot is missing or fails; the CSV data stay either way.
-bool RenderFigure(const Figure& figure, const std::string& folder);
-
-/// Writes text to a file atomically.
-void WriteTextFile(const std::string& path, const std::string& text);
-
-}  // namespace neurodmc::experiment
+}  // namespace neurodmc::metrics

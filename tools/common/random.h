@@ -5,7 +5,7 @@
 
 namespace neurodmc {
 
-/// The one header plant/ and learner/ share (header-only target neurodmc_random).
+/// Part of neurodmc_common: what every layer may use (plant/ and learner/ draw from it).
 /// A generator whose sequence the C++ standard fixes, so a seed gives the same run
 /// on every platform (std::uniform_real_distribution is not fixed by the standard).
 using Rng = std::mt19937_64;

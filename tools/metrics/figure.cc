@@ -1,0 +1,56 @@
+#include "tools/metrics/figure.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "tools/metrics/atomic_file.h"
+
+namespace neurodmc::metrics {
+
+namespace {
+
+std::string Quote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+  return quoted + "'";
+}
+
+}  // namespace
+
+bool RenderFigure(const Figure& figure, const std::string& folder) {
+  const int panels = static_cast<int>(figure.panels.size());
+  std::ostringstream script;
+  script << "set terminal pngcairo size 1000," << 260 * panels + 80 << " font 'sans,10'\n"
+         << "set output " << Quote(figure.png) << "\n"
+         << "set datafile separator ','\n"
+         << "set key outside right top\n"
+         << "set grid\n"
+         << "set multiplot layout " << panels << ",1 title " << Quote(figure.title) << "\n";
+  for (int p = 0; p < panels; ++p) {
+    const Panel& panel = figure.panels[static_cast<std::size_t>(p)];
+    script << (panel.log_y ? "set logscale y\n" : "unset logscale y\n") << "set ylabel "
+           << Quote(panel.ylabel) << "\n"
+           << "set xlabel " << Quote(p + 1 == panels ? figure.xlabel : "") << "\n"
+           << "plot ";
+    for (std::size_t s = 0; s < panel.series.size(); ++s) {
+      const Series& series = panel.series[s];
+      script << (s ? ", " : "") << Quote(series.csv) << " skip 1 using " << series.x_column << ":"
+             << series.y_column << " with lines lw 1.5 title " << Quote(series.label);
+    }
+    script << "\n";
+  }
+  script << "unset multiplot\n";
+  const std::string script_path = folder + "/" + figure.png + ".gp";
+  WriteTextFile(script_path, script.str());
+  const std::string command =
+      "cd " + Quote(folder) + " && gnuplot " + Quote(figure.png + ".gp") + " 2>/dev/null";
+  if (std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "warning: gnuplot could not draw %s (is gnuplot-nox installed?)\n",
+                 figure.png.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace neurodmc::metrics
