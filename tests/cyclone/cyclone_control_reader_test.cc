@@ -7,7 +7,7 @@
 #include "plant/cyclone/cyclone_entities.h"
 #include "plant/cyclone/cyclone_wire.h"
 #include "tests/integration/process_test_support.h"
-#include "tools/config/operating_point.h"
+#include "tools/config/operating_point_reader.h"
 #include "tools/config/scenario.h"
 
 namespace neurodmc::testing {

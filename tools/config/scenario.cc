@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "tools/config/config_node.h"
-#include "tools/config/operating_point.h"
+#include "tools/config/operating_point_reader.h"
 #include "tools/modeling/plant_step_response.h"
 
 namespace neurodmc::config {

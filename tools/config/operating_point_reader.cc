@@ -1,4 +1,4 @@
-#include "tools/config/operating_point.h"
+#include "tools/config/operating_point_reader.h"
 
 namespace neurodmc::config {
 namespace {
