@@ -4,3 +4,8 @@ neurodmc_add_test(neurodmc_controller_test
 neurodmc_add_test(neurodmc_controller_node_test
   SOURCES controller_node_test.cc operating_point_node_test.cc clocked_inputs_test.cc
   LIBS neurodmc_controller_app)
+# The step-test core (controller/step_test_plan, step_response_identification) against
+# analytic truths; the simulation of a test runs an in-process plant.
+neurodmc_add_test(neurodmc_step_test_core_test
+  SOURCES step_test_plan_test.cc step_response_identification_test.cc
+  LIBS neurodmc_controller neurodmc_plant)

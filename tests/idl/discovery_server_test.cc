@@ -14,6 +14,7 @@
 #include "idl/typed_reader.h"
 #include "idl/typed_writer.h"
 #include "tests/idl/test_support.h"
+#include "tests/support/test_domain.h"
 #include "tests/network/discovery_server.h"
 
 namespace neurodmc::dds {
@@ -34,7 +35,7 @@ ParticipantOptions ClientOf(const std::string& server) {
 
 std::string ErrorOf(const std::string& server) {
   try {
-    Participant p(testing::TestDomain(), ClientOf(server));
+    Participant p(neurodmc::testing::TestDomain(), ClientOf(server));
   } catch (const std::runtime_error& e) {
     return e.what();
   }
@@ -56,7 +57,7 @@ TEST(DiscoveryServer, RefusesMalformedAddresses) {
   }
   // Refused before Fast DDS is asked for anything: no participant is left behind.
   EXPECT_TRUE(fdds::DomainParticipantFactory::get_instance()
-                  ->lookup_participants(static_cast<fdds::DomainId_t>(testing::TestDomain()))
+                  ->lookup_participants(static_cast<fdds::DomainId_t>(neurodmc::testing::TestDomain()))
                   .empty());
 }
 
@@ -72,10 +73,10 @@ TEST(DiscoveryServer, AcceptsTheLimitsOfAWellFormedAddress) {
 // of a port where no server listens do not, and the same two clients meet, and deliver, as
 // soon as a server runs on that port.
 TEST(DiscoveryServer, ClientsMeetOnlyThroughTheServer) {
-  const std::string loop = testing::UniqueLoopId("discovery-server");
+  const std::string loop = neurodmc::testing::TestLoopId("discovery-server");
   {
-    Participant writer_side(testing::TestDomain());
-    Participant reader_side(testing::TestDomain());
+    Participant writer_side(neurodmc::testing::TestDomain());
+    Participant reader_side(neurodmc::testing::TestDomain());
     TypedWriter<neurodmc::Measurement> writer(writer_side);
     TypedReader<neurodmc::Measurement> reader(reader_side);
     ASSERT_TRUE(writer.WaitForMatch(kMatchTimeout))
@@ -84,8 +85,8 @@ TEST(DiscoveryServer, ClientsMeetOnlyThroughTheServer) {
 
   const int port = neurodmc::testing::DiscoveryServerTestPort();
   const std::string locator = "127.0.0.1:" + std::to_string(port);
-  Participant writer_side(testing::TestDomain(), ClientOf(locator));
-  Participant reader_side(testing::TestDomain(), ClientOf(locator));
+  Participant writer_side(neurodmc::testing::TestDomain(), ClientOf(locator));
+  Participant reader_side(neurodmc::testing::TestDomain(), ClientOf(locator));
   TypedWriter<neurodmc::Measurement> writer(writer_side);
   Inbox<neurodmc::Measurement> inbox;
   ReaderOptions<neurodmc::Measurement> on_sample;

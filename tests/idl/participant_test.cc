@@ -15,6 +15,7 @@
 #include "idl/typed_reader.h"
 #include "idl/typed_writer.h"
 #include "tests/idl/test_support.h"
+#include "tests/support/test_domain.h"
 
 namespace neurodmc::dds {
 namespace {
@@ -55,48 +56,48 @@ TEST(Participant, AcceptsTheLargestDomainId) {
 TEST(Participant, RefusesAnUnknownProfile) {
   ParticipantOptions options;
   options.profile = "no_such_profile";
-  const std::string error = ErrorOf([&] { Participant p(testing::TestDomain(), options); });
+  const std::string error = ErrorOf([&] { Participant p(neurodmc::testing::TestDomain(), options); });
   EXPECT_NE(error.find("no_such_profile"), std::string::npos) << error;
   EXPECT_NE(error.find("neurodmc_qos.xml"), std::string::npos) << error;
-  EXPECT_EQ(ParticipantsOn(testing::TestDomain()), 0u);
+  EXPECT_EQ(ParticipantsOn(neurodmc::testing::TestDomain()), 0u);
 }
 
 TEST(Participant, RefusesAMissingQosFile) {
   ParticipantOptions options;
   options.qos_file = "/nonexistent/neurodmc_qos.xml";
-  const std::string error = ErrorOf([&] { Participant p(testing::TestDomain(), options); });
+  const std::string error = ErrorOf([&] { Participant p(neurodmc::testing::TestDomain(), options); });
   EXPECT_NE(error.find("/nonexistent/neurodmc_qos.xml"), std::string::npos) << error;
 }
 
 // Fast DDS keeps the first definition of each profile, so a second file could not take
 // effect: the Participant says so instead of running on the first file's profiles.
 TEST(Participant, RefusesToSwitchToAnotherQosFile) {
-  Participant first(testing::TestDomain());  // the build-tree copy, found by default
+  Participant first(neurodmc::testing::TestDomain());  // the build-tree copy, found by default
   ParticipantOptions options;
   options.qos_file = std::string(NEURODMC_SOURCE_DIR) + "/idl/neurodmc_qos.xml";
-  const std::string error = ErrorOf([&] { Participant second(testing::TestDomain(), options); });
+  const std::string error = ErrorOf([&] { Participant second(neurodmc::testing::TestDomain(), options); });
   EXPECT_NE(error.find(options.qos_file), std::string::npos) << error;
   EXPECT_NE(error.find("already uses"), std::string::npos) << error;
   // The same file under another spelling is the same file.
   options.qos_file = std::string(NEURODMC_BINARY_DIR) + "/tests/../idl/neurodmc_qos.xml";
-  Participant same(testing::TestDomain(), options);
+  Participant same(neurodmc::testing::TestDomain(), options);
 }
 
 TEST(Participant, CreatesFromTheProfileWithTheGivenName) {
   ParticipantOptions options;
   options.name = "neurodmc-test";
-  Participant p(testing::TestDomain(), options);
+  Participant p(neurodmc::testing::TestDomain(), options);
   ASSERT_NE(p.native(), nullptr);
   EXPECT_EQ(p.native()->get_qos().name().to_string(), "neurodmc-test");
   EXPECT_NE(p.qos_file().find("neurodmc_qos.xml"), std::string::npos);
   ParticipantOptions udp;
   udp.profile = kParticipantUdpProfile;
-  Participant q(testing::TestDomain(), udp);
+  Participant q(neurodmc::testing::TestDomain(), udp);
   EXPECT_FALSE(q.native()->get_qos().transport().use_builtin_transports);
 }
 
 TEST(Participant, DeletesEveryEntityOnDestruction) {
-  const int domain = testing::TestDomain();
+  const int domain = neurodmc::testing::TestDomain();
   {
     Participant p(domain);
     TypedWriter<Measurement> writer(p);
@@ -110,8 +111,8 @@ TEST(Participant, DeletesEveryEntityOnDestruction) {
 // Readers and writers share ownership of the entities, so destroying the Participant
 // first is safe: the entities go when the last of them goes.
 TEST(Participant, EndpointsKeepTheEntitiesAliveInAnyDestructionOrder) {
-  const int domain = testing::TestDomain();
-  const std::string loop = testing::UniqueLoopId("order");
+  const int domain = neurodmc::testing::TestDomain();
+  const std::string loop = neurodmc::testing::TestLoopId("order");
   auto p = std::make_unique<Participant>(domain);
   auto writer = std::make_unique<TypedWriter<Measurement>>(*p);
   p.reset();
@@ -132,7 +133,7 @@ TEST(Participant, EndpointsKeepTheEntitiesAliveInAnyDestructionOrder) {
 }
 
 TEST(Participant, AFailedEndpointLeavesNothingBehind) {
-  Participant p(testing::TestDomain());
+  Participant p(neurodmc::testing::TestDomain());
   const std::string error =
       ErrorOf([&] { TypedWriter<Measurement> w(p, kMeasurementTopic, "no_such_writer_profile"); });
   EXPECT_NE(error.find("no_such_writer_profile"), std::string::npos) << error;
@@ -164,7 +165,7 @@ TEST(Participant, AWriterThatFastDdsRefusesLeavesNoTopic) {
 </profiles></dds>)";
   LoadQosProfiles(name);
   std::remove(name);
-  Participant p(testing::TestDomain());
+  Participant p(neurodmc::testing::TestDomain());
   const std::string error = ErrorOf([&] {
     TypedWriter<Measurement> w(p, kMeasurementTopic, "neurodmc_test_inconsistent_writer");
   });
@@ -173,7 +174,7 @@ TEST(Participant, AWriterThatFastDdsRefusesLeavesNoTopic) {
 }
 
 TEST(Participant, RefusesATopicWithAnotherType) {
-  Participant p(testing::TestDomain());
+  Participant p(neurodmc::testing::TestDomain());
   TypedWriter<Measurement> writer(p, "neurodmc/test_shared", kControlPathWriterProfile);
   const std::string error =
       ErrorOf([&] { TypedReader<SetPoint> r(p, "neurodmc/test_shared", kSetPointReaderProfile); });

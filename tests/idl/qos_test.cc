@@ -8,6 +8,7 @@
 #include <climits>
 #include <cstdio>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fstream>
@@ -20,6 +21,7 @@
 #include "idl/typed_writer.h"
 #include "idl/types.h"
 #include "tests/idl/test_support.h"
+#include "tests/support/test_domain.h"
 
 namespace neurodmc::dds {
 namespace {
@@ -118,9 +120,37 @@ TEST(LoadQosProfiles, RefusesAFileThatIsNotProfiles) {
   EXPECT_THROW(LoadQosProfiles(broken.path()), std::runtime_error);
 }
 
-TEST(LoadQosProfiles, LoadsTheShippedFileOnceAndAgainWithoutComplaint) {
-  LoadQosProfiles(BuildQosFile());
-  LoadQosProfiles(BuildQosFile());
+// After a load the file's profiles are in the factory, and loading it again succeeds.
+TEST(LoadQosProfiles, LoadsTheShippedProfilesAndLoadsTheFileAgainWithoutError) {
+  ASSERT_NO_THROW(LoadQosProfiles(BuildQosFile()));
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  for (const char* profile : {kParticipantProfile, kParticipantUdpProfile}) {
+    EXPECT_EQ(factory->get_participant_qos_from_profile(profile, qos),
+              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+        << profile;
+  }
+  EXPECT_NE(factory->get_participant_qos_from_profile("neurodmc_no_such_profile", qos),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  EXPECT_NO_THROW(LoadQosProfiles(BuildQosFile()));
+}
+
+// Each file is read once per process: a file that no longer parses after its first load is
+// not handed to Fast DDS again (which would refuse it), and its profiles stay.
+TEST(LoadQosProfiles, ReadsEachFileOnlyOnce) {
+  const std::string profile = neurodmc::testing::TestLoopId("neurodmc_qos_test_once");
+  TempFile extra("<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>"
+                 "<participant profile_name=\"" + profile + "\"><rtps/></participant>"
+                 "</profiles></dds>");
+  ASSERT_NO_THROW(LoadQosProfiles(extra.path()));
+  fdds::DomainParticipantQos qos;
+  EXPECT_EQ(fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(
+                profile, qos),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  std::ofstream(extra.path()) << "<dds><profiles><participant profile_name=\"x\"><rtps>";
+  EXPECT_NO_THROW(LoadQosProfiles(extra.path()));
+  TempFile broken("<dds><profiles><participant profile_name=\"x\"><rtps>");
+  EXPECT_THROW(LoadQosProfiles(broken.path()), std::runtime_error);  // a new file is read
 }
 
 // Every endpoint profile, as the XML header documents it.
@@ -142,7 +172,7 @@ class ShippedProfiles : public ::testing::TestWithParam<EndpointProfile> {
 
 TEST_P(ShippedProfiles, HaveTheDocumentedSettings) {
   const EndpointProfile& e = GetParam();
-  Participant participant(testing::TestDomain());
+  Participant participant(neurodmc::testing::TestDomain());
   fdds::DataWriterQos w;
   fdds::Publisher* publisher = participant.core()->publisher();
   fdds::Subscriber* subscriber = participant.core()->subscriber();
@@ -193,7 +223,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 // The profiles reach the entities: the QoS of a created writer and reader.
 TEST(ShippedProfilesApplied, CreatedEndpointsCarryTheProfile) {
-  Participant participant(testing::TestDomain());
+  Participant participant(neurodmc::testing::TestDomain());
   TypedWriter<SetPoint> writer(participant);
   TypedReader<SetPoint> reader(participant);
   const fdds::DataWriterQos w = writer.native()->get_qos();

@@ -1,9 +1,7 @@
 #pragma once
 
-// Helpers shared by the idl/ tests: a domain id per test process, loop ids that no other
-// process uses, samples with exact (and awkward) values, and a bounded wait.
-
-#include <unistd.h>
+// Helpers shared by the idl/ tests: samples with exact (and awkward) values, and a bounded
+// wait. The domain and the loop id of each test process: tests/support/test_domain.h.
 
 #include <algorithm>
 #include <chrono>
@@ -17,16 +15,9 @@
 #include <vector>
 
 #include "idl/types.h"
+#include "tests/support/wire_samples.h"
 
 namespace neurodmc::dds::testing {
-
-// ctest runs every test in its own process, so the PID gives each its own domain.
-inline int TestDomain() { return 100 + static_cast<int>(getpid() % 100); }
-
-// Filters out samples of another test process that happens to share the domain.
-inline std::string UniqueLoopId(const std::string& name) {
-  return name + "-" + std::to_string(getpid());
-}
 
 // The longest loop id the wire allows (string<64>).
 inline std::string LongLoopId() { return std::string(64, 'x'); }
@@ -44,42 +35,24 @@ inline std::vector<double> AwkwardValues(int k) {
 }
 
 inline neurodmc::Measurement MakeMeasurement(const std::string& loop, std::uint64_t k) {
-  neurodmc::Measurement m;
-  m.loop_id(loop);
-  m.sequence_number(k);
-  m.sample_time(0.5 * static_cast<double>(k));
-  m.values(AwkwardValues(static_cast<int>(k)));
-  return m;
+  return neurodmc::testing::WireMeasurement(loop, k, 0.5 * static_cast<double>(k), AwkwardValues(static_cast<int>(k)));
 }
 
 inline neurodmc::Disturbance MakeDisturbance(const std::string& loop, std::uint64_t k) {
-  neurodmc::Disturbance d;
-  d.loop_id(loop);
-  d.sequence_number(k);
-  d.sample_time(0.25 * static_cast<double>(k));
-  d.values({-1.5, static_cast<double>(k), 1e-300});
-  return d;
+  return neurodmc::testing::WireDisturbance(loop, k, 0.25 * static_cast<double>(k),
+                         {-1.5, static_cast<double>(k), 1e-300});
 }
 
 inline neurodmc::ControlAction MakeControlAction(const std::string& loop, std::uint64_t k) {
-  neurodmc::ControlAction c;
-  c.loop_id(loop);
-  c.sequence_number(k);
-  c.sample_time(1.0 * static_cast<double>(k));
-  c.u_dmc({0.125, -2.0});
-  c.u_network({1e-9 * static_cast<double>(k), 3.0});
-  c.u({0.125 + 1e-9 * static_cast<double>(k), 1.0});
-  return c;
+  return neurodmc::testing::WireControlAction(loop, k, 1.0 * static_cast<double>(k), {0.125, -2.0},
+                           {1e-9 * static_cast<double>(k), 3.0},
+                           {0.125 + 1e-9 * static_cast<double>(k), 1.0});
 }
 
 inline neurodmc::ControllerStatus MakeControllerStatus(const std::string& loop, std::uint64_t k) {
-  neurodmc::ControllerStatus s;
-  s.loop_id(loop);
-  s.sequence_number(k);
-  s.sample_time(2.0 * static_cast<double>(k));
-  s.delta_u_model({0.01, -0.02});
-  s.delta_u_disturbance({-0.003, static_cast<double>(k)});
-  s.disturbance_estimate({0.5, -0.5, 1.0 / 7.0});
+  neurodmc::ControllerStatus s =
+      neurodmc::testing::WireStatus(loop, k, 2.0 * static_cast<double>(k),
+                 {{0.01, -0.02}, {-0.003, static_cast<double>(k)}, {0.5, -0.5, 1.0 / 7.0}, {}});
   s.learning(k % 2 == 0);
   s.auto_mode(k % 3 != 0);
   s.training_error(1.0 / (1.0 + static_cast<double>(k)));
@@ -91,11 +64,8 @@ inline neurodmc::ControllerStatus MakeControllerStatus(const std::string& loop, 
 }
 
 inline neurodmc::SetPoint MakeSetPoint(const std::string& loop, std::uint64_t k) {
-  neurodmc::SetPoint p;
-  p.loop_id(loop);
-  p.sample_time(10.0 * static_cast<double>(k));
-  p.values({0.96 + 0.001 * static_cast<double>(k), 0.02});
-  return p;
+  return neurodmc::testing::WireSetPoint(loop, 10.0 * static_cast<double>(k),
+                      {0.96 + 0.001 * static_cast<double>(k), 0.02});
 }
 
 inline neurodmc::OperatorCommand MakeOperatorCommand(const std::string& loop, std::uint64_t k) {

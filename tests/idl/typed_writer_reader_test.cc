@@ -17,6 +17,7 @@
 #include "idl/typed_reader.h"
 #include "idl/typed_writer.h"
 #include "tests/idl/test_support.h"
+#include "tests/support/test_domain.h"
 
 extern char** environ;
 
@@ -44,8 +45,8 @@ TYPED_TEST_SUITE(TypedEndpointTest, WireTypes);
 std::vector<std::string> LoopIds(const std::string& name) {
   std::vector<std::string> ids;
   ids.reserve(5);
-  for (int i = 0; i < 4; ++i) ids.push_back(testing::UniqueLoopId(name) + "-" + std::to_string(i));
-  std::string longest = testing::UniqueLoopId(name) + "-";
+  for (int i = 0; i < 4; ++i) ids.push_back(neurodmc::testing::TestLoopId(name) + "-" + std::to_string(i));
+  std::string longest = neurodmc::testing::TestLoopId(name) + "-";
   longest.resize(64, 'z');
   ids.push_back(longest);
   return ids;
@@ -53,13 +54,13 @@ std::vector<std::string> LoopIds(const std::string& name) {
 
 TYPED_TEST(TypedEndpointTest, ListenerReceivesEverySampleExactly) {
   using T = TypeParam;
-  Participant participant(testing::TestDomain());
+  Participant participant(neurodmc::testing::TestDomain());
   const std::vector<std::string> loops = LoopIds("listener");
   Inbox<T> inbox;
   ReaderOptions<T> options;
   options.on_sample = [&](const T& sample, const fdds::SampleInfo& info) {
     EXPECT_TRUE(info.valid_data);
-    if (sample.loop_id().to_string().rfind(testing::UniqueLoopId("listener"), 0) == 0) {
+    if (sample.loop_id().to_string().rfind(neurodmc::testing::TestLoopId("listener"), 0) == 0) {
       inbox.Push(sample);
     }
   };
@@ -91,8 +92,8 @@ TYPED_TEST(TypedEndpointTest, ListenerReceivesEverySampleExactly) {
 
 TYPED_TEST(TypedEndpointTest, TakeLoopReceivesEverySampleExactly) {
   using T = TypeParam;
-  Participant writer_side(testing::TestDomain());
-  Participant reader_side(testing::TestDomain());  // a second participant, same process
+  Participant writer_side(neurodmc::testing::TestDomain());
+  Participant reader_side(neurodmc::testing::TestDomain());  // a second participant, same process
   const std::vector<std::string> loops = LoopIds("take");
   TypedReader<T> reader(reader_side);
   TypedWriter<T> writer(writer_side);
@@ -117,8 +118,8 @@ TYPED_TEST(TypedEndpointTest, TakeLoopReceivesEverySampleExactly) {
 }
 
 TEST(TypedReader, TakeNextTakesOneSampleAtATime) {
-  Participant participant(testing::TestDomain());
-  const std::string loop = testing::UniqueLoopId("take-next");
+  Participant participant(neurodmc::testing::TestDomain());
+  const std::string loop = neurodmc::testing::TestLoopId("take-next");
   TypedReader<Measurement> reader(participant);
   TypedWriter<Measurement> writer(participant);
   ASSERT_TRUE(writer.WaitForMatch(kMatchTimeout));
@@ -145,15 +146,15 @@ TEST(TypedReader, TakeNextTakesOneSampleAtATime) {
 // The set-point topic is TRANSIENT_LOCAL, KEEP_LAST 1: a reader that joins later gets the
 // latest value of every loop, and only that.
 TEST(SetPointTopic, DeliversTheLatestValueToALateJoiner) {
-  Participant publisher_side(testing::TestDomain());
-  const std::string loop_a = testing::UniqueLoopId("sp-a");
-  const std::string loop_b = testing::UniqueLoopId("sp-b");
+  Participant publisher_side(neurodmc::testing::TestDomain());
+  const std::string loop_a = neurodmc::testing::TestLoopId("sp-a");
+  const std::string loop_b = neurodmc::testing::TestLoopId("sp-b");
   TypedWriter<SetPoint> writer(publisher_side);
   for (std::uint64_t k = 1; k <= 3; ++k)
     ASSERT_TRUE(writer.Write(testing::MakeSetPoint(loop_a, k)));
   ASSERT_TRUE(writer.Write(testing::MakeSetPoint(loop_b, 9)));
 
-  Participant late_side(testing::TestDomain());
+  Participant late_side(neurodmc::testing::TestDomain());
   Inbox<SetPoint> inbox;
   ReaderOptions<SetPoint> options;
   options.on_sample = [&](const SetPoint& p, const fdds::SampleInfo&) {
@@ -172,8 +173,8 @@ TEST(SetPointTopic, DeliversTheLatestValueToALateJoiner) {
 // The control path is VOLATILE: what was written before a reader matched is not replayed,
 // which is why a writer that must not lose the first sample waits for the match.
 TEST(ControlPathTopic, DoesNotReplayOldSamplesToALateJoiner) {
-  Participant participant(testing::TestDomain());
-  const std::string loop = testing::UniqueLoopId("volatile");
+  Participant participant(neurodmc::testing::TestDomain());
+  const std::string loop = neurodmc::testing::TestLoopId("volatile");
   TypedWriter<Measurement> writer(participant);
   ASSERT_TRUE(writer.Write(testing::MakeMeasurement(loop, 0)));
 
@@ -196,9 +197,9 @@ TEST(ControlPathTopic, DoesNotReplayOldSamplesToALateJoiner) {
 // runs inside the reply's Write(), itself inside the measurement's Write(): no mutex of the
 // layer is held across either, so this neither deadlocks nor mixes up samples.
 TEST(TypedReader, ListenerCanReplyFromInsideOnSample) {
-  Participant plant_side(testing::TestDomain());
-  Participant controller_side(testing::TestDomain());
-  const std::string loop = testing::UniqueLoopId("reply");
+  Participant plant_side(neurodmc::testing::TestDomain());
+  Participant controller_side(neurodmc::testing::TestDomain());
+  const std::string loop = neurodmc::testing::TestLoopId("reply");
   constexpr std::uint64_t kSamples = 200;
 
   TypedWriter<ControlAction> control_writer(controller_side);
@@ -235,8 +236,8 @@ TEST(TypedReader, ListenerCanReplyFromInsideOnSample) {
 // A writer that stops writing is noticed: the shipped control-path profile has a 2 s
 // deadline, and both sides hear of the miss.
 TEST(Deadline, ReaderAndWriterHearOfASilentWriter) {
-  Participant participant(testing::TestDomain());
-  const std::string loop = testing::UniqueLoopId("deadline");
+  Participant participant(neurodmc::testing::TestDomain());
+  const std::string loop = neurodmc::testing::TestLoopId("deadline");
   Inbox<fdds::InstanceHandle_t> received;
   Inbox<fdds::InstanceHandle_t> reader_missed;
   Inbox<int> writer_missed;
@@ -272,8 +273,8 @@ TEST(Deadline, ReaderAndWriterHearOfASilentWriter) {
 }
 
 TEST(Deadline, CanBeShortenedForAFasterLoop) {
-  Participant participant(testing::TestDomain());
-  const std::string loop = testing::UniqueLoopId("deadline-short");
+  Participant participant(neurodmc::testing::TestDomain());
+  const std::string loop = neurodmc::testing::TestLoopId("deadline-short");
   Inbox<fdds::InstanceHandle_t> received;
   Inbox<fdds::InstanceHandle_t> missed;
   ReaderOptions<Measurement> reader_options;
@@ -305,7 +306,7 @@ TEST(Deadline, CanBeShortenedForAFasterLoop) {
 
 // A reader asking for a shorter deadline than the writer offers does not match, and says so.
 TEST(Deadline, AnIncompatibleRequestIsReportedAndDoesNotMatch) {
-  Participant participant(testing::TestDomain());
+  Participant participant(neurodmc::testing::TestDomain());
   Inbox<int> incompatible;
   ReaderOptions<Measurement> reader_options;
   reader_options.deadline = milliseconds(100);  // the writer offers 2 s
@@ -330,8 +331,8 @@ TEST(Deadline, AnIncompatibleRequestIsReportedAndDoesNotMatch) {
 // A writer whose process dies is noticed through liveliness (AUTOMATIC, 2 s lease): the
 // writer runs in a child process, which the test kills with -9.
 TEST(Liveliness, ReaderHearsThatAKilledWritersProcessIsGone) {
-  const int domain = testing::TestDomain();
-  const std::string loop = testing::UniqueLoopId("liveliness");
+  const int domain = neurodmc::testing::TestDomain();
+  const std::string loop = neurodmc::testing::TestLoopId("liveliness");
   Participant participant(domain);
   Inbox<Measurement> received;
   Inbox<fdds::InstanceHandle_t> publication;

@@ -1,7 +1,8 @@
 #pragma once
 
-// Helpers for the tests that start the real processes: a domain and loop id of their own,
-// the binaries, bounded waits, and the files the processes leave.
+// Helpers for the tests that start the real processes: a domain and loop id of their own
+// (tests/support/test_domain.h), the binaries, bounded waits, and the files the processes
+// leave.
 
 #include <unistd.h>
 
@@ -21,20 +22,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/test_domain.h"
 #include "tests/support/wait_until.h"
 #include "tools/process/child_process.h"
 
 namespace neurodmc::testing {
-
-// ctest runs each test in its own process; the PID gives each its own domains (1-99, apart
-// from the idl tests' 100-199). `offset` separates the launches within one test.
-inline int TestDomain(int offset = 0) {
-  return 1 + static_cast<int>((getpid() * 3 + offset) % 99);
-}
-
-inline std::string TestLoopId(const std::string& name) {
-  return name + "-" + std::to_string(getpid());
-}
 
 inline std::string Binary(const std::string& name) {
   return std::string(NEURODMC_BINARY_DIR) + "/bin/" + name;

@@ -11,6 +11,7 @@
 #include "idl/typed_writer.h"
 #include "idl/wire_vector.h"
 #include "tests/monitor/monitor_test_support.h"
+#include "tests/support/test_domain.h"
 #include "tools/experiment/cycle_accumulator.h"
 #include "tools/monitor/log_reader.h"
 #include "tools/monitor/sqlite_db.h"
@@ -26,7 +27,8 @@ using testing::MakeDisturbance;
 using testing::MakeMeasurement;
 using testing::MakeSetPoint;
 using testing::MakeStatus;
-using testing::TestDomain;
+using neurodmc::testing::TestDomain;
+using neurodmc::testing::TestLoopId;
 using testing::TestFolder;
 using testing::WaitUntil;
 
@@ -146,7 +148,7 @@ TEST(MonitorCliTest, SigtermStopsItCleanlyAndItStillExports) {
 
 TEST(MonitorCliTest, StopsAtSamplesFlushesExportsAndExitsZero) {
   const std::string folder = TestFolder("cli_run");
-  const std::string loop = "cli-" + std::to_string(getpid());
+  const std::string loop = TestLoopId("cli");
   const int n = 4, samples = 12;
   Publisher publisher(TestDomain());
   ChildProcess monitor(
@@ -206,7 +208,7 @@ TEST(MonitorCliTest, StopsAtSamplesFlushesExportsAndExitsZero) {
 
 TEST(MonitorCliTest, AMonitorKilledWithMinus9LeavesEverySampleUpToTheKill) {
   const std::string folder = TestFolder("cli_kill");
-  const std::string loop = "kill-" + std::to_string(getpid());
+  const std::string loop = TestLoopId("kill");
   const std::string db = folder + "/log.sqlite";
   Publisher publisher(TestDomain());
   ChildProcess monitor(

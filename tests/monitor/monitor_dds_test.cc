@@ -6,6 +6,7 @@
 #include "idl/typed_writer.h"
 #include "idl/wire_vector.h"
 #include "tests/monitor/monitor_test_support.h"
+#include "tests/support/test_domain.h"
 #include "tools/experiment/cycle_accumulator.h"
 #include "tools/monitor/log_reader.h"
 #include "tools/monitor/monitor_subscriber.h"
@@ -22,7 +23,8 @@ using testing::MakeSetPoint;
 using testing::MakeStatus;
 using testing::SmallMeta;
 using testing::SmallShape;
-using testing::TestDomain;
+using neurodmc::testing::TestDomain;
+using neurodmc::testing::TestLoopId;
 using testing::TestFolder;
 using testing::WaitUntil;
 
@@ -54,7 +56,7 @@ struct TestPublisher {
 };
 
 TEST(MonitorDdsTest, RecordsEverySampleOfItsLoopAndSumsTheIsePerCycle) {
-  const std::string loop = "dds-" + std::to_string(getpid());
+  const std::string loop = TestLoopId("dds");
   const std::string path = TestFolder("dds") + "/log.sqlite";
   const int n = 4, samples = 40;
   SampleLog log(path, SmallMeta(loop));
@@ -114,7 +116,7 @@ TEST(MonitorDdsTest, RecordsEverySampleOfItsLoopAndSumsTheIsePerCycle) {
 }
 
 TEST(MonitorDdsTest, ALateMonitorStillGetsTheCurrentSetPoint) {
-  const std::string loop = "late-" + std::to_string(getpid());
+  const std::string loop = TestLoopId("late");
   const std::string path = TestFolder("late") + "/log.sqlite";
   TestPublisher publisher(TestDomain());
   ASSERT_TRUE(publisher.set_point.Write(MakeSetPoint(loop, 0.0, 1.0, 2.0)));

@@ -1,8 +1,8 @@
 #pragma once
 
-// Helpers of the monitor tests: a folder and a DDS domain per test process, a small loop
-// shape, and wire samples of that shape whose values follow from k (so a test can compute
-// what the monitor should have).
+// Helpers of the monitor tests: a folder per test process, a small loop shape, and wire
+// samples of that shape whose values follow from k (so a test can compute what the monitor
+// should have). The DDS domain of each test process: tests/support/test_domain.h.
 
 #include <unistd.h>
 
@@ -17,16 +17,13 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/support/wait_until.h"
 #include "idl/types.h"
+#include "tests/support/wait_until.h"
+#include "tests/support/wire_samples.h"
 #include "tools/monitor/log_meta.h"
 #include "tools/monitor/loop_shape.h"
 
 namespace neurodmc::monitor::testing {
-
-// ctest runs each test in its own process, so the PID gives each its own domain (the same
-// range as the idl tests: 100-199).
-inline int TestDomain() { return 100 + static_cast<int>(getpid() % 100); }
 
 inline std::string TestFolder(const std::string& name) {
   const std::string folder =
@@ -66,40 +63,24 @@ inline double Awkward(std::uint64_t k, int i) {
 }
 
 inline neurodmc::Measurement MakeMeasurement(const std::string& loop, std::uint64_t k) {
-  neurodmc::Measurement m;
-  m.loop_id(loop);
-  m.sequence_number(k);
-  m.sample_time(3.0 * static_cast<double>(k));
-  m.values({Awkward(k, 0), Awkward(k, 1)});
-  return m;
+  return neurodmc::testing::WireMeasurement(loop, k, 3.0 * static_cast<double>(k),
+                                            {Awkward(k, 0), Awkward(k, 1)});
 }
 
 inline neurodmc::Disturbance MakeDisturbance(const std::string& loop, std::uint64_t k) {
-  neurodmc::Disturbance d;
-  d.loop_id(loop);
-  d.sequence_number(k);
-  d.sample_time(3.0 * static_cast<double>(k));
-  d.values({k % 5 == 0 ? 0.5 : -0.25});
-  return d;
+  return neurodmc::testing::WireDisturbance(loop, k, 3.0 * static_cast<double>(k),
+                                            {k % 5 == 0 ? 0.5 : -0.25});
 }
 
 inline neurodmc::SetPoint MakeSetPoint(const std::string& loop, double t, double r0, double r1) {
-  neurodmc::SetPoint p;
-  p.loop_id(loop);
-  p.sample_time(t);
-  p.values({r0, r1});
-  return p;
+  return neurodmc::testing::WireSetPoint(loop, t, {r0, r1});
 }
 
 inline neurodmc::ControlAction MakeControlAction(const std::string& loop, std::uint64_t k) {
-  neurodmc::ControlAction c;
-  c.loop_id(loop);
-  c.sequence_number(k);
-  c.sample_time(3.0 * static_cast<double>(k));
-  c.u_dmc({0.1 * static_cast<double>(k), -0.2});
-  c.u_network({1.0 / 7.0, 0.01 * static_cast<double>(k)});
-  c.u({0.1 * static_cast<double>(k) + 1.0 / 7.0, -0.2 + 0.01 * static_cast<double>(k)});
-  return c;
+  const double x = static_cast<double>(k);
+  return neurodmc::testing::WireControlAction(loop, k, 3.0 * x, {0.1 * x, -0.2},
+                                              {1.0 / 7.0, 0.01 * x},
+                                              {0.1 * x + 1.0 / 7.0, -0.2 + 0.01 * x});
 }
 
 inline std::vector<double> SetPointAt(std::uint64_t k) {
@@ -112,14 +93,10 @@ inline std::vector<double> DeltaUdAt(std::uint64_t k) {
 
 inline neurodmc::ControllerStatus MakeStatus(const std::string& loop, std::uint64_t k,
                                              bool accepted = true) {
-  neurodmc::ControllerStatus s;
-  s.loop_id(loop);
-  s.sequence_number(k);
-  s.sample_time(3.0 * static_cast<double>(k));
-  s.delta_u_model({0.001 * static_cast<double>(k), 0.002});
-  s.delta_u_disturbance(DeltaUdAt(k));
-  s.disturbance_estimate({Awkward(k, 4), Awkward(k, 5)});
-  s.setpoint(SetPointAt(k));
+  neurodmc::ControllerStatus s = neurodmc::testing::WireStatus(
+      loop, k, 3.0 * static_cast<double>(k),
+      {{0.001 * static_cast<double>(k), 0.002}, DeltaUdAt(k), {Awkward(k, 4), Awkward(k, 5)},
+       SetPointAt(k)});
   s.accepted(accepted);
   s.learning(true);
   s.auto_mode(true);

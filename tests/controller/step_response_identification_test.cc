@@ -9,7 +9,7 @@
 #include "controller/step_test_plan.h"
 #include "plant/transfer_function_plant.h"
 #include "tests/controller/wood_berry_fixture.h"
-#include "tests/steptest/step_test_simulation.h"
+#include "tests/controller/step_test_simulation.h"
 
 namespace neurodmc::controller {
 namespace {
