@@ -30,7 +30,7 @@ function(neurodmc_add_test name)
                RUN_SERIAL ${serial})
 endfunction()
 
-neurodmc_add_test(neurodmc_support_test SOURCES support/malloc_counter_test.cc
+neurodmc_add_test(neurodmc_support_test SOURCES support/malloc_counter_test.cc support/test_domain_test.cc
   LIBS neurodmc_test_support Eigen3::Eigen)
 
 add_subdirectory(plant)

@@ -1,15 +1,15 @@
 #include "controller/step_response_identification.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include <gtest/gtest.h>
-
 #include "controller/step_test_plan.h"
 #include "plant/transfer_function_plant.h"
-#include "tests/controller/wood_berry_fixture.h"
 #include "tests/controller/step_test_simulation.h"
+#include "tests/controller/wood_berry_fixture.h"
 
 namespace neurodmc::controller {
 namespace {
@@ -69,14 +69,14 @@ TEST(StepResponseIdentificationTest, WoodBerryMvColumnsAreExactWithoutNoise) {
 // be told apart, and the fit says so instead of returning a model.
 TEST(StepResponseIdentificationTest, HoldsShorterThanTheHorizonAreRefused) {
   plant::TransferFunctionPlant plant(testing::WoodBerryPaper(), testing::kWoodBerrySampleTime);
-  const StepTestRecord record =
-      SimulateStepTest(plant, WoodBerryPlan(50, 4, 0), WoodBerryAtRest());
+  const StepTestRecord record = SimulateStepTest(plant, WoodBerryPlan(50, 4, 0), WoodBerryAtRest());
   try {
     (void)IdentifyStepResponse(record, {kWoodBerryHorizon, false});
     FAIL() << "a periodic record of period 100 < 200 was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("hold each step for at least the horizon"),
-              std::string::npos) << e.what();
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -115,7 +115,9 @@ TEST(StepResponseIdentificationTest, MovingObservedDisturbanceIsIdentifiedWithTh
 // A SISO FOPDT (K = 2, τ = 5, θ = 2.5: a fractional dead time at T = 1) settles to 2e-7
 // within 80 samples; small enough to repeat the test many times.
 constexpr int kSisoHorizon = 80;
-plant::TransferFunctionMatrix Siso() { return plant::TransferFunctionMatrix(1, 1, 0, {{2.0, 5.0, 2.5}}); }
+plant::TransferFunctionMatrix Siso() {
+  return plant::TransferFunctionMatrix(1, 1, 0, {{2.0, 5.0, 2.5}});
+}
 
 StepTestPlan SisoPlan(int repeats, bool both_directions) {
   StepTestSettings settings;
@@ -140,7 +142,8 @@ NoisyFit FitWithNoise(int repeats, std::uint64_t seed, double sigma, double smoo
   settings.noise_sigma = sigma;
   settings.seed = seed;
   const StepTestRecord record = SimulateStepTest(plant, SisoPlan(repeats, false), settings);
-  const IdentificationResult result = IdentifyStepResponse(record, {kSisoHorizon, false, smoothing});
+  const IdentificationResult result =
+      IdentifyStepResponse(record, {kSisoHorizon, false, smoothing});
   const Eigen::MatrixXd error =
       result.model.input_steps - SampleStepResponse(Siso(), 1.0, kSisoHorizon).input_steps;
   NoisyFit fit;
@@ -178,7 +181,8 @@ TEST(StepResponseIdentificationTest, CrossValidatedSmoothingKeepsNoiseFreeDataEx
   plant::TransferFunctionPlant plant(tf, testing::kWoodBerrySampleTime);
   const StepTestRecord record = SimulateStepTest(
       plant, WoodBerryPlan(kWoodBerryHorizon, 1, kWoodBerryHorizon), WoodBerryAtRest());
-  const IdentificationResult result = IdentifyStepResponse(record, {kWoodBerryHorizon, false, -1.0});
+  const IdentificationResult result =
+      IdentifyStepResponse(record, {kWoodBerryHorizon, false, -1.0});
   EXPECT_TRUE(result.smoothing.isZero(0.0));
   const StepResponseModel truth =
       SampleStepResponse(tf, testing::kWoodBerrySampleTime, kWoodBerryHorizon);
@@ -191,7 +195,8 @@ TEST(StepResponseIdentificationTest, SmoothingLowersTheRmsNoiseError) {
     plain += FitWithNoise(1, seed, 0.05, 0.0).rms_error;
     smoothed += FitWithNoise(1, seed, 0.05, -1.0).rms_error;
   }
-  std::printf("RMS coefficient error, sum of 3 seeds: %.4g plain, %.4g smoothed\n", plain, smoothed);
+  std::printf("RMS coefficient error, sum of 3 seeds: %.4g plain, %.4g smoothed\n", plain,
+              smoothed);
   EXPECT_LT(smoothed, 0.9 * plain);
 }
 
@@ -241,9 +246,8 @@ TEST(StepResponseIdentificationTest, BothDirectionsCancelAnEvenOrderNonlinearity
 
 TEST(StepResponseIdentificationTest, RefusesWhatTheRecordCannotDetermine) {
   plant::TransferFunctionPlant plant(testing::WoodBerryPaper(), testing::kWoodBerrySampleTime);
-  const StepTestRecord record =
-      SimulateStepTest(plant, WoodBerryPlan(kWoodBerryHorizon, 1, kWoodBerryHorizon),
-                       WoodBerryAtRest());
+  const StepTestRecord record = SimulateStepTest(
+      plant, WoodBerryPlan(kWoodBerryHorizon, 1, kWoodBerryHorizon), WoodBerryAtRest());
   auto message = [](const StepTestRecord& r, IdentificationSettings s) {
     try {
       (void)IdentifyStepResponse(r, s);

@@ -1,8 +1,8 @@
 #include "controller/step_test_plan.h"
 
-#include <stdexcept>
-
 #include <gtest/gtest.h>
+
+#include <stdexcept>
 
 namespace neurodmc::controller {
 namespace {
@@ -23,12 +23,11 @@ TEST(StepTestPlanTest, StepsEachMvInTurnAndReturnsToTheBase) {
   ASSERT_EQ(plan.total_samples(), 3 + 2 * 2 * 2 * 2);
   const Eigen::Vector2d base(1.95, 1.71);
   // Written out by hand: which MV is off its base, and by how much, at every sample.
-  const double expected_offset[19][2] = {
-      {0, 0},   {0, 0},   {0, 0},                        // settle
-      {0.1, 0}, {0.1, 0}, {0, 0}, {0, 0},                // u1, repeat 1
-      {0.1, 0}, {0.1, 0}, {0, 0}, {0, 0},                // u1, repeat 2
-      {0, -0.2}, {0, -0.2}, {0, 0}, {0, 0},              // u2, repeat 1
-      {0, -0.2}, {0, -0.2}, {0, 0}, {0, 0}};             // u2, repeat 2
+  const double expected_offset[19][2] = {{0, 0},    {0, 0},    {0, 0},           // settle
+                                         {0.1, 0},  {0.1, 0},  {0, 0}, {0, 0},   // u1, repeat 1
+                                         {0.1, 0},  {0.1, 0},  {0, 0}, {0, 0},   // u1, repeat 2
+                                         {0, -0.2}, {0, -0.2}, {0, 0}, {0, 0},   // u2, repeat 1
+                                         {0, -0.2}, {0, -0.2}, {0, 0}, {0, 0}};  // u2, repeat 2
   for (int k = 0; k < plan.total_samples(); ++k) {
     for (int j = 0; j < 2; ++j) {
       EXPECT_DOUBLE_EQ(plan.inputs()(k, j), base(j) + expected_offset[k][j]) << "k " << k;

@@ -4,11 +4,10 @@
 // u(k) from the plan is held over [k, k+1), y(k) is sampled before it acts. Values are
 // absolute (the plant's deviations plus the bases), with optional white noise on y.
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
-
-#include <Eigen/Core>
 
 #include "controller/step_response_identification.h"
 #include "controller/step_test_plan.h"
@@ -50,8 +49,9 @@ inline controller::StepTestRecord SimulateStepTest(plant::Plant& plant,
                                   : settings.disturbance_base;
     record.disturbances.row(k) = d.transpose();
     for (int o = 0; o < plant.num_outputs(); ++o) {
-      record.outputs(k, o) = settings.output_base(o) + plant.output()(o) +
-                             (settings.noise_sigma > 0.0 ? settings.noise_sigma * Gaussian(rng) : 0.0);
+      record.outputs(k, o) =
+          settings.output_base(o) + plant.output()(o) +
+          (settings.noise_sigma > 0.0 ? settings.noise_sigma * Gaussian(rng) : 0.0);
     }
     const Eigen::VectorXd u = plan.inputs().row(k).transpose() - plan.settings().base;
     if (plant.Advance(u, d - settings.disturbance_base) != plant::AdvanceStatus::kOk) {

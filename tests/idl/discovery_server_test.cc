@@ -1,5 +1,7 @@
 // Participant as a client of a Fast DDS Discovery Server (--discovery-server ADDRESS:PORT):
 // malformed addresses refused, and two clients that meet only once the server runs.
+#include "tests/network/discovery_server.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -15,7 +17,6 @@
 #include "idl/typed_writer.h"
 #include "tests/idl/test_support.h"
 #include "tests/support/test_domain.h"
-#include "tests/network/discovery_server.h"
 
 namespace neurodmc::dds {
 namespace {
@@ -44,21 +45,22 @@ std::string ErrorOf(const std::string& server) {
 
 TEST(DiscoveryServer, RefusesMalformedAddresses) {
   const std::vector<std::string> malformed{
-      "127.0.0.1",          "127.0.0.1:",       ":11811",          "localhost:11811",
-      "127.0.0.1:0",        "127.0.0.1:65536",  "127.0.0.1:99999999", "127.0.0.1:12a",
-      "127.0.0.1:-5",       "300.1.2.3:11811",  "10.0.0:11811",    "[::1]:11811",
+      "127.0.0.1",          "127.0.0.1:",      ":11811",
+      "localhost:11811",    "127.0.0.1:0",     "127.0.0.1:65536",
+      "127.0.0.1:99999999", "127.0.0.1:12a",   "127.0.0.1:-5",
+      "300.1.2.3:11811",    "10.0.0:11811",    "[::1]:11811",
       "127.0.0.1:11811:1",  " 127.0.0.1:11811"};
   for (const std::string& address : malformed) {
     const std::string error = ErrorOf(address);
-    EXPECT_NE(error.find("malformed discovery server address '" + address + "'"),
-              std::string::npos)
+    EXPECT_NE(error.find("malformed discovery server address '" + address + "'"), std::string::npos)
         << "for '" << address << "': " << error;
     EXPECT_NE(error.find("IPV4ADDRESS:PORT"), std::string::npos) << error;
   }
   // Refused before Fast DDS is asked for anything: no participant is left behind.
-  EXPECT_TRUE(fdds::DomainParticipantFactory::get_instance()
-                  ->lookup_participants(static_cast<fdds::DomainId_t>(neurodmc::testing::TestDomain()))
-                  .empty());
+  EXPECT_TRUE(
+      fdds::DomainParticipantFactory::get_instance()
+          ->lookup_participants(static_cast<fdds::DomainId_t>(neurodmc::testing::TestDomain()))
+          .empty());
 }
 
 TEST(DiscoveryServer, AcceptsTheLimitsOfAWellFormedAddress) {
@@ -99,9 +101,9 @@ TEST(DiscoveryServer, ClientsMeetOnlyThroughTheServer) {
       << "two clients met with no server: they did not discover through it alone";
   EXPECT_EQ(reader.matched_writers(), 0);
 
-  neurodmc::testing::DiscoveryServer server("127.0.0.1", port,
-                                            ::testing::TempDir() + "discovery-server-" +
-                                                std::to_string(getpid()) + ".log");
+  neurodmc::testing::DiscoveryServer server(
+      "127.0.0.1", port,
+      ::testing::TempDir() + "discovery-server-" + std::to_string(getpid()) + ".log");
   ASSERT_TRUE(server.WaitUntilRunning(std::chrono::milliseconds(10000))) << server.Log();
   ASSERT_TRUE(writer.WaitForMatch(kMatchTimeout)) << "the clients did not meet through the server";
   ASSERT_TRUE(reader.WaitForMatch(kMatchTimeout));

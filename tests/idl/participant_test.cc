@@ -56,7 +56,8 @@ TEST(Participant, AcceptsTheLargestDomainId) {
 TEST(Participant, RefusesAnUnknownProfile) {
   ParticipantOptions options;
   options.profile = "no_such_profile";
-  const std::string error = ErrorOf([&] { Participant p(neurodmc::testing::TestDomain(), options); });
+  const std::string error =
+      ErrorOf([&] { Participant p(neurodmc::testing::TestDomain(), options); });
   EXPECT_NE(error.find("no_such_profile"), std::string::npos) << error;
   EXPECT_NE(error.find("neurodmc_qos.xml"), std::string::npos) << error;
   EXPECT_EQ(ParticipantsOn(neurodmc::testing::TestDomain()), 0u);
@@ -65,7 +66,8 @@ TEST(Participant, RefusesAnUnknownProfile) {
 TEST(Participant, RefusesAMissingQosFile) {
   ParticipantOptions options;
   options.qos_file = "/nonexistent/neurodmc_qos.xml";
-  const std::string error = ErrorOf([&] { Participant p(neurodmc::testing::TestDomain(), options); });
+  const std::string error =
+      ErrorOf([&] { Participant p(neurodmc::testing::TestDomain(), options); });
   EXPECT_NE(error.find("/nonexistent/neurodmc_qos.xml"), std::string::npos) << error;
 }
 
@@ -75,7 +77,8 @@ TEST(Participant, RefusesToSwitchToAnotherQosFile) {
   Participant first(neurodmc::testing::TestDomain());  // the build-tree copy, found by default
   ParticipantOptions options;
   options.qos_file = std::string(NEURODMC_SOURCE_DIR) + "/idl/neurodmc_qos.xml";
-  const std::string error = ErrorOf([&] { Participant second(neurodmc::testing::TestDomain(), options); });
+  const std::string error =
+      ErrorOf([&] { Participant second(neurodmc::testing::TestDomain(), options); });
   EXPECT_NE(error.find(options.qos_file), std::string::npos) << error;
   EXPECT_NE(error.find("already uses"), std::string::npos) << error;
   // The same file under another spelling is the same file.

@@ -139,9 +139,12 @@ TEST(LoadQosProfiles, LoadsTheShippedProfilesAndLoadsTheFileAgainWithoutError) {
 // not handed to Fast DDS again (which would refuse it), and its profiles stay.
 TEST(LoadQosProfiles, ReadsEachFileOnlyOnce) {
   const std::string profile = neurodmc::testing::TestLoopId("neurodmc_qos_test_once");
-  TempFile extra("<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>"
-                 "<participant profile_name=\"" + profile + "\"><rtps/></participant>"
-                 "</profiles></dds>");
+  TempFile extra(
+      "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>"
+      "<participant profile_name=\"" +
+      profile +
+      "\"><rtps/></participant>"
+      "</profiles></dds>");
   ASSERT_NO_THROW(LoadQosProfiles(extra.path()));
   fdds::DomainParticipantQos qos;
   EXPECT_EQ(fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(

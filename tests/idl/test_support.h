@@ -35,24 +35,25 @@ inline std::vector<double> AwkwardValues(int k) {
 }
 
 inline neurodmc::Measurement MakeMeasurement(const std::string& loop, std::uint64_t k) {
-  return neurodmc::testing::WireMeasurement(loop, k, 0.5 * static_cast<double>(k), AwkwardValues(static_cast<int>(k)));
+  return neurodmc::testing::WireMeasurement(loop, k, 0.5 * static_cast<double>(k),
+                                            AwkwardValues(static_cast<int>(k)));
 }
 
 inline neurodmc::Disturbance MakeDisturbance(const std::string& loop, std::uint64_t k) {
   return neurodmc::testing::WireDisturbance(loop, k, 0.25 * static_cast<double>(k),
-                         {-1.5, static_cast<double>(k), 1e-300});
+                                            {-1.5, static_cast<double>(k), 1e-300});
 }
 
 inline neurodmc::ControlAction MakeControlAction(const std::string& loop, std::uint64_t k) {
   return neurodmc::testing::WireControlAction(loop, k, 1.0 * static_cast<double>(k), {0.125, -2.0},
-                           {1e-9 * static_cast<double>(k), 3.0},
-                           {0.125 + 1e-9 * static_cast<double>(k), 1.0});
+                                              {1e-9 * static_cast<double>(k), 3.0},
+                                              {0.125 + 1e-9 * static_cast<double>(k), 1.0});
 }
 
 inline neurodmc::ControllerStatus MakeControllerStatus(const std::string& loop, std::uint64_t k) {
-  neurodmc::ControllerStatus s =
-      neurodmc::testing::WireStatus(loop, k, 2.0 * static_cast<double>(k),
-                 {{0.01, -0.02}, {-0.003, static_cast<double>(k)}, {0.5, -0.5, 1.0 / 7.0}, {}});
+  neurodmc::ControllerStatus s = neurodmc::testing::WireStatus(
+      loop, k, 2.0 * static_cast<double>(k),
+      {{0.01, -0.02}, {-0.003, static_cast<double>(k)}, {0.5, -0.5, 1.0 / 7.0}, {}});
   s.learning(k % 2 == 0);
   s.auto_mode(k % 3 != 0);
   s.training_error(1.0 / (1.0 + static_cast<double>(k)));
@@ -65,7 +66,7 @@ inline neurodmc::ControllerStatus MakeControllerStatus(const std::string& loop, 
 
 inline neurodmc::SetPoint MakeSetPoint(const std::string& loop, std::uint64_t k) {
   return neurodmc::testing::WireSetPoint(loop, 10.0 * static_cast<double>(k),
-                      {0.96 + 0.001 * static_cast<double>(k), 0.02});
+                                         {0.96 + 0.001 * static_cast<double>(k), 0.02});
 }
 
 inline neurodmc::OperatorCommand MakeOperatorCommand(const std::string& loop, std::uint64_t k) {

@@ -45,7 +45,8 @@ TYPED_TEST_SUITE(TypedEndpointTest, WireTypes);
 std::vector<std::string> LoopIds(const std::string& name) {
   std::vector<std::string> ids;
   ids.reserve(5);
-  for (int i = 0; i < 4; ++i) ids.push_back(neurodmc::testing::TestLoopId(name) + "-" + std::to_string(i));
+  for (int i = 0; i < 4; ++i)
+    ids.push_back(neurodmc::testing::TestLoopId(name) + "-" + std::to_string(i));
   std::string longest = neurodmc::testing::TestLoopId(name) + "-";
   longest.resize(64, 'z');
   ids.push_back(longest);

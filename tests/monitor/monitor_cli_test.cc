@@ -1,11 +1,11 @@
 // The neurodmc-monitor binary: exit codes, a run that stops by itself at --samples, a kill
 // -9 in the middle of a run, and --export.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "idl/participant.h"
 #include "idl/typed_writer.h"
@@ -21,14 +21,14 @@ namespace neurodmc::monitor {
 namespace {
 
 using namespace std::chrono_literals;
+using neurodmc::testing::TestDomain;
+using neurodmc::testing::TestLoopId;
 using process::ChildProcess;
 using testing::MakeControlAction;
 using testing::MakeDisturbance;
 using testing::MakeMeasurement;
 using testing::MakeSetPoint;
 using testing::MakeStatus;
-using neurodmc::testing::TestDomain;
-using neurodmc::testing::TestLoopId;
 using testing::TestFolder;
 using testing::WaitUntil;
 

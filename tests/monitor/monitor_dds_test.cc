@@ -16,6 +16,8 @@ namespace neurodmc::monitor {
 namespace {
 
 using namespace std::chrono_literals;
+using neurodmc::testing::TestDomain;
+using neurodmc::testing::TestLoopId;
 using testing::MakeControlAction;
 using testing::MakeDisturbance;
 using testing::MakeMeasurement;
@@ -23,8 +25,6 @@ using testing::MakeSetPoint;
 using testing::MakeStatus;
 using testing::SmallMeta;
 using testing::SmallShape;
-using neurodmc::testing::TestDomain;
-using neurodmc::testing::TestLoopId;
 using testing::TestFolder;
 using testing::WaitUntil;
 

@@ -4,6 +4,7 @@
 // samples of that shape whose values follow from k (so a test can compute what the monitor
 // should have). The DDS domain of each test process: tests/support/test_domain.h.
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -14,8 +15,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "idl/types.h"
 #include "tests/support/wait_until.h"
@@ -93,10 +92,12 @@ inline std::vector<double> DeltaUdAt(std::uint64_t k) {
 
 inline neurodmc::ControllerStatus MakeStatus(const std::string& loop, std::uint64_t k,
                                              bool accepted = true) {
-  neurodmc::ControllerStatus s = neurodmc::testing::WireStatus(
-      loop, k, 3.0 * static_cast<double>(k),
-      {{0.001 * static_cast<double>(k), 0.002}, DeltaUdAt(k), {Awkward(k, 4), Awkward(k, 5)},
-       SetPointAt(k)});
+  neurodmc::ControllerStatus s =
+      neurodmc::testing::WireStatus(loop, k, 3.0 * static_cast<double>(k),
+                                    {{0.001 * static_cast<double>(k), 0.002},
+                                     DeltaUdAt(k),
+                                     {Awkward(k, 4), Awkward(k, 5)},
+                                     SetPointAt(k)});
   s.accepted(accepted);
   s.learning(true);
   s.auto_mode(true);

@@ -1,8 +1,8 @@
 #include "tests/support/test_domain.h"
 
-#include <set>
-
 #include <gtest/gtest.h>
+
+#include <set>
 
 namespace neurodmc::testing {
 namespace {

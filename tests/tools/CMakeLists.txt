@@ -1,3 +1,8 @@
+# tools/experiment; tools/process (its support here, the child process in process/).
+add_subdirectory(experiment)
+neurodmc_add_test(neurodmc_process_support_test
+  SOURCES process/process_support_test.cc
+  LIBS neurodmc_process)
 neurodmc_add_test(neurodmc_config_test
   SOURCES config_test.cc
   LIBS neurodmc_config)
