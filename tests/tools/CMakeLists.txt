@@ -1,5 +1,7 @@
-# tools/experiment; tools/process (its support here, the child process in process/).
+# tools/experiment, tools/launch; tools/process (its support here, the child process in
+# process/).
 add_subdirectory(experiment)
+add_subdirectory(launch)
 neurodmc_add_test(neurodmc_process_support_test
   SOURCES process/process_support_test.cc
   LIBS neurodmc_process)

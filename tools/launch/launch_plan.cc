@@ -1,0 +1,78 @@
+#include "tools/launch/launch_plan.h"
+
+#include <filesystem>
+
+#include "tools/process/process_support.h"
+
+namespace neurodmc::launch {
+
+namespace fs = std::filesystem;
+
+LaunchPlan MakeLaunchPlan(const LaunchOptions& options, const config::Scenario& scenario,
+                          const std::string& binary_dir, int pid) {
+  LaunchPlan plan;
+  plan.plant_name = scenario.plant.name;
+  plan.loop_id = options.loop_id;
+  plan.domain = options.domain >= 0 ? options.domain : 1 + pid % 230;
+  plan.cycles = options.cycles > 0 ? options.cycles : scenario.training.cycles;
+  plan.cycle_samples = scenario.SamplesIn(scenario.training.cycle_duration);
+  plan.samples = static_cast<long>(plan.cycles) * plan.cycle_samples;
+  plan.lockstep = options.lockstep;
+  plan.time_scale = options.time_scale;
+  const fs::path out = fs::absolute(options.out);
+  plan.out = out.string();
+  plan.weights = (out / "weights.txt").string();
+  plan.ready_file = (out / "monitor.ready").string();
+  plan.controller_log = (out / "controller.log").string();
+  plan.plant_log = (out / "plant.log").string();
+
+  const std::vector<std::string> common{"--domain",  std::to_string(plan.domain),
+                                        "--loop-id", options.loop_id,
+                                        "--config",  fs::absolute(options.scenario).string()};
+  auto command = [&](const std::string& binary, const std::vector<std::string>& extra) {
+    std::vector<std::string> argv{(fs::path(binary_dir) / binary).string()};
+    argv.insert(argv.end(), common.begin(), common.end());
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return argv;
+  };
+  plan.monitor = command("neurodmc-monitor",
+                         {"--db", (out / "log.sqlite").string(), "--out", (out / "plots").string(),
+                          "--samples", std::to_string(plan.samples), "--cycle-samples",
+                          std::to_string(plan.cycle_samples), "--ready-file", plan.ready_file});
+  std::vector<std::string> controller{"--kind", options.kind, "--checkpoint", plan.weights};
+  if (!options.weights.empty()) controller.insert(controller.end(), {"--weights", options.weights});
+  plan.controller = command("neurodmc-controller", controller);
+  std::vector<std::string> plant{
+      "--cycles", std::to_string(plan.cycles), "--pattern", options.pattern, "--wait-readers", "2"};
+  if (options.lockstep) {
+    plant.push_back("--lockstep");
+  } else {
+    plant.insert(plant.end(), {"--time-scale", std::to_string(options.time_scale)});
+  }
+  plan.plant = command("neurodmc-plant", plant);
+
+  // The run's length bounds every wait: its wall-clock duration plus discovery and slack.
+  const double period = scenario.plant.sample_time *
+                        process::SecondsPerTimeUnit(scenario.plant.time_unit) / options.time_scale;
+  plan.run_seconds = options.timeout > 0 ? options.timeout
+                                         : 60.0 + static_cast<double>(plan.samples) *
+                                                      (options.lockstep ? 0.01 : period) * 2;
+  return plan;
+}
+
+std::string Headline(const LaunchPlan& plan) {
+  return "neurodmc-launch: " + plan.plant_name + ", " + std::to_string(plan.cycles) +
+         " cycles of " + std::to_string(plan.cycle_samples) + " samples, " +
+         (plan.lockstep ? std::string("lockstep")
+                        : "real time ×" + std::to_string(static_cast<long>(plan.time_scale))) +
+         ", domain " + std::to_string(plan.domain) + ", results in " + plan.out;
+}
+
+std::string ResultsText(const LaunchPlan& plan) {
+  const fs::path out(plan.out);
+  return "\nlog:      " + (out / "log.sqlite").string() +
+         "\nplots:    " + (out / "plots").string() + "/*.png\nweights:  " + plan.weights +
+         "\nprocesses: " + plan.out + "/{plant,controller}.log\n";
+}
+
+}  // namespace neurodmc::launch

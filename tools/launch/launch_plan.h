@@ -1,0 +1,59 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tools/config/scenario.h"
+
+namespace neurodmc::launch {
+
+/// The command line of neurodmc-launch.
+struct LaunchOptions {
+  std::string scenario;
+  int domain = -1;  ///< < 0: one from the PID
+  std::string loop_id = "loop1";
+  bool lockstep = false;
+  double time_scale = 36000.0;  ///< real time: simulated seconds per second
+  int cycles = 0;               ///< 0: the scenario's
+  std::string pattern = "training";
+  std::string kind = "neural";
+  std::string weights;  ///< the network's starting weights (empty: the scenario's seed)
+  std::string out = "out/launch";
+  double timeout = 0.0;  ///< seconds for the whole run (0: from its length)
+};
+
+/// What one launch runs: a domain of its own, the run's length, the command line of each
+/// process and the files they leave in `out`.
+struct LaunchPlan {
+  std::string plant_name;
+  std::string loop_id;
+  int domain = 0;
+  int cycles = 0;
+  int cycle_samples = 0;
+  long samples = 0;  ///< cycles · cycle_samples: where the monitor stops
+  bool lockstep = false;
+  double time_scale = 0.0;
+  std::string out;         ///< absolute
+  std::string weights;     ///< the controller's checkpoint, out/weights.txt
+  std::string ready_file;  ///< the monitor writes it once the controller reaches it
+  std::string controller_log, plant_log;
+  std::vector<std::string> monitor, controller, plant;  ///< argv of each process
+  double discovery_seconds = 30.0;  ///< for the monitor and the controller to meet
+  double run_seconds = 0.0;         ///< for the plant's run: its wall-clock length plus slack
+};
+
+/// The plan for @p options on @p scenario (already loaded, so already checked). The
+/// binaries are taken from @p binary_dir; the domain, unless given, follows from @p pid.
+/// Touches no file.
+LaunchPlan MakeLaunchPlan(const LaunchOptions& options, const config::Scenario& scenario,
+                          const std::string& binary_dir, int pid);
+
+/// The line a launch opens with: the plant, the run's length and pace, the domain, the
+/// results folder.
+std::string Headline(const LaunchPlan& plan);
+
+/// The lines a launch ends with: where the log, the plots, the weights and the process
+/// logs are.
+std::string ResultsText(const LaunchPlan& plan);
+
+}  // namespace neurodmc::launch
