@@ -1,6 +1,7 @@
 neurodmc_add_test(neurodmc_monitor_test
   SOURCES vector_text_test.cc sample_log_test.cc loop_view_test.cc monitor_test.cc
-          log_export_test.cc terminal_view_test.cc monitor_dds_test.cc
+          log_export_test.cc terminal_view_test.cc monitor_dds_test.cc live_setup_test.cc
+          stop_rule_test.cc console_view_test.cc monitor_loop_test.cc export_report_test.cc
   LIBS neurodmc_monitor)
 
 # The CLI tests start the real binary: run them one at a time, with the other process tests.

@@ -1,7 +1,8 @@
 # The monitor: records every sample of a loop (or of all loops) to SQLite, joins the topics
 # by sequence number for the ISE per cycle, shows a live view, and exports CSV, PNG plots and
 # a summary. Everything but the shell is in a library, so the tests drive it without a
-# process (and, except monitor_subscriber, without DDS).
+# process (and, except monitor_subscriber, without DDS): the run's set-up from the scenario,
+# the main loop with its stop rule and view, and the report of the export too.
 find_package(SQLite3 REQUIRED)
 
 add_library(neurodmc_monitor
@@ -15,10 +16,16 @@ add_library(neurodmc_monitor
   monitor_subscriber.cc
   log_export.cc
   terminal_view.cc
+  live_setup.cc
+  stop_rule.cc
+  console_view.cc
+  monitor_loop.cc
+  export_report.cc
 )
 target_include_directories(neurodmc_monitor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(neurodmc_monitor
-  PUBLIC neurodmc_idl neurodmc_experiment neurodmc_process nlohmann_json::nlohmann_json
+  PUBLIC neurodmc_idl neurodmc_experiment neurodmc_process neurodmc_config
+         nlohmann_json::nlohmann_json
   PRIVATE SQLite::SQLite3 spdlog::spdlog)
 
 add_executable(neurodmc-monitor app/monitor_main.cc)

@@ -1,0 +1,58 @@
+#include "tools/monitor/export_report.h"
+
+#include <spdlog/spdlog.h>
+
+#include <sstream>
+
+namespace neurodmc::monitor {
+
+std::string ExportReport(const ExportResult& result, const std::string& db) {
+  std::ostringstream text;
+  text << "database: " << db << "\n";
+  for (const LoopExport& loop : result.loops) {
+    text << "loop '" << loop.loop_id << "':\n"
+         << "  csv:     " << loop.trace_csv << "\n"
+         << "           " << loop.ise_csv << "\n";
+    for (std::size_t i = 0; i < loop.plots.size(); ++i) {
+      text << (i == 0 ? "  plots:   " : "           ") << loop.plots[i] << "\n";
+    }
+    if (loop.plots.empty()) text << "  plots:   none\n";
+    text << "  summary: " << loop.summary_json << "\n"
+         << "  samples " << loop.summary["samples"] << ", rejected " << loop.summary["rejected"]
+         << ", late " << loop.summary["late"] << ", " << loop.cycles.size()
+         << " complete cycles of " << loop.summary["cycle_samples"] << " samples\n";
+    const std::size_t shown = 10;
+    const std::size_t first = loop.cycles.size() > shown ? loop.cycles.size() - shown : 0;
+    if (first > 0) text << "  ISE per cycle (the last " << shown << "):\n";
+    for (std::size_t i = first; i < loop.cycles.size(); ++i) {
+      const auto& c = loop.cycles[i];
+      text << "    cycle " << c.cycle << ":";
+      for (Eigen::Index j = 0; j < c.stats.ise.size(); ++j) text << " " << c.stats.ise(j);
+      text << "  (total " << c.stats.Total() << ")\n";
+    }
+  }
+  if (result.loops.size() != 1) text << "summary: " << result.summary_json << "\n";
+  return text.str();
+}
+
+bool SameCycles(const std::vector<CycleResult>& a, const std::vector<CycleResult>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].cycle != b[i].cycle || a[i].stats.ise != b[i].stats.ise) return false;
+  }
+  return true;
+}
+
+std::vector<std::string> CheckReplayAgainstLive(const ExportResult& result, const Monitor& live) {
+  std::vector<std::string> differing;
+  for (const LoopExport& loop : result.loops) {
+    if (!SameCycles(loop.cycles, live.Cycles(loop.loop_id))) {
+      spdlog::warn("loop '{}': the ISE replayed from the log differs from the live one",
+                   loop.loop_id);
+      differing.push_back(loop.loop_id);
+    }
+  }
+  return differing;
+}
+
+}  // namespace neurodmc::monitor

@@ -1,0 +1,42 @@
+#include "tools/monitor/live_setup.h"
+
+#include <filesystem>
+
+#include "tools/monitor/log_export.h"
+
+namespace neurodmc::monitor {
+
+LiveSetup MakeLiveSetup(const config::Scenario& scenario, const LiveRequest& request) {
+  LiveSetup setup;
+  LogMeta& meta = setup.meta;
+  meta.shape.num_outputs = scenario.plant.num_outputs();
+  meta.shape.num_inputs = scenario.plant.num_inputs();
+  meta.shape.num_disturbances = scenario.plant.num_disturbances();
+  meta.shape.sample_time = scenario.plant.sample_time;
+  meta.shape.cycle_samples = request.cycle_samples > 0
+                                 ? request.cycle_samples
+                                 : scenario.SamplesIn(scenario.training.cycle_duration);
+  for (const auto& s : scenario.plant.outputs) meta.names.outputs.push_back(s.name);
+  for (const auto& s : scenario.plant.inputs) meta.names.inputs.push_back(s.name);
+  for (const auto& s : scenario.plant.disturbances) meta.names.disturbances.push_back(s.name);
+  meta.domain = request.domain;
+  meta.loop_id = request.all_loops ? std::string() : request.loop_id;
+  meta.all_loops = request.all_loops;
+  meta.time_unit = scenario.plant.time_unit;
+  meta.config = request.config;
+  meta.started_at = NowIso8601();
+
+  const std::string label =
+      request.all_loops ? std::string("all-loops") : SafeFileName(request.loop_id);
+  setup.db = request.db.empty() ? "out/monitor/" + label + ".sqlite" : request.db;
+  setup.out = request.out.empty() ? DefaultOutFor(setup.db) : request.out;
+  return setup;
+}
+
+std::string DefaultOutFor(const std::string& db) {
+  std::filesystem::path out(db);
+  out.replace_extension();
+  return out == std::filesystem::path(db) ? db + ".export" : out.string();
+}
+
+}  // namespace neurodmc::monitor

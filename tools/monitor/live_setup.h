@@ -1,0 +1,37 @@
+#pragma once
+
+#include <string>
+
+#include "tools/config/scenario.h"
+#include "tools/monitor/log_meta.h"
+
+namespace neurodmc::monitor {
+
+/// What a live run of the monitor is asked for on its command line.
+struct LiveRequest {
+  int domain = 0;
+  std::string loop_id;
+  bool all_loops = false;
+  int cycle_samples = 0;  ///< > 0 overrides the scenario's cycle length
+  std::string db;         ///< empty: out/monitor/<loop id>.sqlite (all-loops.sqlite)
+  std::string out;        ///< empty: DefaultOutFor(db)
+  std::string config;     ///< the scenario file, as given (for the log's meta)
+};
+
+/// Where a live run records and exports, and what its log says about itself.
+struct LiveSetup {
+  std::string db;
+  std::string out;
+  LogMeta meta;  ///< the loop's shape and signal names from the scenario; started now
+};
+
+/// Resolves @p request against the scenario: the loop shape (sizes, sample time, samples
+/// per cycle: --cycle-samples, else experiments.training.cycle_duration / sample time),
+/// the signal names and the default paths. Touches no file.
+LiveSetup MakeLiveSetup(const config::Scenario& scenario, const LiveRequest& request);
+
+/// The export folder for a log: its path without the extension (out/monitor/loop1.sqlite →
+/// out/monitor/loop1), or <db>.export when it has none.
+std::string DefaultOutFor(const std::string& db);
+
+}  // namespace neurodmc::monitor

@@ -1,0 +1,53 @@
+#include "tools/monitor/monitor_loop.h"
+
+#include <spdlog/spdlog.h>
+
+#include <utility>
+
+#include "tools/experiment/output.h"
+
+namespace neurodmc::monitor {
+
+MonitorLoop::MonitorLoop(const Monitor& hub, ConsoleView& view, StopRule rule,
+                         std::string ready_file, std::chrono::milliseconds pace)
+    : hub_(hub), view_(view), rule_(rule), ready_file_(std::move(ready_file)), pace_(pace) {}
+
+MonitorLoop::Outcome MonitorLoop::Run(const Ports& ports) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  bool ready_written = false;
+  Outcome outcome = Outcome::kStopRequest;
+  view_.Begin();
+  while (!ports.stop_wait(pace_)) {
+    if (!ready_file_.empty() && !ready_written && ports.peers_ready()) {
+      experiment::WriteTextFile(ready_file_, "ready\n");
+      ready_written = true;
+    }
+    if (ports.write_error && !ports.write_error().empty()) {
+      outcome = Outcome::kWriteFailed;
+      break;
+    }
+    const StopRule::Verdict verdict = rule_.Check(hub_, elapsed());
+    if (verdict == StopRule::Verdict::kDurationPassed) {
+      spdlog::info("{} s passed: stopping", rule_.limits().duration);
+    } else if (verdict == StopRule::Verdict::kSamplesJoined) {
+      spdlog::info("{} samples recorded: stopping", hub_.samples());
+    } else if (verdict == StopRule::Verdict::kLingerPassed) {
+      spdlog::warn(
+          "{} samples recorded, but the last ones were not joined within {} s "
+          "(a status, action or disturbance did not come): stopping",
+          hub_.samples(), rule_.limits().linger);
+    }
+    if (verdict != StopRule::Verdict::kGoOn) {
+      outcome = Outcome::kStopRule;
+      break;
+    }
+    view_.Render(hub_, elapsed(), false);
+  }
+  if (outcome == Outcome::kStopRequest) spdlog::info("stop requested: stopping");
+  view_.Render(hub_, elapsed(), true);
+  return outcome;
+}
+
+}  // namespace neurodmc::monitor
