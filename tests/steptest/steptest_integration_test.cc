@@ -12,6 +12,7 @@
 #include "controller/step_response_model.h"
 #include "tests/integration/process_test_support.h"
 #include "tests/support/run_command.h"
+#include "tests/support/test_domain.h"
 #include "tools/config/scenario.h"
 
 namespace neurodmc::testing {
