@@ -1,5 +1,7 @@
 // Participant as a client of a Fast DDS Discovery Server (--discovery-server ADDRESS:PORT):
 // malformed addresses refused, and two clients that meet only once the server runs.
+#include "tests/network/discovery_server.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -14,7 +16,7 @@
 #include "idl/typed_reader.h"
 #include "idl/typed_writer.h"
 #include "tests/idl/test_support.h"
-#include "tests/network/discovery_server.h"
+#include "tests/support/test_domain.h"
 
 namespace neurodmc::dds {
 namespace {
@@ -34,7 +36,7 @@ ParticipantOptions ClientOf(const std::string& server) {
 
 std::string ErrorOf(const std::string& server) {
   try {
-    Participant p(testing::TestDomain(), ClientOf(server));
+    Participant p(neurodmc::testing::TestDomain(), ClientOf(server));
   } catch (const std::runtime_error& e) {
     return e.what();
   }
@@ -43,21 +45,22 @@ std::string ErrorOf(const std::string& server) {
 
 TEST(DiscoveryServer, RefusesMalformedAddresses) {
   const std::vector<std::string> malformed{
-      "127.0.0.1",          "127.0.0.1:",       ":11811",          "localhost:11811",
-      "127.0.0.1:0",        "127.0.0.1:65536",  "127.0.0.1:99999999", "127.0.0.1:12a",
-      "127.0.0.1:-5",       "300.1.2.3:11811",  "10.0.0:11811",    "[::1]:11811",
+      "127.0.0.1",          "127.0.0.1:",      ":11811",
+      "localhost:11811",    "127.0.0.1:0",     "127.0.0.1:65536",
+      "127.0.0.1:99999999", "127.0.0.1:12a",   "127.0.0.1:-5",
+      "300.1.2.3:11811",    "10.0.0:11811",    "[::1]:11811",
       "127.0.0.1:11811:1",  " 127.0.0.1:11811"};
   for (const std::string& address : malformed) {
     const std::string error = ErrorOf(address);
-    EXPECT_NE(error.find("malformed discovery server address '" + address + "'"),
-              std::string::npos)
+    EXPECT_NE(error.find("malformed discovery server address '" + address + "'"), std::string::npos)
         << "for '" << address << "': " << error;
     EXPECT_NE(error.find("IPV4ADDRESS:PORT"), std::string::npos) << error;
   }
   // Refused before Fast DDS is asked for anything: no participant is left behind.
-  EXPECT_TRUE(fdds::DomainParticipantFactory::get_instance()
-                  ->lookup_participants(static_cast<fdds::DomainId_t>(testing::TestDomain()))
-                  .empty());
+  EXPECT_TRUE(
+      fdds::DomainParticipantFactory::get_instance()
+          ->lookup_participants(static_cast<fdds::DomainId_t>(neurodmc::testing::TestDomain()))
+          .empty());
 }
 
 TEST(DiscoveryServer, AcceptsTheLimitsOfAWellFormedAddress) {
@@ -72,10 +75,10 @@ TEST(DiscoveryServer, AcceptsTheLimitsOfAWellFormedAddress) {
 // of a port where no server listens do not, and the same two clients meet, and deliver, as
 // soon as a server runs on that port.
 TEST(DiscoveryServer, ClientsMeetOnlyThroughTheServer) {
-  const std::string loop = testing::UniqueLoopId("discovery-server");
+  const std::string loop = neurodmc::testing::TestLoopId("discovery-server");
   {
-    Participant writer_side(testing::TestDomain());
-    Participant reader_side(testing::TestDomain());
+    Participant writer_side(neurodmc::testing::TestDomain());
+    Participant reader_side(neurodmc::testing::TestDomain());
     TypedWriter<neurodmc::Measurement> writer(writer_side);
     TypedReader<neurodmc::Measurement> reader(reader_side);
     ASSERT_TRUE(writer.WaitForMatch(kMatchTimeout))
@@ -84,8 +87,8 @@ TEST(DiscoveryServer, ClientsMeetOnlyThroughTheServer) {
 
   const int port = neurodmc::testing::DiscoveryServerTestPort();
   const std::string locator = "127.0.0.1:" + std::to_string(port);
-  Participant writer_side(testing::TestDomain(), ClientOf(locator));
-  Participant reader_side(testing::TestDomain(), ClientOf(locator));
+  Participant writer_side(neurodmc::testing::TestDomain(), ClientOf(locator));
+  Participant reader_side(neurodmc::testing::TestDomain(), ClientOf(locator));
   TypedWriter<neurodmc::Measurement> writer(writer_side);
   Inbox<neurodmc::Measurement> inbox;
   ReaderOptions<neurodmc::Measurement> on_sample;
@@ -98,9 +101,9 @@ TEST(DiscoveryServer, ClientsMeetOnlyThroughTheServer) {
       << "two clients met with no server: they did not discover through it alone";
   EXPECT_EQ(reader.matched_writers(), 0);
 
-  neurodmc::testing::DiscoveryServer server("127.0.0.1", port,
-                                            ::testing::TempDir() + "discovery-server-" +
-                                                std::to_string(getpid()) + ".log");
+  neurodmc::testing::DiscoveryServer server(
+      "127.0.0.1", port,
+      ::testing::TempDir() + "discovery-server-" + std::to_string(getpid()) + ".log");
   ASSERT_TRUE(server.WaitUntilRunning(std::chrono::milliseconds(10000))) << server.Log();
   ASSERT_TRUE(writer.WaitForMatch(kMatchTimeout)) << "the clients did not meet through the server";
   ASSERT_TRUE(reader.WaitForMatch(kMatchTimeout));

@@ -1,16 +1,17 @@
 // The neurodmc-monitor binary: exit codes, a run that stops by itself at --samples, a kill
 // -9 in the middle of a run, and --export.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "idl/participant.h"
 #include "idl/typed_writer.h"
 #include "idl/wire_vector.h"
 #include "tests/monitor/monitor_test_support.h"
+#include "tests/support/test_domain.h"
 #include "tools/metrics/cycle_accumulator.h"
 #include "tools/monitor/log_reader.h"
 #include "tools/monitor/sqlite_db.h"
@@ -20,13 +21,14 @@ namespace neurodmc::monitor {
 namespace {
 
 using namespace std::chrono_literals;
+using neurodmc::testing::TestDomain;
+using neurodmc::testing::TestLoopId;
 using process::ChildProcess;
 using testing::MakeControlAction;
 using testing::MakeDisturbance;
 using testing::MakeMeasurement;
 using testing::MakeSetPoint;
 using testing::MakeStatus;
-using testing::TestDomain;
 using testing::TestFolder;
 using testing::WaitUntil;
 
@@ -146,7 +148,7 @@ TEST(MonitorCliTest, SigtermStopsItCleanlyAndItStillExports) {
 
 TEST(MonitorCliTest, StopsAtSamplesFlushesExportsAndExitsZero) {
   const std::string folder = TestFolder("cli_run");
-  const std::string loop = "cli-" + std::to_string(getpid());
+  const std::string loop = TestLoopId("cli");
   const int n = 4, samples = 12;
   Publisher publisher(TestDomain());
   ChildProcess monitor(
@@ -206,7 +208,7 @@ TEST(MonitorCliTest, StopsAtSamplesFlushesExportsAndExitsZero) {
 
 TEST(MonitorCliTest, AMonitorKilledWithMinus9LeavesEverySampleUpToTheKill) {
   const std::string folder = TestFolder("cli_kill");
-  const std::string loop = "kill-" + std::to_string(getpid());
+  const std::string loop = TestLoopId("kill");
   const std::string db = folder + "/log.sqlite";
   Publisher publisher(TestDomain());
   ChildProcess monitor(

@@ -13,6 +13,7 @@
 #include "tools/modeling/plant_step_response.h"
 #include "tests/integration/process_test_support.h"
 #include "tests/support/run_command.h"
+#include "tests/support/test_domain.h"
 #include "tools/config/scenario.h"
 
 namespace neurodmc::testing {

@@ -8,7 +8,7 @@
 #
 # A target sees the roots of the libraries it links, and nothing else. So an include across
 # an edge the link graph does not have ("controller/dmc.h" from learner/, "tools/config/..."
-# from tools/process/) fails to compile, and tests/build/ proves it.
+# from tools/process/) fails to compile, and tests/dependencies/ proves it.
 
 # neurodmc_expose_headers(<target> FOLDER <folder> [AS <prefix>] [HEADERS <h>...])
 #   FOLDER:  the headers' folder, relative to the source root.
