@@ -28,6 +28,10 @@ target_link_libraries(neurodmc_cyclone PRIVATE neurodmc_cyclone_idl PUBLIC Cyclo
                       Eigen3::Eigen)
 target_include_directories(neurodmc_cyclone PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 
+# The PlantRunner's ports on Cyclone (no Fast DDS).
+add_library(neurodmc_cyclone_plant_ports cyclone_plant_ports.cc)
+target_link_libraries(neurodmc_cyclone_plant_ports PUBLIC neurodmc_cyclone neurodmc_plant_runner)
+
 add_executable(neurodmc-cyclone-plant cyclone_plant_main.cc)
-target_link_libraries(neurodmc-cyclone-plant PRIVATE neurodmc_cyclone neurodmc_plant_app
-                      neurodmc_process neurodmc_experiment nlohmann_json::nlohmann_json)
+target_link_libraries(neurodmc-cyclone-plant PRIVATE neurodmc_cyclone_plant_ports
+                      neurodmc_plant_app nlohmann_json::nlohmann_json)

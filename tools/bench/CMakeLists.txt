@@ -5,18 +5,26 @@ target_link_libraries(neurodmc-bench-core PRIVATE neurodmc_controller neurodmc_p
 
 # The closed-loop round trip over DDS against a bare DDS ping-pong (plain executables that
 # print JSON; no Google Benchmark). neurodmc-bench-loop starts neurodmc-controller and
-# neurodmc-bench-echo from its own directory.
+# neurodmc-bench-echo from its own directory. The parts without DDS are tested on their own.
+add_library(neurodmc_bench_support process_usage.cc rtt_summary.cc cpu_pinning.cc
+            echo_source.cc)
+target_include_directories(neurodmc_bench_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(neurodmc_bench_support PUBLIC neurodmc_plant_runner
+                      nlohmann_json::nlohmann_json)
+add_library(neurodmc_bench_dds udp_qos_file.cc bench_peer_end.cc echo_peer.cc loop_bench.cc
+            scale_bench.cc)
+target_link_libraries(neurodmc_bench_dds PUBLIC neurodmc_bench_support neurodmc_plant_dds
+                      neurodmc_plant_app neurodmc_process)
+
 add_executable(neurodmc-bench-echo echo_peer_main.cc)
-target_link_libraries(neurodmc-bench-echo PRIVATE neurodmc_idl neurodmc_process)
+target_link_libraries(neurodmc-bench-echo PRIVATE neurodmc_bench_dds)
 add_executable(neurodmc-bench-loop loop_bench_main.cc)
-target_link_libraries(neurodmc-bench-loop PRIVATE neurodmc_idl neurodmc_process neurodmc_plant_app
-                      neurodmc_config nlohmann_json::nlohmann_json)
+target_link_libraries(neurodmc-bench-loop PRIVATE neurodmc_bench_dds)
 target_compile_definitions(neurodmc-bench-loop PRIVATE NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(neurodmc-bench-loop neurodmc-bench-echo neurodmc-controller)
 
 # One controller process hosting 1, 8, 64 loops: its CPU and the round trip per size.
 add_executable(neurodmc-bench-scale scale_bench_main.cc)
-target_link_libraries(neurodmc-bench-scale PRIVATE neurodmc_idl neurodmc_process neurodmc_plant_app
-                      neurodmc_config nlohmann_json::nlohmann_json)
+target_link_libraries(neurodmc-bench-scale PRIVATE neurodmc_bench_dds)
 target_compile_definitions(neurodmc-bench-scale PRIVATE NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(neurodmc-bench-scale neurodmc-controller)

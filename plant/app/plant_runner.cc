@@ -1,0 +1,152 @@
+#include "plant/app/plant_runner.h"
+
+#include <algorithm>
+#include <utility>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "tools/process/process_support.h"
+
+namespace neurodmc::plant {
+
+namespace {
+
+// How often a wait looks at the stop request.
+constexpr std::chrono::milliseconds kStopPoll{100};
+
+bool SameValues(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return a.size() == b.size() && (a.array() == b.array()).all();
+}
+
+}  // namespace
+
+int ExitCodeOf(PlantRunStatus status) {
+  switch (status) {
+    case PlantRunStatus::kRunning:
+    case PlantRunStatus::kDone:
+    case PlantRunStatus::kStopped:
+      return process::kExitOk;
+    case PlantRunStatus::kTimeout:
+      return process::kExitTimeout;
+    case PlantRunStatus::kWriteFailed:
+    case PlantRunStatus::kPlantFailed:
+      break;
+  }
+  return process::kExitFailure;
+}
+
+PlantRunner::PlantRunner(SampleSource& source, PlantPorts& ports, RunClock& clock,
+                         PlantRunnerOptions options)
+    : source_(source),
+      ports_(ports),
+      clock_(clock),
+      options_(std::move(options)),
+      shape_(source.shape()),
+      cost_(shape_.num_outputs, shape_.num_inputs, shape_.sample_time),
+      no_move_(Eigen::VectorXd::Zero(shape_.num_inputs)) {}
+
+const PlantRunResult& PlantRunner::Run() {
+  while (Step() == PlantRunStatus::kRunning) {
+  }
+  return result_;
+}
+
+PlantRunStatus PlantRunner::Step() {
+  if (result_.status != PlantRunStatus::kRunning) return result_.status;
+  if (next_ >= shape_.samples) return Finish(PlantRunStatus::kDone);
+  if (clock_.StopRequested()) return Finish(PlantRunStatus::kStopped);
+  const long k = next_;
+  source_.Fill(k, &sample_);
+
+  if (sample_.setpoint.size() > 0 && !SameValues(sample_.setpoint, published_setpoint_)) {
+    if (!ports_.PublishSetPoint(sample_)) {
+      spdlog::error("set point write failed at sample {}", k);
+      return Finish(PlantRunStatus::kWriteFailed);
+    }
+    // In lockstep the controller must hold the new set point before this sample reaches it.
+    if (options_.lockstep && !ports_.WaitSetPointAcknowledged(options_.timeout)) {
+      spdlog::warn("set point at sample {} not acknowledged", k);
+    }
+    published_setpoint_ = sample_.setpoint;
+  }
+  if (!ports_.PublishSample(sample_)) {
+    spdlog::error("write failed at sample {}", k);
+    return Finish(PlantRunStatus::kWriteFailed);
+  }
+  ++result_.published;
+
+  if (options_.lockstep || k == 0) {
+    const PlantRunStatus handshake = Handshake();
+    if (handshake != PlantRunStatus::kRunning) return Finish(handshake);
+    if (k == 0) start_ = clock_.Now();
+  }
+  if (!options_.lockstep) {
+    const RunTime tick = start_ + ToRunDuration(source_.TickSeconds(k));
+    AwaitAnswer(tick);
+    clock_.SleepUntil(tick);
+    if (clock_.StopRequested()) return Finish(PlantRunStatus::kStopped);
+  }
+  const bool answered = ports_.TakeHeldControl(sample_.sequence_number, &result_.u);
+  if (!answered && !options_.lockstep && sample_.control_due) ++result_.late;
+  AddToCost();
+
+  const AdvanceStatus status = source_.Apply(k, result_.u);
+  if (status != AdvanceStatus::kOk) {
+    spdlog::error("the plant could not advance at sample {} (status {})", k,
+                  static_cast<int>(status));
+    return Finish(PlantRunStatus::kPlantFailed);
+  }
+  ++result_.applied;
+  ++next_;
+  if (options_.log_progress && next_ % std::max(1L, shape_.samples / 10) == 0) {
+    spdlog::info("sample {}/{} ({} late)", next_, shape_.samples, result_.late);
+  }
+  return next_ >= shape_.samples ? Finish(PlantRunStatus::kDone) : PlantRunStatus::kRunning;
+}
+
+PlantRunStatus PlantRunner::Handshake() {
+  const RunTime give_up = clock_.Now() + options_.timeout;
+  bool answered = AwaitAnswer(std::min(give_up, clock_.Now() + options_.reoffer_every));
+  while (!answered && clock_.Now() < give_up && !clock_.StopRequested()) {
+    spdlog::debug("sample {} not answered yet: publishing it again", sample_.sequence_number);
+    if (!ports_.PublishSample(sample_)) {
+      spdlog::error("write failed at sample {}", sample_.sequence_number);
+      return PlantRunStatus::kWriteFailed;
+    }
+    ++result_.reoffers;
+    answered = AwaitAnswer(std::min(give_up, clock_.Now() + options_.reoffer_every));
+  }
+  if (answered) return PlantRunStatus::kRunning;
+  if (clock_.StopRequested()) return PlantRunStatus::kStopped;
+  spdlog::error("no control answered sample {} within {} s{}", sample_.sequence_number,
+                std::chrono::duration<double>(options_.timeout).count(), options_.timeout_hint);
+  return PlantRunStatus::kTimeout;
+}
+
+bool PlantRunner::AwaitAnswer(RunTime deadline) {
+  for (;;) {
+    if (ports_.WaitForAnswer(sample_, std::min(deadline, clock_.Now() + kStopPoll))) return true;
+    if (clock_.Now() >= deadline || clock_.StopRequested()) return false;
+  }
+}
+
+void PlantRunner::AddToCost() {
+  if (shape_.cycle_length <= 0 || sample_.output_deviation.size() == 0) return;
+  cost_.Add(sample_.output_deviation, sample_.setpoint_deviation, no_move_);
+  if (cost_.samples() < shape_.cycle_length) return;
+  const Eigen::VectorXd ise = cost_.Stats().ise;
+  result_.ise_per_cycle.push_back(ise);
+  if (options_.log_progress) {
+    spdlog::info("cycle {}: ISE {:.6g} (per CV: {}; {} late so far)", result_.ise_per_cycle.size(),
+                 ise.sum(), fmt::join(ise.data(), ise.data() + ise.size(), ", "), result_.late);
+  }
+  cost_.Reset();
+}
+
+PlantRunStatus PlantRunner::Finish(PlantRunStatus status) {
+  result_.status = status;
+  return status;
+}
+
+}  // namespace neurodmc::plant

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "idl/participant.h"
+#include "idl/typed_reader.h"
+#include "idl/typed_writer.h"
+#include "idl/types.h"
+
+namespace neurodmc::bench {
+
+/// The bare Fast DDS peer that neurodmc-bench-loop compares the controller against: the
+/// controller process with the control computation taken out. It pairs each loop's
+/// Measurement and Disturbance by sequence number, as the controller does, and answers from
+/// inside the reader's listener with a ControlAction whose u, u_dmc and u_network have as
+/// many values as the measurement has CVs (the controller's sizes for Wood-Berry); with
+/// `status`, a ControllerStatus too.
+class EchoPeer {
+ public:
+  /// @p qos: the QoS file (empty: the shipped one).
+  /// @throws std::runtime_error when Fast DDS refuses an entity.
+  EchoPeer(int domain, std::string loop_id, const std::string& qos, bool status);
+  ~EchoPeer();
+  EchoPeer(const EchoPeer&) = delete;
+  EchoPeer& operator=(const EchoPeer&) = delete;
+
+  /// Answers until a stop is requested (process::ShutdownSignal), then stops its readers.
+  void Run();
+  std::uint64_t replies() const { return handled_.load(); }
+
+ private:
+  void OnMeasurement(const neurodmc::Measurement& m);
+  void OnDisturbance(const neurodmc::Disturbance& d);
+  // Under mutex_: the answer to one sample.
+  void Fill(std::uint64_t sequence_number, double sample_time, neurodmc::ControlAction* control,
+            neurodmc::ControllerStatus* status);
+  void Write(const neurodmc::ControlAction& control, const neurodmc::ControllerStatus& status);
+
+  const std::string loop_id_;
+  const bool status_;
+  std::mutex mutex_;
+  std::optional<std::uint64_t> disturbance_sequence_;  // guarded by mutex_
+  std::optional<std::uint64_t> pending_;              // guarded by mutex_
+  double pending_sample_time_ = 0.0;                  // guarded by mutex_
+  std::size_t num_outputs_ = 0;                       // guarded by mutex_
+  std::uint64_t replies_ = 0;                         // guarded by mutex_
+  std::atomic<std::uint64_t> handled_{0};
+  dds::Participant participant_;
+  dds::TypedWriter<neurodmc::ControlAction> control_writer_;
+  dds::TypedWriter<neurodmc::ControllerStatus> status_writer_;
+  std::optional<dds::TypedReader<neurodmc::Measurement>> measurement_reader_;
+  std::optional<dds::TypedReader<neurodmc::Disturbance>> disturbance_reader_;
+};
+
+}  // namespace neurodmc::bench

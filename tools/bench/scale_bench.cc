@@ -1,0 +1,173 @@
+#include "tools/bench/scale_bench.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "idl/participant.h"
+#include "idl/typed_reader.h"
+#include "idl/typed_writer.h"
+#include "idl/types.h"
+#include "idl/wire_vector.h"
+#include "plant/app/control_hold.h"
+#include "plant/app/run_schedule.h"
+#include "tools/bench/process_usage.h"
+#include "tools/bench/rtt_summary.h"
+#include "tools/config/operating_point.h"
+#include "tools/config/plant_file.h"
+#include "tools/config/scenario.h"
+#include "tools/process/child_process.h"
+
+namespace neurodmc::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One simulated plant of the benchmark.
+struct BenchLoop {
+  BenchLoop(std::string name, std::unique_ptr<plant::Plant> plant_simulator,
+            Eigen::VectorXd initial_u, std::size_t periods)
+      : id(std::move(name)),
+        simulator(std::move(plant_simulator)),
+        control(std::move(initial_u)),
+        sent(periods) {}
+  std::string id;
+  std::unique_ptr<plant::Plant> simulator;
+  plant::ControlHold control;           // the absolute u held; guarded by the bench's mutex
+  std::vector<Clock::time_point> sent;  // per sequence number; guarded by the bench's mutex
+};
+
+}  // namespace
+
+nlohmann::json ScaleBench::RunSize(int size, int domain) const {
+  const config::Scenario scenario = config::LoadScenario(options_.scenario);
+  const auto steady = config::SteadyStateOperatingPoint(scenario.plant);
+  plant::RunSchedule schedule(scenario, plant::PatternKind::kTraining, "");
+  const auto periods =
+      static_cast<std::size_t>(options_.warmup + options_.seconds / options_.period + 0.5);
+
+  std::vector<std::unique_ptr<BenchLoop>> loops;
+  std::vector<std::string> argv{
+      (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "neurodmc-controller")
+          .string(),
+      "--config", options_.scenario, "--domain", std::to_string(domain), "--log-level", "warn"};
+  for (int i = 0; i < size; ++i) {
+    loops.push_back(std::make_unique<BenchLoop>("bench-" + std::to_string(i),
+                                                config::MakePlant(scenario.plant), steady.inputs,
+                                                periods));
+    argv.insert(argv.end(), {"--loop", loops.back()->id});
+  }
+  std::mutex mutex;
+  std::vector<double> rtt_us;
+  std::atomic<bool> measuring{false};
+
+  dds::Participant participant(domain,
+                               {"", dds::kParticipantProfile, "neurodmc-bench-scale", ""});
+  dds::TypedWriter<neurodmc::Measurement> measurement_writer(participant);
+  dds::TypedWriter<neurodmc::Disturbance> disturbance_writer(participant);
+  dds::ReaderOptions<neurodmc::ControlAction> on_control;
+  on_control.on_sample = [&](const neurodmc::ControlAction& action, const auto&) {
+    const Clock::time_point now = Clock::now();
+    const std::string id = action.loop_id().to_string();
+    std::lock_guard<std::mutex> lock(mutex);
+    const auto at = std::find_if(loops.begin(), loops.end(),
+                                 [&](const std::unique_ptr<BenchLoop>& l) { return l->id == id; });
+    if (at == loops.end() || action.sequence_number() >= (*at)->sent.size()) return;
+    BenchLoop& loop = **at;
+    const plant::ControlHold::Verdict verdict =
+        loop.control.Put(action.sequence_number(), dds::FromWire(action.u()));
+    if (verdict == plant::ControlHold::Verdict::kHeld && measuring.load()) {
+      rtt_us.push_back(
+          std::chrono::duration<double, std::micro>(now - loop.sent[action.sequence_number()])
+              .count());
+    }
+  };
+  dds::TypedReader<neurodmc::ControlAction> control_reader(participant, std::move(on_control));
+
+  process::ChildProcess controller(argv);
+  if (!measurement_writer.WaitForMatch(std::chrono::seconds(20)) ||
+      !disturbance_writer.WaitForMatch(std::chrono::seconds(20)) ||
+      !control_reader.WaitForMatch(std::chrono::seconds(20))) {
+    throw std::runtime_error("the controller did not appear on domain " + std::to_string(domain));
+  }
+  neurodmc::Measurement measurement;
+  neurodmc::Disturbance disturbance;
+  double cpu_start = 0.0;
+  Clock::time_point wall_start;
+  std::cerr << "  " << size << " loop(s): ";
+  Clock::time_point next = Clock::now();
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(options_.period));
+  const auto cycle_samples = static_cast<std::size_t>(schedule.cycle_samples());
+  Eigen::VectorXd u;
+  for (std::size_t k = 0; k < periods; ++k) {
+    if (k == static_cast<std::size_t>(options_.warmup)) {
+      cpu_start = CpuSeconds(controller.pid());
+      wall_start = Clock::now();
+      measuring.store(true);
+    }
+    const auto& now = schedule.Cycle(static_cast<int>(k / cycle_samples));
+    const Eigen::VectorXd d = now.disturbance.row(static_cast<int>(k % cycle_samples)).transpose();
+    for (const std::unique_ptr<BenchLoop>& loop : loops) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        u = loop->control.u();
+      }
+      if (k > 0 &&
+          loop->simulator->Advance(u - steady.inputs, d) != plant::AdvanceStatus::kOk) {
+        throw std::runtime_error("the plant of " + loop->id + " failed");
+      }
+      measurement.loop_id(loop->id);
+      disturbance.loop_id(loop->id);
+      measurement.sequence_number(k);
+      disturbance.sequence_number(k);
+      measurement.sample_time(3.0 * static_cast<double>(k));
+      disturbance.sample_time(3.0 * static_cast<double>(k));
+      dds::ToWire(steady.disturbances + d, &disturbance.values());
+      dds::ToWire(steady.outputs + loop->simulator->output(), &measurement.values());
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        loop->sent[k] = Clock::now();
+      }
+      if (!disturbance_writer.Write(disturbance) || !measurement_writer.Write(measurement)) {
+        throw std::runtime_error("a write failed for " + loop->id);
+      }
+    }
+    std::cerr << "." << std::flush;
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+  const double cpu = CpuSeconds(controller.pid()) - cpu_start;
+  const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  measuring.store(false);
+  controller.Stop();
+  std::cerr << "\n";
+
+  std::lock_guard<std::mutex> lock(mutex);
+  const double loop_samples =
+      static_cast<double>(size) * (static_cast<double>(periods) - options_.warmup);
+  std::size_t unanswered = 0;
+  for (const std::unique_ptr<BenchLoop>& loop : loops) {
+    const auto newest = loop->control.newest();
+    if (!newest || *newest + 1 < periods) ++unanswered;
+  }
+  return {{"loops", size},
+          {"period_s", options_.period},
+          {"loop_samples", loop_samples},
+          {"round_trips", rtt_us.size()},
+          {"loops_missing_answers", unanswered},
+          {"controller_cpu_percent_of_one_core", 100.0 * cpu / wall},
+          {"controller_cpu_us_per_loop_sample", 1e6 * cpu / loop_samples},
+          {"rtt_p50_us", NearestRankPercentile(rtt_us, 0.50)},
+          {"rtt_p99_us", NearestRankPercentile(rtt_us, 0.99)},
+          {"rtt_max_us", NearestRankPercentile(rtt_us, 1.0)}};
+}
+
+}  // namespace neurodmc::bench
