@@ -8,3 +8,4 @@ neurodmc_add_test(neurodmc_experiment_cli_test
   SOURCES experiment_cli_test.cc
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(neurodmc_experiment_cli_test neurodmc-experiment)
+add_subdirectory(process)

@@ -1,0 +1,3 @@
+neurodmc_add_test(neurodmc_child_process_test
+  SOURCES child_process_test.cc
+  LIBS neurodmc_process)
