@@ -1,3 +1,10 @@
+# The loop benchmark's parts without DDS (and its QoS file), tested on their own.
+if(TARGET neurodmc_bench_dds)
+  neurodmc_add_test(neurodmc_bench_test
+    SOURCES rtt_summary_test.cc process_usage_test.cc udp_qos_file_test.cc echo_source_test.cc
+    LIBS neurodmc_bench_dds)
+endif()
+
 # A functional smoke test of neurodmc-bench-loop: it runs and prints sensible JSON. The
 # timings themselves are a benchmark, never a pass/fail test. It starts real processes.
 if(TARGET neurodmc-bench-loop)

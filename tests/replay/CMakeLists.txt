@@ -2,7 +2,7 @@
 # against the real processes.
 neurodmc_add_test(neurodmc_replay_test
   SOURCES recording_test.cc log_recording_test.cc csv_recording_test.cc replay_pace_test.cc
-          control_comparison_test.cc
+          control_comparison_test.cc replay_inbox_test.cc recording_source_test.cc
   LIBS neurodmc_replay)
 
 neurodmc_add_test(neurodmc_replay_cli_test
