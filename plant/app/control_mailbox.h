@@ -1,11 +1,10 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
 #include <utility>
-
-#include <Eigen/Core>
 
 #include "plant/app/control_hold.h"
 #include "plant/app/run_clock.h"

@@ -38,8 +38,10 @@ bool FastDdsPlantPorts::Matched(int sample_readers, int setpoint_readers) const 
 bool FastDdsPlantPorts::WaitForPeers(RunTime deadline, int sample_readers,
                                      int setpoint_readers) const {
   if (!writers_.WaitForReaders(deadline, sample_readers, setpoint_readers)) return false;
-  const auto left = std::max(RunTime::duration::zero(), deadline - std::chrono::steady_clock::now());
-  return control_reader_.WaitForMatch(std::chrono::duration_cast<std::chrono::nanoseconds>(left), 1);
+  const auto left =
+      std::max(RunTime::duration::zero(), deadline - std::chrono::steady_clock::now());
+  return control_reader_.WaitForMatch(std::chrono::duration_cast<std::chrono::nanoseconds>(left),
+                                      1);
 }
 
 }  // namespace neurodmc::plant

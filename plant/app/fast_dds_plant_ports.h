@@ -1,9 +1,8 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <chrono>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "idl/participant.h"
 #include "idl/typed_reader.h"

@@ -9,14 +9,14 @@
 // bounded wait; exit 3 on a timeout). Otherwise real time: one sample per
 // sample_time / time-scale of wall clock; a control that misses its sample is counted as
 // late and the plant goes on with the last one it has.
-#include <fstream>
-#include <string>
-#include <vector>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
+#include <fstream>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
+#include <string>
+#include <vector>
 
 #include "idl/participant.h"
 #include "plant/app/fast_dds_plant_ports.h"
@@ -81,9 +81,8 @@ int Run(const Options& options) {
   run_options.lockstep = options.lockstep;
   run_options.timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(options.timeout));
-  run_options.timeout_hint =
-      fmt::format(" (is the controller running on domain {} for loop '{}'?)",
-                  options.common.domain, options.common.loop_id);
+  run_options.timeout_hint = fmt::format(" (is the controller running on domain {} for loop '{}'?)",
+                                         options.common.domain, options.common.loop_id);
   neurodmc::plant::PlantRunner runner(source, ports, clock, run_options);
   const neurodmc::plant::PlantRunResult& result = runner.Run();
   const bool stopped = result.status == neurodmc::plant::PlantRunStatus::kStopped;
@@ -98,12 +97,10 @@ int Run(const Options& options) {
   spdlog::info("done: {} samples, {} late controls, {} malformed controls", result.applied,
                result.late, malformed);
   if (!options.summary.empty()) {
-    const nlohmann::json summary = {{"plant", setup.plant_file.name},
-                                    {"publications", total},
-                                    {"substeps", options.substeps},
-                                    {"late", result.late},
-                                    {"malformed", malformed},
-                                    {"ise_per_cycle", ToVectors(result.ise_per_cycle)}};
+    const nlohmann::json summary = {
+        {"plant", setup.plant_file.name}, {"publications", total},
+        {"substeps", options.substeps},   {"late", result.late},
+        {"malformed", malformed},         {"ise_per_cycle", ToVectors(result.ise_per_cycle)}};
     std::ofstream out(options.summary);
     out << summary.dump(2) << '\n';
     if (!out) spdlog::error("cannot write the summary to {}", options.summary);
@@ -114,8 +111,9 @@ int Run(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"neurodmc-plant: simulates the scenario's plant and publishes its measurements and "
-               "disturbances every sample; holds the last control received."};
+  CLI::App app{
+      "neurodmc-plant: simulates the scenario's plant and publishes its measurements and "
+      "disturbances every sample; holds the last control received."};
   Options options;
   neurodmc::plant::AddPlantRunOptions(app, &options);
   app.add_option("--measurement-noise", options.measurement_noise,
@@ -124,14 +122,16 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--noise-seed", options.noise_seed, "seed of the measurement noise")
       ->capture_default_str();
-  app.add_option("--substeps", options.substeps,
-                 "real time: advance and publish this many times per sample (a plant that "
-                 "publishes faster than the controller's period; see neurodmc-controller --clocked)")
+  app.add_option(
+         "--substeps", options.substeps,
+         "real time: advance and publish this many times per sample (a plant that "
+         "publishes faster than the controller's period; see neurodmc-controller --clocked)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--summary", options.summary,
-                 "write a JSON summary at exit: ISE per cycle (deviation from the set point at every "
-                 "publication), late and malformed controls");
+  app.add_option(
+      "--summary", options.summary,
+      "write a JSON summary at exit: ISE per cycle (deviation from the set point at every "
+      "publication), late and malformed controls");
   neurodmc::process::AddTransportOptions(app, &options.transport);
   CLI11_PARSE(app, argc, argv);
   return neurodmc::process::RunProcess("neurodmc-plant", [&] {

@@ -1,9 +1,8 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <chrono>
 #include <cstdint>
-
-#include <Eigen/Core>
 
 #include "plant/app/plant_sample.h"
 #include "plant/app/run_clock.h"

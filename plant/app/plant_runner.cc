@@ -1,10 +1,10 @@
 #include "plant/app/plant_runner.h"
 
-#include <algorithm>
-#include <utility>
-
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <utility>
 
 #include "tools/process/process_support.h"
 

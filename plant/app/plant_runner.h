@@ -1,10 +1,9 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <chrono>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "plant/app/plant_ports.h"
 #include "plant/app/plant_sample.h"
@@ -53,7 +52,7 @@ struct PlantRunResult {
   long applied = 0;    ///< samples whose control was applied
   long late = 0;       ///< real time: samples whose control had not come by their tick
   std::vector<Eigen::VectorXd> ise_per_cycle;  ///< per CV: T · Σ (r − y)² over each cycle
-  Eigen::VectorXd u;  ///< the absolute u last applied
+  Eigen::VectorXd u;                           ///< the absolute u last applied
 };
 
 /// The loop of every plant-side process, transport-free. Per sample k:

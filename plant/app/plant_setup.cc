@@ -20,8 +20,8 @@ PlantSetup LoadPlantSetup(const PlantRunOptions& options, int substeps) {
   config::PlantFile simulated = setup.plant_file;
   simulated.sample_time = setup.plant_file.sample_time / substeps;
   setup.plant = config::MakePlant(simulated);
-  setup.schedule =
-      std::make_unique<RunSchedule>(scenario, ParsePatternKind(options.pattern), options.pattern_csv);
+  setup.schedule = std::make_unique<RunSchedule>(scenario, ParsePatternKind(options.pattern),
+                                                 options.pattern_csv);
   setup.cycles = options.cycles > 0 ? options.cycles : scenario.training.cycles;
   setup.run.samples = options.samples > 0
                           ? options.samples

@@ -9,11 +9,11 @@ namespace neurodmc::plant {
 
 /// The size of a run, and what its ISE is over.
 struct SourceShape {
-  long samples = 0;       ///< publications in the run
-  int cycle_length = 0;   ///< publications per cycle of the ISE; 0: no ISE
-  int num_outputs = 0;    ///< CVs (the ISE's length)
-  int num_inputs = 0;     ///< MVs
-  double sample_time = 0; ///< plant time between publications (the T of the ISE)
+  long samples = 0;        ///< publications in the run
+  int cycle_length = 0;    ///< publications per cycle of the ISE; 0: no ISE
+  int num_outputs = 0;     ///< CVs (the ISE's length)
+  int num_inputs = 0;      ///< MVs
+  double sample_time = 0;  ///< plant time between publications (the T of the ISE)
 };
 
 /// Where a PlantRunner's samples come from, and where its controls go: a simulator on a

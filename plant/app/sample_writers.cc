@@ -34,8 +34,8 @@ bool SampleWriters::WaitSetPointAcknowledged(std::chrono::nanoseconds timeout) {
 }
 
 bool SampleWriters::PublishSample(const PlantSample& sample) {
-  const bool again = measurement_.sequence_number() == sample.sequence_number &&
-                     first_offer_time_ != RunTime{};
+  const bool again =
+      measurement_.sequence_number() == sample.sequence_number && first_offer_time_ != RunTime{};
   if (sample.disturbance.size() > 0) {
     disturbance_.sequence_number(sample.sequence_number);
     disturbance_.sample_time(sample.sample_time);

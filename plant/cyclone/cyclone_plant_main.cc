@@ -12,15 +12,15 @@
 // One thread: the controls are taken from a waitset while the runner waits, so there is no
 // listener to hand them over from. Every cycle's ISE (the in-process experiments'
 // CycleAccumulator on the same y and r) is logged and, with --summary, written as JSON.
-#include <chrono>
-#include <fstream>
-#include <string>
-#include <vector>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
+#include <chrono>
+#include <fstream>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
+#include <string>
+#include <vector>
 
 #include "plant/app/plant_run_options.h"
 #include "plant/app/plant_runner.h"
@@ -79,8 +79,8 @@ int Run(const Options& options) {
   run_options.lockstep = options.lockstep;
   run_options.timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(options.timeout));
-  run_options.timeout_hint = fmt::format(
-      " (is the controller running on domain {} for loop '{}'?)", options.common.domain, loop_id);
+  run_options.timeout_hint = fmt::format(" (is the controller running on domain {} for loop '{}'?)",
+                                         options.common.domain, loop_id);
   neurodmc::plant::PlantRunner runner(source, ports, clock, run_options);
   const neurodmc::plant::PlantRunResult& result = runner.Run();
   const bool stopped = result.status == neurodmc::plant::PlantRunStatus::kStopped;

@@ -1,9 +1,9 @@
 #include "plant/cyclone/cyclone_plant_ports.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <utility>
-
-#include <spdlog/spdlog.h>
 
 #include "plant/cyclone/cyclone_wire.h"
 
@@ -92,8 +92,8 @@ bool CyclonePlantPorts::WaitForPeers(plant::RunTime deadline, int readers) const
 }
 
 std::string CyclonePlantPorts::DescribeMatches() const {
-  return "measurement " + std::to_string(measurement_writer_.matched_readers()) +
-         ", disturbance " + std::to_string(disturbance_writer_.matched_readers()) + ", control " +
+  return "measurement " + std::to_string(measurement_writer_.matched_readers()) + ", disturbance " +
+         std::to_string(disturbance_writer_.matched_readers()) + ", control " +
          std::to_string(control_reader_.matched_writers());
 }
 

@@ -1,9 +1,8 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <chrono>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "plant/app/control_hold.h"
 #include "plant/app/plant_ports.h"

@@ -1,10 +1,9 @@
 #include "tools/bench/process_usage.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <chrono>
-
-#include <gtest/gtest.h>
 
 namespace neurodmc::bench {
 namespace {

@@ -1,8 +1,8 @@
 #include "tools/bench/rtt_summary.h"
 
-#include <stdexcept>
-
 #include <gtest/gtest.h>
+
+#include <stdexcept>
 
 namespace neurodmc::bench {
 namespace {

@@ -1,13 +1,12 @@
 #include "tools/bench/udp_qos_file.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-#include <gtest/gtest.h>
 
 #include "idl/qos.h"
 
@@ -24,8 +23,7 @@ std::string ReadFile(const std::string& path) {
 std::string Profile(const std::string& name) { return "profile_name=\"" + name + "\""; }
 
 TEST(UdpQosFileTest, TheUdpProfileBecomesTheDefaultParticipantAndTheFileGoesAway) {
-  const std::string path =
-      ::testing::TempDir() + "udp-qos-" + std::to_string(getpid()) + ".xml";
+  const std::string path = ::testing::TempDir() + "udp-qos-" + std::to_string(getpid()) + ".xml";
   {
     const UdpQosFile file(dds::FindQosProfileFile(), path);
     EXPECT_EQ(file.path(), path);

@@ -1,11 +1,11 @@
 #include "tools/replay/replay_inbox.h"
 
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 namespace neurodmc::replay {
 namespace {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -7,8 +8,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "idl/participant.h"
 #include "idl/typed_reader.h"
@@ -56,8 +55,8 @@ class BenchPeerEnd {
   std::mutex status_mutex_;
   std::condition_variable status_arrived_;
   std::optional<std::uint64_t> newest_status_;  // guarded by status_mutex_
-  std::uint64_t statuses_ = 0;                   // guarded by status_mutex_
-  std::vector<double> compute_us_;               // guarded by status_mutex_
+  std::uint64_t statuses_ = 0;                  // guarded by status_mutex_
+  std::vector<double> compute_us_;              // guarded by status_mutex_
   std::optional<dds::TypedReader<neurodmc::ControllerStatus>> status_reader_;
 };
 

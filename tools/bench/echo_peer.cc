@@ -1,9 +1,9 @@
 #include "tools/bench/echo_peer.h"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <utility>
-
-#include <spdlog/spdlog.h>
 
 #include "tools/process/process_support.h"
 

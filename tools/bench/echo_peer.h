@@ -44,10 +44,10 @@ class EchoPeer {
   const bool status_;
   std::mutex mutex_;
   std::optional<std::uint64_t> disturbance_sequence_;  // guarded by mutex_
-  std::optional<std::uint64_t> pending_;              // guarded by mutex_
-  double pending_sample_time_ = 0.0;                  // guarded by mutex_
-  std::size_t num_outputs_ = 0;                       // guarded by mutex_
-  std::uint64_t replies_ = 0;                         // guarded by mutex_
+  std::optional<std::uint64_t> pending_;               // guarded by mutex_
+  double pending_sample_time_ = 0.0;                   // guarded by mutex_
+  std::size_t num_outputs_ = 0;                        // guarded by mutex_
+  std::uint64_t replies_ = 0;                          // guarded by mutex_
   std::atomic<std::uint64_t> handled_{0};
   dds::Participant participant_;
   dds::TypedWriter<neurodmc::ControlAction> control_writer_;

@@ -9,17 +9,17 @@
 // written inside the reader's listener, as the controller does. The answer carries u,
 // u_dmc and u_network with as many values as the measurement has CVs (2 for Wood-Berry),
 // so the bytes on the wire match the controller's.
-#include <string>
-
 #include <CLI/CLI.hpp>
+#include <string>
 
 #include "tools/bench/echo_peer.h"
 #include "tools/process/process_support.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"neurodmc-bench-echo: the bare DDS peer of neurodmc-bench-loop. Answers each "
-               "Measurement + Disturbance pair of a sequence number with a ControlAction of the "
-               "same sizes, from inside the reader listener, and computes nothing."};
+  CLI::App app{
+      "neurodmc-bench-echo: the bare DDS peer of neurodmc-bench-loop. Answers each "
+      "Measurement + Disturbance pair of a sequence number with a ControlAction of the "
+      "same sizes, from inside the reader listener, and computes nothing."};
   neurodmc::process::CommonOptions common;
   bool status = false;
   std::string qos;

@@ -1,5 +1,6 @@
 #include "tools/bench/loop_bench.h"
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -9,8 +10,6 @@
 #include <optional>
 #include <stdexcept>
 #include <utility>
-
-#include <spdlog/spdlog.h>
 
 #include "idl/participant.h"
 #include "idl/qos.h"
@@ -100,7 +99,8 @@ int LoopBench::Run(nlohmann::json* out) {
   plant::RunSchedule schedule(scenario, plant::PatternKind::kTraining);
   const auto steady = config::SteadyStateOperatingPoint(scenario.plant);
 
-  const int domain = options_.domain >= 0 ? options_.domain : 10 + 2 * static_cast<int>(getpid() % 100);
+  const int domain =
+      options_.domain >= 0 ? options_.domain : 10 + 2 * static_cast<int>(getpid() % 100);
   const int loop_domain = domain, echo_domain = domain + 1;
   if (echo_domain > dds::kMaxDomainId) {
     throw std::runtime_error("--domain must leave room for the echo's domain (at most " +
@@ -118,11 +118,22 @@ int LoopBench::Run(nlohmann::json* out) {
   const std::string qos = udp_qos ? udp_qos->path() : "";
   std::vector<std::string> controller_argv = {
       options_.controller.empty() ? bin + "/neurodmc-controller" : options_.controller,
-      "--domain", std::to_string(loop_domain), "--loop-id", loop_id, "--config", options_.config,
-      "--log-level", options_.child_log_level};
+      "--domain",
+      std::to_string(loop_domain),
+      "--loop-id",
+      loop_id,
+      "--config",
+      options_.config,
+      "--log-level",
+      options_.child_log_level};
   std::vector<std::string> echo_argv = {
-      options_.echo.empty() ? bin + "/neurodmc-bench-echo" : options_.echo, "--domain",
-      std::to_string(echo_domain), "--loop-id", loop_id, "--log-level", options_.child_log_level};
+      options_.echo.empty() ? bin + "/neurodmc-bench-echo" : options_.echo,
+      "--domain",
+      std::to_string(echo_domain),
+      "--loop-id",
+      loop_id,
+      "--log-level",
+      options_.child_log_level};
   if (!qos.empty()) {
     for (auto* argv : {&controller_argv, &echo_argv}) argv->insert(argv->end(), {"--qos", qos});
   }
@@ -172,9 +183,8 @@ int LoopBench::Run(nlohmann::json* out) {
 
   // Sample 0 of each series is its handshake (answered, or offered again every second).
   const long total = options_.warmup + options_.samples;
-  plant::SimulatedPlantSource loop_source(*plant, schedule,
-                                          {steady.outputs, steady.inputs, steady.disturbances},
-                                          {total, 1, 0.0});
+  plant::SimulatedPlantSource loop_source(
+      *plant, schedule, {steady.outputs, steady.inputs, steady.disturbances}, {total, 1, 0.0});
   plant::SteadyRunClock clock;
   plant::PlantRunnerOptions run_options;
   run_options.lockstep = true;
@@ -194,9 +204,11 @@ int LoopBench::Run(nlohmann::json* out) {
     if (process::ShutdownSignal::requested()) {
       spdlog::warn("interrupted: stopping the peers");
     } else {
-      spdlog::error("controller {}, echo {}; malformed controls: {} from the controller, {} from "
-                    "the echo", Describe(controller), Describe(echo),
-                    loop_end->ports().mailbox().malformed(), echo_end->ports().mailbox().malformed());
+      spdlog::error(
+          "controller {}, echo {}; malformed controls: {} from the controller, {} from "
+          "the echo",
+          Describe(controller), Describe(echo), loop_end->ports().mailbox().malformed(),
+          echo_end->ports().mailbox().malformed());
     }
     return kExitFailure;
   };
@@ -226,7 +238,8 @@ int LoopBench::Run(nlohmann::json* out) {
   }
   const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
   const nlohmann::json peer_usage = {
-      {"controller", PerSample(controller_before, ReadProcessUsage(controller.pid()), options_.samples)},
+      {"controller",
+       PerSample(controller_before, ReadProcessUsage(controller.pid()), options_.samples)},
       {"echo", PerSample(echo_before, ReadProcessUsage(echo.pid()), options_.samples)}};
 
   // With a status reader: a ControllerStatus must have come for every sample.

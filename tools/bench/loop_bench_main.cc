@@ -33,20 +33,20 @@
 //
 // stdout: one JSON object; stderr: progress. The children are ended by PID (SIGTERM, a
 // bounded wait, then SIGKILL) on every exit path.
-#include <iostream>
-#include <string>
-
 #include <CLI/CLI.hpp>
+#include <iostream>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "idl/participant.h"
 #include "tools/bench/loop_bench.h"
 #include "tools/process/process_support.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"neurodmc-bench-loop: the closed-loop round trip over DDS (this process plays the "
-               "plant; neurodmc-controller answers), against a bare DDS ping-pong of the same "
-               "messages and QoS (neurodmc-bench-echo). Prints JSON on stdout."};
+  CLI::App app{
+      "neurodmc-bench-loop: the closed-loop round trip over DDS (this process plays the "
+      "plant; neurodmc-controller answers), against a bare DDS ping-pong of the same "
+      "messages and QoS (neurodmc-bench-echo). Prints JSON on stdout."};
   neurodmc::bench::LoopBenchOptions options;
   options.config = std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml";
   std::string log_level = "info";

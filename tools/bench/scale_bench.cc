@@ -57,19 +57,22 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   std::vector<std::string> argv{
       (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "neurodmc-controller")
           .string(),
-      "--config", options_.scenario, "--domain", std::to_string(domain), "--log-level", "warn"};
+      "--config",
+      options_.scenario,
+      "--domain",
+      std::to_string(domain),
+      "--log-level",
+      "warn"};
   for (int i = 0; i < size; ++i) {
-    loops.push_back(std::make_unique<BenchLoop>("bench-" + std::to_string(i),
-                                                config::MakePlant(scenario.plant), steady.inputs,
-                                                periods));
+    loops.push_back(std::make_unique<BenchLoop>(
+        "bench-" + std::to_string(i), config::MakePlant(scenario.plant), steady.inputs, periods));
     argv.insert(argv.end(), {"--loop", loops.back()->id});
   }
   std::mutex mutex;
   std::vector<double> rtt_us;
   std::atomic<bool> measuring{false};
 
-  dds::Participant participant(domain,
-                               {"", dds::kParticipantProfile, "neurodmc-bench-scale", ""});
+  dds::Participant participant(domain, {"", dds::kParticipantProfile, "neurodmc-bench-scale", ""});
   dds::TypedWriter<neurodmc::Measurement> measurement_writer(participant);
   dds::TypedWriter<neurodmc::Disturbance> disturbance_writer(participant);
   dds::ReaderOptions<neurodmc::ControlAction> on_control;
@@ -103,8 +106,8 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   Clock::time_point wall_start;
   std::cerr << "  " << size << " loop(s): ";
   Clock::time_point next = Clock::now();
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(options_.period));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.period));
   const auto cycle_samples = static_cast<std::size_t>(schedule.cycle_samples());
   Eigen::VectorXd u;
   for (std::size_t k = 0; k < periods; ++k) {
@@ -120,8 +123,7 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
         std::lock_guard<std::mutex> lock(mutex);
         u = loop->control.u();
       }
-      if (k > 0 &&
-          loop->simulator->Advance(u - steady.inputs, d) != plant::AdvanceStatus::kOk) {
+      if (k > 0 && loop->simulator->Advance(u - steady.inputs, d) != plant::AdvanceStatus::kOk) {
         throw std::runtime_error("the plant of " + loop->id + " failed");
       }
       measurement.loop_id(loop->id);

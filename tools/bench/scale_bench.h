@@ -1,19 +1,18 @@
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace neurodmc::bench {
 
 /// What neurodmc-bench-scale is asked to measure (its command line).
 struct ScaleBenchOptions {
   std::vector<int> sizes{1, 8, 64};
-  double period = 1.0;   ///< wall-clock seconds between samples of every loop
-  double seconds = 20.0; ///< measured per size
-  int warmup = 3;        ///< periods before measuring
-  std::string scenario;  ///< the loops' scenario
+  double period = 1.0;    ///< wall-clock seconds between samples of every loop
+  double seconds = 20.0;  ///< measured per size
+  int warmup = 3;         ///< periods before measuring
+  std::string scenario;   ///< the loops' scenario
 };
 
 /// One controller process hosting N loops, against N simulated plants in this process that

@@ -14,17 +14,17 @@
 // stdout: one JSON object; stderr: progress. The controller is ended by PID.
 #include <unistd.h>
 
-#include <iostream>
-#include <string>
-
 #include <CLI/CLI.hpp>
+#include <iostream>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "tools/bench/scale_bench.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"neurodmc-bench-scale: CPU and round trip of one neurodmc-controller process "
-               "hosting 1, 8, 64 loops at a fixed period, against simulated Wood-Berry plants."};
+  CLI::App app{
+      "neurodmc-bench-scale: CPU and round trip of one neurodmc-controller process "
+      "hosting 1, 8, 64 loops at a fixed period, against simulated Wood-Berry plants."};
   neurodmc::bench::ScaleBenchOptions options;
   options.scenario = std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml";
   app.add_option("--sizes", options.sizes, "loops per controller process")->capture_default_str();

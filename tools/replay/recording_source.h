@@ -1,8 +1,7 @@
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "plant/app/sample_source.h"
 #include "tools/replay/recording.h"

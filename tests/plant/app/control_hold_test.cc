@@ -1,9 +1,9 @@
 #include "plant/app/control_hold.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "tests/support/malloc_counter.h"
 

@@ -1,9 +1,9 @@
 #include "plant/app/control_mailbox.h"
 
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 namespace neurodmc::plant {
 namespace {

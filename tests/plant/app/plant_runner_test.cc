@@ -2,13 +2,13 @@
 // no sleeps. A scripted controller answers each publication after a delay of fake time.
 #include "plant/app/plant_runner.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <functional>
 #include <map>
 #include <optional>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "plant/app/control_hold.h"
 
@@ -51,8 +51,8 @@ class FakePorts final : public PlantPorts {
       : clock_(clock), hold_(Eigen::VectorXd::Zero(num_inputs)), answer_(std::move(answer)) {}
 
   bool PublishSetPoint(const PlantSample& sample) override {
-    published.push_back({Publication::kSetPoint, sample.sequence_number, clock_.Now(),
-                         sample.setpoint});
+    published.push_back(
+        {Publication::kSetPoint, sample.sequence_number, clock_.Now(), sample.setpoint});
     return true;
   }
   bool WaitSetPointAcknowledged(std::chrono::nanoseconds) override {
@@ -61,8 +61,8 @@ class FakePorts final : public PlantPorts {
   }
   bool PublishSample(const PlantSample& sample) override {
     if (fail_sample && *fail_sample == sample.sequence_number) return false;
-    published.push_back({Publication::kSample, sample.sequence_number, clock_.Now(),
-                         sample.measurement});
+    published.push_back(
+        {Publication::kSample, sample.sequence_number, clock_.Now(), sample.measurement});
     const int offer = offers_[sample.sequence_number]++;
     if (const std::optional<Duration> delay = answer_(sample.sequence_number, offer)) {
       const Eigen::VectorXd u =
@@ -125,7 +125,8 @@ class FakePorts final : public PlantPorts {
 // applied.
 class FakeSource final : public SampleSource {
  public:
-  FakeSource(long samples, int cycle_length, double tick_s) : samples_(samples), cycle_length_(cycle_length), tick_s_(tick_s) {}
+  FakeSource(long samples, int cycle_length, double tick_s)
+      : samples_(samples), cycle_length_(cycle_length), tick_s_(tick_s) {}
   SourceShape shape() const override { return {samples_, cycle_length_, 2, 2, 0.5}; }
   void Fill(long k, PlantSample* sample) override {
     sample->sequence_number = static_cast<std::uint64_t>(k);

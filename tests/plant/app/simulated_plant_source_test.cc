@@ -1,8 +1,8 @@
 #include "plant/app/simulated_plant_source.h"
 
-#include <stdexcept>
-
 #include <gtest/gtest.h>
+
+#include <stdexcept>
 
 #include "tools/config/operating_point.h"
 #include "tools/config/plant_file.h"

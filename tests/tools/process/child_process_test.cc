@@ -1,5 +1,6 @@
 #include "tools/process/child_process.h"
 
+#include <gtest/gtest.h>
 #include <sched.h>
 
 #include <chrono>
@@ -8,8 +9,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "tests/support/wait_until.h"
 

@@ -9,13 +9,13 @@
 // --lockstep: sample k+1 is sent only once the controller has answered sample k (a bounded
 // wait; exit 3 on a timeout), so a fresh controller sees exactly the recorded sequence.
 // Otherwise the samples go out at the recorded pace, --speed times faster.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <string>
-
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "tools/experiment/output.h"
 #include "tools/process/process_support.h"

@@ -21,10 +21,10 @@ ReplayPorts::ReplayPorts(const dds::Participant& participant, std::string loop_i
 
 bool ReplayPorts::WaitForPeers(plant::RunTime deadline, int sample_readers) const {
   if (!writers_.WaitForReaders(deadline, sample_readers, 1)) return false;
-  const auto left = std::max(plant::RunTime::duration::zero(),
-                             deadline - std::chrono::steady_clock::now());
-  return control_reader_->WaitForMatch(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(left), 1);
+  const auto left =
+      std::max(plant::RunTime::duration::zero(), deadline - std::chrono::steady_clock::now());
+  return control_reader_->WaitForMatch(std::chrono::duration_cast<std::chrono::nanoseconds>(left),
+                                       1);
 }
 
 }  // namespace neurodmc::replay

@@ -1,11 +1,11 @@
 #include "tools/replay/app/replayer.h"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <utility>
 #include <vector>
-
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
 #include "plant/app/plant_runner.h"
 #include "plant/app/run_clock.h"

@@ -2,9 +2,8 @@
 
 #include <cstdint>
 #include <limits>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "idl/participant.h"
 #include "tools/process/process_support.h"
