@@ -9,3 +9,8 @@ neurodmc_add_test(neurodmc_cyclone_test
   LABEL integration)
 add_dependencies(neurodmc_cyclone_test neurodmc-cyclone-plant neurodmc-controller neurodmc-monitor
                  neurodmc-experiment)
+
+# The Cyclone ports against a fake controller in this process (no other process).
+neurodmc_add_test(neurodmc_cyclone_ports_test
+  SOURCES cyclone_plant_ports_test.cc
+  LIBS neurodmc_cyclone_plant_ports)

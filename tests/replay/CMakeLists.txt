@@ -11,3 +11,8 @@ neurodmc_add_test(neurodmc_replay_cli_test
   LABEL integration)
 add_dependencies(neurodmc_replay_cli_test neurodmc-replay neurodmc-controller neurodmc-plant
                  neurodmc-launch neurodmc-monitor)
+
+# The replay's Fast DDS ports against a fake controller in this process.
+neurodmc_add_test(neurodmc_replay_ports_test
+  SOURCES replay_ports_test.cc
+  LIBS neurodmc_replay_app)
