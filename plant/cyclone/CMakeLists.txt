@@ -26,9 +26,15 @@ idlc_generate(TARGET neurodmc_cyclone_idl FILES
 add_library(neurodmc_cyclone cyclone_entities.cc cyclone_qos.cc)
 target_link_libraries(neurodmc_cyclone PRIVATE neurodmc_cyclone_idl PUBLIC CycloneDDS::ddsc
                       Eigen3::Eigen neurodmc_topics)
-neurodmc_expose_headers(neurodmc_cyclone FOLDER plant/cyclone)
+neurodmc_expose_headers(neurodmc_cyclone FOLDER plant/cyclone
+  HEADERS cyclone_entities.h cyclone_qos.h cyclone_types.h cyclone_wire.h)
 target_include_directories(neurodmc_cyclone PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
+# The PlantRunner's ports on Cyclone (no Fast DDS).
+add_library(neurodmc_cyclone_plant_ports cyclone_plant_ports.cc)
+neurodmc_expose_headers(neurodmc_cyclone_plant_ports FOLDER plant/cyclone HEADERS cyclone_plant_ports.h)
+target_link_libraries(neurodmc_cyclone_plant_ports PUBLIC neurodmc_cyclone neurodmc_plant_runner)
+
 add_executable(neurodmc-cyclone-plant cyclone_plant_main.cc)
-target_link_libraries(neurodmc-cyclone-plant PRIVATE neurodmc_cyclone neurodmc_plant_app
-                      neurodmc_process neurodmc_metrics nlohmann_json::nlohmann_json)
+target_link_libraries(neurodmc-cyclone-plant PRIVATE neurodmc_cyclone_plant_ports
+                      neurodmc_plant_app nlohmann_json::nlohmann_json)

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/test_domain.h"
 #include "tests/integration/process_test_support.h"
 
 namespace neurodmc::testing {

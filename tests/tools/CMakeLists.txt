@@ -16,3 +16,4 @@ neurodmc_add_test(neurodmc_experiment_cli_test
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(neurodmc_experiment_cli_test neurodmc-experiment)
 add_subdirectory(modeling)
+add_subdirectory(process)
