@@ -2,6 +2,9 @@ add_library(neurodmc_controller
   step_response_model.cc
   dmc.cc
   neural_dmc.cc
+  rejection.cc
+  controller_node.cc
+  clocked_inputs.cc
   step_test_plan.cc
   step_response_identification.cc
 )

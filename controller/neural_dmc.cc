@@ -21,12 +21,12 @@ NeuralDmc::NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> le
   }
 }
 
-ControlAction NeuralDmc::MakeAction() const {
-  ControlAction action;
-  action.u = Eigen::VectorXd::Zero(dmc_.num_inputs());
-  action.u_network = Eigen::VectorXd::Zero(dmc_.num_inputs());
-  action.dmc = dmc_.MakeMoves();
-  return action;
+ControlStep NeuralDmc::MakeControlStep() const {
+  ControlStep step;
+  step.u = Eigen::VectorXd::Zero(dmc_.num_inputs());
+  step.u_network = Eigen::VectorXd::Zero(dmc_.num_inputs());
+  step.dmc = dmc_.MakeMoves();
+  return step;
 }
 
 void NeuralDmc::Reset() {
@@ -37,19 +37,19 @@ void NeuralDmc::Reset() {
 DmcStatus NeuralDmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
                           const Eigen::Ref<const Eigen::VectorXd>& d,
                           const Eigen::Ref<const Eigen::VectorXd>& r, bool learn,
-                          ControlAction* action) {
-  if (action->u.size() != dmc_.num_inputs() || action->u_network.size() != dmc_.num_inputs()) {
+                          ControlStep* step) {
+  if (step->u.size() != dmc_.num_inputs() || step->u_network.size() != dmc_.num_inputs()) {
     return DmcStatus::kBadInputSize;
   }
-  const DmcStatus status = dmc_.Step(y, d, r, &action->dmc);
+  const DmcStatus status = dmc_.Step(y, d, r, &step->dmc);
   if (status != DmcStatus::kOk) return status;
   if (learner_) {
     // Learn from ΔU_d(k) against the pass that produced U_n(k−1), then make U_n(k).
-    action->training_error =
-        learner_->Step(d, action->dmc.delta_u_disturbance, learn, action->u_network);
-    action->learning = learn;
+    step->training_error =
+        learner_->Step(d, step->dmc.delta_u_disturbance, learn, step->u_network);
+    step->learning = learn;
   }
-  action->u = action->dmc.u_dmc + action->u_network;
+  step->u = step->dmc.u_dmc + step->u_network;
   return DmcStatus::kOk;
 }
 

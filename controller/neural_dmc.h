@@ -9,8 +9,9 @@
 
 namespace neurodmc::controller {
 
-/// Everything one control step produced: the applied U and how it came about.
-struct ControlAction {
+/// Everything one control step of Fig. 2 produced: the applied U(k) and how it came about
+/// (the DMC's moves, the network's feedforward, the learning step).
+struct ControlStep {
   Eigen::VectorXd u;          ///< U(k) = U_c(k) + U_n(k), applied to the plant
   Eigen::VectorXd u_network;  ///< U_n(k), the network's feedforward (zero without one)
   DmcMoves dmc;               ///< U_c(k), ΔU_m, ΔU_d, d̂
@@ -27,14 +28,15 @@ class NeuralDmc {
   NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> learner);
 
   /// One sample: DMC step (Eqs. 9-11), then the learner's step with ΔU_d(k) (Eqs. 12-13,
-  /// only when `learn`), then U = U_c + U_n. On a bad input nothing changes and the
-  /// action is left as it was. Real-time safe.
+  /// only when `learn`), then U = U_c + U_n. On a bad input nothing changes and @p step
+  /// is left as it was. Real-time safe.
   [[nodiscard]] DmcStatus Step(const Eigen::Ref<const Eigen::VectorXd>& y,
                                const Eigen::Ref<const Eigen::VectorXd>& d,
                                const Eigen::Ref<const Eigen::VectorXd>& r, bool learn,
-                               ControlAction* action);
+                               ControlStep* step);
 
-  ControlAction MakeAction() const;
+  /// A step of the right sizes, all zeros, for Step() to fill (allocates; call it once).
+  ControlStep MakeControlStep() const;
   void Reset();
 
   const Dmc& dmc() const { return dmc_; }

@@ -1,8 +1,15 @@
-# The controller process: a thin shell around the core (ControllerNode + adapters).
-add_library(neurodmc_controller_app controller_node.cc clocked_inputs.cc control_adapter.cc
-  loop_instance.cc)
+# The controller process in three layers. The application (routing, clock, checkpoints,
+# loop building) knows no DDS type: it does not link neurodmc_idl, so a wire header there
+# fails to compile. The DDS adapter implements its port; the main wires the two.
+add_library(neurodmc_controller_app clocked_mailbox.cc loop_instance.cc controller_application.cc
+  loop_spec.cc loop_builder.cc)
 target_include_directories(neurodmc_controller_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(neurodmc_controller_app PUBLIC neurodmc_controller neurodmc_idl spdlog::spdlog)
+target_link_libraries(neurodmc_controller_app PUBLIC neurodmc_controller neurodmc_config
+                      neurodmc_process spdlog::spdlog)
+
+add_library(neurodmc_controller_dds control_adapter.cc dds_controller_port.cc)
+target_link_libraries(neurodmc_controller_dds PUBLIC neurodmc_controller_app neurodmc_idl
+                      spdlog::spdlog)
 
 add_executable(neurodmc-controller controller_main.cc)
-target_link_libraries(neurodmc-controller PRIVATE neurodmc_controller_app neurodmc_transport)
+target_link_libraries(neurodmc-controller PRIVATE neurodmc_controller_dds neurodmc_transport)

@@ -1,38 +1,48 @@
 #include "controller/app/control_adapter.h"
 
-#include "idl/wire_vector.h"
-
 namespace neurodmc::controller {
 
-void FillControlAction(const NodeOutput& out, const std::string& loop_id,
-                       neurodmc::ControlAction* wire) {
-  wire->loop_id(loop_id);
-  wire->sequence_number(out.sequence_number);
-  wire->sample_time(out.sample_time);
-  dds::ToWire(*out.u, &wire->u());  // absolute: operating point + U_c + U_n
-  dds::ToWire(out.action->dmc.u_dmc, &wire->u_dmc());
-  dds::ToWire(out.action->u_network, &wire->u_network());
+void FillControlAction(const LoopReport& report, neurodmc::ControlAction* wire) {
+  wire->loop_id().assign(report.loop_id.data(), report.loop_id.size());
+  wire->sequence_number(report.sequence_number);
+  wire->sample_time(report.sample_time);
+  wire->u(report.u);  // absolute: operating point + U_c + U_n
+  wire->u_dmc(report.u_dmc);
+  wire->u_network(report.u_network);
 }
 
-void FillControllerStatus(const NodeOutput& out, const ControllerNode& node,
-                          const std::string& loop_id, double compute_time_us,
-                          neurodmc::ControllerStatus* wire) {
-  wire->loop_id(loop_id);
-  wire->sequence_number(out.sequence_number);
-  wire->sample_time(out.sample_time);
-  const ControlAction& action = *out.action;
-  dds::ToWire(action.dmc.delta_u_model, &wire->delta_u_model());
-  dds::ToWire(action.dmc.delta_u_disturbance, &wire->delta_u_disturbance());
-  dds::ToWire(action.dmc.disturbance_estimate, &wire->disturbance_estimate());
-  dds::ToWire(*out.setpoint, &wire->setpoint());
-  wire->learning(node.learning());
-  wire->auto_mode(node.automatic());
-  wire->accepted(out.rejection == Rejection::kNone);
-  wire->training_error(out.stepped ? action.training_error : 0.0);
-  wire->compute_time_us(compute_time_us);
-  wire->samples(node.counters().samples);
-  wire->rejected(node.counters().rejected);
-  wire->late(node.counters().late);
+void FillControllerStatus(const LoopReport& report, neurodmc::ControllerStatus* wire) {
+  wire->loop_id().assign(report.loop_id.data(), report.loop_id.size());
+  wire->sequence_number(report.sequence_number);
+  wire->sample_time(report.sample_time);
+  wire->delta_u_model(report.delta_u_model);
+  wire->delta_u_disturbance(report.delta_u_disturbance);
+  wire->disturbance_estimate(report.disturbance_estimate);
+  wire->setpoint(report.setpoint);
+  wire->learning(report.learning);
+  wire->auto_mode(report.auto_mode);
+  wire->accepted(report.accepted);
+  wire->training_error(report.training_error);
+  wire->compute_time_us(report.compute_time_us);
+  wire->samples(report.counters.samples);
+  wire->rejected(report.counters.rejected);
+  wire->late(report.counters.late);
+}
+
+std::optional<LoopCommand> ToLoopCommand(const neurodmc::OperatorCommand& wire) {
+  LoopCommand command;
+  command.id = wire.id();
+  switch (wire.command()) {
+    case neurodmc::LEARNING_ON: command.kind = LoopCommand::Kind::kLearningOn; break;
+    case neurodmc::LEARNING_OFF: command.kind = LoopCommand::Kind::kLearningOff; break;
+    case neurodmc::RESET_WEIGHTS: command.kind = LoopCommand::Kind::kResetWeights; break;
+    case neurodmc::SAVE_WEIGHTS: command.kind = LoopCommand::Kind::kSaveWeights; break;
+    case neurodmc::AUTO: command.kind = LoopCommand::Kind::kAuto; break;
+    case neurodmc::MANUAL: command.kind = LoopCommand::Kind::kManual; break;
+    default: return std::nullopt;
+  }
+  command.argument = wire.argument().to_string();
+  return command;
 }
 
 }  // namespace neurodmc::controller

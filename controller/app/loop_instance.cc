@@ -1,8 +1,10 @@
 #include "controller/app/loop_instance.h"
 
+#include <chrono>
+#include <utility>
+
 #include <spdlog/spdlog.h>
 
-#include "controller/app/control_adapter.h"
 #include "learner/weight_file.h"
 
 namespace neurodmc::controller {
@@ -14,11 +16,20 @@ double MicrosecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
 }
 
+// Keeps the vector's capacity: after the first answer of the largest loop, no allocation.
+void Assign(const Eigen::Ref<const Eigen::VectorXd>& values, std::vector<double>* out) {
+  out->assign(values.data(), values.data() + values.size());
+}
+
 }  // namespace
 
 LoopInstance::LoopInstance(LoopSettings settings, ControllerNode node,
                            std::optional<ClockedInputs> clocked)
-    : settings_(std::move(settings)), node_(std::move(node)), clocked_(std::move(clocked)) {
+    : settings_(std::move(settings)), node_(std::move(node)) {
+  if (clocked) {
+    mailbox_.emplace(std::move(*clocked));
+    tick_ = mailbox_->MakeTickInputs();
+  }
   // The periodic checkpoints' copies of the network, made now so that the control path's
   // copy allocates nothing (same shapes).
   if (!settings_.checkpoint.empty() && settings_.checkpoint_every > 0 &&
@@ -29,90 +40,97 @@ LoopInstance::LoopInstance(LoopSettings settings, ControllerNode node,
   }
 }
 
-LoopOutcome LoopInstance::Publish(const NodeOutput& out, double compute_us, neurodmc::ControlAction* control,
-                                  neurodmc::ControllerStatus* status) {
+// Called with mutex_ held.
+bool LoopInstance::Answer(const NodeOutput& out, double compute_us, LoopReport* report) {
   if (out.rejection != Rejection::kNone && out.rejection != Rejection::kStale &&
       out.rejection != Rejection::kMissing) {
     spdlog::warn("loop '{}': measurement {} rejected: {}{}", settings_.loop_id, out.sequence_number,
                  ToString(out.rejection), out.publish_control ? " (MVs held)" : "");
   }
-  LoopOutcome outcome;
-  outcome.publish_control = out.publish_control;
-  outcome.publish_status = true;
-  if (out.publish_control) FillControlAction(out, settings_.loop_id, control);
-  FillControllerStatus(out, node_, settings_.loop_id, compute_us, status);
   ++handled_;
+  report->loop_id = settings_.loop_id;
+  report->publish_control = out.publish_control;
+  report->handled = handled_;
+  report->sequence_number = out.sequence_number;
+  report->sample_time = out.sample_time;
+  const ControlStep& step = *out.step;
+  Assign(*out.u, &report->u);  // absolute: operating point + U_c + U_n
+  Assign(step.dmc.u_dmc, &report->u_dmc);
+  Assign(step.u_network, &report->u_network);
+  Assign(step.dmc.delta_u_model, &report->delta_u_model);
+  Assign(step.dmc.delta_u_disturbance, &report->delta_u_disturbance);
+  Assign(step.dmc.disturbance_estimate, &report->disturbance_estimate);
+  Assign(*out.setpoint, &report->setpoint);
+  report->accepted = out.rejection == Rejection::kNone;
+  report->learning = node_.learning();
+  report->auto_mode = node_.automatic();
+  report->training_error = out.stepped ? step.training_error : 0.0;
+  report->compute_time_us = compute_us;
+  report->counters = node_.counters();
+  report->checkpoint_due = false;
   if (out.stepped) {
     ++since_checkpoint_;
-    outcome.checkpoint_due =
+    report->checkpoint_due =
         settings_.checkpoint_every > 0 && since_checkpoint_ >= settings_.checkpoint_every;
   }
-  return outcome;
+  return true;
 }
 
-LoopOutcome LoopInstance::OnMeasurement(std::uint64_t sequence_number, double sample_time,
-                                        const Eigen::Ref<const Eigen::VectorXd>& values,
-                                        double now_s, neurodmc::ControlAction* control,
-                                        neurodmc::ControllerStatus* status) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const Clock::time_point start = Clock::now();
-  if (clocked_) {
-    const Rejection why = clocked_->OnMeasurement(sequence_number, sample_time, values, now_s);
-    if (why == Rejection::kNone) return {};
-    spdlog::warn("loop '{}': measurement {} not kept: {}", settings_.loop_id, sequence_number,
-                 ToString(why));
-    return {};
+bool LoopInstance::OnMeasurement(std::uint64_t sequence_number, double sample_time,
+                                 const Eigen::Ref<const Eigen::VectorXd>& values, double now_s,
+                                 LoopReport* report) {
+  if (mailbox_) {  // clocked: the tick steps; the loop's lock is not taken
+    const Rejection why = mailbox_->PutMeasurement(sequence_number, sample_time, values, now_s);
+    if (why != Rejection::kNone) {
+      spdlog::warn("loop '{}': measurement {} not kept: {}", settings_.loop_id, sequence_number,
+                   ToString(why));
+    }
+    return false;
   }
-  const std::optional<NodeOutput> out = node_.OnMeasurement(sequence_number, sample_time, values);
-  if (!out) return {};
-  return Publish(*out, MicrosecondsSince(start), control, status);
-}
-
-LoopOutcome LoopInstance::OnDisturbance(std::uint64_t sequence_number,
-                                        const Eigen::Ref<const Eigen::VectorXd>& values,
-                                        double now_s, neurodmc::ControlAction* control,
-                                        neurodmc::ControllerStatus* status) {
   std::lock_guard<std::mutex> lock(mutex_);
   const Clock::time_point start = Clock::now();
-  if (clocked_) {
-    const Rejection why = clocked_->OnDisturbance(sequence_number, values, now_s);
+  const std::optional<NodeOutput> out = node_.OnMeasurement(sequence_number, sample_time, values);
+  return out && Answer(*out, MicrosecondsSince(start), report);
+}
+
+bool LoopInstance::OnDisturbance(std::uint64_t sequence_number,
+                                 const Eigen::Ref<const Eigen::VectorXd>& values, double now_s,
+                                 LoopReport* report) {
+  if (mailbox_) {
+    const Rejection why = mailbox_->PutDisturbance(sequence_number, values, now_s);
     if (why != Rejection::kNone) {
       spdlog::warn("loop '{}': disturbance {} not kept: {}", settings_.loop_id, sequence_number,
                    ToString(why));
     }
-    return {};
+    return false;
   }
+  std::lock_guard<std::mutex> lock(mutex_);
+  const Clock::time_point start = Clock::now();
   const std::optional<NodeOutput> out = node_.OnDisturbance(sequence_number, values);
-  if (!out) return {};
-  return Publish(*out, MicrosecondsSince(start), control, status);
+  return out && Answer(*out, MicrosecondsSince(start), report);
 }
 
-LoopOutcome LoopInstance::Tick(double now_s, neurodmc::ControlAction* control, neurodmc::ControllerStatus* status) {
+bool LoopInstance::Tick(double now_s, LoopReport* report) {
+  if (!mailbox_) return false;
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!clocked_) return {};
   const Clock::time_point start = Clock::now();
-  const Rejection why = clocked_->Check(now_s);
-  const auto& m = clocked_->measurement();
-  const std::uint64_t sequence = m ? m->sequence_number : 0;
-  const double sample_time = m ? m->sample_time : 0.0;
+  const Rejection why = mailbox_->Read(now_s, &tick_);
   if (why == Rejection::kNone && holding_) {
-    spdlog::info("loop '{}': fresh inputs again after {} held ticks", settings_.loop_id, held_ticks_);
+    spdlog::info("loop '{}': fresh inputs again after {} held ticks", settings_.loop_id,
+                 held_ticks_);
   }
   holding_ = why != Rejection::kNone;
   if (why != Rejection::kNone) {
     if (why == Rejection::kStale && held_ticks_++ == 0) {  // once per outage, not every tick
       spdlog::warn("loop '{}': tick held the MVs: {}", settings_.loop_id, ToString(why));
     }
-    return Publish(node_.Hold(sequence, sample_time, why), MicrosecondsSince(start), control,
-                   status);
+    return Answer(node_.Hold(tick_.sequence_number, tick_.sample_time, why),
+                  MicrosecondsSince(start), report);
   }
   held_ticks_ = 0;
-  const auto& d = clocked_->disturbance();
   const NodeOutput out =
-      node_.StepOn(sequence, sample_time, m->values,
-                   d ? Eigen::Ref<const Eigen::VectorXd>(d->values)
-                     : Eigen::Ref<const Eigen::VectorXd>(Eigen::VectorXd()));
-  return Publish(out, MicrosecondsSince(start), control, status);
+      node_.StepOn(tick_.sequence_number, tick_.sample_time, tick_.measurement, tick_.disturbance);
+  return Answer(out, MicrosecondsSince(start), report);
 }
 
 bool LoopInstance::OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values) {
@@ -120,28 +138,38 @@ bool LoopInstance::OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values) {
   return node_.OnSetPoint(values);
 }
 
-void LoopInstance::OnCommand(const neurodmc::OperatorCommand& command) {
+void LoopInstance::OnCommand(const LoopCommand& command) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (last_command_ && *last_command_ == command.id()) return;  // a repeat of the same command
-  last_command_ = command.id();
+  if (last_command_ && *last_command_ == command.id) return;  // a repeat of the same command
+  last_command_ = command.id;
   const std::string& loop = settings_.loop_id;
-  switch (command.command()) {
-    case neurodmc::LEARNING_ON: node_.set_learning(true); spdlog::info("loop '{}': learning on", loop); break;
-    case neurodmc::LEARNING_OFF: node_.set_learning(false); spdlog::info("loop '{}': learning off", loop); break;
-    case neurodmc::AUTO: node_.set_auto(true); spdlog::info("loop '{}': auto", loop); break;
-    case neurodmc::MANUAL: node_.set_auto(false); spdlog::info("loop '{}': manual, MVs held", loop); break;
-    case neurodmc::RESET_WEIGHTS:
+  switch (command.kind) {
+    case LoopCommand::Kind::kLearningOn:
+      node_.set_learning(true);
+      spdlog::info("loop '{}': learning on", loop);
+      break;
+    case LoopCommand::Kind::kLearningOff:
+      node_.set_learning(false);
+      spdlog::info("loop '{}': learning off", loop);
+      break;
+    case LoopCommand::Kind::kAuto:
+      node_.set_auto(true);
+      spdlog::info("loop '{}': auto", loop);
+      break;
+    case LoopCommand::Kind::kManual:
+      node_.set_auto(false);
+      spdlog::info("loop '{}': manual, MVs held", loop);
+      break;
+    case LoopCommand::Kind::kResetWeights:
       if (node_.controller().has_learner()) {
         node_.mutable_controller().mutable_learner().mutable_network().InitializeRandom(
             settings_.reset_seed, settings_.reset_scale);
         spdlog::info("loop '{}': weights reset (seed {})", loop, settings_.reset_seed);
       }
       break;
-    case neurodmc::SAVE_WEIGHTS: {
-      const std::string argument = command.argument().to_string();
-      Save(argument.empty() ? settings_.checkpoint : argument, "on request");
+    case LoopCommand::Kind::kSaveWeights:
+      Save(command.argument.empty() ? settings_.checkpoint : command.argument, "on request");
       break;
-    }
   }
 }
 
@@ -150,22 +178,18 @@ void LoopInstance::QueueCheckpoint() {
   since_checkpoint_ = 0;
   if (snapshots_.empty()) return;
   checkpoint_room_.wait(lock, [&] { return queued_snapshots_ < snapshots_.size() || stopping_; });
-  if (queued_snapshots_ == snapshots_.size()) return;  // stopping: the exit one follows
+  if (stopping_) return;  // the exit checkpoint follows
   const std::size_t slot = (first_snapshot_ + queued_snapshots_) % snapshots_.size();
   snapshots_[slot] = node_.controller().learner().network();
   snapshot_samples_[slot] = node_.counters().samples;
   ++queued_snapshots_;
-  lock.unlock();
-  checkpoint_due_.notify_one();
 }
 
-bool LoopInstance::SavePendingCheckpoint(std::chrono::milliseconds timeout) {
+bool LoopInstance::SavePendingCheckpoint() {
   std::uint64_t samples = 0;
   {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (!checkpoint_due_.wait_for(lock, timeout, [&] { return queued_snapshots_ > 0; })) {
-      return false;
-    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (queued_snapshots_ == 0) return false;
     std::swap(snapshots_[first_snapshot_], *saving_);  // moves: no copy, no allocation
     samples = snapshot_samples_[first_snapshot_];
     first_snapshot_ = (first_snapshot_ + 1) % snapshots_.size();
@@ -181,13 +205,17 @@ bool LoopInstance::SavePendingCheckpoint(std::chrono::milliseconds timeout) {
   return true;
 }
 
-void LoopInstance::SaveAtExit() {
+void LoopInstance::StopCheckpoints() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stopping_ = true;
   }
   checkpoint_room_.notify_all();
-  while (SavePendingCheckpoint(std::chrono::milliseconds(0))) {  // the queued ones are older
+}
+
+void LoopInstance::SaveAtExit() {
+  StopCheckpoints();
+  while (SavePendingCheckpoint()) {  // the queued ones are older
   }
   std::lock_guard<std::mutex> lock(mutex_);
   since_checkpoint_ = 0;

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -8,12 +7,14 @@
 #include <string>
 #include <vector>
 
-#include "control_action.h"
-#include "controller/app/clocked_inputs.h"
-#include "controller/app/controller_node.h"
-#include "controller_status.h"
+#include <Eigen/Core>
+
+#include "controller/app/clocked_mailbox.h"
+#include "controller/app/loop_command.h"
+#include "controller/app/loop_report.h"
+#include "controller/clocked_inputs.h"
+#include "controller/controller_node.h"
 #include "learner/mlp.h"
-#include "operator_command.h"
 
 namespace neurodmc::controller {
 
@@ -26,16 +27,10 @@ struct LoopSettings {
   double reset_scale = 0.01;
 };
 
-/// What a sample (or a tick) asks the shell to publish.
-struct LoopOutcome {
-  bool publish_control = false;
-  bool publish_status = false;
-  bool checkpoint_due = false;  ///< call QueueCheckpoint() once the messages are written
-};
-
 /// One loop of a controller process: its ControllerNode (DMC + network), in triggered or
-/// clocked mode, its operator commands and its checkpoints. Thread-safe: the DDS listeners,
-/// the clock and the main thread call it; its lock is never held while the shell writes.
+/// clocked mode, its operator commands and its checkpoints. Thread-safe: the transport's
+/// threads, the clock and the main thread call it. Its answers are copied into a LoopReport
+/// under its lock, so that the caller publishes them with no lock held.
 class LoopInstance {
  public:
   /// @p clocked: the inputs of clocked mode; none: triggered (one step per measurement).
@@ -44,43 +39,47 @@ class LoopInstance {
   const std::string& loop_id() const { return settings_.loop_id; }
 
   /// A measurement / disturbance of this loop; @p now_s on the controller's clock. Triggered
-  /// mode may step; clocked mode only keeps it (a bad one is reported in the status).
-  LoopOutcome OnMeasurement(std::uint64_t sequence_number, double sample_time,
-                            const Eigen::Ref<const Eigen::VectorXd>& values, double now_s,
-                            neurodmc::ControlAction* control, neurodmc::ControllerStatus* status);
-  LoopOutcome OnDisturbance(std::uint64_t sequence_number,
-                            const Eigen::Ref<const Eigen::VectorXd>& values, double now_s,
-                            neurodmc::ControlAction* control, neurodmc::ControllerStatus* status);
+  /// mode may step; clocked mode only hands it to the mailbox (a bad one is logged).
+  /// Returns true when @p report holds an answer to publish. Allocates nothing once warmed up.
+  [[nodiscard]] bool OnMeasurement(std::uint64_t sequence_number, double sample_time,
+                                   const Eigen::Ref<const Eigen::VectorXd>& values, double now_s,
+                                   LoopReport* report);
+  [[nodiscard]] bool OnDisturbance(std::uint64_t sequence_number,
+                                   const Eigen::Ref<const Eigen::VectorXd>& values, double now_s,
+                                   LoopReport* report);
   /// Clocked mode: one step on the newest inputs, or the held MVs if one is missing or stale.
-  LoopOutcome Tick(double now_s, neurodmc::ControlAction* control, neurodmc::ControllerStatus* status);
+  /// Returns true (an answer) in clocked mode, false in triggered mode.
+  [[nodiscard]] bool Tick(double now_s, LoopReport* report);
 
   /// false: a wrong length or a non-finite value (ignored).
   bool OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values);
-  void OnCommand(const neurodmc::OperatorCommand& command);
+  void OnCommand(const LoopCommand& command);
 
   /// Copies the weights for the main thread to write (no allocation, no I/O). If the writes
   /// are so far behind that the queue is full, it waits for room: no checkpoint is skipped.
   void QueueCheckpoint();
-  /// Main thread: writes the oldest queued checkpoint, waiting up to @p timeout for one.
-  /// Returns whether one was written (or failed to be).
-  bool SavePendingCheckpoint(std::chrono::milliseconds timeout);
-  /// Stops queueing (a waiting callback returns), writes what is queued, then the exit one.
+  /// Main thread: writes the oldest queued checkpoint. Returns false when none was queued.
+  bool SavePendingCheckpoint();
+  /// Stops queueing: a QueueCheckpoint() waiting for room returns, later ones do nothing
+  /// (the exit checkpoint follows).
+  void StopCheckpoints();
+  /// Stops queueing, writes what is queued, then the exit checkpoint.
   void SaveAtExit();
 
   /// Samples (and clocked ticks) answered so far.
   std::uint64_t handled() const;
 
  private:
-  LoopOutcome Publish(const NodeOutput& out, double compute_us, neurodmc::ControlAction* control,
-                      neurodmc::ControllerStatus* status);
+  bool Answer(const NodeOutput& out, double compute_us, LoopReport* report);
   void Save(const std::string& path, const char* why);
 
   const LoopSettings settings_;
   mutable std::mutex mutex_;
   ControllerNode node_;
-  std::optional<ClockedInputs> clocked_;
-  bool holding_ = false;        // clocked: the last tick held the MVs
-  std::uint64_t held_ticks_ = 0;  // clocked: ticks held in the current outage
+  std::optional<ClockedMailbox> mailbox_;  // engaged in clocked mode; fixed after construction
+  TickInputs tick_;                        // clocked: the inputs of the current tick
+  bool holding_ = false;                   // clocked: the last tick held the MVs
+  std::uint64_t held_ticks_ = 0;           // clocked: ticks held in the current outage
   std::optional<std::uint64_t> last_command_;
   std::uint64_t handled_ = 0;
   int since_checkpoint_ = 0;
@@ -92,7 +91,6 @@ class LoopInstance {
   std::size_t queued_snapshots_ = 0;
   bool stopping_ = false;
   std::optional<learner::Mlp> saving_;
-  std::condition_variable checkpoint_due_;
   std::condition_variable checkpoint_room_;
 };
 

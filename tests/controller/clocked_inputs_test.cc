@@ -1,5 +1,5 @@
 // Clocked mode: the newest measurement and disturbance, each within its age limit.
-#include "controller/app/clocked_inputs.h"
+#include "controller/clocked_inputs.h"
 
 #include <cmath>
 #include <limits>

@@ -1,20 +1,19 @@
-#include "controller/app/controller_node.h"
+// The controller node: pairing, rejection, holding, and engineering units (absolute values
+// in and out, deviations inside).
+#include "controller/controller_node.h"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
-#include "controller/app/control_adapter.h"
 #include "tests/controller/wood_berry_fixture.h"
+#include "tests/support/malloc_counter.h"
 
 namespace neurodmc::controller {
 namespace {
 
-ControllerNode MakeNode() {
-  Dmc dmc(SampleStepResponse(testing::WoodBerryPaper(), testing::kWoodBerrySampleTime, 200),
-          {40, 5, Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(1.0, 1.0)});
-  return ControllerNode(NeuralDmc(std::move(dmc), std::nullopt), true);
-}
+ControllerNode MakeNode() { return ControllerNode(testing::WoodBerryNeuralDmc(false), true); }
 
 const Eigen::VectorXd kD = Eigen::VectorXd::Constant(1, 0.3);
 
@@ -34,11 +33,11 @@ TEST(ControllerNodeTest, RejectsBadSamplesAndHoldsTheMvs) {
   ControllerNode node = MakeNode();
   node.OnDisturbance(0, kD);
   ASSERT_TRUE(node.OnMeasurement(0, 0.0, Eigen::Vector2d(0.5, 0.2))->stepped);
-  const Eigen::VectorXd held = node.last_action().u;
+  const Eigen::VectorXd held = node.last_step().u;
   const auto wrong = node.OnMeasurement(1, 3.0, Eigen::Vector3d(0, 0, 0));
   EXPECT_EQ(wrong->rejection, Rejection::kWrongLength);
   EXPECT_TRUE(wrong->publish_control);
-  EXPECT_EQ(wrong->action->u, held);
+  EXPECT_EQ(wrong->step->u, held);
   EXPECT_EQ(node.OnMeasurement(2, 6.0, Eigen::Vector2d(NAN, 0))->rejection, Rejection::kNonFinite);
   const auto duplicate = node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0));
   EXPECT_EQ(duplicate->rejection, Rejection::kDuplicate);
@@ -80,35 +79,105 @@ TEST(ControllerNodeTest, ManualHoldsAndSetPointIsChecked) {
   const auto held = node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0));
   EXPECT_FALSE(held->stepped);
   EXPECT_TRUE(held->publish_control);
-  EXPECT_TRUE(held->action->u.isZero(0.0));
+  EXPECT_TRUE(held->step->u.isZero(0.0));
   node.set_auto(true);
   node.OnDisturbance(1, kD);
   const auto stepped = node.OnMeasurement(1, 3.0, Eigen::Vector2d(0, 0));
   EXPECT_TRUE(stepped->stepped);
   EXPECT_EQ(*stepped->setpoint, Eigen::Vector2d(1.0, 0.0));
-  EXPECT_GT(stepped->action->u.cwiseAbs().maxCoeff(), 0.0);  // it moves towards the set point
+  EXPECT_GT(stepped->step->u.cwiseAbs().maxCoeff(), 0.0);  // it moves towards the set point
 }
 
-TEST(ControlAdapterTest, FillsTheWireFromTheNodeOutput) {
-  ControllerNode node = MakeNode();
-  node.OnSetPoint(Eigen::Vector2d(0.5, -0.5));
-  node.OnDisturbance(7, kD);
-  const auto out = node.OnMeasurement(7, 21.0, Eigen::Vector2d(0.1, 0.2));
-  neurodmc::ControlAction control;
-  FillControlAction(*out, "loop-a", &control);
-  EXPECT_EQ(control.loop_id().to_string(), "loop-a");
-  EXPECT_EQ(control.sequence_number(), 7u);
-  EXPECT_EQ(control.sample_time(), 21.0);
-  ASSERT_EQ(control.u().size(), 2u);
-  EXPECT_EQ(control.u()[0], out->action->u(0));
-  EXPECT_EQ(control.u_dmc()[1], out->action->dmc.u_dmc(1));
-  neurodmc::ControllerStatus status;
-  FillControllerStatus(*out, node, "loop-a", 1.5, &status);
-  EXPECT_EQ(status.setpoint(), (std::vector<double>{0.5, -0.5}));
-  EXPECT_EQ(status.delta_u_disturbance()[0], out->action->dmc.delta_u_disturbance(0));
-  EXPECT_TRUE(status.accepted());
-  EXPECT_EQ(status.samples(), 1u);
-  EXPECT_EQ(status.compute_time_us(), 1.5);
+NeuralDmc MakeDmc() { return testing::WoodBerryNeuralDmc(false); }
+
+OperatingPoint WoodBerryPoint() {
+  return {Eigen::Vector2d(96.25, 0.5), Eigen::Vector2d(1.95, 1.71), Eigen::VectorXd::Constant(1, 2.45),
+          false, false};
+}
+
+// Runs a few samples through a node and returns the MVs it sends.
+std::vector<Eigen::VectorXd> RunFiveSamples(ControllerNode& node, const Eigen::Vector2d& y_offset,
+                                            double d_offset, const Eigen::Vector2d& setpoint) {
+  node.OnSetPoint(setpoint);
+  std::vector<Eigen::VectorXd> sent;
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    node.OnDisturbance(k, Eigen::VectorXd::Constant(1, d_offset + 0.1 * static_cast<double>(k)));
+    const auto out = node.OnMeasurement(k, 3.0 * static_cast<double>(k),
+                                        y_offset + Eigen::Vector2d(0.02 * static_cast<double>(k), -0.01));
+    EXPECT_TRUE(out && out->stepped);
+    sent.push_back(*out->u);
+  }
+  return sent;
+}
+
+TEST(ControllerNodeTest, AbsoluteValuesGiveTheDeviationRunShiftedByTheOperatingPoint) {
+  ControllerNode deviations(MakeDmc(), false);  // the zero point: the wire carries deviations
+  ControllerNode absolute(MakeDmc(), false, WoodBerryPoint());
+  const OperatingPoint p = WoodBerryPoint();
+  const auto u_dev = RunFiveSamples(deviations, Eigen::Vector2d::Zero(), 0.0, Eigen::Vector2d(0.3, -0.1));
+  const auto u_abs = RunFiveSamples(absolute, p.outputs, p.disturbances[0], p.outputs + Eigen::Vector2d(0.3, -0.1));
+  ASSERT_EQ(u_dev.size(), u_abs.size());
+  for (std::size_t k = 0; k < u_dev.size(); ++k) {
+    EXPECT_LT(((u_abs[k] - p.inputs) - u_dev[k]).cwiseAbs().maxCoeff(), 1e-12) << "sample " << k;
+  }
+  EXPECT_GT(u_dev.back().norm(), 1e-3);  // the comparison is not between zeros
+}
+
+TEST(ControllerNodeTest, WithoutASetPointItHoldsTheOperatingPointAndSendsItsMvs) {
+  ControllerNode node(MakeDmc(), false, WoodBerryPoint());
+  EXPECT_EQ(node.u(), WoodBerryPoint().inputs);  // before any step: the operating MVs
+  node.OnDisturbance(0, WoodBerryPoint().disturbances);
+  const auto out = node.OnMeasurement(0, 0.0, WoodBerryPoint().outputs);
+  ASSERT_TRUE(out && out->stepped);
+  EXPECT_EQ(*out->setpoint, WoodBerryPoint().outputs);
+  EXPECT_LT((*out->u - WoodBerryPoint().inputs).cwiseAbs().maxCoeff(), 1e-15);  // at rest: no move
+}
+
+TEST(ControllerNodeTest, CaptureTakesTheFirstSampleAsTheOperatingPointBumplessly) {
+  OperatingPoint point = WoodBerryPoint();
+  point.capture_outputs = true;
+  point.capture_disturbances = true;
+  ControllerNode node(MakeDmc(), false, point);
+  const Eigen::Vector2d where(95.1, 0.93);  // wherever the plant happens to be
+  node.OnDisturbance(0, Eigen::VectorXd::Constant(1, 2.61));
+  const auto out = node.OnMeasurement(0, 0.0, where);
+  ASSERT_TRUE(out && out->stepped);
+  EXPECT_EQ(node.operating_point().outputs, where);
+  EXPECT_EQ(node.operating_point().disturbances[0], 2.61);
+  EXPECT_EQ(*out->setpoint, where);  // it holds the plant where it was
+  EXPECT_LT((*out->u - point.inputs).cwiseAbs().maxCoeff(), 1e-15);  // no bump
+}
+
+TEST(ControllerNodeTest, RefusesAPointOfTheWrongSize) {
+  OperatingPoint point = WoodBerryPoint();
+  point.inputs = Eigen::Vector3d::Zero();
+  EXPECT_THROW(ControllerNode(MakeDmc(), false, point), std::invalid_argument);
+}
+
+// The per-sample path of the controller process: after the first pair, pairing a
+// disturbance with its measurement and stepping DMC + network (learning) allocates nothing.
+TEST(ControllerNodeTest, PairingAndSteppingDoNotAllocate) {
+  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
+  ControllerNode node(testing::WoodBerryNeuralDmc(true), true);
+  const Eigen::VectorXd y = Eigen::Vector2d(0.1, -0.1);
+  const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.2);
+  ASSERT_TRUE(node.OnSetPoint(Eigen::Vector2d(0.5, 0.0)));
+  node.OnDisturbance(0, d);
+  ASSERT_TRUE(node.OnMeasurement(0, 0.0, y)->stepped);
+  testing::MallocCounter counter;
+  for (std::uint64_t k = 1; k <= 20; ++k) {
+    // Both orders: the disturbance first, then the measurement first.
+    if (k % 2 == 0) {
+      ASSERT_FALSE(node.OnDisturbance(k, d).has_value());
+      ASSERT_TRUE(node.OnMeasurement(k, 3.0 * static_cast<double>(k), y)->stepped);
+    } else {
+      ASSERT_FALSE(node.OnMeasurement(k, 3.0 * static_cast<double>(k), y).has_value());
+      ASSERT_TRUE(node.OnDisturbance(k, d)->stepped);
+    }
+  }
+  ASSERT_EQ(node.OnMeasurement(20, 60.0, y)->rejection, Rejection::kDuplicate);  // held MVs
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_EQ(node.counters().samples, 21u);
 }
 
 }  // namespace

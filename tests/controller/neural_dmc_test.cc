@@ -29,46 +29,46 @@ learner::DisturbanceErrorLearner PaperLearner() {
 TEST(NeuralDmcTest, WithoutLearnerItIsPlainDmc) {
   NeuralDmc neural(PaperDmc(), std::nullopt);
   Dmc plain = PaperDmc();
-  ControlAction action = neural.MakeAction();
+  ControlStep step = neural.MakeControlStep();
   DmcMoves moves = plain.MakeMoves();
   for (int k = 0; k < 20; ++k) {
     const Eigen::Vector2d y(0.01 * k, -0.02 * k);
     const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.1);
-    ASSERT_EQ(neural.Step(y, d, Eigen::Vector2d::Zero(), true, &action), DmcStatus::kOk);
+    ASSERT_EQ(neural.Step(y, d, Eigen::Vector2d::Zero(), true, &step), DmcStatus::kOk);
     ASSERT_EQ(plain.Step(y, d, Eigen::Vector2d::Zero(), &moves), DmcStatus::kOk);
-    EXPECT_EQ(action.u, moves.u_dmc);
-    EXPECT_TRUE(action.u_network.isZero(0.0));
+    EXPECT_EQ(step.u, moves.u_dmc);
+    EXPECT_TRUE(step.u_network.isZero(0.0));
   }
 }
 
 TEST(NeuralDmcTest, AppliesDmcPlusNetworkAndLearnsFromDeltaUd) {
   NeuralDmc neural(PaperDmc(), PaperLearner());
-  ControlAction action = neural.MakeAction();
+  ControlStep step = neural.MakeControlStep();
   const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.4);
   const std::vector<Eigen::MatrixXd> before = neural.learner().network().weights();
   for (int k = 0; k < 5; ++k) {
-    ASSERT_EQ(neural.Step(Eigen::Vector2d(0.1, 0.2), d, Eigen::Vector2d::Zero(), false, &action),
+    ASSERT_EQ(neural.Step(Eigen::Vector2d(0.1, 0.2), d, Eigen::Vector2d::Zero(), false, &step),
               DmcStatus::kOk);
-    EXPECT_EQ(action.u, action.dmc.u_dmc + action.u_network);
+    EXPECT_EQ(step.u, step.dmc.u_dmc + step.u_network);
   }
-  EXPECT_FALSE(action.u_network.isZero(1e-6));
+  EXPECT_FALSE(step.u_network.isZero(1e-6));
   EXPECT_EQ(neural.learner().network().weights(), before);  // learning off
-  ASSERT_EQ(neural.Step(Eigen::Vector2d(0.1, 0.2), d, Eigen::Vector2d::Zero(), true, &action),
+  ASSERT_EQ(neural.Step(Eigen::Vector2d(0.1, 0.2), d, Eigen::Vector2d::Zero(), true, &step),
             DmcStatus::kOk);
-  EXPECT_GT(action.training_error, 0.0);
+  EXPECT_GT(step.training_error, 0.0);
   EXPECT_NE(neural.learner().network().weights(), before);
 }
 
 TEST(NeuralDmcTest, BadMeasurementChangesNothing) {
   NeuralDmc neural(PaperDmc(), PaperLearner());
-  ControlAction action = neural.MakeAction();
+  ControlStep step = neural.MakeControlStep();
   const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.4);
-  ASSERT_EQ(neural.Step(Eigen::Vector2d(0.1, 0.2), d, Eigen::Vector2d::Zero(), true, &action),
+  ASSERT_EQ(neural.Step(Eigen::Vector2d(0.1, 0.2), d, Eigen::Vector2d::Zero(), true, &step),
             DmcStatus::kOk);
   const Eigen::VectorXd free = neural.dmc().free_response();
   const std::vector<Eigen::MatrixXd> weights = neural.learner().network().weights();
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(neural.Step(Eigen::Vector2d(nan, 0.2), d, Eigen::Vector2d::Zero(), true, &action),
+  EXPECT_EQ(neural.Step(Eigen::Vector2d(nan, 0.2), d, Eigen::Vector2d::Zero(), true, &step),
             DmcStatus::kNonFiniteInput);
   EXPECT_EQ(neural.dmc().free_response(), free);
   EXPECT_EQ(neural.learner().network().weights(), weights);
@@ -87,13 +87,13 @@ TEST(NeuralDmcTest, RejectsLearnerOfWrongShape) {
 TEST(NeuralDmcTest, ControlStepDoesNotAllocate) {
   if (!testing::MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
   NeuralDmc neural(PaperDmc(), PaperLearner());
-  ControlAction action = neural.MakeAction();
+  ControlStep step = neural.MakeControlStep();
   const Eigen::VectorXd y = Eigen::Vector2d(0.1, -0.1);
   const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.2);
   const Eigen::VectorXd r = Eigen::Vector2d::Zero();
-  ASSERT_EQ(neural.Step(y, d, r, true, &action), DmcStatus::kOk);
+  ASSERT_EQ(neural.Step(y, d, r, true, &step), DmcStatus::kOk);
   testing::MallocCounter counter;
-  for (int k = 0; k < 20; ++k) ASSERT_EQ(neural.Step(y, d, r, true, &action), DmcStatus::kOk);
+  for (int k = 0; k < 20; ++k) ASSERT_EQ(neural.Step(y, d, r, true, &step), DmcStatus::kOk);
   EXPECT_EQ(counter.count(), 0u);
 }
 

@@ -48,7 +48,7 @@ TEST(CycloneControlReaderTest, ReceivesTheFastDdsControllersActionsAsComputedInP
   // The independent truth: the same controller in-process, in deviation variables.
   controller::NeuralDmc reference = config::BuildController(scenario, config::BuildModel(scenario),
                                                             config::ControllerKind::kNeuralDmc);
-  controller::ControlAction expected = reference.MakeAction();
+  controller::ControlStep expected = reference.MakeControlStep();
 
   const Clock::time_point started = Clock::now();
   cyclone::Participant participant(domain);

@@ -27,7 +27,7 @@ void BM_WoodBerryControlStep(benchmark::State& state) {
       std::move(network), neurodmc::learner::Bpp({{0, 1, 2, 3}, Eigen::VectorXd::Constant(1, 0.5)}),
       {0.01, Eigen::Vector2d(0.3, 0.3)});
   NeuralDmc controller(std::move(dmc), std::move(learner));
-  auto action = controller.MakeAction();
+  auto action = controller.MakeControlStep();
   Eigen::VectorXd y = Eigen::Vector2d(0.1, -0.05);
   const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.2);
   const Eigen::VectorXd r = Eigen::Vector2d::Zero();

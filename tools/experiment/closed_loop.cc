@@ -20,7 +20,7 @@ void Trace::Resize(int samples, int ny, int nu, int nd) {
 
 ClosedLoop::ClosedLoop(std::unique_ptr<plant::Plant> plant, controller::NeuralDmc controller)
     : plant_(std::move(plant)), controller_(std::move(controller)) {
-  action_ = controller_.MakeAction();
+  action_ = controller_.MakeControlStep();
 }
 
 CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, bool learn, Trace* trace) {

@@ -36,7 +36,7 @@ class ClosedLoop {
  private:
   std::unique_ptr<plant::Plant> plant_;
   controller::NeuralDmc controller_;
-  controller::ControlAction action_;
+  controller::ControlStep action_;
   double time_ = 0.0;
 };
 

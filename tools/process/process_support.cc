@@ -42,6 +42,7 @@ namespace {
 std::atomic<bool> stop_requested{false};
 std::mutex stop_mutex;
 std::condition_variable stop_changed;
+std::function<void()> on_request;  // guarded by stop_mutex
 int wake_pipe[2] = {-1, -1};
 
 // A signal handler may only do async-signal-safe work: it writes one byte to a pipe, and
@@ -75,8 +76,15 @@ void ShutdownSignal::Request() {
   {
     std::lock_guard<std::mutex> lock(stop_mutex);
     stop_requested = true;
+    if (on_request) on_request();  // under the lock: it cannot run after OnRequest({})
   }
   stop_changed.notify_all();
+}
+
+void ShutdownSignal::OnRequest(std::function<void()> callback) {
+  std::lock_guard<std::mutex> lock(stop_mutex);
+  on_request = std::move(callback);
+  if (on_request && stop_requested) on_request();
 }
 
 bool ShutdownSignal::WaitFor(std::chrono::nanoseconds timeout) {

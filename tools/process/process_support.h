@@ -36,6 +36,10 @@ class ShutdownSignal {
   static void Request();  ///< as if a signal had arrived (for a fatal error in a callback)
   /// Waits up to `timeout` for a stop request; true if one came.
   static bool WaitFor(std::chrono::nanoseconds timeout);
+  /// Calls @p callback on a stop request, in the requesting thread (at once if one came
+  /// already), so that a process can wake its own main loop. One callback at a time; an
+  /// empty one removes it, and once that returns the old one is not running.
+  static void OnRequest(std::function<void()> callback);
 };
 
 /// Runs a process body: parses nothing itself, but turns every escaping exception into a

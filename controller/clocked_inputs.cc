@@ -1,4 +1,4 @@
-#include "controller/app/clocked_inputs.h"
+#include "controller/clocked_inputs.h"
 
 #include <stdexcept>
 

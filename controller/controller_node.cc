@@ -1,22 +1,8 @@
-#include "controller/app/controller_node.h"
+#include "controller/controller_node.h"
 
 #include <stdexcept>
 
 namespace neurodmc::controller {
-
-const char* ToString(Rejection rejection) {
-  switch (rejection) {
-    case Rejection::kNone: return "accepted";
-    case Rejection::kWrongLength: return "wrong vector length";
-    case Rejection::kNonFinite: return "NaN or infinity";
-    case Rejection::kDuplicate: return "duplicate sequence number";
-    case Rejection::kOutOfOrder: return "out-of-order sequence number";
-    case Rejection::kSuperseded: return "superseded before its disturbance arrived";
-    case Rejection::kMissing: return "no measurement or disturbance yet";
-    case Rejection::kStale: return "measurement or disturbance older than its age limit";
-  }
-  return "unknown";
-}
 
 ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoint point)
     : controller_(std::move(controller)),
@@ -34,7 +20,7 @@ ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoi
       u_(point_.inputs),
       measurement_(Eigen::VectorXd::Zero(ny_)),
       disturbance_(Eigen::VectorXd::Zero(nd_)),
-      action_(controller_.MakeAction()) {
+      step_(controller_.MakeControlStep()) {
   if (point_.outputs.size() != ny_ || point_.inputs.size() != nu_ ||
       point_.disturbances.size() != nd_) {
     throw std::invalid_argument("the operating point does not fit the controller's sizes");
@@ -142,7 +128,7 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   out.sequence_number = sequence_number;
   out.sample_time = sample_time;
   out.publish_control = true;
-  out.action = &action_;
+  out.step = &step_;
   out.u = &u_;
   last_used_ = sequence_number;
   if (setpoint_absolute_) {
@@ -157,11 +143,11 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
     ++counters_.samples;
     return out;
   }
-  if (controller_.Step(measurement_, disturbance_, setpoint_deviation_, learning_, &action_) !=
+  if (controller_.Step(measurement_, disturbance_, setpoint_deviation_, learning_, &step_) !=
       DmcStatus::kOk) {
     return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
   }
-  u_ = point_.inputs + action_.u;
+  u_ = point_.inputs + step_.u;
   out.stepped = true;
   ++counters_.samples;
   return out;
@@ -175,7 +161,7 @@ NodeOutput ControllerNode::Reject(std::uint64_t sequence_number, double sample_t
   out.sample_time = sample_time;
   out.rejection = why;
   out.publish_control = publish_control;
-  out.action = &action_;  // the held MVs
+  out.step = &step_;  // the held MVs
   out.u = &u_;
   out.setpoint = &setpoint_;
   return out;

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "controller/app/controller_node.h"
+#include "controller/rejection.h"
 
 namespace neurodmc::controller {
 
@@ -20,7 +20,7 @@ struct LatestSample {
 /// Clocked mode's inputs: the controller runs on its own period and each tick uses the newest
 /// measurement and the newest disturbance, provided neither is older than its age limit. They
 /// may come at any rate, from different processes, with unrelated sequence numbers.
-/// Not thread-safe: the shell serialises.
+/// Not thread-safe: the caller serialises.
 class ClockedInputs {
  public:
   /// Ages in seconds, > 0. A loop without disturbances ignores the disturbance limit.
@@ -37,6 +37,8 @@ class ClockedInputs {
   /// Whether a tick at @p now_s may step: kNone, kMissing (nothing yet) or kStale.
   Rejection Check(double now_s) const;
 
+  int num_outputs() const { return ny_; }
+  int num_disturbances() const { return nd_; }
   const std::optional<LatestSample>& measurement() const { return measurement_; }
   const std::optional<LatestSample>& disturbance() const { return disturbance_; }
 

@@ -9,21 +9,9 @@
 
 #include "controller/neural_dmc.h"
 #include "controller/operating_point.h"
+#include "controller/rejection.h"
 
 namespace neurodmc::controller {
-
-/// Why a measurement was not used. Such a sample never reaches the DMC or the learner.
-enum class Rejection {
-  kNone,
-  kWrongLength,  ///< not one value per CV (or per disturbance)
-  kNonFinite,    ///< a NaN or an infinity
-  kDuplicate,    ///< a sequence number already used
-  kOutOfOrder,   ///< a sequence number older than the last one used
-  kSuperseded,   ///< a newer measurement came before this one's disturbance
-  kMissing,      ///< clocked: no measurement (or disturbance) has come yet
-  kStale,        ///< clocked: the newest measurement or disturbance is older than its limit
-};
-const char* ToString(Rejection rejection);
 
 /// What the node decided for one measurement.
 struct NodeOutput {
@@ -32,7 +20,7 @@ struct NodeOutput {
   bool publish_control = false;  ///< false for duplicates and out-of-order samples
   bool stepped = false;          ///< the DMC (and the learner) ran
   Rejection rejection = Rejection::kNone;
-  const ControlAction* action = nullptr;  ///< valid until the next call (deviations)
+  const ControlStep* step = nullptr;          ///< valid until the next call (deviations)
   const Eigen::VectorXd* u = nullptr;         ///< the absolute MVs to send (held ones on a rejection)
   const Eigen::VectorXd* setpoint = nullptr;  ///< the absolute set point the step used
 };
@@ -44,9 +32,10 @@ struct NodeCounters {
   std::uint64_t late = 0;      ///< clocked ticks held because an input was missing or stale
 };
 
-/// The controller process's logic without the transport: pairs each measurement with the
-/// disturbance of the same sequence number, rejects what it cannot use, runs the
-/// DMC + network, and holds the MVs when it must. Not thread-safe: the shell serialises.
+/// One loop's controller without the transport: pairs each measurement with the disturbance
+/// of the same sequence number, rejects what it cannot use, runs the DMC + network, and
+/// holds the MVs when it must. Not thread-safe: the caller serialises. After construction
+/// its per-sample calls allocate nothing (real-time safe).
 ///
 /// Everything it takes and gives is absolute (engineering units, as on the wire); the DMC
 /// and the network work in deviations from the operating point. Until a set point comes,
@@ -84,7 +73,7 @@ class ControllerNode {
   const NodeCounters& counters() const { return counters_; }
   const NeuralDmc& controller() const { return controller_; }
   NeuralDmc& mutable_controller() { return controller_; }
-  const ControlAction& last_action() const { return action_; }
+  const ControlStep& last_step() const { return step_; }
   /// The absolute MVs last sent (the operating point's before the first step).
   const Eigen::VectorXd& u() const { return u_; }
   /// The operating point, with what was captured so far.
@@ -113,7 +102,7 @@ class ControllerNode {
   std::optional<std::pair<std::uint64_t, Rejection>> bad_disturbance_;
   double pending_sample_time_ = 0.0;
   std::optional<std::uint64_t> last_used_;
-  ControlAction action_;
+  ControlStep step_;
   NodeCounters counters_;
 };
 

@@ -1,0 +1,89 @@
+#include "controller/app/dds_controller_port.h"
+
+#include <string_view>
+#include <utility>
+
+#include <spdlog/spdlog.h>
+
+#include "controller/app/control_adapter.h"
+#include "idl/wire_vector.h"
+
+namespace neurodmc::controller {
+namespace {
+
+std::string_view View(const eprosima::fastrtps::fixed_string<64>& id) {
+  return {id.c_str(), id.size()};
+}
+
+}  // namespace
+
+DdsControllerPort::DdsControllerPort(const dds::Participant& participant)
+    : participant_(participant), control_writer_(participant), status_writer_(participant) {}
+
+void DdsControllerPort::Open(Receiver* receiver) {
+  using dds::FromWire;
+  using dds::ReaderOptions;
+  ReaderOptions<neurodmc::Measurement> on_measurement;
+  on_measurement.on_sample = [receiver](const neurodmc::Measurement& m, const auto&) {
+    receiver->OnMeasurement(View(m.loop_id()), m.sequence_number(), m.sample_time(),
+                            FromWire(m.values()));
+  };
+  ReaderOptions<neurodmc::Disturbance> on_disturbance;
+  on_disturbance.on_sample = [receiver](const neurodmc::Disturbance& d, const auto&) {
+    receiver->OnDisturbance(View(d.loop_id()), d.sequence_number(), FromWire(d.values()));
+  };
+  ReaderOptions<neurodmc::SetPoint> on_setpoint;
+  on_setpoint.on_sample = [receiver](const neurodmc::SetPoint& s, const auto&) {
+    receiver->OnSetPoint(View(s.loop_id()), FromWire(s.values()));
+  };
+  ReaderOptions<neurodmc::OperatorCommand> on_command;
+  on_command.on_sample = [receiver](const neurodmc::OperatorCommand& c, const auto&) {
+    if (const std::optional<LoopCommand> command = ToLoopCommand(c)) {
+      receiver->OnCommand(View(c.loop_id()), *command);
+    }
+  };
+  try {
+    measurement_reader_.emplace(participant_, std::move(on_measurement));
+    disturbance_reader_.emplace(participant_, std::move(on_disturbance));
+    setpoint_reader_.emplace(participant_, std::move(on_setpoint));
+    command_reader_.emplace(participant_, std::move(on_command));
+  } catch (...) {
+    Close();
+    throw;
+  }
+}
+
+void DdsControllerPort::Close() {
+  measurement_reader_.reset();
+  disturbance_reader_.reset();
+  setpoint_reader_.reset();
+  command_reader_.reset();
+}
+
+void DdsControllerPort::Publish(const LoopReport& report) {
+  // One message of each kind per thread, reused: after the first sample nothing allocates.
+  thread_local neurodmc::ControlAction control;
+  thread_local neurodmc::ControllerStatus status;
+  // Both filled before either is written: with a reader in this process, its listener runs
+  // inside Write().
+  if (report.publish_control) FillControlAction(report, &control);
+  FillControllerStatus(report, &status);
+  if (report.publish_control) {
+    // Only the first control waits (a plant that has gone must not stall the clock or the
+    // exit).
+    if (!control_reader_seen_.load() && control_writer_.matched_readers() == 0 &&
+        !control_writer_.WaitForMatch(std::chrono::seconds(5))) {
+      spdlog::warn("no reader for the control of sample {}", control.sequence_number());
+    }
+    control_reader_seen_.store(true);
+    if (!control_writer_.Write(control)) spdlog::error("control write failed");
+  }
+  if (!status_writer_.Write(status)) spdlog::error("status write failed");
+}
+
+bool DdsControllerPort::Flush(std::chrono::nanoseconds timeout) {
+  return status_writer_.WaitForAcknowledgments(timeout) &&
+         control_writer_.WaitForAcknowledgments(timeout);
+}
+
+}  // namespace neurodmc::controller

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <optional>
+
+#include "controller/app/controller_port.h"
+#include "idl/participant.h"
+#include "idl/typed_reader.h"
+#include "idl/typed_writer.h"
+#include "idl/types.h"
+
+namespace neurodmc::controller {
+
+/// A controller application's transport over Fast DDS: readers of Measurement, Disturbance,
+/// SetPoint and OperatorCommand whose listeners hand each sample to the receiver (so that a
+/// triggered loop steps inside the listener, the fastest path on Fast DDS), and writers of
+/// ControlAction and ControllerStatus. Samples of every loop come; the receiver routes.
+class DdsControllerPort final : public ControllerPort {
+ public:
+  /// Creates the writers on @p participant, which must outlive the port.
+  /// @throws std::runtime_error when Fast DDS refuses a topic or a writer.
+  explicit DdsControllerPort(const dds::Participant& participant);
+
+  /// Creates the readers. @throws std::runtime_error when Fast DDS refuses one.
+  void Open(Receiver* receiver) override;
+  /// Deletes the readers.
+  void Close() override;
+  /// The first control waits (up to 5 s) for a reader: discovery is not symmetric, and a
+  /// control written before our writer sees the plant's reader is lost.
+  void Publish(const LoopReport& report) override;
+  [[nodiscard]] bool Flush(std::chrono::nanoseconds timeout) override;
+
+ private:
+  const dds::Participant& participant_;
+  dds::TypedWriter<neurodmc::ControlAction> control_writer_;
+  dds::TypedWriter<neurodmc::ControllerStatus> status_writer_;
+  std::atomic<bool> control_reader_seen_{false};
+  std::optional<dds::TypedReader<neurodmc::Measurement>> measurement_reader_;
+  std::optional<dds::TypedReader<neurodmc::Disturbance>> disturbance_reader_;
+  std::optional<dds::TypedReader<neurodmc::SetPoint>> setpoint_reader_;
+  std::optional<dds::TypedReader<neurodmc::OperatorCommand>> command_reader_;
+};
+
+}  // namespace neurodmc::controller

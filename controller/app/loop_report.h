@@ -1,0 +1,34 @@
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "controller/controller_node.h"
+
+namespace neurodmc::controller {
+
+/// One loop's answer to a sample (or a clocked tick), for the transport to publish: the
+/// control (U, U_c, U_n) and the status (the split, d̂, the set point, the learning state,
+/// the counters). Plain values, so that it is read after the loop's lock is released; the
+/// vectors keep their capacity, so a report reused for the next answer allocates nothing.
+struct LoopReport {
+  std::string_view loop_id;      ///< the loop's own id (lives as long as the loop)
+  bool publish_control = false;  ///< false: the status alone (superseded, out of order)
+  bool checkpoint_due = false;   ///< queue a checkpoint once the answer is published
+  std::uint64_t handled = 0;     ///< answers of this loop so far, this one included
+  std::uint64_t sequence_number = 0;
+  double sample_time = 0.0;
+  // The control: absolute MVs, and U_c and U_n in deviations.
+  std::vector<double> u, u_dmc, u_network;
+  // The status.
+  std::vector<double> delta_u_model, delta_u_disturbance, disturbance_estimate, setpoint;
+  bool accepted = false;
+  bool learning = false;
+  bool auto_mode = true;
+  double training_error = 0.0;
+  double compute_time_us = 0.0;
+  NodeCounters counters;
+};
+
+}  // namespace neurodmc::controller

@@ -1,0 +1,186 @@
+#include "controller/app/controller_application.h"
+
+#include <chrono>
+#include <filesystem>
+#include <future>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "learner/weight_file.h"
+#include "tests/controller/app/app_test_support.h"
+#include "tests/support/wait_until.h"
+
+namespace neurodmc::controller {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::FakePort;
+using testing::MakeTestLoop;
+using testing::Published;
+using testing::SendPair;
+
+std::vector<std::unique_ptr<LoopInstance>> Loops(const std::vector<std::string>& ids) {
+  std::vector<std::unique_ptr<LoopInstance>> loops;
+  for (const std::string& id : ids) loops.push_back(MakeTestLoop(id));
+  return loops;
+}
+
+// An application serving in a thread of its own for the length of a test.
+class Running {
+ public:
+  Running(ApplicationSettings settings, std::vector<std::unique_ptr<LoopInstance>> loops)
+      : application_(std::move(settings), std::move(loops), port_),
+        done_(std::async(std::launch::async, [this] { application_.Run(); })) {}
+  ~Running() {
+    application_.Stop();
+    done_.wait();
+  }
+
+  ControllerPort::Receiver& receiver() {
+    ControllerPort::Receiver* receiver = port_.WaitForOpen();
+    if (receiver == nullptr) throw std::runtime_error("the application did not open its port");
+    return *receiver;
+  }
+  FakePort& port() { return port_; }
+  ControllerApplication& application() { return application_; }
+  // Whether Run() has returned, waiting up to @p timeout.
+  bool Returned(std::chrono::milliseconds timeout = 10s) {
+    return done_.wait_for(timeout) == std::future_status::ready;
+  }
+
+ private:
+  FakePort port_;
+  ControllerApplication application_;
+  std::future<void> done_;
+};
+
+TEST(ControllerApplicationTest, RoutesEachSampleToItsLoopAndIgnoresOtherLoops) {
+  // Ids that share prefixes, given unsorted: the search must match them exactly.
+  Running running({}, Loops({"loop10", "loop", "loop1"}));
+  auto& receiver = running.receiver();
+  SendPair(receiver, "loop1", 0);
+  SendPair(receiver, "loop2", 0);    // not ours
+  SendPair(receiver, "loop100", 0);  // not ours either
+  SendPair(receiver, "loop10", 0);
+  SendPair(receiver, "loop1", 1);
+  receiver.OnSetPoint("nobody", Eigen::Vector2d(1, 2));
+  receiver.OnCommand("nobody", {1, LoopCommand::Kind::kManual, ""});
+  // Triggered loops answer inside the transport's call, so the answers are in by now.
+  const std::vector<Published> published = running.port().published();
+  ASSERT_EQ(published.size(), 3u);
+  EXPECT_EQ(published[0].loop_id, "loop1");
+  EXPECT_EQ(published[1].loop_id, "loop10");
+  EXPECT_EQ(published[1].report.sequence_number, 0u);
+  EXPECT_EQ(published[1].report.handled, 1u) << "loop10 saw its own sample only";
+  EXPECT_EQ(published[2].loop_id, "loop1");
+  EXPECT_EQ(published[2].report.handled, 2u);
+}
+
+TEST(ControllerApplicationTest, SetPointsAndCommandsReachTheirLoop) {
+  Running running({}, Loops({"a", "b"}));
+  auto& receiver = running.receiver();
+  receiver.OnSetPoint("b", Eigen::Vector2d(0.5, -0.5));
+  receiver.OnSetPoint("b", Eigen::Vector3d(1, 2, 3));  // wrong length: ignored
+  receiver.OnCommand("b", {7, LoopCommand::Kind::kLearningOff, ""});
+  SendPair(receiver, "a", 0);
+  SendPair(receiver, "b", 0);
+  const auto published = running.port().published();
+  ASSERT_EQ(published.size(), 2u);
+  EXPECT_EQ(published[0].report.setpoint, (std::vector<double>{0.0, 0.0}));
+  EXPECT_TRUE(published[0].report.learning);
+  EXPECT_EQ(published[1].report.setpoint, (std::vector<double>{0.5, -0.5}));
+  EXPECT_FALSE(published[1].report.learning);
+}
+
+TEST(ControllerApplicationTest, ReturnsOnceEveryLoopHasAnsweredTheSamplesAskedFor) {
+  ApplicationSettings settings;
+  settings.samples = 3;
+  Running running(settings, Loops({"a", "b"}));
+  auto& receiver = running.receiver();
+  for (std::uint64_t k = 0; k < 3; ++k) SendPair(receiver, "a", k);
+  EXPECT_EQ(running.port().closed(), 0) << "loop b has not answered yet";
+  for (std::uint64_t k = 0; k < 3; ++k) SendPair(receiver, "b", k);
+  ASSERT_TRUE(running.Returned());
+  EXPECT_EQ(running.port().closed(), 1);
+  EXPECT_EQ(running.port().flushed(), 1);
+}
+
+TEST(ControllerApplicationTest, StopEndsTheRunAndWritesEachLoopsExitCheckpoint) {
+  const std::string folder = testing::TestFolder("application-stop");
+  std::vector<std::unique_ptr<LoopInstance>> loops;
+  loops.push_back(MakeTestLoop("a", testing::Checkpointed(folder + "/a.txt", 0)));
+  loops.push_back(MakeTestLoop("b", testing::Checkpointed(folder + "/b.txt", 0)));
+  Running running({}, std::move(loops));
+  SendPair(running.receiver(), "a", 0);
+  running.application().Stop();
+  ASSERT_TRUE(running.Returned());
+  EXPECT_TRUE(std::filesystem::exists(folder + "/a.txt"));
+  EXPECT_TRUE(std::filesystem::exists(folder + "/b.txt"));
+  EXPECT_EQ(running.port().closed(), 1);
+}
+
+TEST(ControllerApplicationTest, StopBeforeRunMakesRunReturnAtOnce) {
+  FakePort port;
+  ControllerApplication application({}, Loops({"a"}), port);
+  application.Stop();
+  auto done = std::async(std::launch::async, [&] { application.Run(); });
+  ASSERT_EQ(done.wait_for(10s), std::future_status::ready);
+  EXPECT_EQ(port.opened(), 1);
+  EXPECT_EQ(port.closed(), 1);
+}
+
+TEST(ControllerApplicationTest, PeriodicCheckpointsAreWrittenWhileItRuns) {
+  const std::string folder = testing::TestFolder("application-checkpoint");
+  const std::string file = folder + "/a.txt";
+  std::vector<std::unique_ptr<LoopInstance>> loops;
+  loops.push_back(MakeTestLoop("a", testing::Checkpointed(file, 2)));
+  Running running({}, std::move(loops));
+  SendPair(running.receiver(), "a", 0);
+  SendPair(running.receiver(), "a", 1);
+  // Written by the thread in Run(), woken by the queued checkpoint.
+  EXPECT_TRUE(neurodmc::testing::WaitUntil([&] { return std::filesystem::exists(file); }, 10s));
+  EXPECT_EQ(running.port().closed(), 0) << "still running";
+}
+
+TEST(ControllerApplicationTest, ReturnsWhenNoMeasurementHasComeForTheIdleTime) {
+  ApplicationSettings settings;
+  settings.idle_exit_s = 0.05;
+  Running running(settings, Loops({"a"}));
+  SendPair(running.receiver(), "a", 0);
+  ASSERT_TRUE(running.Returned());
+  EXPECT_EQ(running.port().closed(), 1);
+}
+
+TEST(ControllerApplicationTest, ClockedLoopTicksOnTheNewestSampleOfItsMailbox) {
+  ApplicationSettings settings;
+  settings.period_s = 0.005;
+  std::vector<std::unique_ptr<LoopInstance>> loops;
+  loops.push_back(MakeTestLoop("c", testing::Clocked(10.0)));
+  Running running(settings, std::move(loops));
+  auto& receiver = running.receiver();
+  // Before any sample, the ticks hold the MVs.
+  const auto held = running.port().WaitFor([](const Published& p) { return p.loop_id == "c"; });
+  ASSERT_TRUE(held.has_value());
+  EXPECT_FALSE(held->report.accepted);
+  EXPECT_EQ(held->report.counters.late, held->report.handled);
+  receiver.OnDisturbance("c", 3, testing::kDisturbance);
+  receiver.OnMeasurement("c", 7, 21.0, testing::kMeasurement);
+  const auto stepped = running.port().WaitFor(
+      [](const Published& p) { return p.report.accepted && p.report.sequence_number == 7; });
+  ASSERT_TRUE(stepped.has_value());
+  EXPECT_EQ(stepped->report.sample_time, 21.0);
+  EXPECT_EQ(stepped->report.counters.samples, 1u);
+  EXPECT_TRUE(stepped->report.publish_control);
+}
+
+TEST(ControllerApplicationTest, RefusesNoLoopsAndALoopGivenTwice) {
+  FakePort port;
+  EXPECT_THROW(ControllerApplication({}, {}, port), std::invalid_argument);
+  EXPECT_THROW(ControllerApplication({}, Loops({"a", "b", "a"}), port), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace neurodmc::controller
