@@ -153,8 +153,8 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   return out;
 }
 
-NodeOutput ControllerNode::Reject(std::uint64_t sequence_number, double sample_time,
-                                  Rejection why, bool publish_control) {
+NodeOutput ControllerNode::Reject(std::uint64_t sequence_number, double sample_time, Rejection why,
+                                  bool publish_control) {
   ++counters_.rejected;
   NodeOutput out;
   out.sequence_number = sequence_number;

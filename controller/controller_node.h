@@ -1,11 +1,10 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
-
-#include <Eigen/Core>
 
 #include "controller/neural_dmc.h"
 #include "controller/operating_point.h"
@@ -20,8 +19,8 @@ struct NodeOutput {
   bool publish_control = false;  ///< false for duplicates and out-of-order samples
   bool stepped = false;          ///< the DMC (and the learner) ran
   Rejection rejection = Rejection::kNone;
-  const ControlStep* step = nullptr;          ///< valid until the next call (deviations)
-  const Eigen::VectorXd* u = nullptr;         ///< the absolute MVs to send (held ones on a rejection)
+  const ControlStep* step = nullptr;   ///< valid until the next call (deviations)
+  const Eigen::VectorXd* u = nullptr;  ///< the absolute MVs to send (held ones on a rejection)
   const Eigen::VectorXd* setpoint = nullptr;  ///< the absolute set point the step used
 };
 
@@ -89,12 +88,12 @@ class ControllerNode {
   bool auto_ = true;
   int ny_, nu_, nd_;
   OperatingPoint point_;
-  bool outputs_known_;       // not waiting for a capture
+  bool outputs_known_;  // not waiting for a capture
   bool disturbances_known_;
   std::optional<Eigen::VectorXd> setpoint_absolute_;  // none yet: hold the operating point
-  Eigen::VectorXd setpoint_;   // absolute, as the last step used it
+  Eigen::VectorXd setpoint_;                          // absolute, as the last step used it
   Eigen::VectorXd setpoint_deviation_;
-  Eigen::VectorXd u_;          // absolute MVs
+  Eigen::VectorXd u_;  // absolute MVs
   Eigen::VectorXd measurement_;
   Eigen::VectorXd disturbance_;
   std::optional<std::uint64_t> disturbance_sequence_;

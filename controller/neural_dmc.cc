@@ -14,10 +14,9 @@ NeuralDmc::NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> le
                                 std::to_string(dmc_.num_inputs()) + " MVs");
   }
   if (learner_->bpp().num_disturbances() != dmc_.num_disturbances()) {
-    throw std::invalid_argument("NeuralDmc: the BPP takes " +
-                                std::to_string(learner_->bpp().num_disturbances()) +
-                                " disturbances but the model has " +
-                                std::to_string(dmc_.num_disturbances()));
+    throw std::invalid_argument(
+        "NeuralDmc: the BPP takes " + std::to_string(learner_->bpp().num_disturbances()) +
+        " disturbances but the model has " + std::to_string(dmc_.num_disturbances()));
   }
 }
 
@@ -45,8 +44,7 @@ DmcStatus NeuralDmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
   if (status != DmcStatus::kOk) return status;
   if (learner_) {
     // Learn from ΔU_d(k) against the pass that produced U_n(k−1), then make U_n(k).
-    step->training_error =
-        learner_->Step(d, step->dmc.delta_u_disturbance, learn, step->u_network);
+    step->training_error = learner_->Step(d, step->dmc.delta_u_disturbance, learn, step->u_network);
     step->learning = learn;
   }
   step->u = step->dmc.u_dmc + step->u_network;

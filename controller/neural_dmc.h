@@ -1,8 +1,7 @@
 #pragma once
 
-#include <optional>
-
 #include <Eigen/Core>
+#include <optional>
 
 #include "controller/dmc.h"
 #include "learner/disturbance_error_learner.h"
@@ -12,11 +11,11 @@ namespace neurodmc::controller {
 /// Everything one control step of Fig. 2 produced: the applied U(k) and how it came about
 /// (the DMC's moves, the network's feedforward, the learning step).
 struct ControlStep {
-  Eigen::VectorXd u;          ///< U(k) = U_c(k) + U_n(k), applied to the plant
-  Eigen::VectorXd u_network;  ///< U_n(k), the network's feedforward (zero without one)
-  DmcMoves dmc;               ///< U_c(k), ΔU_m, ΔU_d, d̂
+  Eigen::VectorXd u;            ///< U(k) = U_c(k) + U_n(k), applied to the plant
+  Eigen::VectorXd u_network;    ///< U_n(k), the network's feedforward (zero without one)
+  DmcMoves dmc;                 ///< U_c(k), ΔU_m, ΔU_d, d̂
   double training_error = 0.0;  ///< ‖ΔU_d / output_scale‖² of the learning step, 0 if none
-  bool learning = false;  ///< whether learning was on for this step
+  bool learning = false;        ///< whether learning was on for this step
 };
 
 /// Fig. 2: DMC with a neural network in parallel, learning online by disturbance error

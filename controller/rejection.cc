@@ -4,14 +4,22 @@ namespace neurodmc::controller {
 
 const char* ToString(Rejection rejection) {
   switch (rejection) {
-    case Rejection::kNone: return "accepted";
-    case Rejection::kWrongLength: return "wrong vector length";
-    case Rejection::kNonFinite: return "NaN or infinity";
-    case Rejection::kDuplicate: return "duplicate sequence number";
-    case Rejection::kOutOfOrder: return "out-of-order sequence number";
-    case Rejection::kSuperseded: return "superseded before its disturbance arrived";
-    case Rejection::kMissing: return "no measurement or disturbance yet";
-    case Rejection::kStale: return "measurement or disturbance older than its age limit";
+    case Rejection::kNone:
+      return "accepted";
+    case Rejection::kWrongLength:
+      return "wrong vector length";
+    case Rejection::kNonFinite:
+      return "NaN or infinity";
+    case Rejection::kDuplicate:
+      return "duplicate sequence number";
+    case Rejection::kOutOfOrder:
+      return "out-of-order sequence number";
+    case Rejection::kSuperseded:
+      return "superseded before its disturbance arrived";
+    case Rejection::kMissing:
+      return "no measurement or disturbance yet";
+    case Rejection::kStale:
+      return "measurement or disturbance older than its age limit";
   }
   return "unknown";
 }

@@ -1,9 +1,8 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <mutex>
-
-#include <Eigen/Core>
 
 #include "controller/clocked_inputs.h"
 

@@ -33,13 +33,26 @@ std::optional<LoopCommand> ToLoopCommand(const neurodmc::OperatorCommand& wire) 
   LoopCommand command;
   command.id = wire.id();
   switch (wire.command()) {
-    case neurodmc::LEARNING_ON: command.kind = LoopCommand::Kind::kLearningOn; break;
-    case neurodmc::LEARNING_OFF: command.kind = LoopCommand::Kind::kLearningOff; break;
-    case neurodmc::RESET_WEIGHTS: command.kind = LoopCommand::Kind::kResetWeights; break;
-    case neurodmc::SAVE_WEIGHTS: command.kind = LoopCommand::Kind::kSaveWeights; break;
-    case neurodmc::AUTO: command.kind = LoopCommand::Kind::kAuto; break;
-    case neurodmc::MANUAL: command.kind = LoopCommand::Kind::kManual; break;
-    default: return std::nullopt;
+    case neurodmc::LEARNING_ON:
+      command.kind = LoopCommand::Kind::kLearningOn;
+      break;
+    case neurodmc::LEARNING_OFF:
+      command.kind = LoopCommand::Kind::kLearningOff;
+      break;
+    case neurodmc::RESET_WEIGHTS:
+      command.kind = LoopCommand::Kind::kResetWeights;
+      break;
+    case neurodmc::SAVE_WEIGHTS:
+      command.kind = LoopCommand::Kind::kSaveWeights;
+      break;
+    case neurodmc::AUTO:
+      command.kind = LoopCommand::Kind::kAuto;
+      break;
+    case neurodmc::MANUAL:
+      command.kind = LoopCommand::Kind::kManual;
+      break;
+    default:
+      return std::nullopt;
   }
   command.argument = wire.argument().to_string();
   return command;

@@ -1,11 +1,11 @@
 #include "controller/app/controller_application.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <stdexcept>
 #include <thread>
 #include <utility>
-
-#include <spdlog/spdlog.h>
 
 namespace neurodmc::controller {
 namespace {
@@ -31,9 +31,9 @@ ControllerApplication::ControllerApplication(ApplicationSettings settings,
   if (loops_.empty()) throw std::invalid_argument("a controller application needs a loop");
   std::sort(loops_.begin(), loops_.end(),
             [](const auto& a, const auto& b) { return a->loop_id() < b->loop_id(); });
-  const auto twice = std::adjacent_find(loops_.begin(), loops_.end(), [](const auto& a, const auto& b) {
-    return a->loop_id() == b->loop_id();
-  });
+  const auto twice =
+      std::adjacent_find(loops_.begin(), loops_.end(),
+                         [](const auto& a, const auto& b) { return a->loop_id() == b->loop_id(); });
   if (twice != loops_.end()) {
     throw std::invalid_argument("loop '" + (*twice)->loop_id() + "' is given twice");
   }
@@ -41,10 +41,10 @@ ControllerApplication::ControllerApplication(ApplicationSettings settings,
 
 void ControllerApplication::Run() {
   port_.Open(this);
-  spdlog::info("{} loop(s){}{}: waiting for measurements", loops_.size(),
-               settings_.where.empty() ? "" : " " + settings_.where,
-               settings_.period_s > 0.0 ? fmt::format(", clocked every {:.6g} s", settings_.period_s)
-                                        : "");
+  spdlog::info(
+      "{} loop(s){}{}: waiting for measurements", loops_.size(),
+      settings_.where.empty() ? "" : " " + settings_.where,
+      settings_.period_s > 0.0 ? fmt::format(", clocked every {:.6g} s", settings_.period_s) : "");
   std::thread clock;
   if (settings_.period_s > 0.0) clock = std::thread([this] { RunClock(); });
   Serve();
@@ -97,10 +97,9 @@ void ControllerApplication::Serve() {
     }
     const Clock::rep last = last_measurement_.load();
     if (settings_.idle_exit_s > 0.0 && last != 0) {
-      const Clock::time_point deadline =
-          Clock::time_point(Clock::duration(last)) +
-          std::chrono::duration_cast<Clock::duration>(
-              std::chrono::duration<double>(settings_.idle_exit_s));
+      const Clock::time_point deadline = Clock::time_point(Clock::duration(last)) +
+                                         std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(settings_.idle_exit_s));
       if (Clock::now() >= deadline) {
         spdlog::info("no measurement for {} s: stopping", settings_.idle_exit_s);
         return;

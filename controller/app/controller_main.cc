@@ -14,11 +14,11 @@
 // thread steps every loop once per period on the newest measurement and disturbance, each
 // within its age limit. Checkpoints are copied on the control path and written by the main
 // thread, which sleeps on one event (a queued checkpoint, --samples reached, a signal).
-#include <string>
-#include <vector>
+#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
+#include <string>
+#include <vector>
 
 #include "controller/app/controller_application.h"
 #include "controller/app/dds_controller_port.h"
@@ -124,11 +124,12 @@ int Serve(Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"neurodmc-controller: DMC with a neural network in parallel that learns the "
-               "feedforward of the measured disturbances online (Lee & Park, 1992). It serves one "
-               "loop (--loop-id) or several (--loop), one DMC + network each, and answers every "
-               "Measurement of a loop (or, --clocked, every period) with a ControlAction and a "
-               "ControllerStatus."};
+  CLI::App app{
+      "neurodmc-controller: DMC with a neural network in parallel that learns the "
+      "feedforward of the measured disturbances online (Lee & Park, 1992). It serves one "
+      "loop (--loop-id) or several (--loop), one DMC + network each, and answers every "
+      "Measurement of a loop (or, --clocked, every period) with a ControlAction and a "
+      "ControllerStatus."};
   Options options;
   AddOptions(app, &options);
   CLI11_PARSE(app, argc, argv);

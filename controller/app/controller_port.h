@@ -1,10 +1,9 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <chrono>
 #include <cstdint>
 #include <string_view>
-
-#include <Eigen/Core>
 
 #include "controller/app/loop_command.h"
 #include "controller/app/loop_report.h"

@@ -1,9 +1,9 @@
 #include "controller/app/dds_controller_port.h"
 
+#include <spdlog/spdlog.h>
+
 #include <string_view>
 #include <utility>
-
-#include <spdlog/spdlog.h>
 
 #include "controller/app/control_adapter.h"
 #include "idl/wire_vector.h"

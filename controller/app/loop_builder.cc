@@ -1,10 +1,10 @@
 #include "controller/app/loop_builder.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cmath>
 #include <optional>
 #include <utility>
-
-#include <spdlog/spdlog.h>
 
 #include "learner/weight_file.h"
 #include "tools/config/config_node.h"
@@ -27,7 +27,8 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
   if (!weights.empty() && controller.has_learner()) {
     learner::Mlp loaded = learner::LoadWeights(weights);
     const auto& expected = controller.learner().network();
-    if (loaded.layer_sizes() != expected.layer_sizes() || loaded.has_bias() != expected.has_bias()) {
+    if (loaded.layer_sizes() != expected.layer_sizes() ||
+        loaded.has_bias() != expected.has_bias()) {
       throw config::ConfigError(weights, "layer_sizes",
                                 "the weights do not fit the scenario's network");
     }
@@ -37,11 +38,11 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
   std::optional<ClockedInputs> clocked;
   if (options_.clocked) {
     // The DMC's model is sampled at the plant file's sample time: that is the control period.
-    const double period =
-        options_.period > 0.0
-            ? options_.period
-            : scenario.plant.sample_time * process::SecondsPerTimeUnit(scenario.plant.time_unit) /
-                  options_.time_scale;
+    const double period = options_.period > 0.0
+                              ? options_.period
+                              : scenario.plant.sample_time *
+                                    process::SecondsPerTimeUnit(scenario.plant.time_unit) /
+                                    options_.time_scale;
     if (period_s_ > 0.0 && std::abs(period - period_s_) > 1e-9 * period) {
       throw config::ConfigError(spec.scenario, "plant.sample_time",
                                 "clocked loops of one process share one period");

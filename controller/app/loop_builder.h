@@ -10,9 +10,9 @@ namespace neurodmc::controller {
 
 /// How a controller process builds its loops (its command line's loop options).
 struct LoopOptions {
-  std::string weights;     ///< load the network from this file at start ({loop}: the loop id)
-  std::string checkpoint;  ///< save it here periodically and at exit ({loop}: the loop id)
-  int checkpoint_every = 100;  ///< samples between checkpoints (0: only at exit)
+  std::string weights;          ///< load the network from this file at start ({loop}: the loop id)
+  std::string checkpoint;       ///< save it here periodically and at exit ({loop}: the loop id)
+  int checkpoint_every = 100;   ///< samples between checkpoints (0: only at exit)
   std::string kind = "neural";  ///< neural (DMC + network), dmc, or ffdmc
   bool no_learning = false;     ///< start with learning off
   bool clocked = false;         ///< step on the controller's own period

@@ -1,9 +1,9 @@
 #include "controller/app/loop_instance.h"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <utility>
-
-#include <spdlog/spdlog.h>
 
 #include "learner/weight_file.h"
 

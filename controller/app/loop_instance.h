@@ -1,13 +1,12 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "controller/app/clocked_mailbox.h"
 #include "controller/app/loop_command.h"

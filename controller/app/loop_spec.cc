@@ -12,8 +12,8 @@ std::vector<LoopSpec> ParseLoopSpecs(const std::vector<std::string>& loops,
   std::vector<LoopSpec> specs;
   for (const std::string& loop : loops) {
     const auto equals = loop.find('=');
-    specs.push_back({loop.substr(0, equals),
-                     equals == std::string::npos ? config : loop.substr(equals + 1)});
+    specs.push_back(
+        {loop.substr(0, equals), equals == std::string::npos ? config : loop.substr(equals + 1)});
   }
   if (specs.empty()) specs.push_back({loop_id, config});
   for (const LoopSpec& spec : specs) {

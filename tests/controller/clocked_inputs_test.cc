@@ -1,10 +1,10 @@
 // Clocked mode: the newest measurement and disturbance, each within its age limit.
 #include "controller/clocked_inputs.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 namespace neurodmc::controller {
 namespace {
@@ -24,7 +24,7 @@ TEST(ClockedInputsTest, EachAgeLimitIsItsOwn) {
   ClockedInputs inputs(2, 1, 0.2, 1.0);
   inputs.OnMeasurement(0, 0.0, Eigen::Vector2d(1, 2), 10.0);
   inputs.OnDisturbance(0, Eigen::VectorXd::Constant(1, 0.4), 10.0);
-  EXPECT_EQ(inputs.Check(10.2), Rejection::kNone);   // exactly at the limit: still usable
+  EXPECT_EQ(inputs.Check(10.2), Rejection::kNone);    // exactly at the limit: still usable
   EXPECT_EQ(inputs.Check(10.21), Rejection::kStale);  // the measurement is too old
   inputs.OnMeasurement(1, 0.3, Eigen::Vector2d(1, 2), 10.9);
   EXPECT_EQ(inputs.Check(11.0), Rejection::kNone);    // the disturbance may be 1 s old
@@ -36,8 +36,10 @@ TEST(ClockedInputsTest, KeepsTheNewestAndRefusesWhatIsBad) {
   EXPECT_EQ(inputs.OnMeasurement(5, 15.0, Eigen::Vector2d(1, 2), 1.0), Rejection::kNone);
   EXPECT_EQ(inputs.OnMeasurement(4, 12.0, Eigen::Vector2d(9, 9), 1.1), Rejection::kOutOfOrder);
   EXPECT_EQ(inputs.OnMeasurement(6, 18.0, Eigen::Vector3d(1, 2, 3), 1.1), Rejection::kWrongLength);
-  EXPECT_EQ(inputs.OnMeasurement(6, 18.0, Eigen::Vector2d(std::nan(""), 2), 1.1), Rejection::kNonFinite);
-  EXPECT_EQ(inputs.OnDisturbance(0, Eigen::VectorXd::Constant(1, INFINITY), 1.1), Rejection::kNonFinite);
+  EXPECT_EQ(inputs.OnMeasurement(6, 18.0, Eigen::Vector2d(std::nan(""), 2), 1.1),
+            Rejection::kNonFinite);
+  EXPECT_EQ(inputs.OnDisturbance(0, Eigen::VectorXd::Constant(1, INFINITY), 1.1),
+            Rejection::kNonFinite);
   EXPECT_EQ(inputs.measurement()->values, Eigen::Vector2d(1, 2));  // the good one is kept
   EXPECT_EQ(inputs.measurement()->arrived_s, 1.0);
   // A re-sent sample refreshes its age.
@@ -54,7 +56,8 @@ TEST(ClockedInputsTest, ALoopWithoutDisturbancesNeedsOnlyTheMeasurement) {
 TEST(ClockedInputsTest, RefusesNonPositiveLimits) {
   EXPECT_THROW(ClockedInputs(2, 1, 0.0, 1.0), std::invalid_argument);
   EXPECT_THROW(ClockedInputs(2, 1, 1.0, -1.0), std::invalid_argument);
-  EXPECT_THROW(ClockedInputs(2, 1, std::numeric_limits<double>::quiet_NaN(), 1.0), std::invalid_argument);
+  EXPECT_THROW(ClockedInputs(2, 1, std::numeric_limits<double>::quiet_NaN(), 1.0),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -2,10 +2,10 @@
 // in and out, deviations inside).
 #include "controller/controller_node.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "tests/controller/wood_berry_fixture.h"
 #include "tests/support/malloc_counter.h"
@@ -91,8 +91,8 @@ TEST(ControllerNodeTest, ManualHoldsAndSetPointIsChecked) {
 NeuralDmc MakeDmc() { return testing::WoodBerryNeuralDmc(false); }
 
 OperatingPoint WoodBerryPoint() {
-  return {Eigen::Vector2d(96.25, 0.5), Eigen::Vector2d(1.95, 1.71), Eigen::VectorXd::Constant(1, 2.45),
-          false, false};
+  return {Eigen::Vector2d(96.25, 0.5), Eigen::Vector2d(1.95, 1.71),
+          Eigen::VectorXd::Constant(1, 2.45), false, false};
 }
 
 // Runs a few samples through a node and returns the MVs it sends.
@@ -102,8 +102,9 @@ std::vector<Eigen::VectorXd> RunFiveSamples(ControllerNode& node, const Eigen::V
   std::vector<Eigen::VectorXd> sent;
   for (std::uint64_t k = 0; k < 5; ++k) {
     node.OnDisturbance(k, Eigen::VectorXd::Constant(1, d_offset + 0.1 * static_cast<double>(k)));
-    const auto out = node.OnMeasurement(k, 3.0 * static_cast<double>(k),
-                                        y_offset + Eigen::Vector2d(0.02 * static_cast<double>(k), -0.01));
+    const auto out =
+        node.OnMeasurement(k, 3.0 * static_cast<double>(k),
+                           y_offset + Eigen::Vector2d(0.02 * static_cast<double>(k), -0.01));
     EXPECT_TRUE(out && out->stepped);
     sent.push_back(*out->u);
   }
@@ -114,8 +115,10 @@ TEST(ControllerNodeTest, AbsoluteValuesGiveTheDeviationRunShiftedByTheOperatingP
   ControllerNode deviations(MakeDmc(), false);  // the zero point: the wire carries deviations
   ControllerNode absolute(MakeDmc(), false, WoodBerryPoint());
   const OperatingPoint p = WoodBerryPoint();
-  const auto u_dev = RunFiveSamples(deviations, Eigen::Vector2d::Zero(), 0.0, Eigen::Vector2d(0.3, -0.1));
-  const auto u_abs = RunFiveSamples(absolute, p.outputs, p.disturbances[0], p.outputs + Eigen::Vector2d(0.3, -0.1));
+  const auto u_dev =
+      RunFiveSamples(deviations, Eigen::Vector2d::Zero(), 0.0, Eigen::Vector2d(0.3, -0.1));
+  const auto u_abs = RunFiveSamples(absolute, p.outputs, p.disturbances[0],
+                                    p.outputs + Eigen::Vector2d(0.3, -0.1));
   ASSERT_EQ(u_dev.size(), u_abs.size());
   for (std::size_t k = 0; k < u_dev.size(); ++k) {
     EXPECT_LT(((u_abs[k] - p.inputs) - u_dev[k]).cwiseAbs().maxCoeff(), 1e-12) << "sample " << k;

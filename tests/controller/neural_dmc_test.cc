@@ -1,8 +1,8 @@
 #include "controller/neural_dmc.h"
 
-#include <limits>
-
 #include <gtest/gtest.h>
+
+#include <limits>
 
 #include "tests/controller/wood_berry_fixture.h"
 #include "tests/support/malloc_counter.h"

@@ -1,17 +1,17 @@
 #include "controller/rejection.h"
 
+#include <gtest/gtest.h>
+
 #include <set>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace neurodmc::controller {
 namespace {
 
 TEST(RejectionTest, EveryReasonHasItsOwnWords) {
-  const Rejection all[] = {Rejection::kNone,       Rejection::kWrongLength, Rejection::kNonFinite,
-                           Rejection::kDuplicate,  Rejection::kOutOfOrder,  Rejection::kSuperseded,
-                           Rejection::kMissing,    Rejection::kStale};
+  const Rejection all[] = {Rejection::kNone,      Rejection::kWrongLength, Rejection::kNonFinite,
+                           Rejection::kDuplicate, Rejection::kOutOfOrder,  Rejection::kSuperseded,
+                           Rejection::kMissing,   Rejection::kStale};
   std::set<std::string> texts;
   for (const Rejection why : all) {
     const std::string text = ToString(why);

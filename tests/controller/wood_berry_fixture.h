@@ -1,9 +1,8 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
 #include <utility>
-
-#include <Eigen/Core>
 
 #include "controller/dmc.h"
 #include "controller/neural_dmc.h"
@@ -17,10 +16,13 @@ namespace neurodmc::testing {
 
 // The paper's Wood-Berry column (Eq. 14), sampled every 3 min.
 inline plant::TransferFunctionMatrix WoodBerryPaper() {
-  return plant::TransferFunctionMatrix(
-      2, 2, 1,
-      {{12.8, 16.7, 1.0}, {-18.9, 21.0, 3.0}, {3.8, 14.9, 8.0},
-       {6.6, 10.9, 7.0}, {-19.8, 14.4, 3.0}, {4.9, 13.2, 3.0}});
+  return plant::TransferFunctionMatrix(2, 2, 1,
+                                       {{12.8, 16.7, 1.0},
+                                        {-18.9, 21.0, 3.0},
+                                        {3.8, 14.9, 8.0},
+                                        {6.6, 10.9, 7.0},
+                                        {-19.8, 14.4, 3.0},
+                                        {4.9, 13.2, 3.0}});
 }
 inline constexpr double kWoodBerrySampleTime = 3.0;
 
@@ -37,9 +39,9 @@ inline controller::NeuralDmc WoodBerryNeuralDmc(bool with_learner = true) {
   learner::Mlp network({4, 10, 2});
   network.InitializeRandom(1, 0.3);  // large enough that U_n is visibly non-zero
   learner::Bpp bpp({{0, 1, 2, 3}, Eigen::VectorXd::Constant(1, 0.5)});
-  return controller::NeuralDmc(
-      WoodBerryDmc(), learner::DisturbanceErrorLearner(std::move(network), std::move(bpp),
-                                                       {0.01, Eigen::Vector2d(0.3, 0.3)}));
+  return controller::NeuralDmc(WoodBerryDmc(),
+                               learner::DisturbanceErrorLearner(std::move(network), std::move(bpp),
+                                                                {0.01, Eigen::Vector2d(0.3, 0.3)}));
 }
 
 }  // namespace neurodmc::testing

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <Eigen/Core>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -16,8 +17,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "controller/app/controller_port.h"
 #include "controller/app/loop_instance.h"

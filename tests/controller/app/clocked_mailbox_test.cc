@@ -1,9 +1,9 @@
 #include "controller/app/clocked_mailbox.h"
 
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "tests/support/malloc_counter.h"
 

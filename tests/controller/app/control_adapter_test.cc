@@ -1,8 +1,8 @@
 #include "controller/app/control_adapter.h"
 
-#include <vector>
-
 #include <gtest/gtest.h>
+
+#include <vector>
 
 #include "tests/support/malloc_counter.h"
 

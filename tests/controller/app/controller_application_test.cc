@@ -1,13 +1,13 @@
 #include "controller/app/controller_application.h"
 
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <filesystem>
 #include <future>
 #include <memory>
 #include <stdexcept>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "learner/weight_file.h"
 #include "tests/controller/app/app_test_support.h"

@@ -2,11 +2,11 @@
 // receiver with their loop id, and answers reach the peer's readers.
 #include "controller/app/dds_controller_port.h"
 
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "tests/idl/test_support.h"
 #include "tests/support/wait_until.h"

@@ -1,9 +1,9 @@
 #include "controller/app/loop_builder.h"
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "learner/weight_file.h"
 #include "tests/controller/app/app_test_support.h"
@@ -82,7 +82,7 @@ TEST(LoopBuilderTest, ClockedLoopsOfOneProcessShareOnePeriod) {
   LoopOptions options;
   options.clocked = true;
   LoopBuilder builder(options);
-  builder.Build({"a", Scenario("wood_berry")});             // 3 min
+  builder.Build({"a", Scenario("wood_berry")});                  // 3 min
   EXPECT_THROW(builder.Build({"b", Scenario("williams_otto")}),  // 1 min
                config::ConfigError);
 }

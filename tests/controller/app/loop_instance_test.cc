@@ -1,12 +1,12 @@
 #include "controller/app/loop_instance.h"
 
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <future>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "learner/weight_file.h"
 #include "tests/controller/app/app_test_support.h"

@@ -1,9 +1,9 @@
 #include "controller/app/loop_spec.h"
 
+#include <gtest/gtest.h>
+
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "tools/config/config_node.h"
 

@@ -2,12 +2,12 @@
 // through the port's receiver is routed to its loop, paired, stepped (DMC + network,
 // learning), copied into a report, and filled into the wire's ControlAction and
 // ControllerStatus. After a warm-up none of it allocates.
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <future>
 #include <memory>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "control_action.h"
 #include "controller/app/control_adapter.h"
