@@ -56,7 +56,7 @@ void ControllerApplication::Run() {
   }
   clock_wake_.notify_all();
   if (clock.joinable()) clock.join();
-  // Stop the transport first, so that no callback runs while we checkpoint and exit.
+  // Then the transport, so that no callback runs while we checkpoint and exit.
   port_.Close();
   if (!port_.Flush(std::chrono::seconds(5))) {
     spdlog::warn("not every sample was acknowledged before exit");
@@ -119,7 +119,7 @@ bool ControllerApplication::AllAnswered() const {
 void ControllerApplication::Raise(bool* flag) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    *flag = true;
+    if (flag != nullptr) *flag = true;
   }
   wake_.notify_all();
 }
@@ -151,7 +151,11 @@ void ControllerApplication::OnMeasurement(std::string_view loop_id, std::uint64_
   LoopInstance* loop = Find(loop_id);
   if (loop == nullptr) return;
   const Clock::time_point now = Clock::now();
-  last_measurement_.store(now.time_since_epoch().count());
+  // The first one starts the idle deadline, which the thread in Run() may be asleep without.
+  if (last_measurement_.exchange(now.time_since_epoch().count()) == 0 &&
+      settings_.idle_exit_s > 0.0) {
+    Raise(nullptr);
+  }
   Answer(*loop, [&](LoopReport* report) {
     return loop->OnMeasurement(sequence_number, sample_time, values, SteadySeconds(now), report);
   });

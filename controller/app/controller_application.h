@@ -44,7 +44,7 @@ class ControllerApplication : private ControllerPort::Receiver {
 
   /// Serves until stopped; the calling thread sleeps on one event that a queued checkpoint,
   /// a loop reaching --samples and Stop() raise (and the idle deadline ends). On return the
-  /// port is closed, the answers flushed and every loop's exit checkpoint written.
+  /// port is closed, the answers flushed and every loop's exit checkpoint written. Once.
   /// @throws std::runtime_error when the port cannot be opened.
   void Run();
   /// Asks Run() to return; from any thread, before or during Run().
@@ -67,6 +67,7 @@ class ControllerApplication : private ControllerPort::Receiver {
   // Publishes what `decide` answered, then queues the checkpoint it asks for.
   template <class Decide>
   void Answer(LoopInstance& loop, Decide&& decide);
+  // Sets *flag (when given) and wakes the thread in Run().
   void Raise(bool* flag);
   void Serve();
   bool AllAnswered() const;

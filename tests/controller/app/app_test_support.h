@@ -30,7 +30,7 @@ inline const Eigen::VectorXd kDisturbance = Eigen::VectorXd::Constant(1, 0.3);
 inline const Eigen::VectorXd kMeasurement = Eigen::Vector2d(0.1, -0.2);
 
 // A fresh, empty folder for this test process.
-inline std::string TestFolder(const std::string& name) {
+inline std::string ScratchFolder(const std::string& name) {
   const auto folder = std::filesystem::temp_directory_path() /
                       ("neurodmc-" + name + "-" + std::to_string(getpid()));
   std::filesystem::remove_all(folder);

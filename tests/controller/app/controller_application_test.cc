@@ -109,7 +109,7 @@ TEST(ControllerApplicationTest, ReturnsOnceEveryLoopHasAnsweredTheSamplesAskedFo
 }
 
 TEST(ControllerApplicationTest, StopEndsTheRunAndWritesEachLoopsExitCheckpoint) {
-  const std::string folder = testing::TestFolder("application-stop");
+  const std::string folder = testing::ScratchFolder("application-stop");
   std::vector<std::unique_ptr<LoopInstance>> loops;
   loops.push_back(MakeTestLoop("a", testing::Checkpointed(folder + "/a.txt", 0)));
   loops.push_back(MakeTestLoop("b", testing::Checkpointed(folder + "/b.txt", 0)));
@@ -133,7 +133,7 @@ TEST(ControllerApplicationTest, StopBeforeRunMakesRunReturnAtOnce) {
 }
 
 TEST(ControllerApplicationTest, PeriodicCheckpointsAreWrittenWhileItRuns) {
-  const std::string folder = testing::TestFolder("application-checkpoint");
+  const std::string folder = testing::ScratchFolder("application-checkpoint");
   const std::string file = folder + "/a.txt";
   std::vector<std::unique_ptr<LoopInstance>> loops;
   loops.push_back(MakeTestLoop("a", testing::Checkpointed(file, 2)));
