@@ -14,10 +14,10 @@
 // thread steps every loop once per period on the newest measurement and disturbance, each
 // within its age limit. Checkpoints are copied on the control path and written by the main
 // thread, which sleeps on one event (a queued checkpoint, --samples reached, a signal).
-#include <spdlog/spdlog.h>
-
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "controller/app/controller_application.h"
