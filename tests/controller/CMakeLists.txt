@@ -1,11 +1,10 @@
 neurodmc_add_test(neurodmc_controller_test
-  SOURCES step_response_model_test.cc dmc_test.cc neural_dmc_test.cc
+  SOURCES step_response_model_test.cc dmc_test.cc neural_dmc_test.cc rejection_test.cc
+          controller_node_test.cc clocked_inputs_test.cc
   LIBS neurodmc_controller neurodmc_modeling neurodmc_test_support)
-neurodmc_add_test(neurodmc_controller_node_test
-  SOURCES controller_node_test.cc operating_point_node_test.cc clocked_inputs_test.cc
-  LIBS neurodmc_controller_app neurodmc_modeling)
 # The step-test core (controller/step_test_plan, step_response_identification) against
 # analytic truths; the simulation of a test runs an in-process plant.
 neurodmc_add_test(neurodmc_step_test_core_test
   SOURCES step_test_plan_test.cc step_response_identification_test.cc
   LIBS neurodmc_controller neurodmc_modeling neurodmc_plant)
+add_subdirectory(app)

@@ -8,7 +8,7 @@ namespace neurodmc::experiment {
 
 ClosedLoop::ClosedLoop(std::unique_ptr<plant::Plant> plant, controller::NeuralDmc controller)
     : plant_(std::move(plant)), controller_(std::move(controller)) {
-  action_ = controller_.MakeAction();
+  action_ = controller_.MakeControlStep();
 }
 
 metrics::CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, bool learn, metrics::Trace* trace) {
