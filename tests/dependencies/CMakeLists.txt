@@ -84,4 +84,4 @@ add_test(NAME InstalledCore.FindPackageBuildsAndRuns
           -DCXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/build_core_consumer.cmake)
 set_tests_properties(InstalledCore.FindPackageBuildsAndRuns PROPERTIES
-  LABELS unit TIMEOUT 300 PASS_REGULAR_EXPRESSION "consumer: first move [-0-9.e]+ finite")
+  LABELS "unit;install" TIMEOUT 300 PASS_REGULAR_EXPRESSION "consumer: first move [-0-9.e]+ finite")
