@@ -106,6 +106,7 @@ int Serve(Options& options) {
       {options.loop.weights, options.loop.checkpoint});
   neurodmc::controller::LoopBuilder builder(options.loop);
   std::vector<std::unique_ptr<neurodmc::controller::LoopInstance>> loops;
+  loops.reserve(specs.size());
   for (const auto& spec : specs) loops.push_back(builder.Build(spec));
   options.application.period_s = builder.period_s();
   options.application.where = "on domain " + std::to_string(options.common.domain);

@@ -24,6 +24,7 @@ using testing::SendPair;
 
 std::vector<std::unique_ptr<LoopInstance>> Loops(const std::vector<std::string>& ids) {
   std::vector<std::unique_ptr<LoopInstance>> loops;
+  loops.reserve(ids.size());
   for (const std::string& id : ids) loops.push_back(MakeTestLoop(id));
   return loops;
 }
@@ -166,8 +167,8 @@ TEST(ControllerApplicationTest, ClockedLoopTicksOnTheNewestSampleOfItsMailbox) {
   ASSERT_TRUE(held.has_value());
   EXPECT_FALSE(held->report.accepted);
   EXPECT_EQ(held->report.counters.late, held->report.handled);
-  receiver.OnDisturbance("c", 3, testing::kDisturbance);
-  receiver.OnMeasurement("c", 7, 21.0, testing::kMeasurement);
+  receiver.OnDisturbance("c", 3, testing::fixed_disturbance);
+  receiver.OnMeasurement("c", 7, 21.0, testing::fixed_measurement);
   const auto stepped = running.port().WaitFor(
       [](const Published& p) { return p.report.accepted && p.report.sequence_number == 7; });
   ASSERT_TRUE(stepped.has_value());
