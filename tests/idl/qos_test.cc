@@ -220,8 +220,8 @@ INSTANTIATE_TEST_SUITE_P(
                       EndpointProfile{kCommandWriterProfile, kCommandReaderProfile,
                                       fdds::VOLATILE_DURABILITY_QOS, 16,
                                       eprosima::fastrtps::c_TimeInfinite}),
-    [](const ::testing::TestParamInfo<EndpointProfile>& info) {
-      return std::string(info.param.writer);
+    [](const ::testing::TestParamInfo<EndpointProfile>& profile) {
+      return std::string(profile.param.writer);
     });
 
 // The profiles reach the entities: the QoS of a created writer and reader.

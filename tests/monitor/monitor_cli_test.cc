@@ -32,8 +32,10 @@ using testing::MakeStatus;
 using testing::TestFolder;
 using testing::WaitUntil;
 
-const std::string kBinary = std::string(NEURODMC_BINARY_DIR) + "/bin/neurodmc-monitor";
-const std::string kScenario = std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml";
+std::string MonitorBinary() { return std::string(NEURODMC_BINARY_DIR) + "/bin/neurodmc-monitor"; }
+std::string Scenario() {
+  return std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml";
+}
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
@@ -47,7 +49,7 @@ nlohmann::json ReadJson(const std::string& path) {
 }
 
 int RunMonitor(std::vector<std::string> args, const std::string& log) {
-  args.insert(args.begin(), kBinary);
+  args.insert(args.begin(), MonitorBinary());
   ChildProcess child(args, log);
   return child.Wait(60s).value_or(-1);
 }
@@ -120,7 +122,7 @@ TEST(MonitorCliTest, ExitCodesSayWhatWentWrong) {
   EXPECT_FALSE(std::filesystem::exists(folder + "/b.sqlite"));  // nothing made before the check
 
   // A participant that cannot be made (its QoS file does not exist).
-  EXPECT_EQ(RunMonitor({"--config", kScenario, "--db", folder + "/c.sqlite", "--qos",
+  EXPECT_EQ(RunMonitor({"--config", Scenario(), "--db", folder + "/c.sqlite", "--qos",
                         folder + "/missing.xml", "--domain", std::to_string(TestDomain())},
                        folder + "/no_participant.log"),
             1);
@@ -132,9 +134,10 @@ TEST(MonitorCliTest, ExitCodesSayWhatWentWrong) {
 TEST(MonitorCliTest, SigtermStopsItCleanlyAndItStillExports) {
   const std::string folder = TestFolder("cli_sigterm");
   const std::string db = folder + "/log.sqlite";
-  ChildProcess monitor({kBinary, "--config", kScenario, "--domain", std::to_string(TestDomain()),
-                        "--db", db, "--view", "plain", "--no-plots", "--udp"},
-                       folder + "/monitor.log");
+  ChildProcess monitor(
+      {MonitorBinary(), "--config", Scenario(), "--domain", std::to_string(TestDomain()), "--db",
+       db, "--view", "plain", "--no-plots", "--udp"},
+      folder + "/monitor.log");
   // The database exists once the signal handler is in place.
   ASSERT_TRUE(WaitUntil([&] { return Rows(db, "measurement") == 0; }, 20000ms))
       << ReadFile(folder + "/monitor.log");
@@ -152,9 +155,10 @@ TEST(MonitorCliTest, StopsAtSamplesFlushesExportsAndExitsZero) {
   const int n = 4, samples = 12;
   Publisher publisher(TestDomain());
   ChildProcess monitor(
-      {kBinary, "--config", kScenario, "--domain", std::to_string(TestDomain()), "--loop-id", loop,
-       "--samples", std::to_string(samples), "--cycle-samples", std::to_string(n), "--db",
-       folder + "/log.sqlite", "--out", folder + "/out", "--view", "plain", "--no-plots"},
+      {MonitorBinary(), "--config", Scenario(), "--domain", std::to_string(TestDomain()),
+       "--loop-id", loop, "--samples", std::to_string(samples), "--cycle-samples",
+       std::to_string(n), "--db", folder + "/log.sqlite", "--out", folder + "/out", "--view",
+       "plain", "--no-plots"},
       folder + "/monitor.log");
   ASSERT_TRUE(publisher.WaitForMonitor(15s)) << ReadFile(folder + "/monitor.log");
   ASSERT_TRUE(publisher.set_point.Write(MakeSetPoint(loop, 0.0, 0.5, 0.25)));
@@ -212,8 +216,8 @@ TEST(MonitorCliTest, AMonitorKilledWithMinus9LeavesEverySampleUpToTheKill) {
   const std::string db = folder + "/log.sqlite";
   Publisher publisher(TestDomain());
   ChildProcess monitor(
-      {kBinary, "--config", kScenario, "--domain", std::to_string(TestDomain()), "--loop-id", loop,
-       "--cycle-samples", "4", "--db", db, "--view", "none", "--udp"},
+      {MonitorBinary(), "--config", Scenario(), "--domain", std::to_string(TestDomain()),
+       "--loop-id", loop, "--cycle-samples", "4", "--db", db, "--view", "none", "--udp"},
       folder + "/monitor.log");
   ASSERT_TRUE(publisher.WaitForMonitor(15s)) << ReadFile(folder + "/monitor.log");
   for (std::uint64_t k = 0; k < 30; ++k) publisher.PublishAndWait(loop, k, db);
