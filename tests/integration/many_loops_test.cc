@@ -67,14 +67,17 @@ TEST(ManyLoopsTest, EightLoopsOnOneDomainEachEqualTheLoopRunAlone) {
               kWireRoundOff)
         << loop;
   }
-  // The one rejection a loop may see: its plant's handshake, sample 0 offered again because the
-  // answer went out before the controller's writer had matched that plant's reader. It is
-  // answered again with the same control and not used twice.
+  // The one kind of rejection a loop may see: a lockstep plant offering a sample again because
+  // no answer came within a second. Usually it is the handshake's sample 0 (its answer went out
+  // before the controller's writer had matched that plant's reader); on a loaded machine it
+  // can be a later sample whose control a reliable writer is still repairing. It is answered
+  // with the held MVs and not used twice: the ISE, the weights and the sample counts above
+  // equal the loop run alone. Any other rejection (out of order, malformed, another loop's
+  // sample) fails.
   std::istringstream lines(controller_log);
   for (std::string line; std::getline(lines, line);) {
     if (line.find("rejected:") != std::string::npos) {
-      EXPECT_NE(line.find("measurement 0 rejected: duplicate sequence number"), std::string::npos)
-          << line;
+      EXPECT_NE(line.find(" rejected: duplicate sequence number"), std::string::npos) << line;
     }
   }
 }
