@@ -6,6 +6,13 @@ project(neurodmc VERSION 0.1.0 LANGUAGES CXX)
 option(NEURODMC_BUILD_TESTS "Build the unit and integration tests" ON)
 option(NEURODMC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(NEURODMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Each target's sources compiled as a few combined files: the heavy headers (Fast DDS, Eigen,
+# CLI11, gtest) are parsed once per batch, not once per file. It halves a clean build on two
+# cores. The sanitizer build of tools/test compiles file by file, so every file still has to
+# include what it uses.
+option(NEURODMC_UNITY_BUILD "Compile each target's sources in batches" ON)
+set(CMAKE_UNITY_BUILD ${NEURODMC_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -14,11 +21,15 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+# -O2 rather than CMake's -O3: the same results to the bit (no fast-math, no FMA on the
+# baseline x86-64), the per-sample path as fast in the benchmarks, and a third less
+# compile time.
+string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
 
 # Every executable lands in build/bin/ and is named neurodmc-*.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-add_compile_options(-Wall -Wextra -Werror)
+add_compile_options(-Wall -Wextra -Wshadow -Werror)
 if(NEURODMC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)

@@ -24,6 +24,8 @@ function(neurodmc_add_test name)
   set(serial FALSE)
   if(ARG_LABEL STREQUAL "integration")
     set(serial TRUE)
+  else()
+    set_property(GLOBAL APPEND PROPERTY NEURODMC_UNIT_TEST_TARGETS ${name})
   endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
     PROPERTIES ENVIRONMENT "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS ${ARG_LABEL}
@@ -47,3 +49,8 @@ add_subdirectory(cyclone)
 add_subdirectory(network)
 add_subdirectory(examples)
 add_subdirectory(dependencies)
+
+# Every unit-test binary and what it runs: the sanitizer pass of tools/test builds only these.
+get_property(unit_test_targets GLOBAL PROPERTY NEURODMC_UNIT_TEST_TARGETS)
+add_custom_target(neurodmc_unit_tests)
+add_dependencies(neurodmc_unit_tests ${unit_test_targets})

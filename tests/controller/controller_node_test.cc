@@ -88,7 +88,7 @@ TEST(ControllerNodeTest, ManualHoldsAndSetPointIsChecked) {
   EXPECT_GT(stepped->step->u.cwiseAbs().maxCoeff(), 0.0);  // it moves towards the set point
 }
 
-NeuralDmc MakeDmc() { return testing::WoodBerryNeuralDmc(false); }
+NeuralDmc MakeNeuralDmc() { return testing::WoodBerryNeuralDmc(false); }
 
 OperatingPoint WoodBerryPoint() {
   return {Eigen::Vector2d(96.25, 0.5), Eigen::Vector2d(1.95, 1.71),
@@ -112,8 +112,8 @@ std::vector<Eigen::VectorXd> RunFiveSamples(ControllerNode& node, const Eigen::V
 }
 
 TEST(ControllerNodeTest, AbsoluteValuesGiveTheDeviationRunShiftedByTheOperatingPoint) {
-  ControllerNode deviations(MakeDmc(), false);  // the zero point: the wire carries deviations
-  ControllerNode absolute(MakeDmc(), false, WoodBerryPoint());
+  ControllerNode deviations(MakeNeuralDmc(), false);  // the zero point: the wire carries deviations
+  ControllerNode absolute(MakeNeuralDmc(), false, WoodBerryPoint());
   const OperatingPoint p = WoodBerryPoint();
   const auto u_dev =
       RunFiveSamples(deviations, Eigen::Vector2d::Zero(), 0.0, Eigen::Vector2d(0.3, -0.1));
@@ -127,7 +127,7 @@ TEST(ControllerNodeTest, AbsoluteValuesGiveTheDeviationRunShiftedByTheOperatingP
 }
 
 TEST(ControllerNodeTest, WithoutASetPointItHoldsTheOperatingPointAndSendsItsMvs) {
-  ControllerNode node(MakeDmc(), false, WoodBerryPoint());
+  ControllerNode node(MakeNeuralDmc(), false, WoodBerryPoint());
   EXPECT_EQ(node.u(), WoodBerryPoint().inputs);  // before any step: the operating MVs
   node.OnDisturbance(0, WoodBerryPoint().disturbances);
   const auto out = node.OnMeasurement(0, 0.0, WoodBerryPoint().outputs);
@@ -140,7 +140,7 @@ TEST(ControllerNodeTest, CaptureTakesTheFirstSampleAsTheOperatingPointBumplessly
   OperatingPoint point = WoodBerryPoint();
   point.capture_outputs = true;
   point.capture_disturbances = true;
-  ControllerNode node(MakeDmc(), false, point);
+  ControllerNode node(MakeNeuralDmc(), false, point);
   const Eigen::Vector2d where(95.1, 0.93);  // wherever the plant happens to be
   node.OnDisturbance(0, Eigen::VectorXd::Constant(1, 2.61));
   const auto out = node.OnMeasurement(0, 0.0, where);
@@ -154,7 +154,7 @@ TEST(ControllerNodeTest, CaptureTakesTheFirstSampleAsTheOperatingPointBumplessly
 TEST(ControllerNodeTest, RefusesAPointOfTheWrongSize) {
   OperatingPoint point = WoodBerryPoint();
   point.inputs = Eigen::Vector3d::Zero();
-  EXPECT_THROW(ControllerNode(MakeDmc(), false, point), std::invalid_argument);
+  EXPECT_THROW(ControllerNode(MakeNeuralDmc(), false, point), std::invalid_argument);
 }
 
 // The per-sample path of the controller process: after the first pair, pairing a

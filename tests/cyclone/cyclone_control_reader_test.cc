@@ -86,7 +86,7 @@ TEST(CycloneControlReaderTest, ReceivesTheFastDdsControllersActionsAsComputedInP
   Eigen::VectorXd y_wire(2), d_wire(1);
   measurement.values = cyclone::LendSequence(y_wire);
   disturbance.values = cyclone::LendSequence(d_wire);
-  const int kSamples = 20;
+  constexpr int kSamples = 20;
   for (int k = 0; k < kSamples; ++k) {
     // CVs that wander and a feed step at k = 5: every part of the control moves.
     // (Dynamic sizes throughout: GCC 12 misreads fixed + dynamic Eigen sums as out of bounds.)

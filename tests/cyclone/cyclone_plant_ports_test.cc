@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "plant/cyclone/cyclone_wire.h"
+#include "tests/support/eigen_vectors.h"
 
 namespace neurodmc::cyclone {
 namespace {
@@ -17,7 +18,7 @@ namespace {
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-Eigen::VectorXd Vec(double a, double b) { return (Eigen::VectorXd(2) << a, b).finished(); }
+using neurodmc::testing::Vec;
 
 plant::PlantSample Sample(std::uint64_t k) {
   plant::PlantSample s;

@@ -1,4 +1,6 @@
-# The house's arrows, proven by the build itself.
+# The house's arrows, proven by the build itself. The tests are labelled house: they check
+# the build of the Release tree, so the sanitizer pass (which builds only the unit tests)
+# leaves them out.
 #
 # Include probes: each is a one-line source that includes one header and links one library,
 # so it sees only that library's include roots (tools/cmake/neurodmc_headers.cmake). A
@@ -16,12 +18,13 @@ function(neurodmc_include_probe name library header expectation)
     file(WRITE ${source} "${text}")
   endif()
   add_library(include_probe_${name} OBJECT EXCLUDE_FROM_ALL ${source})
+  set_target_properties(include_probe_${name} PROPERTIES UNITY_BUILD OFF)
   target_link_libraries(include_probe_${name} PRIVATE ${library})
   set(test IncludeRules.${name})
   add_test(NAME ${test}
            COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target include_probe_${name})
   # One build at a time in the build tree (ninja does not lock it).
-  set_tests_properties(${test} PROPERTIES LABELS unit RESOURCE_LOCK build_tree)
+  set_tests_properties(${test} PROPERTIES LABELS house RESOURCE_LOCK build_tree)
   if(expectation STREQUAL "forbidden")
     string(REPLACE "." "\\." pattern "${header}: No such file or directory")
     set_tests_properties(${test} PROPERTIES PASS_REGULAR_EXPRESSION "${pattern}")
@@ -64,13 +67,13 @@ foreach(binary neurodmc-plant neurodmc-cyclone-plant)
     add_test(NAME LinkRules.${binary}_has_no_controller_or_learner
              COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:${binary}>
                      "-DPATTERN=neurodmc::(controller|learner)::" -DEXPECT=absent -P ${no_core})
-    set_tests_properties(LinkRules.${binary}_has_no_controller_or_learner PROPERTIES LABELS unit)
+    set_tests_properties(LinkRules.${binary}_has_no_controller_or_learner PROPERTIES LABELS house)
   endif()
 endforeach()
 add_test(NAME LinkRules.neurodmc-controller_has_the_controller
          COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:neurodmc-controller>
                  "-DPATTERN=neurodmc::(controller|learner)::" -DEXPECT=present -P ${no_core})
-set_tests_properties(LinkRules.neurodmc-controller_has_the_controller PROPERTIES LABELS unit)
+set_tests_properties(LinkRules.neurodmc-controller_has_the_controller PROPERTIES LABELS house)
 
 # The installed core: `cmake --install` into the build tree, then a project of its own finds
 # it with find_package(neurodmc) and runs a DMC step on a plant model.
@@ -84,4 +87,4 @@ add_test(NAME InstalledCore.FindPackageBuildsAndRuns
           -DCXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/build_core_consumer.cmake)
 set_tests_properties(InstalledCore.FindPackageBuildsAndRuns PROPERTIES
-  LABELS "unit;install" TIMEOUT 300 PASS_REGULAR_EXPRESSION "consumer: first move [-0-9.e]+ finite")
+  LABELS house TIMEOUT 300 PASS_REGULAR_EXPRESSION "consumer: first move [-0-9.e]+ finite")

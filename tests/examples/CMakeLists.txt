@@ -1,7 +1,8 @@
 # The external example plant (tools/examples/mixing_tank) against neurodmc-controller. The
 # example is its own CMake project, so a fixture installs the IDL into the build tree and
 # builds the example there (FIXTURES_SETUP); the test needs it (FIXTURES_REQUIRED). Both
-# are labelled integration: the sanitizer run leaves them out, and they run one at a time.
+# are labelled integration, so the sanitizer run leaves them out; the build runs beside the
+# unit tests, the real-time test alone.
 set(mixing_tank_prefix ${CMAKE_BINARY_DIR}/tests/examples/install)
 set(mixing_tank_build ${CMAKE_BINARY_DIR}/tests/examples/mixing_tank)
 add_test(NAME mixing_tank_example_build
@@ -12,7 +13,7 @@ add_test(NAME mixing_tank_example_build
           -DCXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/build_example.cmake)
 set_tests_properties(mixing_tank_example_build PROPERTIES
-  FIXTURES_SETUP mixing_tank_example LABELS integration RUN_SERIAL TRUE TIMEOUT 600)
+  FIXTURES_SETUP mixing_tank_example LABELS integration TIMEOUT 600)
 
 add_executable(neurodmc_mixing_tank_example_test mixing_tank_example_test.cc)
 target_link_libraries(neurodmc_mixing_tank_example_test PRIVATE

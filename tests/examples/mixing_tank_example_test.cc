@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,14 +89,17 @@ TEST(MixingTankExampleTest, ControllerHoldsTheSetPointsAndLearningReducesTheIse)
       RunPlant("reference", TestDomain(), {"--open-loop", "--cycles", "1", "--time-scale", "1e6"});
   ASSERT_EQ(open_loop.exit_code, 0) << open_loop.log;
   ASSERT_EQ(open_loop.summary["ise_per_cycle"].size(), 1u) << open_loop.summary;
-  // DMC alone: feedback only, the same error cycle after cycle.
-  const PlantRun dmc =
-      RunPlant("dmc", TestDomain(1), {"--cycles", "2", "--time-scale", "3000"}, "dmc");
-  ASSERT_EQ(dmc.exit_code, 0) << dmc.log;
-  ASSERT_EQ(dmc.summary["ise_per_cycle"].size(), 2u) << dmc.summary;
+  // DMC alone (feedback only, the same error cycle after cycle) on a domain of its own,
+  // beside the neural loop: both mostly wait on their periods.
+  std::future<PlantRun> dmc_run = std::async(std::launch::async, [] {
+    return RunPlant("dmc", TestDomain(1), {"--cycles", "2", "--time-scale", "3000"}, "dmc");
+  });
   const PlantRun neural =
       RunPlant("neural", TestDomain(2),
                {"--cycles", std::to_string(cycles), "--time-scale", "3000"}, "neural");
+  const PlantRun dmc = dmc_run.get();
+  ASSERT_EQ(dmc.exit_code, 0) << dmc.log;
+  ASSERT_EQ(dmc.summary["ise_per_cycle"].size(), 2u) << dmc.summary;
   ASSERT_EQ(neural.exit_code, 0) << neural.log;
   ASSERT_EQ(neural.summary["ise_per_cycle"].size(), static_cast<std::size_t>(cycles))
       << neural.summary;

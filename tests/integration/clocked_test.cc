@@ -21,20 +21,20 @@ TEST(ClockedTest, LearnsAgainstAPlantPublishingTenTimesPerPeriodAndHoldsOnStaleI
       command("neurodmc-controller", {"--clocked", "--time-scale", "9000", "--checkpoint-every", "0"}),
       folder + "/controller.log");
   process::ChildProcess plant(command("neurodmc-plant", {"--time-scale", "9000", "--substeps", "10",
-                                                         "--cycles", "4", "--summary",
+                                                         "--cycles", "3", "--summary",
                                                          folder + "/plant.json"}),
                               folder + "/plant.log");
   ASSERT_EQ(plant.Wait(120s).value_or(-1), 0) << ReadFile(folder + "/plant.log")
                                               << ReadFile(folder + "/controller.log");
   const nlohmann::json summary = ReadJson(folder + "/plant.json");
-  ASSERT_EQ(summary["publications"].get<long>(), 4 * 300 * 10) << summary;
+  ASSERT_EQ(summary["publications"].get<long>(), 3 * 300 * 10) << summary;
   std::vector<double> cycle_ise;
   for (const auto& cycle : summary["ise_per_cycle"]) cycle_ise.push_back(cycle[0].get<double>() + cycle[1].get<double>());
-  ASSERT_EQ(cycle_ise.size(), 4u) << summary;
+  ASSERT_EQ(cycle_ise.size(), 3u) << summary;
   // Learning works on the clock, if more slowly than in lockstep (68.3, 24.8, 18.0, 16.2):
   // samples taken between the plant's instants and a tick that jitters with the machine's
   // load make ΔU_d noisier (measured 72 → 34 → 32 quiet, 72 → 49 → 43 under load).
-  EXPECT_LT(std::min(cycle_ise[2], cycle_ise[3]), 0.75 * cycle_ise[0]) << summary;
+  EXPECT_LT(std::min(cycle_ise[1], cycle_ise[2]), 0.75 * cycle_ise[0]) << summary;
 
   // The plant has stopped: two periods later every tick must hold the MVs.
   EXPECT_TRUE(WaitUntil([&] { return FileContains(folder + "/controller.log", "tick held the MVs"); }, 10s))

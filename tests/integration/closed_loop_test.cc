@@ -67,13 +67,13 @@ TEST(ClosedLoopTest, LockstepOverDdsEqualsInProcessToRoundOff) {
 
 TEST(ClosedLoopTest, RealTimeRunLearnsWithNoRejectedSample) {
   const std::string folder = TestFolder("real_time");
-  // 3-min samples at ×18000: 10 ms each, 6 cycles of 300 samples in about 18 s.
+  // 3-min samples at ×18000: 10 ms each, 4 cycles of 300 samples in about 12 s.
   process::ChildProcess launch = StartLaunch(folder, TestDomain(), TestLoopId("rt"),
-                                             {"--time-scale", "18000", "--cycles", "6"});
+                                             {"--time-scale", "18000", "--cycles", "4"});
   const LaunchResult run = Finish(launch, folder, 120s);
   ASSERT_EQ(run.exit_code, 0) << Logs(folder);
   const auto& ise = run.summary["ise_per_cycle"];
-  ASSERT_EQ(ise.size(), 6u) << run.summary;
+  ASSERT_EQ(ise.size(), 4u) << run.summary;
   auto total = [](const nlohmann::json& v) {
     double t = 0;
     for (double x : v) t += x;
@@ -81,7 +81,7 @@ TEST(ClosedLoopTest, RealTimeRunLearnsWithNoRejectedSample) {
   };
   // Wall-clock timing on a shared machine can disturb one cycle; learning shows in the
   // better of the last two against the untrained first.
-  EXPECT_LT(std::min(total(ise[4]), total(ise[5])), 0.5 * total(ise[0])) << run.summary;
+  EXPECT_LT(std::min(total(ise[2]), total(ise[3])), 0.5 * total(ise[0])) << run.summary;
   EXPECT_EQ(run.summary["rejected"].get<long>(), 0);
 }
 

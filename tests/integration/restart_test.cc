@@ -1,7 +1,5 @@
 // kill -9 of the controller in the middle of a run: restarted from its weights file, the
 // learning continues where the last checkpoint left it.
-#include <map>
-
 #include <gtest/gtest.h>
 
 #include "tests/integration/process_test_support.h"
@@ -11,35 +9,21 @@ namespace {
 
 using namespace std::chrono_literals;
 
-double Total(const nlohmann::json& ise) {
-  double total = 0;
-  for (double v : ise) total += v;
-  return total;
-}
-
 TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
   const std::string folder = TestFolder("restart");
   const std::string weights = folder + "/weights.txt";
-  const std::string loop = TestLoopId("restart");
-  const LoopCommand argv(TestDomain(), loop);
-  const int cycles = 8, cycle_samples = 300;
+  const LoopCommand argv(TestDomain(), TestLoopId("restart"));
+  const int cycles = 6;
   // UDP only: a process killed with -9 leaves no shared-memory port behind.
-  const std::string ready = folder + "/monitor.ready";
-  process::ChildProcess monitor(
-      argv("neurodmc-monitor", {"--db", folder + "/log.sqlite", "--out", folder + "/plots",
-                                "--samples", std::to_string(cycles * cycle_samples),
-                                "--cycle-samples", std::to_string(cycle_samples), "--udp",
-                                "--ready-file", ready}),
-      folder + "/monitor.log");
   std::optional<process::ChildProcess> controller;
   controller.emplace(argv("neurodmc-controller", {"--checkpoint", weights, "--checkpoint-every",
                                                   "150", "--udp"}),
                      folder + "/controller_1.log");
-  ASSERT_TRUE(WaitUntil([&] { return std::filesystem::exists(ready); }, 30s))
-      << ReadFile(folder + "/monitor.log");
-  process::ChildProcess plant(argv("neurodmc-plant", {"--lockstep", "--cycles", std::to_string(cycles),
-                                                      "--wait-readers", "2", "--timeout", "60",
-                                                      "--udp"}),
+  // Lockstep: the plant waits (re-offering its sample) while no controller answers, so
+  // every cycle is complete and its ISE is the plant's own sum, whatever the kill lost.
+  process::ChildProcess plant(argv("neurodmc-plant", {"--lockstep", "--cycles",
+                                                      std::to_string(cycles), "--timeout", "60",
+                                                      "--udp", "--summary", folder + "/plant.json"}),
                               folder + "/plant.log");
 
   // Kill it once it has checkpointed in the middle of cycle 4.
@@ -54,22 +38,23 @@ TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
   const auto plant_code = plant.Wait(120s);
   ASSERT_TRUE(plant_code.has_value()) << ReadFile(folder + "/plant.log");
   EXPECT_EQ(*plant_code, 0) << ReadFile(folder + "/plant.log");
-  EXPECT_EQ(monitor.Wait(30s).value_or(-1), 0) << ReadFile(folder + "/monitor.log");
   EXPECT_EQ(controller->Stop(), 0);
   EXPECT_TRUE(FileContains(folder + "/controller_2.log", "weights loaded from " + weights));
 
-  const nlohmann::json summary = ReadJson(folder + "/plots/summary.json");
-  // The cycle of the kill may lack a sample (killed between a control and its status), so
-  // the monitor leaves it out; every other cycle is there.
-  std::map<int, double> ise;
-  for (std::size_t i = 0; i < summary["cycles"].size(); ++i) {
-    ise[summary["cycles"][i].get<int>()] = Total(summary["ise_per_cycle"][i]);
+  const std::vector<double> killed = IsePerCycle(ReadJson(folder + "/plant.json"));
+  const std::vector<double> uninterrupted =
+      IsePerCycle(InProcessTraining(folder + "/in_process", cycles));
+  ASSERT_EQ(killed.size(), static_cast<std::size_t>(cycles));
+  ASSERT_EQ(uninterrupted.size(), killed.size());
+  // Before the kill: the uninterrupted run, to the wire's round-off.
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(killed[c], uninterrupted[c], kWireRoundOff * uninterrupted[c]) << "cycle " << c + 1;
   }
-  for (int c : {1, 2, 3, 5, 6, 7, 8}) ASSERT_TRUE(ise.count(c)) << "cycle " << c << ": " << summary;
-  // Cycle 1 is the untrained network. A controller that started afresh after the kill
-  // would be back near it in cycle 5; one that resumed stays well below it.
-  for (int c = 5; c <= cycles; ++c) {
-    EXPECT_LT(ise[c], 0.5 * ise[1]) << "cycle " << c << ": " << summary;
+  // After it the network has lost only the training since its checkpoint (up to the kill):
+  // the next cycles stay within 20 % of the uninterrupted run. A controller started afresh
+  // at the kill is far above it in cycle 5 (measured: see the closing note of issue 8).
+  for (int c = 4; c < cycles; ++c) {
+    EXPECT_LT(killed[c], 1.2 * uninterrupted[c]) << "cycle " << c + 1;
   }
 }
 

@@ -185,12 +185,12 @@ INSTANTIATE_TEST_SUITE_P(Nets, MlpBackpropTest,
                                            BackpropCase{{4, 10, 2}, true},
                                            BackpropCase{{3, 5, 4, 2}, false},
                                            BackpropCase{{3, 5, 4, 2}, true}),
-                         [](const ::testing::TestParamInfo<BackpropCase>& info) {
+                         [](const ::testing::TestParamInfo<BackpropCase>& test) {
                            std::string name;
-                           for (int size : info.param.layer_sizes) {
+                           for (int size : test.param.layer_sizes) {
                              name += (name.empty() ? "" : "_") + std::to_string(size);
                            }
-                           return name + (info.param.bias ? "_bias" : "_nobias");
+                           return name + (test.param.bias ? "_bias" : "_nobias");
                          });
 
 TEST(MlpTest, LearningRateScalesTheStep) {

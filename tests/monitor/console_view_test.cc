@@ -10,6 +10,7 @@
 namespace neurodmc::monitor {
 namespace {
 
+using testing::Feed;
 using testing::MakeControlAction;
 using testing::MakeDisturbance;
 using testing::MakeMeasurement;
@@ -24,13 +25,6 @@ ViewContext Context(std::uint64_t target_samples) {
   context.time_unit = "min";
   context.target_samples = target_samples;
   return context;
-}
-
-void Feed(Monitor& hub, std::uint64_t k) {
-  hub.Receive(MakeDisturbance("a", k));
-  hub.Receive(MakeMeasurement("a", k));
-  hub.Receive(MakeControlAction("a", k));
-  hub.Receive(MakeStatus("a", k));
 }
 
 TEST(ConsoleViewTest, AutoIsLiveOnATerminalAndPlainElsewhere) {

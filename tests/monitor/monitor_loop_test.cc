@@ -12,6 +12,7 @@
 namespace neurodmc::monitor {
 namespace {
 
+using testing::Feed;
 using testing::MakeControlAction;
 using testing::MakeDisturbance;
 using testing::MakeMeasurement;
@@ -19,13 +20,6 @@ using testing::MakeStatus;
 using testing::SmallShape;
 using testing::TestFolder;
 using Outcome = MonitorLoop::Outcome;
-
-void Feed(Monitor& hub, std::uint64_t k) {
-  hub.Receive(MakeDisturbance("a", k));
-  hub.Receive(MakeMeasurement("a", k));
-  hub.Receive(MakeControlAction("a", k));
-  hub.Receive(MakeStatus("a", k));
-}
 
 ViewContext Context() {
   ViewContext context;

@@ -10,6 +10,7 @@ namespace neurodmc::monitor {
 namespace {
 
 using namespace std::chrono_literals;
+using testing::Feed;
 using testing::MakeControlAction;
 using testing::MakeDisturbance;
 using testing::MakeMeasurement;
@@ -19,13 +20,6 @@ using testing::SmallMeta;
 using testing::SmallShape;
 using testing::TestFolder;
 
-void Feed(Monitor& monitor, const std::string& loop, std::uint64_t k) {
-  monitor.Receive(MakeDisturbance(loop, k));
-  monitor.Receive(MakeMeasurement(loop, k));
-  monitor.Receive(MakeControlAction(loop, k));
-  monitor.Receive(MakeStatus(loop, k));
-}
-
 TEST(MonitorTest, TakesOnlyItsLoopAndLogsEverySampleAndEveryCycle) {
   const std::string path = TestFolder("hub") + "/log.sqlite";
   {
@@ -34,8 +28,8 @@ TEST(MonitorTest, TakesOnlyItsLoopAndLogsEverySampleAndEveryCycle) {
     monitor.Receive(MakeSetPoint("mine", 0.0, 1.0, 2.0));
     monitor.Receive(MakeSetPoint("other", 0.0, 1.0, 2.0));
     for (std::uint64_t k = 0; k < 10; ++k) {
-      Feed(monitor, "mine", k);
-      Feed(monitor, "other", k);
+      Feed(monitor, k, "mine");
+      Feed(monitor, k, "other");
     }
     monitor.Finish();
     EXPECT_EQ(monitor.samples(), 10u);

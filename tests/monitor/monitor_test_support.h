@@ -21,6 +21,7 @@
 #include "tests/support/wire_samples.h"
 #include "tools/monitor/log_meta.h"
 #include "tools/monitor/loop_shape.h"
+#include "tools/monitor/monitor.h"
 
 namespace neurodmc::monitor::testing {
 
@@ -107,6 +108,14 @@ inline neurodmc::ControllerStatus MakeStatus(const std::string& loop, std::uint6
   s.rejected(0);
   s.late(0);
   return s;
+}
+
+// One whole sample k of @p loop (disturbance, measurement, control, status) into @p hub.
+inline void Feed(Monitor& hub, std::uint64_t k, const std::string& loop = "a") {
+  hub.Receive(MakeDisturbance(loop, k));
+  hub.Receive(MakeMeasurement(loop, k));
+  hub.Receive(MakeControlAction(loop, k));
+  hub.Receive(MakeStatus(loop, k));
 }
 
 using neurodmc::testing::WaitUntil;

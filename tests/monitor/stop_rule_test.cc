@@ -7,19 +7,13 @@
 namespace neurodmc::monitor {
 namespace {
 
+using testing::Feed;
 using testing::MakeControlAction;
 using testing::MakeDisturbance;
 using testing::MakeMeasurement;
 using testing::MakeStatus;
 using testing::SmallShape;
 using Verdict = StopRule::Verdict;
-
-void Feed(Monitor& hub, std::uint64_t k) {
-  hub.Receive(MakeDisturbance("a", k));
-  hub.Receive(MakeMeasurement("a", k));
-  hub.Receive(MakeControlAction("a", k));
-  hub.Receive(MakeStatus("a", k));
-}
 
 TEST(StopRuleTest, WithoutLimitsTheRunGoesOn) {
   Monitor hub({"a", false, SmallShape()}, nullptr);

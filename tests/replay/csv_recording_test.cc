@@ -24,7 +24,7 @@ std::string WriteCsv(const std::string& folder, const std::string& text) {
   return path;
 }
 
-std::string ErrorOf(const std::string& path) {
+std::string CsvErrorOf(const std::string& path) {
   try {
     ReadCsvRecording(path);
   } catch (const RecordingError& e) {
@@ -107,24 +107,24 @@ TEST(CsvRecordingTest, TheMonitorsExportReadsBackAsTheLogItCameFrom) {
 
 TEST(CsvRecordingTest, BadFilesAreErrorsWithTheLine) {
   const std::string folder = TestFolder("replay-csv-bad");
-  EXPECT_NE(ErrorOf(folder + "/none.csv").find("cannot open"), std::string::npos);
-  EXPECT_NE(ErrorOf(WriteCsv(folder, "")).find("empty file"), std::string::npos);
-  EXPECT_NE(ErrorOf(WriteCsv(folder, "time,y:a\n")).find("no 'seq' column"), std::string::npos);
-  EXPECT_NE(ErrorOf(WriteCsv(folder, "seq,time\n")).find("no 'y:NAME' column"), std::string::npos);
-  EXPECT_NE(ErrorOf(WriteCsv(folder, "seq,time,y:a\n")).find("no row with a measurement"),
+  EXPECT_NE(CsvErrorOf(folder + "/none.csv").find("cannot open"), std::string::npos);
+  EXPECT_NE(CsvErrorOf(WriteCsv(folder, "")).find("empty file"), std::string::npos);
+  EXPECT_NE(CsvErrorOf(WriteCsv(folder, "time,y:a\n")).find("no 'seq' column"), std::string::npos);
+  EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time\n")).find("no 'y:NAME' column"), std::string::npos);
+  EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time,y:a\n")).find("no row with a measurement"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(WriteCsv(folder, "seq,time,y:a\n0,0,1\n1,3,x1\n"))
+  EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time,y:a\n0,0,1\n1,3,x1\n"))
                 .find("rec.csv:3: bad number 'x1' for y:a"),
             std::string::npos)
-      << ErrorOf(WriteCsv(folder, "seq,time,y:a\n0,0,1\n1,3,x1\n"));
+      << CsvErrorOf(WriteCsv(folder, "seq,time,y:a\n0,0,1\n1,3,x1\n"));
   EXPECT_NE(
-      ErrorOf(WriteCsv(folder, "seq,time,y:a,y:b\n0,0,1,\n")).find("1 of the y fields are empty"),
+      CsvErrorOf(WriteCsv(folder, "seq,time,y:a,y:b\n0,0,1,\n")).find("1 of the y fields are empty"),
       std::string::npos);
-  EXPECT_NE(ErrorOf(WriteCsv(folder, "seq,time,y:a\n0,0,1\n0,3,2\n")).find("appears twice"),
+  EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time,y:a\n0,0,1\n0,3,2\n")).find("appears twice"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(WriteCsv(folder, "seq,time,y:a\n-1,0,1\n")).find("non-negative integer"),
+  EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time,y:a\n-1,0,1\n")).find("non-negative integer"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(WriteCsv(folder, "seq,time,y:a\n1.5,0,1\n")).find("non-negative integer"),
+  EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time,y:a\n1.5,0,1\n")).find("non-negative integer"),
             std::string::npos);
 }
 

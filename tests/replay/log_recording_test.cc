@@ -129,7 +129,7 @@ TEST(LogRecordingTest, AnAllLoopsLogNeedsTheLoopChosen) {
 }
 
 // The message of the RecordingError that reading @p path (loop @p loop) throws.
-std::string ErrorOf(const std::string& path, const std::string& loop = {}) {
+std::string LogErrorOf(const std::string& path, const std::string& loop = {}) {
   try {
     ReadRecording(path, loop);
   } catch (const RecordingError& e) {
@@ -140,25 +140,25 @@ std::string ErrorOf(const std::string& path, const std::string& loop = {}) {
 
 TEST(LogRecordingTest, WhatCannotBeReplayedIsAClearError) {
   const std::string folder = TestFolder("replay-log-bad");
-  EXPECT_NE(ErrorOf(folder + "/missing.sqlite").find("missing.sqlite: no such file"),
+  EXPECT_NE(LogErrorOf(folder + "/missing.sqlite").find("missing.sqlite: no such file"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(folder).find("is a directory"), std::string::npos);
+  EXPECT_NE(LogErrorOf(folder).find("is a directory"), std::string::npos);
 
   const std::string path = WriteLog(folder, 3);
-  EXPECT_NE(ErrorOf(path, "nope").find("loop 'nope' is not in the log (it holds 'a')"),
+  EXPECT_NE(LogErrorOf(path, "nope").find("loop 'nope' is not in the log (it holds 'a')"),
             std::string::npos)
-      << ErrorOf(path, "nope");
+      << LogErrorOf(path, "nope");
 
   const std::string empty = folder + "/empty.sqlite";
   { SampleLog log(empty, SmallMeta("a")); }
-  EXPECT_NE(ErrorOf(empty).find("no measurement of loop 'a'"), std::string::npos) << ErrorOf(empty);
+  EXPECT_NE(LogErrorOf(empty).find("no measurement of loop 'a'"), std::string::npos) << LogErrorOf(empty);
   // Statuses and controls but not one measurement: still nothing to replay.
   const std::string no_measurement = folder + "/no_measurement.sqlite";
   {
     SampleLog log(no_measurement, SmallMeta("a"));
     Record(log, MakeControlAction("a", 0), MakeStatus("a", 0));
   }
-  EXPECT_NE(ErrorOf(no_measurement).find("no measurement of loop 'a'"), std::string::npos);
+  EXPECT_NE(LogErrorOf(no_measurement).find("no measurement of loop 'a'"), std::string::npos);
 
   // An SQLite file that is not a sample log.
   const std::string other = folder + "/other.sqlite";
@@ -166,8 +166,8 @@ TEST(LogRecordingTest, WhatCannotBeReplayedIsAClearError) {
     monitor::SqliteDb db(other, monitor::SqliteDb::Mode::kCreate);
     db.Exec("CREATE TABLE t(x)");
   }
-  EXPECT_NE(ErrorOf(other).find("not a neurodmc-monitor sample log"), std::string::npos)
-      << ErrorOf(other);
+  EXPECT_NE(LogErrorOf(other).find("not a neurodmc-monitor sample log"), std::string::npos)
+      << LogErrorOf(other);
 }
 
 TEST(LogRecordingTest, TheKindOfFileIsToldByItsFirstBytes) {
@@ -179,7 +179,7 @@ TEST(LogRecordingTest, TheKindOfFileIsToldByItsFirstBytes) {
   EXPECT_FALSE(IsSqliteFile(csv));
   EXPECT_EQ(ReadRecording(log).loop_id, "a");
   EXPECT_EQ(ReadRecording(csv).samples.size(), 1u);
-  EXPECT_NE(ErrorOf(csv, "a").find("a CSV recording holds one loop"), std::string::npos);
+  EXPECT_NE(LogErrorOf(csv, "a").find("a CSV recording holds one loop"), std::string::npos);
 }
 
 }  // namespace

@@ -18,9 +18,12 @@ thread_local std::size_t allocations = 0;
 
 #if !defined(NEURODMC_NO_MALLOC_HOOK)
 extern "C" {
+// glibc's own names for its allocator.
+// NOLINTBEGIN(readability-identifier-naming)
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t count, std::size_t size);
 void* __libc_realloc(void* pointer, std::size_t size);
+// NOLINTEND(readability-identifier-naming)
 
 // Defined in the executable, these take precedence over glibc's; they forward to the
 // real allocator and count while a MallocCounter is alive.

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages neurodmc builds with, when any is missing.
-# Sourced by tools/demo and tools/test; safe to run again.
+# Installs the Debian 12 packages neurodmc builds with, when any is missing, and any further
+# packages named as arguments (tools/test --style adds clang-format and clang-tidy).
+# Run by tools/demo and tools/test; safe to run again.
 set -euo pipefail
 
 NEURODMC_PACKAGES=(
@@ -8,6 +9,7 @@ NEURODMC_PACKAGES=(
   libeigen3-dev libsundials-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libsqlite3-dev libbenchmark-dev libgtest-dev gnuplot-nox fonts-dejavu-core
   fastddsgen libfastrtps-dev libfastcdr-dev fastdds-tools cyclonedds-dev cyclonedds-tools iproute2
+  "$@"
 )
 
 missing=()

@@ -7,6 +7,7 @@
 
 #include "learner/weight_file.h"
 #include "tests/controller/app/app_test_support.h"
+#include "tests/support/eigen_vectors.h"
 #include "tools/config/config_node.h"
 #include "tools/config/scenario.h"
 
@@ -17,7 +18,7 @@ std::string Scenario(const std::string& name) {
   return std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/" + name + ".yaml";
 }
 
-std::vector<double> ToVector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+using neurodmc::testing::ToVector;
 
 // Sample 0 at the scenario's operating point, answered by @p loop.
 LoopReport AnswerAtTheOperatingPoint(LoopInstance& loop, const OperatingPoint& point) {

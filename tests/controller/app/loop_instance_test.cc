@@ -10,6 +10,7 @@
 
 #include "learner/weight_file.h"
 #include "tests/controller/app/app_test_support.h"
+#include "tests/support/eigen_vectors.h"
 #include "tests/support/malloc_counter.h"
 
 namespace neurodmc::controller {
@@ -25,7 +26,7 @@ ControllerNode Twin(bool learning = true) {
   return ControllerNode(testing::WoodBerryNeuralDmc(true), learning);
 }
 
-std::vector<double> ToVector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+using neurodmc::testing::ToVector;
 
 TEST(LoopInstanceTest, TriggeredAnswersEachPairAsTheNodeDoes) {
   auto loop = MakeTestLoop("loop-a");

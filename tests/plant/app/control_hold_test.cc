@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "tests/support/eigen_vectors.h"
 #include "tests/support/malloc_counter.h"
 
 namespace neurodmc::plant {
@@ -12,7 +13,7 @@ namespace {
 
 using Verdict = ControlHold::Verdict;
 
-Eigen::VectorXd Vec(double a, double b) { return (Eigen::VectorXd(2) << a, b).finished(); }
+using neurodmc::testing::Vec;
 
 TEST(ControlHoldTest, HoldsTheInitialControlUntilTheFirstComes) {
   const ControlHold hold(Vec(1.95, 1.71));

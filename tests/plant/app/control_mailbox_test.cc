@@ -1,5 +1,7 @@
 #include "plant/app/control_mailbox.h"
 
+#include "tests/support/eigen_vectors.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -10,7 +12,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-Eigen::VectorXd Vec(double a, double b) { return (Eigen::VectorXd(2) << a, b).finished(); }
+using neurodmc::testing::Vec;
 
 TEST(ControlMailboxTest, AWaiterWakesWhenAnotherThreadPutsTheAnswer) {
   ControlMailbox mailbox(Vec(0, 0));

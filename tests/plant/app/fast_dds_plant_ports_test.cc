@@ -10,6 +10,7 @@
 #include "idl/typed_reader.h"
 #include "idl/typed_writer.h"
 #include "idl/wire_vector.h"
+#include "tests/support/eigen_vectors.h"
 #include "tests/support/test_domain.h"
 #include "tests/idl/test_support.h"
 
@@ -19,7 +20,7 @@ namespace {
 using namespace std::chrono_literals;
 using dds::testing::Inbox;
 
-Eigen::VectorXd Vec(double a, double b) { return (Eigen::VectorXd(2) << a, b).finished(); }
+using neurodmc::testing::Vec;
 
 // A controller that answers each measurement of its loop with u = (k, -k), from inside the
 // listener as neurodmc-controller does, and records what it received.
