@@ -1,11 +1,10 @@
 #include "controller/dmc.h"
 
+#include <Eigen/QR>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/QR>
 
 namespace neurodmc::controller {
 
@@ -88,8 +87,8 @@ void Dmc::Reset() {
 DmcStatus Dmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
                     const Eigen::Ref<const Eigen::VectorXd>& d,
                     const Eigen::Ref<const Eigen::VectorXd>& r, DmcMoves* moves) {
-  if (y.size() != ny_ || d.size() != nd_ || r.size() != ny_ ||
-      moves->delta_u_total.size() != nu_ || moves->disturbance_estimate.size() != ny_) {
+  if (y.size() != ny_ || d.size() != nd_ || r.size() != ny_ || moves->delta_u_total.size() != nu_ ||
+      moves->disturbance_estimate.size() != ny_) {
     return DmcStatus::kBadInputSize;
   }
   if (!y.allFinite() || !d.allFinite() || !r.allFinite()) return DmcStatus::kNonFiniteInput;

@@ -1,13 +1,12 @@
 #include "controller/step_response_identification.h"
 
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <Eigen/QR>
 
 namespace neurodmc::controller {
 
@@ -41,9 +40,9 @@ Eigen::MatrixXd CurvaturePenalty(int variables, int horizon, int parameters) {
 }
 
 struct RegularizedFit {
-  Eigen::MatrixXd solution;        // parameters × outputs
-  double hat_trace = 0.0;          // tr H: the effective number of fitted parameters
-  Eigen::VectorXd variance_factor; // diag(M⁻¹AᵀAM⁻¹), M = AᵀA + λLᵀL: σ² times it is var θ
+  Eigen::MatrixXd solution;  // parameters × outputs
+  double hat_trace = 0.0;    // tr H: the effective number of fitted parameters
+  Eigen::VectorXd variance_factor;  // diag(M⁻¹AᵀAM⁻¹), M = AᵀA + λLᵀL: σ² times it is var θ
 };
 
 // min ‖Y − Aθ‖² + λ‖Lθ‖² by QR of [A; √λ L] (columns scaled by `norms`; full rank).
@@ -93,7 +92,8 @@ IdentificationResult IdentifyStepResponse(const StepTestRecord& record,
   if (record.inputs.rows() != samples || (nd > 0 && record.disturbances.rows() != samples)) {
     throw std::invalid_argument("identification: " + std::to_string(samples) + " outputs but " +
                                 std::to_string(record.inputs.rows()) + " MV and " +
-                                std::to_string(record.disturbances.rows()) + " disturbance samples");
+                                std::to_string(record.disturbances.rows()) +
+                                " disturbance samples");
   }
   if (!record.outputs.allFinite() || !record.inputs.allFinite() ||
       !record.disturbances.allFinite()) {
@@ -137,7 +137,8 @@ IdentificationResult IdentifyStepResponse(const StepTestRecord& record,
     const auto v = source.col(variables[c].index);
     for (int r = 0; r < rows; ++r) {
       const int k = horizon + r;
-      for (int i = 1; i < horizon; ++i) regressors(r, c * horizon + i - 1) = v(k - i) - v(k - i - 1);
+      for (int i = 1; i < horizon; ++i)
+        regressors(r, c * horizon + i - 1) = v(k - i) - v(k - i - 1);
       regressors(r, c * horizon + horizon - 1) = v(k - horizon) - v(0);
     }
   }
@@ -151,8 +152,8 @@ IdentificationResult IdentifyStepResponse(const StepTestRecord& record,
       const Variable& v = variables[static_cast<std::size_t>(p / horizon)];
       throw std::invalid_argument(
           "identification: " + v.Name() + " did not move at lag " +
+          std::to_string(p % horizon + 1) + " within the fitted samples, so S_" +
           std::to_string(p % horizon + 1) +
-          " within the fitted samples, so S_" + std::to_string(p % horizon + 1) +
           " is not determined: step every MV, and settle or hold for at least the horizon");
     }
   }
@@ -161,8 +162,9 @@ IdentificationResult IdentifyStepResponse(const StepTestRecord& record,
   rank_check.setThreshold(1e-10);
   if (rank_check.rank() < parameters) {
     throw std::invalid_argument(
-        "identification: the record determines only " + std::to_string(rank_check.rank()) +
-        " of " + std::to_string(parameters) + " coefficients per output: hold each step for at "
+        "identification: the record determines only " + std::to_string(rank_check.rank()) + " of " +
+        std::to_string(parameters) +
+        " coefficients per output: hold each step for at "
         "least the horizon, add repeats, or (for a disturbance) record while it moves more");
   }
 

@@ -73,7 +73,11 @@ StepResponseModel ReadStepResponseCsv(const std::string& path) {
     throw fail(1, "the header must start with 'time' and name at least one yI:uJ column");
   }
   // Each column is yI:uJ or yI:dJ; collect the sizes and where each column goes.
-  struct Column { int output; bool disturbance; int index; };
+  struct Column {
+    int output;
+    bool disturbance;
+    int index;
+  };
   std::vector<Column> columns;
   const std::regex pattern(R"(y([0-9]+):([ud])([0-9]+))");
   int ny = 0, nu = 0, nd = 0;

@@ -1,8 +1,7 @@
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 namespace neurodmc::controller {
 
@@ -17,11 +16,15 @@ struct StepResponseModel {
   /// (horizon · ny) × nd; the same for the measured disturbances (may have 0 columns).
   Eigen::MatrixXd disturbance_steps;
 
-  int num_outputs() const { return horizon > 0 ? static_cast<int>(input_steps.rows()) / horizon : 0; }
+  int num_outputs() const {
+    return horizon > 0 ? static_cast<int>(input_steps.rows()) / horizon : 0;
+  }
   int num_inputs() const { return static_cast<int>(input_steps.cols()); }
   int num_disturbances() const { return static_cast<int>(disturbance_steps.cols()); }
   /// S_i for the MVs, 1 ≤ i ≤ horizon (ny × nu).
-  auto input_step(int i) const { return input_steps.middleRows((i - 1) * num_outputs(), num_outputs()); }
+  auto input_step(int i) const {
+    return input_steps.middleRows((i - 1) * num_outputs(), num_outputs());
+  }
   auto disturbance_step(int i) const {
     return disturbance_steps.middleRows((i - 1) * num_outputs(), num_outputs());
   }

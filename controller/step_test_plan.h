@@ -1,9 +1,8 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace neurodmc::controller {
 
@@ -22,10 +21,10 @@ struct StepTestSettings {
 
 /// One stretch of the plan during which the MVs do not move.
 struct StepTestSegment {
-  int start = 0;    ///< first sample
-  int samples = 0;  ///< length
-  int input = -1;   ///< the MV off its base (or just returned to it); −1 while settling
-  int repeat = 0;   ///< 0-based
+  int start = 0;        ///< first sample
+  int samples = 0;      ///< length
+  int input = -1;       ///< the MV off its base (or just returned to it); −1 while settling
+  int repeat = 0;       ///< 0-based
   double offset = 0.0;  ///< +h, −h, or 0 (at the base)
 };
 

@@ -46,7 +46,7 @@ class DisturbanceErrorLearner {
   Bpp bpp_;
   LearnerSpec spec_;
   ForwardPass passes_[2];
-  int previous_ = 0;          // index of the pass that produced U_n(k-1)
+  int previous_ = 0;  // index of the pass that produced U_n(k-1)
   bool has_previous_ = false;
   BackpropWorkspace workspace_;
   Eigen::VectorXd output_error_;

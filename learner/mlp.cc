@@ -7,8 +7,8 @@
 #include <string>
 #include <utility>
 
-#include "learner/demand.h"
 #include "common/random.h"
+#include "learner/demand.h"
 
 namespace neurodmc::learner {
 

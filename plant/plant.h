@@ -7,10 +7,10 @@ namespace neurodmc::plant {
 /// What one Advance call did. The real-time path reports, it never throws.
 enum class AdvanceStatus {
   kOk,
-  kBadInputSize,   ///< u or d has the wrong length.
-  kNonFiniteInput, ///< u or d holds a NaN or an infinity.
-  kSolverFailure,  ///< the ODE integrator failed; the state is left as it was.
-  kInvalidInput,   ///< finite but physically meaningless (e.g. a negative flow); state kept.
+  kBadInputSize,    ///< u or d has the wrong length.
+  kNonFiniteInput,  ///< u or d holds a NaN or an infinity.
+  kSolverFailure,   ///< the ODE integrator failed; the state is left as it was.
+  kInvalidInput,    ///< finite but physically meaningless (e.g. a negative flow); state kept.
 };
 
 /// A sampled process in deviation variables: y, u and d are deviations from the

@@ -1,9 +1,8 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
-
-#include <Eigen/Core>
 
 namespace neurodmc::plant {
 
@@ -26,8 +25,8 @@ Eigen::MatrixXd RandomSteps(int num_samples, int num_steps, const Eigen::VectorX
 /// A training pattern (Fig. 4a): random disturbance steps, set points held at zero.
 /// The same seed gives the same cycle, so repeating it repeats the pattern.
 struct TrainingPatternSpec {
-  int num_samples = 0;               ///< one cycle
-  int num_steps = 0;                 ///< M consecutive random steps in the cycle
+  int num_samples = 0;  ///< one cycle
+  int num_steps = 0;    ///< M consecutive random steps in the cycle
   Eigen::VectorXd disturbance_amplitude;
   std::uint64_t seed = 0;
 };

@@ -19,23 +19,24 @@ TransferFunctionMatrix::TransferFunctionMatrix(int num_outputs, int num_inputs,
       num_disturbances_(num_disturbances),
       elements_(std::move(elements)) {
   if (num_outputs < 1 || num_inputs < 1 || num_disturbances < 0) {
-    throw std::invalid_argument("TransferFunctionMatrix needs ≥ 1 output and ≥ 1 input and ≥ 0 "
-                                "disturbances, got " + std::to_string(num_outputs) + " × (" +
-                                std::to_string(num_inputs) + " + " +
-                                std::to_string(num_disturbances) + ")");
+    throw std::invalid_argument(
+        "TransferFunctionMatrix needs ≥ 1 output and ≥ 1 input and ≥ 0 "
+        "disturbances, got " +
+        std::to_string(num_outputs) + " × (" + std::to_string(num_inputs) + " + " +
+        std::to_string(num_disturbances) + ")");
   }
   const std::size_t expected = static_cast<std::size_t>(num_outputs * num_columns());
   if (elements_.size() != expected) {
-    throw std::invalid_argument("TransferFunctionMatrix of " + std::to_string(num_outputs) +
-                                " × " + std::to_string(num_columns()) + " needs " +
+    throw std::invalid_argument("TransferFunctionMatrix of " + std::to_string(num_outputs) + " × " +
+                                std::to_string(num_columns()) + " needs " +
                                 std::to_string(expected) + " elements, got " +
                                 std::to_string(elements_.size()));
   }
   for (int row = 0; row < num_outputs_; ++row) {
     for (int column = 0; column < num_columns(); ++column) {
       const FirstOrderDeadTime& e = at(row, column);
-      const std::string where = "element (" + std::to_string(row + 1) + ", " +
-                                std::to_string(column + 1) + ")";
+      const std::string where =
+          "element (" + std::to_string(row + 1) + ", " + std::to_string(column + 1) + ")";
       if (!std::isfinite(e.gain) || !std::isfinite(e.time_constant) ||
           !std::isfinite(e.dead_time)) {
         throw std::invalid_argument(where + " has a non-finite value");

@@ -1,8 +1,7 @@
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "plant/plant.h"
 #include "plant/transfer_function_matrix.h"
@@ -38,8 +37,8 @@ class TransferFunctionPlant final : public Plant {
     int column;
     int delay_samples;  // m
     double a;
-    double b_old;       // weight of v(k − m − 1)
-    double b_new;       // weight of v(k − m)
+    double b_old;  // weight of v(k − m − 1)
+    double b_new;  // weight of v(k − m)
     double state = 0.0;
   };
 

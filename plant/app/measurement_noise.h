@@ -1,11 +1,10 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "common/random.h"
 #include "tools/config/config_node.h"
@@ -22,8 +21,9 @@ class MeasurementNoise {
       sigma_.setConstant(sigma[0]);
     } else if (!sigma.empty()) {
       if (static_cast<int>(sigma.size()) != num_outputs) {
-        throw config::ConfigError("--measurement-noise", "",
-                                  "needs one value or one per CV (" + std::to_string(num_outputs) + ")");
+        throw config::ConfigError(
+            "--measurement-noise", "",
+            "needs one value or one per CV (" + std::to_string(num_outputs) + ")");
       }
       sigma_ = Eigen::Map<const Eigen::VectorXd>(sigma.data(), num_outputs);
     }

@@ -10,11 +10,13 @@ PatternKind ParsePatternKind(const std::string& name) {
   if (name == "random") return PatternKind::kRandom;
   if (name == "csv") return PatternKind::kCsv;
   if (name == "hold") return PatternKind::kHold;
-  throw config::ConfigError("--pattern", "", "unknown pattern '" + name +
-                                                 "' (expected training, generalization, random, csv or hold)");
+  throw config::ConfigError(
+      "--pattern", "",
+      "unknown pattern '" + name + "' (expected training, generalization, random, csv or hold)");
 }
 
-RunSchedule::RunSchedule(const config::PlantScenario& s, PatternKind kind, const std::string& csv_path)
+RunSchedule::RunSchedule(const config::PlantScenario& s, PatternKind kind,
+                         const std::string& csv_path)
     : kind_(kind) {
   const int ny = s.plant.num_outputs();
   switch (kind) {

@@ -25,7 +25,8 @@ PatternKind ParsePatternKind(const std::string& name);
 class RunSchedule {
  public:
   /// @throws config::ConfigError when the scenario lacks what the pattern needs.
-  RunSchedule(const config::PlantScenario& scenario, PatternKind kind, const std::string& csv_path = {});
+  RunSchedule(const config::PlantScenario& scenario, PatternKind kind,
+              const std::string& csv_path = {});
 
   /// The schedule of cycle c (0-based); the same object for repeated patterns.
   const SignalSchedule& Cycle(int cycle);

@@ -5,12 +5,12 @@
 // loop from Cyclone DDS. Readers are polled through a waitset (no listener thread): the
 // caller's thread takes the samples.
 
+#include <dds/dds.h>
+
 #include <chrono>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
-
-#include <dds/dds.h>
 
 #include "plant/cyclone/cyclone_types.h"
 

@@ -3,12 +3,12 @@
 // Between Eigen vectors and idlc's sequences and bounded strings, without copies where the
 // sample only lives for one write (cf. idl/wire_vector.h on the Fast DDS side).
 
+#include <dds/dds.h>
+
+#include <Eigen/Core>
 #include <algorithm>
 #include <cstring>
 #include <string>
-
-#include <Eigen/Core>
-#include <dds/dds.h>
 
 namespace neurodmc::cyclone {
 

@@ -1,13 +1,12 @@
 // Runs the real neurodmc-bench-loop (which starts the real controller and the echo peer)
 // on a few samples and checks its JSON. It checks that the benchmark works, not how fast:
 // timings are never pass/fail.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
-#include <string>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "tests/support/run_command.h"
 
@@ -38,8 +37,9 @@ TEST(LoopBenchTest, PrintsBothRoundTripsAsJson) {
 }
 
 TEST(LoopBenchTest, MissingControllerFailsCleanly) {
-  const auto run = RunCommand("--samples 10 --controller /nonexistent/neurodmc-controller "
-                                       "2>/dev/null");
+  const auto run = RunCommand(
+      "--samples 10 --controller /nonexistent/neurodmc-controller "
+      "2>/dev/null");
   EXPECT_NE(run.exit_code, 0);
   EXPECT_TRUE(run.output.empty()) << run.output;
 }

@@ -1,16 +1,16 @@
 #include "controller/dmc.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include <Eigen/LU>
-#include <gtest/gtest.h>
-
 #include "plant/transfer_function_plant.h"
 #include "tests/controller/wood_berry_fixture.h"
-#include "tools/modeling/plant_step_response.h"
 #include "tests/support/malloc_counter.h"
+#include "tools/modeling/plant_step_response.h"
 
 namespace neurodmc::controller {
 namespace {
@@ -69,8 +69,8 @@ LoopTrace RunLoop(Dmc& dmc, const Eigen::VectorXd& setpoint, const Eigen::Vector
   LoopTrace trace;
   for (int k = 0; k < samples; ++k) {
     EXPECT_EQ(dmc.Step(plant.output(), disturbance, setpoint, &moves), DmcStatus::kOk);
-    trace.max_abs_delta_u_disturbance =
-        std::max(trace.max_abs_delta_u_disturbance, moves.delta_u_disturbance.cwiseAbs().maxCoeff());
+    trace.max_abs_delta_u_disturbance = std::max(trace.max_abs_delta_u_disturbance,
+                                                 moves.delta_u_disturbance.cwiseAbs().maxCoeff());
     trace.max_abs_delta_u_model =
         std::max(trace.max_abs_delta_u_model, moves.delta_u_model.cwiseAbs().maxCoeff());
     trace.ise += (setpoint - plant.output()).squaredNorm();
@@ -126,7 +126,8 @@ TEST(DmcTest, SplitAddsUpToTheFullMove) {
     const Eigen::VectorXd free = dmc.free_response();
     ASSERT_EQ(dmc.Step(y, d, r, &moves), DmcStatus::kOk);
     Eigen::VectorXd e(80);
-    for (int i = 0; i < 40; ++i) e.segment(2 * i, 2) = r - free.segment(2 * (i + 1), 2) - (y - free.head(2));
+    for (int i = 0; i < 40; ++i)
+      e.segment(2 * i, 2) = r - free.segment(2 * (i + 1), 2) - (y - free.head(2));
     const Eigen::VectorXd expected = (dmc.gain() * e).head(2);
     EXPECT_EQ(moves.delta_u_total, moves.delta_u_model + moves.delta_u_disturbance);
     EXPECT_TRUE(moves.delta_u_total.isApprox(expected, 1e-12));
@@ -146,21 +147,27 @@ TEST(DmcTest, BadInputChangesNothing) {
   EXPECT_EQ(dmc.Step(Eigen::Vector2d(nan, 0.2), Eigen::VectorXd::Zero(1), Eigen::Vector2d::Zero(),
                      &moves),
             DmcStatus::kNonFiniteInput);
-  EXPECT_EQ(dmc.Step(Eigen::Vector3d(0, 0, 0), Eigen::VectorXd::Zero(1), Eigen::Vector2d::Zero(),
-                     &moves),
-            DmcStatus::kBadInputSize);
+  EXPECT_EQ(
+      dmc.Step(Eigen::Vector3d(0, 0, 0), Eigen::VectorXd::Zero(1), Eigen::Vector2d::Zero(), &moves),
+      DmcStatus::kBadInputSize);
   EXPECT_EQ(dmc.free_response(), free);
   EXPECT_EQ(dmc.u_dmc(), u);
 }
 
 TEST(DmcTest, RejectsBadTuning) {
   const StepResponseModel model = SampleStepResponse(WoodBerryPaper(), 3.0, 60);
-  EXPECT_THROW(Dmc(model, {40, 0, Eigen::Vector2d(1, 1), Eigen::Vector2d(1, 1)}), std::invalid_argument);
-  EXPECT_THROW(Dmc(model, {40, 41, Eigen::Vector2d(1, 1), Eigen::Vector2d(1, 1)}), std::invalid_argument);
-  EXPECT_THROW(Dmc(model, {61, 5, Eigen::Vector2d(1, 1), Eigen::Vector2d(1, 1)}), std::invalid_argument);
-  EXPECT_THROW(Dmc(model, {40, 5, Eigen::Vector3d(1, 1, 1), Eigen::Vector2d(1, 1)}), std::invalid_argument);
-  EXPECT_THROW(Dmc(model, {40, 5, Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1)}), std::invalid_argument);
-  EXPECT_THROW(Dmc(model, {40, 5, Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1)}), std::invalid_argument);
+  EXPECT_THROW(Dmc(model, {40, 0, Eigen::Vector2d(1, 1), Eigen::Vector2d(1, 1)}),
+               std::invalid_argument);
+  EXPECT_THROW(Dmc(model, {40, 41, Eigen::Vector2d(1, 1), Eigen::Vector2d(1, 1)}),
+               std::invalid_argument);
+  EXPECT_THROW(Dmc(model, {61, 5, Eigen::Vector2d(1, 1), Eigen::Vector2d(1, 1)}),
+               std::invalid_argument);
+  EXPECT_THROW(Dmc(model, {40, 5, Eigen::Vector3d(1, 1, 1), Eigen::Vector2d(1, 1)}),
+               std::invalid_argument);
+  EXPECT_THROW(Dmc(model, {40, 5, Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1)}),
+               std::invalid_argument);
+  EXPECT_THROW(Dmc(model, {40, 5, Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1)}),
+               std::invalid_argument);
 }
 
 TEST(DmcTest, StepDoesNotAllocate) {

@@ -5,8 +5,8 @@
 #include <limits>
 
 #include "tests/controller/wood_berry_fixture.h"
-#include "tools/modeling/plant_step_response.h"
 #include "tests/support/malloc_counter.h"
+#include "tools/modeling/plant_step_response.h"
 
 namespace neurodmc::controller {
 namespace {

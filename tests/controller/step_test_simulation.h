@@ -9,10 +9,10 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "common/random.h"
 #include "controller/step_response_identification.h"
 #include "controller/step_test_plan.h"
 #include "plant/plant.h"
-#include "common/random.h"
 
 namespace neurodmc::testing {
 

@@ -29,9 +29,8 @@ inline constexpr double kWoodBerrySampleTime = 3.0;
 
 // The paper's DMC tuning on that model: P = 40, N = 5, Γ = Λ = I.
 inline controller::Dmc WoodBerryDmc() {
-  return controller::Dmc(
-      modeling::SampleStepResponse(WoodBerryPaper(), kWoodBerrySampleTime, 200),
-      {40, 5, Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(1.0, 1.0)});
+  return controller::Dmc(modeling::SampleStepResponse(WoodBerryPaper(), kWoodBerrySampleTime, 200),
+                         {40, 5, Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(1.0, 1.0)});
 }
 
 // DMC + the 4-10-2 network of Fig. 3 (seeded), or plain DMC without it.

@@ -6,8 +6,8 @@
 
 #include "plant/cyclone/cyclone_entities.h"
 #include "plant/cyclone/cyclone_wire.h"
-#include "tests/support/test_domain.h"
 #include "tests/integration/process_test_support.h"
+#include "tests/support/test_domain.h"
 #include "tools/config/operating_point_reader.h"
 #include "tools/config/scenario.h"
 

@@ -1,10 +1,10 @@
 // neurodmc-cyclone-plant (Cyclone DDS) in closed loop with neurodmc-controller (Fast DDS).
-#include <filesystem>
-
 #include <gtest/gtest.h>
 
-#include "tests/support/test_domain.h"
+#include <filesystem>
+
 #include "tests/integration/process_test_support.h"
+#include "tests/support/test_domain.h"
 
 namespace neurodmc::testing {
 namespace {
@@ -85,9 +85,9 @@ TEST(CyclonePlantTest, FastDdsMonitorRecordsTheCycloneLoop) {
   const std::string folder = TestFolder("cyclone_monitor");
   const LoopCommand command(TestDomain(), TestLoopId("cyclone-mon"));
   process::ChildProcess monitor(
-      command("neurodmc-monitor", {"--samples", samples, "--db", folder + "/monitor.sqlite",
-                                   "--no-plots", "--view", "none", "--ready-file",
-                                   folder + "/monitor.ready"}),
+      command("neurodmc-monitor",
+              {"--samples", samples, "--db", folder + "/monitor.sqlite", "--no-plots", "--view",
+               "none", "--ready-file", folder + "/monitor.ready"}),
       folder + "/monitor.log");
   process::ChildProcess controller(
       command("neurodmc-controller", {"--samples", samples, "--checkpoint-every", "0"}),

@@ -1,11 +1,11 @@
 // A test publisher plays the plant and sends the real controller measurements it must
 // reject: wrong lengths, NaN, duplicates and out-of-order sequence numbers.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <condition_variable>
 #include <map>
 #include <mutex>
-
-#include <gtest/gtest.h>
 
 #include "idl/participant.h"
 #include "idl/typed_reader.h"
@@ -36,9 +36,10 @@ class BadInputTest : public ::testing::Test {
   void SetUp() override {
     folder_ = TestFolder("bad_input");
     loop_ = TestLoopId("bad");
-    controller_.emplace(std::vector<std::string>{
-        Binary("neurodmc-controller"), "--config", WoodBerryScenario(), "--domain",
-        std::to_string(TestDomain()), "--loop-id", loop_, "--checkpoint-every", "0"},
+    controller_.emplace(
+        std::vector<std::string>{Binary("neurodmc-controller"), "--config", WoodBerryScenario(),
+                                 "--domain", std::to_string(TestDomain()), "--loop-id", loop_,
+                                 "--checkpoint-every", "0"},
         folder_ + "/controller.log");
     participant_.emplace(TestDomain());
     measurements_.emplace(*participant_);
@@ -133,7 +134,8 @@ TEST_F(BadInputTest, RejectsEachBadSampleHoldsTheMvsAndLearnsNothingFromThem) {
   Send(19, {0.1, 0.2});       // duplicate of the last used sequence number
   Send(5, {0.1, 0.2});        // out of order
   ASSERT_TRUE(received_.WaitFor(
-      [&] { return !received_.statuses.empty() && received_.statuses.back().rejected() == 6; }, 10s))
+      [&] { return !received_.statuses.empty() && received_.statuses.back().rejected() == 6; },
+      10s))
       << ReadFile(folder_ + "/controller.log");
   const std::string after = SaveWeights("after.txt", 2);
 
@@ -205,7 +207,8 @@ TEST_F(BadInputTest, ObeysOperatorCommands) {
   reset.id(7);
   reset.command(neurodmc::RESET_WEIGHTS);
   ASSERT_TRUE(commands_->Write(reset));
-  ASSERT_TRUE(WaitUntil([&] { return FileContains(folder_ + "/controller.log", "weights reset"); }, 10s));
+  ASSERT_TRUE(
+      WaitUntil([&] { return FileContains(folder_ + "/controller.log", "weights reset"); }, 10s));
   EXPECT_EQ(SaveWeights("reset.txt", 8), initial) << "reset did not restore the seeded weights";
 
   ASSERT_TRUE(command(neurodmc::MANUAL, 9, [](const auto& s) { return !s.auto_mode(); }));

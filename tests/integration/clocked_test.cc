@@ -1,8 +1,8 @@
 // Clocked mode: the controller runs on its own period against a plant that publishes ten
 // times per period, uses the newest samples, and holds the MVs once they are too old.
-#include <algorithm>
-
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "tests/integration/process_test_support.h"
 
@@ -18,18 +18,20 @@ TEST(ClockedTest, LearnsAgainstAPlantPublishingTenTimesPerPeriodAndHoldsOnStaleI
   // ×9000: one 3-min control period is 20 ms of wall clock, one publication 2 ms. The age
   // limit is two periods (the default).
   process::ChildProcess controller(
-      command("neurodmc-controller", {"--clocked", "--time-scale", "9000", "--checkpoint-every", "0"}),
+      command("neurodmc-controller",
+              {"--clocked", "--time-scale", "9000", "--checkpoint-every", "0"}),
       folder + "/controller.log");
-  process::ChildProcess plant(command("neurodmc-plant", {"--time-scale", "9000", "--substeps", "10",
-                                                         "--cycles", "3", "--summary",
-                                                         folder + "/plant.json"}),
-                              folder + "/plant.log");
-  ASSERT_EQ(plant.Wait(120s).value_or(-1), 0) << ReadFile(folder + "/plant.log")
-                                              << ReadFile(folder + "/controller.log");
+  process::ChildProcess plant(
+      command("neurodmc-plant", {"--time-scale", "9000", "--substeps", "10", "--cycles", "3",
+                                 "--summary", folder + "/plant.json"}),
+      folder + "/plant.log");
+  ASSERT_EQ(plant.Wait(120s).value_or(-1), 0)
+      << ReadFile(folder + "/plant.log") << ReadFile(folder + "/controller.log");
   const nlohmann::json summary = ReadJson(folder + "/plant.json");
   ASSERT_EQ(summary["publications"].get<long>(), 3 * 300 * 10) << summary;
   std::vector<double> cycle_ise;
-  for (const auto& cycle : summary["ise_per_cycle"]) cycle_ise.push_back(cycle[0].get<double>() + cycle[1].get<double>());
+  for (const auto& cycle : summary["ise_per_cycle"])
+    cycle_ise.push_back(cycle[0].get<double>() + cycle[1].get<double>());
   ASSERT_EQ(cycle_ise.size(), 3u) << summary;
   // Learning works on the clock, if more slowly than in lockstep (68.3, 24.8, 18.0, 16.2):
   // samples taken between the plant's instants and a tick that jitters with the machine's
@@ -37,10 +39,12 @@ TEST(ClockedTest, LearnsAgainstAPlantPublishingTenTimesPerPeriodAndHoldsOnStaleI
   EXPECT_LT(std::min(cycle_ise[1], cycle_ise[2]), 0.75 * cycle_ise[0]) << summary;
 
   // The plant has stopped: two periods later every tick must hold the MVs.
-  EXPECT_TRUE(WaitUntil([&] { return FileContains(folder + "/controller.log", "tick held the MVs"); }, 10s))
+  EXPECT_TRUE(
+      WaitUntil([&] { return FileContains(folder + "/controller.log", "tick held the MVs"); }, 10s))
       << ReadFile(folder + "/controller.log");
   EXPECT_EQ(controller.Stop(), 0) << ReadFile(folder + "/controller.log");
-  EXPECT_FALSE(FileContains(folder + "/controller.log", "not kept")) << ReadFile(folder + "/controller.log");
+  EXPECT_FALSE(FileContains(folder + "/controller.log", "not kept"))
+      << ReadFile(folder + "/controller.log");
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // The three processes in closed loop over DDS, started by neurodmc-launch.
+#include <gtest/gtest.h>
+
 #include <iostream>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "tests/integration/process_test_support.h"
 
@@ -19,8 +19,14 @@ struct LaunchResult {
 
 process::ChildProcess StartLaunch(const std::string& folder, int domain, const std::string& loop,
                                   const std::vector<std::string>& extra) {
-  std::vector<std::string> argv{Binary("neurodmc-launch"), WoodBerryScenario(), "--domain",
-                                std::to_string(domain), "--loop-id", loop, "--out", folder};
+  std::vector<std::string> argv{Binary("neurodmc-launch"),
+                                WoodBerryScenario(),
+                                "--domain",
+                                std::to_string(domain),
+                                "--loop-id",
+                                loop,
+                                "--out",
+                                folder};
   argv.insert(argv.end(), extra.begin(), extra.end());
   return process::ChildProcess(argv, folder + ".launch.log");
 }
@@ -89,8 +95,10 @@ TEST(ClosedLoopTest, ParallelLaunchesOnTwoDomainsDoNotCrossTalk) {
   const std::string a = TestFolder("parallel_a"), b = TestFolder("parallel_b");
   // The same loop id on both: only the domain keeps them apart.
   const std::string loop = TestLoopId("parallel");
-  process::ChildProcess first = StartLaunch(a, TestDomain(0), loop, {"--lockstep", "--cycles", "3"});
-  process::ChildProcess second = StartLaunch(b, TestDomain(50), loop, {"--lockstep", "--cycles", "3"});
+  process::ChildProcess first =
+      StartLaunch(a, TestDomain(0), loop, {"--lockstep", "--cycles", "3"});
+  process::ChildProcess second =
+      StartLaunch(b, TestDomain(50), loop, {"--lockstep", "--cycles", "3"});
   const LaunchResult ra = Finish(first, a, 120s);
   const LaunchResult rb = Finish(second, b, 120s);
   ASSERT_EQ(ra.exit_code, 0) << Logs(a);

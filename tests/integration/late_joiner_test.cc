@@ -1,8 +1,7 @@
 // A monitor that joins a running loop late still gets the current set point and records
 // from then on; killed with -9 it leaves a readable log of every sample up to the kill.
-#include <sqlite3.h>
-
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include "tests/integration/process_test_support.h"
 
@@ -56,16 +55,20 @@ TEST(LateJoinerTest, LateMonitorGetsTheSetPointAndSurvivesKillMinus9) {
   process::ChildProcess plant(
       argv("neurodmc-plant", {"--time-scale", "36000", "--cycles", "10", "--wait-readers", "1"}),
       folder + "/plant.log");
-  ASSERT_TRUE(WaitUntil([&] { return FileContains(folder + "/plant.log", "sample 300/3000"); }, 60s))
+  ASSERT_TRUE(
+      WaitUntil([&] { return FileContains(folder + "/plant.log", "sample 300/3000"); }, 60s))
       << ReadFile(folder + "/plant.log");
 
-  process::ChildProcess monitor(argv("neurodmc-monitor", {"--db", db, "--udp", "--view", "none",
-                                                          "--no-plots"}),
-                                folder + "/monitor.log");
-  ASSERT_TRUE(WaitUntil([&] {
-    const Database log(db);
-    return log.Number("SELECT COUNT(*) FROM measurement") >= 200;
-  }, 60s)) << ReadFile(folder + "/monitor.log");
+  process::ChildProcess monitor(
+      argv("neurodmc-monitor", {"--db", db, "--udp", "--view", "none", "--no-plots"}),
+      folder + "/monitor.log");
+  ASSERT_TRUE(WaitUntil(
+      [&] {
+        const Database log(db);
+        return log.Number("SELECT COUNT(*) FROM measurement") >= 200;
+      },
+      60s))
+      << ReadFile(folder + "/monitor.log");
   EXPECT_EQ(monitor.Kill(), 128 + 9);
 
   const Database log(db);

@@ -1,10 +1,10 @@
 // Eight loops on one domain, served by one controller process (one DMC + network per loop id):
 // each loop must come out exactly as if it had run alone.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <memory>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "tests/integration/process_test_support.h"
 
@@ -23,23 +23,31 @@ TEST(ManyLoopsTest, EightLoopsOnOneDomainEachEqualTheLoopRunAlone) {
   std::vector<std::string> loops;
   for (int i = 0; i < kLoops; ++i) loops.push_back(TestLoopId("loop" + std::to_string(i)));
 
-  std::vector<std::string> controller_argv{Binary("neurodmc-controller"), "--config",
-                                           WoodBerryScenario(), "--domain", common_domain,
-                                           "--checkpoint", folder + "/weights-{loop}.txt",
-                                           "--checkpoint-every", "0"};
-  for (const std::string& loop : loops) controller_argv.insert(controller_argv.end(), {"--loop", loop});
+  std::vector<std::string> controller_argv{Binary("neurodmc-controller"),
+                                           "--config",
+                                           WoodBerryScenario(),
+                                           "--domain",
+                                           common_domain,
+                                           "--checkpoint",
+                                           folder + "/weights-{loop}.txt",
+                                           "--checkpoint-every",
+                                           "0"};
+  for (const std::string& loop : loops)
+    controller_argv.insert(controller_argv.end(), {"--loop", loop});
   process::ChildProcess controller(controller_argv, folder + "/controller.log");
   // The plants wait for the controller's readers (and the first control) themselves.
 
   std::vector<std::unique_ptr<process::ChildProcess>> plants;
   for (const std::string& loop : loops) {
     plants.push_back(std::make_unique<process::ChildProcess>(
-        LoopCommand(domain, loop)("neurodmc-plant", {"--lockstep", "--cycles", std::to_string(kCycles),
-                                                    "--summary", folder + "/plant-" + loop + ".json"}),
+        LoopCommand(domain, loop)("neurodmc-plant",
+                                  {"--lockstep", "--cycles", std::to_string(kCycles), "--summary",
+                                   folder + "/plant-" + loop + ".json"}),
         folder + "/plant-" + loop + ".log"));
   }
   for (std::size_t i = 0; i < plants.size(); ++i) {
-    EXPECT_EQ(plants[i]->Wait(180s).value_or(-1), 0) << ReadFile(folder + "/plant-" + loops[i] + ".log");
+    EXPECT_EQ(plants[i]->Wait(180s).value_or(-1), 0)
+        << ReadFile(folder + "/plant-" + loops[i] + ".log");
   }
   EXPECT_EQ(controller.Stop(), 0) << ReadFile(folder + "/controller.log");  // saves the weights
   const std::string controller_log = ReadFile(folder + "/controller.log");

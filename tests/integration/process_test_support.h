@@ -4,6 +4,7 @@
 // (tests/support/test_domain.h), the binaries, bounded waits, and the files the processes
 // leave.
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,13 +15,11 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "tests/support/test_domain.h"
 #include "tests/support/wait_until.h"
@@ -41,8 +40,8 @@ inline std::string WoodBerryScenario() {
 class LoopCommand {
  public:
   LoopCommand(int domain, std::string loop_id)
-      : common_{"--config", WoodBerryScenario(), "--domain", std::to_string(domain), "--loop-id",
-                std::move(loop_id)} {}
+      : common_{"--config",  WoodBerryScenario(), "--domain", std::to_string(domain),
+                "--loop-id", std::move(loop_id)} {}
   std::vector<std::string> operator()(const std::string& binary,
                                       const std::vector<std::string>& extra = {}) const {
     std::vector<std::string> all{Binary(binary)};
@@ -91,7 +90,8 @@ inline double RelativeDifference(double a, double b) {
 inline double MaxRelativeDifference(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) return std::numeric_limits<double>::infinity();
   double worst = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, RelativeDifference(a[i], b[i]));
+  for (std::size_t i = 0; i < a.size(); ++i)
+    worst = std::max(worst, RelativeDifference(a[i], b[i]));
   return worst;
 }
 
@@ -142,8 +142,8 @@ inline std::string DescribeStuckProcess(pid_t pid) {
   }
   if (std::system("command -v gdb > /dev/null 2>&1") == 0) {
     const std::string out = ::testing::TempDir() + "stuck-" + std::to_string(pid) + ".txt";
-    const std::string gdb = "gdb -p " + std::to_string(pid) +
-                            " -batch -ex 'thread apply all bt' > " + out + " 2>&1";
+    const std::string gdb =
+        "gdb -p " + std::to_string(pid) + " -batch -ex 'thread apply all bt' > " + out + " 2>&1";
     if (std::system(gdb.c_str()) == 0) report += ReadFile(out);
   }
   return report;
@@ -153,9 +153,10 @@ inline std::string DescribeStuckProcess(pid_t pid) {
 // loop over DDS must equal to round-off. Returns summary.json's experiments.wb_train.
 inline nlohmann::json InProcessTraining(const std::string& folder, int cycles) {
   using namespace std::chrono_literals;
-  process::ChildProcess experiment({Binary("neurodmc-experiment"), "wb-train", "--cycles",
-                                    std::to_string(cycles), "--out", folder, "--no-plots", "--quiet"},
-                                   folder + ".log");
+  process::ChildProcess experiment(
+      {Binary("neurodmc-experiment"), "wb-train", "--cycles", std::to_string(cycles), "--out",
+       folder, "--no-plots", "--quiet"},
+      folder + ".log");
   EXPECT_EQ(experiment.Wait(60s).value_or(-1), 0) << ReadFile(folder + ".log");
   return ReadJson(folder + "/summary.json")["experiments"]["wb_train"];
 }

@@ -1,13 +1,13 @@
 #include "learner/bpp.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "common/random.h"
 #include "tests/support/malloc_counter.h"

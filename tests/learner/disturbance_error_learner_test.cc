@@ -1,11 +1,11 @@
 #include "learner/disturbance_error_learner.h"
 
+#include <gtest/gtest.h>
+
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "tests/support/malloc_counter.h"
 

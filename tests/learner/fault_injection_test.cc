@@ -1,13 +1,13 @@
 #include "learner/fault_injection.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <utility>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace neurodmc::learner {
 namespace {

@@ -1,11 +1,11 @@
 #include "learner/mlp.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "common/random.h"
 #include "tests/support/malloc_counter.h"

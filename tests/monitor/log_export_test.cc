@@ -1,12 +1,13 @@
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+#include "tools/monitor/log_export.h"
 
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "tests/monitor/monitor_test_support.h"
-#include "tools/monitor/log_export.h"
 #include "tools/monitor/monitor.h"
 
 namespace neurodmc::monitor {

@@ -1,12 +1,13 @@
-#include <deque>
-#include <random>
+#include "tools/monitor/loop_view.h"
 
 #include <gtest/gtest.h>
+
+#include <deque>
+#include <random>
 
 #include "idl/wire_vector.h"
 #include "tests/monitor/monitor_test_support.h"
 #include "tools/metrics/cycle_accumulator.h"
-#include "tools/monitor/loop_view.h"
 
 namespace neurodmc::monitor {
 namespace {

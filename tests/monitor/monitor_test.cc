@@ -1,10 +1,11 @@
-#include <thread>
+#include "tools/monitor/monitor.h"
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "tests/monitor/monitor_test_support.h"
 #include "tools/monitor/log_reader.h"
-#include "tools/monitor/monitor.h"
 
 namespace neurodmc::monitor {
 namespace {

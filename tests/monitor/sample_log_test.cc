@@ -1,14 +1,14 @@
+#include "tools/monitor/sample_log.h"
+
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <csignal>
 #include <filesystem>
 
-#include <gtest/gtest.h>
-
 #include "tests/monitor/monitor_test_support.h"
 #include "tools/monitor/log_reader.h"
-#include "tools/monitor/sample_log.h"
 #include "tools/monitor/sqlite_db.h"
 
 namespace neurodmc::monitor {

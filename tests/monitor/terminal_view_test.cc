@@ -1,7 +1,8 @@
+#include "tools/monitor/terminal_view.h"
+
 #include <gtest/gtest.h>
 
 #include "tests/monitor/monitor_test_support.h"
-#include "tools/monitor/terminal_view.h"
 
 namespace neurodmc::monitor {
 namespace {

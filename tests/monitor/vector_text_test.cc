@@ -1,10 +1,10 @@
-#include <cmath>
-#include <cstring>
-#include <limits>
+#include "tools/monitor/vector_text.h"
 
 #include <gtest/gtest.h>
 
-#include "tools/monitor/vector_text.h"
+#include <cmath>
+#include <cstring>
+#include <limits>
 
 namespace neurodmc::monitor {
 namespace {

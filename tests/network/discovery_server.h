@@ -76,8 +76,7 @@ class DiscoveryServer {
   bool WaitUntilRunning(std::chrono::milliseconds timeout) {
     return WaitUntil(
                [&] {
-                 return process_.Finished() ||
-                        Log().find("Server is running") != std::string::npos;
+                 return process_.Finished() || Log().find("Server is running") != std::string::npos;
                },
                timeout) &&
            !process_.Finished();
@@ -89,10 +88,10 @@ class DiscoveryServer {
     std::remove(path.c_str());
     return path;
   }
-  static std::vector<std::string> Command(std::vector<std::string> argv,
-                                          const std::string& address, int port) {
-    argv.insert(argv.end(), {DiscoveryServerBinary(), "-i", "0", "-l", address, "-p",
-                             std::to_string(port)});
+  static std::vector<std::string> Command(std::vector<std::string> argv, const std::string& address,
+                                          int port) {
+    argv.insert(argv.end(),
+                {DiscoveryServerBinary(), "-i", "0", "-l", address, "-p", std::to_string(port)});
     return argv;
   }
 

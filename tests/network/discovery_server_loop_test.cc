@@ -19,8 +19,7 @@ TEST(DiscoveryServerLoop, LoopThroughAServerOnThisHostEqualsInProcess) {
   ASSERT_TRUE(server.WaitUntilRunning(10000ms)) << server.Log();
   LoopPlacement here;
   here.transport = {"--discovery-server", server.locator()};
-  const LoopResult run =
-      RunLockstepLoop(folder, TestDomain(), TestLoopId("ds-loop"), cycles, here);
+  const LoopResult run = RunLockstepLoop(folder, TestDomain(), TestLoopId("ds-loop"), cycles, here);
   ExpectEqualsInProcess(run, folder, cycles);
   EXPECT_EQ(server.process().Stop(), kServerEndedBySigterm) << server.Log();
 }

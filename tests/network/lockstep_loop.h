@@ -4,15 +4,15 @@
 // plant), each placed where the test says (a namespace, or here) and with the transport
 // arguments it says, and the in-process reference to compare it with.
 
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "tests/integration/process_test_support.h"
 
@@ -29,11 +29,11 @@ struct LoopPlacement {
 
 // What a run left: the exit codes, the monitor's summary, and every log for messages.
 struct LoopResult {
-  std::optional<int> plant_exit;      // nothing: it did not end within the bound
+  std::optional<int> plant_exit;  // nothing: it did not end within the bound
   std::optional<int> monitor_exit;
-  int controller_exit = -1;           // after SIGTERM: it saves its weights, then exits 0
-  bool controller_heard = false;      // the monitor heard the controller before the plant started
-  nlohmann::json summary;             // the monitor's plots/summary.json
+  int controller_exit = -1;       // after SIGTERM: it saves its weights, then exits 0
+  bool controller_heard = false;  // the monitor heard the controller before the plant started
+  nlohmann::json summary;         // the monitor's plots/summary.json
   std::string logs;
 };
 
@@ -51,7 +51,8 @@ inline std::vector<std::string> Placed(std::vector<std::string> prefix,
 inline LoopResult RunLockstepLoop(
     const std::string& folder, int domain, const std::string& loop_id, int cycles,
     const LoopPlacement& where, std::chrono::seconds discovery_timeout = std::chrono::seconds(30),
-    const std::function<void(const std::string& name, process::ChildProcess&)>& check_started = {}) {
+    const std::function<void(const std::string& name, process::ChildProcess&)>& check_started =
+        {}) {
   using namespace std::chrono_literals;
   const LoopCommand command(domain, loop_id);
   const int cycle_samples = 300;  // wood_berry.yaml: 15 h cycles of 3 min
@@ -74,26 +75,28 @@ inline LoopResult RunLockstepLoop(
                                      "--ready-file", ready, "--view", "none"}))),
       folder + "/monitor.log");
   process::ChildProcess controller(
-      Placed(where.controller,
-             command("neurodmc-controller",
-                     with_transport({"--checkpoint", folder + "/weights.txt"}))),
+      Placed(where.controller, command("neurodmc-controller",
+                                       with_transport({"--checkpoint", folder + "/weights.txt"}))),
       folder + "/controller.log");
   if (check_started) {
     check_started("neurodmc-monitor", monitor);
     check_started("neurodmc-controller", controller);
   }
-  result.controller_heard = WaitUntil(
-      [&] { return std::filesystem::exists(ready) || monitor.Finished() || controller.Finished(); },
-      discovery_timeout) && std::filesystem::exists(ready);
+  result.controller_heard =
+      WaitUntil(
+          [&] {
+            return std::filesystem::exists(ready) || monitor.Finished() || controller.Finished();
+          },
+          discovery_timeout) &&
+      std::filesystem::exists(ready);
   if (!result.controller_heard) {
     result.logs = logs();
     return result;
   }
   process::ChildProcess plant(
-      Placed(where.plant,
-             command("neurodmc-plant",
-                     with_transport({"--lockstep", "--cycles", std::to_string(cycles),
-                                     "--wait-readers", "2"}))),
+      Placed(where.plant, command("neurodmc-plant",
+                                  with_transport({"--lockstep", "--cycles", std::to_string(cycles),
+                                                  "--wait-readers", "2"}))),
       folder + "/plant.log");
   if (check_started) check_started("neurodmc-plant", plant);
   result.plant_exit = plant.Wait(120s);
@@ -121,7 +124,8 @@ inline void ExpectEqualsInProcess(const LoopResult& run, const std::string& fold
   ASSERT_EQ(ise.size(), static_cast<std::size_t>(cycles)) << run.summary << "\n" << run.logs;
   ASSERT_EQ(IsePerCycle(reference).size(), static_cast<std::size_t>(cycles) * 2) << reference;
   EXPECT_LE(MaxRelativeDifference(IsePerCycle(run.summary), IsePerCycle(reference)), kWireRoundOff)
-      << run.summary << "\n" << reference;
+      << run.summary << "\n"
+      << reference;
   EXPECT_EQ(run.summary["samples"].get<long>(), cycles * 300L);
   EXPECT_EQ(run.summary["rejected"].get<long>(), 0);
   const std::vector<double> weights = NumbersAfterHeader(folder + "/weights.txt");

@@ -2,10 +2,10 @@
 // the controller on the other, over UDPv4 only: first with multicast discovery, then through
 // a Discovery Server where multicast cannot cross. Skipped, with the reason, only where the
 // machine forbids namespaces.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <optional>
-
-#include <gtest/gtest.h>
 
 #include "tests/network/discovery_server.h"
 #include "tests/network/lockstep_loop.h"
@@ -62,11 +62,11 @@ TEST(NetworkNamespaces, LoopOverUdpAcrossTwoHostsEqualsInProcess) {
     GTEST_SKIP() << e.what();
   }
   const std::string folder = TestFolder("netns_udp");
-  const LoopResult run = RunLockstepLoop(
-      folder, TestDomain(), TestLoopId("netns-udp"), kCycles, Across(*hosts, {}), 30s,
-      [&](const std::string& name, process::ChildProcess& child) {
-        ExpectIsProgramIn(child, Binary(name), HostOf(*hosts, name));
-      });
+  const LoopResult run =
+      RunLockstepLoop(folder, TestDomain(), TestLoopId("netns-udp"), kCycles, Across(*hosts, {}),
+                      30s, [&](const std::string& name, process::ChildProcess& child) {
+                        ExpectIsProgramIn(child, Binary(name), HostOf(*hosts, name));
+                      });
   ExpectEqualsInProcess(run, folder, kCycles);
 }
 
@@ -86,9 +86,8 @@ TEST(NetworkNamespaces, DiscoveryServerConnectsHostsThatMulticastCannot) {
         Placed(hosts->In(hosts->b()), command("neurodmc-controller", {"--udp"})),
         folder + "/control-controller.log");
     process::ChildProcess plant(
-        Placed(hosts->In(hosts->a()),
-               command("neurodmc-plant", {"--udp", "--lockstep", "--cycles", "1",
-                                          "--discovery-timeout", "4"})),
+        Placed(hosts->In(hosts->a()), command("neurodmc-plant", {"--udp", "--lockstep", "--cycles",
+                                                                 "1", "--discovery-timeout", "4"})),
         folder + "/control-plant.log");
     EXPECT_EQ(plant.Wait(30s).value_or(-1), 3)
         << "multicast discovery crossed the namespaces: the test below would prove nothing\n"
@@ -102,12 +101,12 @@ TEST(NetworkNamespaces, DiscoveryServerConnectsHostsThatMulticastCannot) {
                          hosts->In(hosts->a()));
   ASSERT_TRUE(server.WaitUntilRunning(10000ms)) << server.Log();
   ExpectIsProgramIn(server.process(), DiscoveryServerBinary(), hosts->a());
-  const LoopResult run = RunLockstepLoop(
-      folder, TestDomain(), TestLoopId("netns-ds"), kCycles,
-      Across(*hosts, {"--discovery-server", server.locator()}), 30s,
-      [&](const std::string& name, process::ChildProcess& child) {
-        ExpectIsProgramIn(child, Binary(name), HostOf(*hosts, name));
-      });
+  const LoopResult run =
+      RunLockstepLoop(folder, TestDomain(), TestLoopId("netns-ds"), kCycles,
+                      Across(*hosts, {"--discovery-server", server.locator()}), 30s,
+                      [&](const std::string& name, process::ChildProcess& child) {
+                        ExpectIsProgramIn(child, Binary(name), HostOf(*hosts, name));
+                      });
   ExpectEqualsInProcess(run, folder, kCycles);
   EXPECT_EQ(server.process().Stop(), kServerEndedBySigterm) << server.Log();
 }

@@ -42,8 +42,8 @@ class NetworkNamespacePair {
   //         the failing command and its output for anything else.
   explicit NetworkNamespacePair(Multicast multicast) {
     const long id = static_cast<long>(getpid());
-    const std::string subnet = "10." + std::to_string(1 + (id / 256) % 254) + "." +
-                               std::to_string(id % 256) + ".";
+    const std::string subnet =
+        "10." + std::to_string(1 + (id / 256) % 254) + "." + std::to_string(id % 256) + ".";
     a_ = {"neurodmc-" + std::to_string(id) + "-a", "nd" + std::to_string(id) + "a", subnet + "1"};
     b_ = {"neurodmc-" + std::to_string(id) + "-b", "nd" + std::to_string(id) + "b", subnet + "2"};
     ip_ = FindOnPath("ip");
@@ -90,7 +90,8 @@ class NetworkNamespacePair {
 
   // Whether process @p pid runs in @p host's namespace (same network namespace inode).
   static bool Runs(pid_t pid, const NamespaceHost& host) {
-    struct stat of_process {}, of_namespace {};
+    struct stat of_process {
+    }, of_namespace{};
     return stat(("/proc/" + std::to_string(pid) + "/ns/net").c_str(), &of_process) == 0 &&
            stat(("/run/netns/" + host.name).c_str(), &of_namespace) == 0 &&
            of_process.st_ino == of_namespace.st_ino && of_process.st_dev == of_namespace.st_dev;

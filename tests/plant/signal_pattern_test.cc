@@ -1,11 +1,11 @@
 #include "plant/signal_pattern.h"
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace neurodmc::plant {
 namespace {
@@ -38,8 +38,7 @@ TEST(SignalPatternTest, SeedsReproduceAndDiffer) {
 }
 
 TEST(SignalPatternTest, TrainingPatternHasZeroSetpoints) {
-  const SignalSchedule s =
-      MakeTrainingPattern({300, 10, Eigen::VectorXd::Constant(1, 0.5), 11}, 2);
+  const SignalSchedule s = MakeTrainingPattern({300, 10, Eigen::VectorXd::Constant(1, 0.5), 11}, 2);
   EXPECT_EQ(s.num_samples(), 300);
   EXPECT_TRUE(s.setpoint.isZero(0.0));
   EXPECT_FALSE(s.disturbance.isZero(0.0));
@@ -59,13 +58,14 @@ std::string WriteFile(const std::string& name, const std::string& text) {
 }
 
 TEST(SignalPatternTest, CsvIsSampledWithZeroOrderHold) {
-  const std::string path = WriteFile("pattern.csv", "time,feed,r1,r2\n0,0.1,0,0\n4,0.2,1,2\n9,-0.3,0,0\n12,0,0,0\n");
+  const std::string path =
+      WriteFile("pattern.csv", "time,feed,r1,r2\n0,0.1,0,0\n4,0.2,1,2\n9,-0.3,0,0\n12,0,0,0\n");
   const SignalSchedule s = ReadPatternCsv(path, 3.0, 1, 2);
-  ASSERT_EQ(s.num_samples(), 4);  // 12 min at 3 min a sample
-  EXPECT_DOUBLE_EQ(s.disturbance(0, 0), 0.1);  // t = 0
-  EXPECT_DOUBLE_EQ(s.disturbance(1, 0), 0.1);  // t = 3 < 4
-  EXPECT_DOUBLE_EQ(s.disturbance(2, 0), 0.2);  // t = 6
-  EXPECT_DOUBLE_EQ(s.disturbance(3, 0), -0.3); // t = 9
+  ASSERT_EQ(s.num_samples(), 4);                // 12 min at 3 min a sample
+  EXPECT_DOUBLE_EQ(s.disturbance(0, 0), 0.1);   // t = 0
+  EXPECT_DOUBLE_EQ(s.disturbance(1, 0), 0.1);   // t = 3 < 4
+  EXPECT_DOUBLE_EQ(s.disturbance(2, 0), 0.2);   // t = 6
+  EXPECT_DOUBLE_EQ(s.disturbance(3, 0), -0.3);  // t = 9
   EXPECT_DOUBLE_EQ(s.setpoint(2, 1), 2.0);
 }
 
@@ -81,8 +81,7 @@ TEST(SignalPatternTest, CsvErrorsNameFileAndLine) {
                std::runtime_error);
   EXPECT_THROW(ReadPatternCsv(WriteFile("o.csv", "t,a\n0,1\n5,1\n4,1\n"), 3.0, 1, 2),
                std::runtime_error);
-  EXPECT_THROW(ReadPatternCsv(WriteFile("n.csv", "t,a\n0,nan\n"), 3.0, 1, 2),
-               std::runtime_error);
+  EXPECT_THROW(ReadPatternCsv(WriteFile("n.csv", "t,a\n0,nan\n"), 3.0, 1, 2), std::runtime_error);
   EXPECT_THROW(ReadPatternCsv("/nonexistent/x.csv", 3.0, 1, 2), std::runtime_error);
 }
 

@@ -1,10 +1,10 @@
 #include "plant/transfer_function_plant.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <gtest/gtest.h>
 
 #include "tests/support/malloc_counter.h"
 
@@ -14,8 +14,12 @@ namespace {
 // The paper's Wood-Berry column (Eq. 14): MVs reflux, steam; disturbance feed.
 TransferFunctionMatrix WoodBerry() {
   return TransferFunctionMatrix(2, 2, 1,
-                                {{12.8, 16.7, 1.0}, {-18.9, 21.0, 3.0}, {3.8, 14.9, 8.0},
-                                 {6.6, 10.9, 7.0}, {-19.8, 14.4, 3.0}, {4.9, 13.2, 3.0}});
+                                {{12.8, 16.7, 1.0},
+                                 {-18.9, 21.0, 3.0},
+                                 {3.8, 14.9, 8.0},
+                                 {6.6, 10.9, 7.0},
+                                 {-19.8, 14.4, 3.0},
+                                 {4.9, 13.2, 3.0}});
 }
 
 // A unit step held from t = 0 gives K(1 − e^{−(t−θ)/τ}) exactly at every sample, for
@@ -27,7 +31,10 @@ TEST(TransferFunctionPlantTest, StepMatchesAnalyticResponseAtEverySample) {
       TransferFunctionPlant plant(model, sample_time);
       Eigen::VectorXd u = Eigen::VectorXd::Zero(2);
       Eigen::VectorXd d = Eigen::VectorXd::Zero(1);
-      if (column < 2) u(column) = 1.0; else d(column - 2) = 1.0;
+      if (column < 2)
+        u(column) = 1.0;
+      else
+        d(column - 2) = 1.0;
       for (int k = 1; k <= 200; ++k) {
         ASSERT_EQ(plant.Advance(u, d), AdvanceStatus::kOk);
         for (int row = 0; row < 2; ++row) {
@@ -43,11 +50,19 @@ TEST(TransferFunctionPlantTest, StepMatchesAnalyticResponseAtEverySample) {
 // Any held input is a sum of steps, so the response to a random sequence is the
 // superposition of analytic step responses.
 TEST(TransferFunctionPlantTest, ArbitraryInputMatchesSuperpositionOfSteps) {
-  const TransferFunctionMatrix model(
-      3, 2, 2,
-      {{1.5, 4.0, 0.3}, {-2.0, 7.5, 2.2}, {0.7, 3.0, 5.9}, {0.0, 1.0, 0.0},
-       {0.4, 9.0, 0.0}, {3.0, 2.0, 1.1}, {-1.0, 5.0, 4.4}, {2.5, 6.0, 0.05},
-       {-0.3, 0.5, 0.75}, {1.2, 12.0, 3.3}, {0.9, 2.5, 2.0}, {-4.0, 8.0, 6.6}});
+  const TransferFunctionMatrix model(3, 2, 2,
+                                     {{1.5, 4.0, 0.3},
+                                      {-2.0, 7.5, 2.2},
+                                      {0.7, 3.0, 5.9},
+                                      {0.0, 1.0, 0.0},
+                                      {0.4, 9.0, 0.0},
+                                      {3.0, 2.0, 1.1},
+                                      {-1.0, 5.0, 4.4},
+                                      {2.5, 6.0, 0.05},
+                                      {-0.3, 0.5, 0.75},
+                                      {1.2, 12.0, 3.3},
+                                      {0.9, 2.5, 2.0},
+                                      {-4.0, 8.0, 6.6}});
   const double sample_time = 1.0;
   TransferFunctionPlant plant(model, sample_time);
   const int samples = 60;
@@ -74,10 +89,8 @@ TEST(TransferFunctionPlantTest, ArbitraryInputMatchesSuperpositionOfSteps) {
 
 TEST(TransferFunctionPlantTest, BadInputIsReportedAndChangesNothing) {
   TransferFunctionPlant plant(WoodBerry(), 3.0);
-  ASSERT_EQ(plant.Advance(Eigen::Vector2d(1.0, 0.0), Eigen::VectorXd::Zero(1)),
-            AdvanceStatus::kOk);
-  ASSERT_EQ(plant.Advance(Eigen::Vector2d(1.0, 0.0), Eigen::VectorXd::Zero(1)),
-            AdvanceStatus::kOk);
+  ASSERT_EQ(plant.Advance(Eigen::Vector2d(1.0, 0.0), Eigen::VectorXd::Zero(1)), AdvanceStatus::kOk);
+  ASSERT_EQ(plant.Advance(Eigen::Vector2d(1.0, 0.0), Eigen::VectorXd::Zero(1)), AdvanceStatus::kOk);
   const Eigen::VectorXd before = plant.output();
   EXPECT_EQ(plant.Advance(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Zero(1)),
             AdvanceStatus::kBadInputSize);

@@ -110,16 +110,17 @@ TEST(CsvRecordingTest, BadFilesAreErrorsWithTheLine) {
   EXPECT_NE(CsvErrorOf(folder + "/none.csv").find("cannot open"), std::string::npos);
   EXPECT_NE(CsvErrorOf(WriteCsv(folder, "")).find("empty file"), std::string::npos);
   EXPECT_NE(CsvErrorOf(WriteCsv(folder, "time,y:a\n")).find("no 'seq' column"), std::string::npos);
-  EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time\n")).find("no 'y:NAME' column"), std::string::npos);
+  EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time\n")).find("no 'y:NAME' column"),
+            std::string::npos);
   EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time,y:a\n")).find("no row with a measurement"),
             std::string::npos);
   EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time,y:a\n0,0,1\n1,3,x1\n"))
                 .find("rec.csv:3: bad number 'x1' for y:a"),
             std::string::npos)
       << CsvErrorOf(WriteCsv(folder, "seq,time,y:a\n0,0,1\n1,3,x1\n"));
-  EXPECT_NE(
-      CsvErrorOf(WriteCsv(folder, "seq,time,y:a,y:b\n0,0,1,\n")).find("1 of the y fields are empty"),
-      std::string::npos);
+  EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time,y:a,y:b\n0,0,1,\n"))
+                .find("1 of the y fields are empty"),
+            std::string::npos);
   EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time,y:a\n0,0,1\n0,3,2\n")).find("appears twice"),
             std::string::npos);
   EXPECT_NE(CsvErrorOf(WriteCsv(folder, "seq,time,y:a\n-1,0,1\n")).find("non-negative integer"),

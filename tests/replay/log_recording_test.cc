@@ -151,7 +151,8 @@ TEST(LogRecordingTest, WhatCannotBeReplayedIsAClearError) {
 
   const std::string empty = folder + "/empty.sqlite";
   { SampleLog log(empty, SmallMeta("a")); }
-  EXPECT_NE(LogErrorOf(empty).find("no measurement of loop 'a'"), std::string::npos) << LogErrorOf(empty);
+  EXPECT_NE(LogErrorOf(empty).find("no measurement of loop 'a'"), std::string::npos)
+      << LogErrorOf(empty);
   // Statuses and controls but not one measurement: still nothing to replay.
   const std::string no_measurement = folder + "/no_measurement.sqlite";
   {

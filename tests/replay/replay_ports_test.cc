@@ -7,8 +7,8 @@
 #include <chrono>
 
 #include "idl/typed_writer.h"
-#include "tests/support/test_domain.h"
 #include "tests/idl/test_support.h"
+#include "tests/support/test_domain.h"
 
 namespace neurodmc::replay {
 namespace {

@@ -1,8 +1,8 @@
 #include "tools/steptest/step_test_recorder.h"
 
-#include <stdexcept>
-
 #include <gtest/gtest.h>
+
+#include <stdexcept>
 
 namespace neurodmc::steptest {
 namespace {

@@ -2,19 +2,19 @@
 // the exact one (Wood-Berry: the analytic transfer functions; Williams-Otto: the
 // perturbation model of the scenario), with and without measurement noise, and a
 // controller built from the identified model against one built from the exact model.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
-#include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
-
 #include "controller/step_response_model.h"
-#include "tools/modeling/plant_step_response.h"
 #include "tests/integration/process_test_support.h"
 #include "tests/support/run_command.h"
 #include "tests/support/test_domain.h"
 #include "tools/config/scenario.h"
+#include "tools/modeling/plant_step_response.h"
 
 namespace neurodmc::testing {
 namespace {
@@ -49,8 +49,16 @@ StepTestRun RunStepTest(const std::string& name, const std::string& scenario,
   const std::string loop = TestLoopId(name);
   StepTestRun run;
   run.model_csv = folder + "/model.csv";
-  std::vector<std::string> steptest{Binary("neurodmc-steptest"), "--config", scenario, "--domain",
-                                    domain, "--loop-id", loop, "--out", run.model_csv, "--no-plot"};
+  std::vector<std::string> steptest{Binary("neurodmc-steptest"),
+                                    "--config",
+                                    scenario,
+                                    "--domain",
+                                    domain,
+                                    "--loop-id",
+                                    loop,
+                                    "--out",
+                                    run.model_csv,
+                                    "--no-plot"};
   steptest.insert(steptest.end(), steptest_extra.begin(), steptest_extra.end());
   const CommandResult dry = RunCommand(Join(steptest) + " --dry-run", false);
   EXPECT_EQ(dry.exit_code, 0) << dry.output;
@@ -59,8 +67,14 @@ StepTestRun RunStepTest(const std::string& name, const std::string& scenario,
     ADD_FAILURE() << "--dry-run printed: " << dry.output;
     return run;
   }
-  std::vector<std::string> plant{Binary("neurodmc-plant"), "--config", scenario, "--domain", domain,
-                                 "--loop-id", loop, "--samples",
+  std::vector<std::string> plant{Binary("neurodmc-plant"),
+                                 "--config",
+                                 scenario,
+                                 "--domain",
+                                 domain,
+                                 "--loop-id",
+                                 loop,
+                                 "--samples",
                                  std::to_string(plan["samples"].get<int>())};
   if (lockstep) plant.push_back("--lockstep");
   plant.insert(plant.end(), plant_extra.begin(), plant_extra.end());
@@ -94,12 +108,15 @@ std::vector<ElementError> InputColumnErrors(const controller::StepResponseModel&
     for (int j = 0; j < nu; ++j) {
       ElementError e;
       for (int i = 1; i <= exact.horizon; ++i) {
-        e.error = std::max(e.error, std::abs(identified.input_step(i)(o, j) - exact.input_step(i)(o, j)));
+        e.error =
+            std::max(e.error, std::abs(identified.input_step(i)(o, j) - exact.input_step(i)(o, j)));
         e.scale = std::max(e.scale, std::abs(exact.input_step(i)(o, j)));
       }
       e.stated = report["elements"][o * (nu + nd) + j]["max_standard_error"].get<double>();
-      std::printf("y%d/u%d: largest error %.3g of largest |S| %.3g (%.3g %%), stated standard "
-                  "error %.3g\n", o + 1, j + 1, e.error, e.scale, 100.0 * e.error / e.scale, e.stated);
+      std::printf(
+          "y%d/u%d: largest error %.3g of largest |S| %.3g (%.3g %%), stated standard "
+          "error %.3g\n",
+          o + 1, j + 1, e.error, e.scale, 100.0 * e.error / e.scale, e.stated);
       errors.push_back(e);
     }
   }
@@ -116,8 +133,8 @@ controller::StepResponseModel ExactModel(const std::string& scenario) {
 // identified coefficients equal the analytic ones up to the least squares' rounding.
 // Stated tolerance: 1e-6 (mol% per lb/min; the largest coefficient is 19.8).
 TEST(StepTestIntegrationTest, WoodBerryMatchesTheAnalyticModel) {
-  const StepTestRun run = RunStepTest("wb_exact", WoodBerryScenario(), {"--pattern", "hold"},
-                                      {"--step", "0.1", "0.1"});
+  const StepTestRun run =
+      RunStepTest("wb_exact", WoodBerryScenario(), {"--pattern", "hold"}, {"--step", "0.1", "0.1"});
   ASSERT_EQ(run.steptest_exit, 0) << run.logs;
   EXPECT_EQ(run.plant_exit, 0) << run.logs;
   const controller::StepResponseModel identified = controller::ReadStepResponseCsv(run.model_csv);
@@ -177,8 +194,10 @@ TEST(StepTestIntegrationTest, IdentifyingAHeldDisturbanceFailsButKeepsTheRecord)
   EXPECT_EQ(run.steptest_exit, 1) << run.logs;
   EXPECT_NE(run.logs.find("d1 never moved"), std::string::npos) << run.logs;
   EXPECT_FALSE(std::filesystem::exists(run.model_csv));
-  const std::string record = ReadFile(run.model_csv.substr(0, run.model_csv.size() - 4) + "_record.csv");
-  EXPECT_EQ(record.rfind("k,u:reflux,u:steam,d:feed,y:x_D,y:x_B\n", 0), 0u) << record.substr(0, 200);
+  const std::string record =
+      ReadFile(run.model_csv.substr(0, run.model_csv.size() - 4) + "_record.csv");
+  EXPECT_EQ(record.rfind("k,u:reflux,u:steam,d:feed,y:x_D,y:x_B\n", 0), 0u)
+      << record.substr(0, 200);
 }
 
 // Williams-Otto is nonlinear: the scenario's model perturbs the simulator with +1 steps
@@ -215,7 +234,8 @@ std::string ScenarioWithCsvModel(const std::string& csv, const std::string& path
 nlohmann::json Train(const std::string& scenario, const std::string& folder) {
   const CommandResult result =
       RunCommand(Join({Binary("neurodmc-experiment"), "wb-train", "--scenario", scenario,
-                       "--cycles", "10", "--out", folder, "--no-plots", "--quiet"}), true);
+                       "--cycles", "10", "--out", folder, "--no-plots", "--quiet"}),
+                 true);
   EXPECT_EQ(result.exit_code, 0) << result.output;
   return ReadJson(folder + "/summary.json")["experiments"]["wb_train"];
 }
@@ -249,8 +269,10 @@ TEST(StepTestIntegrationTest, ControllerFromTheIdentifiedModelLearnsAsWellAsFrom
   const double exact_final = Total(exact["ise_per_cycle"].back());
   const double identified_dmc = Total(identified["dmc_alone_ise"]);
   const double exact_dmc = Total(exact["dmc_alone_ise"]);
-  std::printf("final-cycle ISE: identified %.4g, exact %.4g; DMC alone: identified %.4g, exact "
-              "%.4g\n", identified_final, exact_final, identified_dmc, exact_dmc);
+  std::printf(
+      "final-cycle ISE: identified %.4g, exact %.4g; DMC alone: identified %.4g, exact "
+      "%.4g\n",
+      identified_final, exact_final, identified_dmc, exact_dmc);
   EXPECT_NEAR(identified_final / exact_final, 1.0, 0.15);
   EXPECT_NEAR(identified_dmc / exact_dmc, 1.0, 0.10);
   EXPECT_LT(identified_final, 0.25 * identified_dmc);

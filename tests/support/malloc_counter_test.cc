@@ -1,10 +1,10 @@
 #include "tests/support/malloc_counter.h"
 
-#include <memory>
-#include <vector>
+#include <gtest/gtest.h>
 
 #include <Eigen/Core>
-#include <gtest/gtest.h>
+#include <memory>
+#include <vector>
 
 namespace neurodmc::testing {
 namespace {

@@ -1,12 +1,11 @@
-#include "tools/config/scenario.h"
+#include <gtest/gtest.h>
 
 #include <fstream>
 #include <regex>
 #include <string>
 
-#include <gtest/gtest.h>
-
 #include "tools/config/config_node.h"
+#include "tools/config/scenario.h"
 
 namespace neurodmc::config {
 namespace {
@@ -55,7 +54,8 @@ transfer_functions:
   EXPECT_EQ(file.num_outputs(), 3);
   EXPECT_EQ(file.num_disturbances(), 2);
   const auto plant = MakePlant(file);
-  EXPECT_EQ(plant->Advance(Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)), plant::AdvanceStatus::kOk);
+  EXPECT_EQ(plant->Advance(Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)),
+            plant::AdvanceStatus::kOk);
 }
 
 // Writes the Wood-Berry scenario with one line replaced, and expects a ConfigError that
@@ -85,8 +85,8 @@ TEST(ConfigTest, BadValuesNameFileKeyAndReason) {
   ExpectConfigError("  prediction_horizon: 40", "  prediction_horizon: -4",
                     "dmc.prediction_horizon", "positive integer");
   ExpectConfigError("  control_horizon: 5.*", "", "dmc.control_horizon", "missing");
-  ExpectConfigError("output_weights: \\[1, 1\\]", "output_weights: [1, 1, 1]",
-                    "dmc.output_weights", "expected 2 entries");
+  ExpectConfigError("output_weights: \\[1, 1\\]", "output_weights: [1, 1, 1]", "dmc.output_weights",
+                    "expected 2 entries");
   ExpectConfigError("learning_rate: 0.01", "learning_rate: .nan", "learner.learning_rate",
                     "finite");
   ExpectConfigError("disturbance_scale: \\[0.5\\]", "disturbance_scale: [0]",
@@ -143,7 +143,8 @@ transfer_functions:
     LoadPlantFile(path);
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("transfer_functions[0][0]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("transfer_functions[0][0]"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("time constant"), std::string::npos) << e.what();
   }
   EXPECT_THROW(LoadPlantFile("/nonexistent/plant.yaml"), ConfigError);

@@ -1,13 +1,12 @@
 // Runs the real neurodmc-experiment binary, as a user does.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <string>
-
-#include <sys/wait.h>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "tests/support/run_command.h"
 
@@ -25,7 +24,8 @@ TEST(ExperimentCliTest, AllWritesEveryExperimentToSummary) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   std::ifstream in(out + "/summary.json");
   const nlohmann::json summary = nlohmann::json::parse(in);
-  for (const char* name : {"wb_train", "wb_generalize", "wb_fault", "wb_mismatch", "wb_random", "wo"}) {
+  for (const char* name :
+       {"wb_train", "wb_generalize", "wb_fault", "wb_mismatch", "wb_random", "wo"}) {
     ASSERT_TRUE(summary["experiments"].contains(name)) << name;
     EXPECT_TRUE(summary["experiments"][name].contains("settings")) << name;
   }
@@ -46,7 +46,7 @@ TEST(ExperimentCliTest, BadScenarioStopsWithFileKeyAndReason) {
   }
   std::ofstream(path) << text;
   const auto run = RunCommand("wb-train --quiet --no-plots --out " + ::testing::TempDir() +
-                             "cli_bad_out --scenario " + path);
+                              "cli_bad_out --scenario " + path);
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("cli_bad.yaml: key 'dmc.prediction_horizon': must be a positive"),
             std::string::npos)

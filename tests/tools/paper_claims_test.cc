@@ -1,9 +1,9 @@
 // The paper's claims (NOTES.md, "What the paper claims"), each with a margin, on the
 // shipped default scenarios. They run the same code as `neurodmc-experiment`.
+#include <gtest/gtest.h>
+
 #include <numeric>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "tools/experiment/experiments.h"
 
@@ -86,7 +86,8 @@ TEST_F(PaperClaimsTest, LearnsFromRandomPatterns) {
   const auto& ratio = s["ratio_per_cycle"];
   const std::size_t n = ratio.size();
   ASSERT_GE(n, 6u);
-  const double first = (ratio[0].get<double>() + ratio[1].get<double>() + ratio[2].get<double>()) / 3;
+  const double first =
+      (ratio[0].get<double>() + ratio[1].get<double>() + ratio[2].get<double>()) / 3;
   const double last =
       (ratio[n - 1].get<double>() + ratio[n - 2].get<double>() + ratio[n - 3].get<double>()) / 3;
   EXPECT_LE(last, 0.7 * first);

@@ -11,10 +11,13 @@ using neurodmc::controller::Dmc;
 using neurodmc::controller::NeuralDmc;
 
 neurodmc::plant::TransferFunctionMatrix WoodBerry() {
-  return neurodmc::plant::TransferFunctionMatrix(
-      2, 2, 1,
-      {{12.8, 16.7, 1.0}, {-18.9, 21.0, 3.0}, {3.8, 14.9, 8.0},
-       {6.6, 10.9, 7.0}, {-19.8, 14.4, 3.0}, {4.9, 13.2, 3.0}});
+  return neurodmc::plant::TransferFunctionMatrix(2, 2, 1,
+                                                 {{12.8, 16.7, 1.0},
+                                                  {-18.9, 21.0, 3.0},
+                                                  {3.8, 14.9, 8.0},
+                                                  {6.6, 10.9, 7.0},
+                                                  {-19.8, 14.4, 3.0},
+                                                  {4.9, 13.2, 3.0}});
 }
 
 // One Wood-Berry control step as the paper runs it: DMC (P = 40, N = 5, model horizon 200)

@@ -23,8 +23,8 @@
 #include "tools/bench/process_usage.h"
 #include "tools/bench/rtt_summary.h"
 #include "tools/bench/udp_qos_file.h"
-#include "tools/config/plant_scenario.h"
 #include "tools/config/plant_file.h"
+#include "tools/config/plant_scenario.h"
 #include "tools/process/child_process.h"
 #include "tools/process/process_support.h"
 

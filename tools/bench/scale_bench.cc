@@ -19,8 +19,8 @@
 #include "plant/app/run_schedule.h"
 #include "tools/bench/process_usage.h"
 #include "tools/bench/rtt_summary.h"
-#include "tools/config/plant_scenario.h"
 #include "tools/config/plant_file.h"
+#include "tools/config/plant_scenario.h"
 #include "tools/process/child_process.h"
 
 namespace neurodmc::bench {

@@ -12,8 +12,8 @@ ConfigNode ConfigNode::LoadFile(const std::string& path) {
   } catch (const YAML::BadFile&) {
     throw ConfigError(path, "", "cannot open the file");
   } catch (const YAML::Exception& e) {
-    throw ConfigError(path, "", "not valid YAML at line " + std::to_string(e.mark.line + 1) +
-                                    ": " + e.msg);
+    throw ConfigError(path, "",
+                      "not valid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
 }
 
@@ -111,7 +111,8 @@ Eigen::VectorXd ConfigNode::AsVector(int expected_size) const {
          std::to_string(node_.size()));
   }
   Eigen::VectorXd values(static_cast<Eigen::Index>(node_.size()));
-  for (std::size_t i = 0; i < node_.size(); ++i) values(static_cast<Eigen::Index>(i)) = At(i).AsDouble();
+  for (std::size_t i = 0; i < node_.size(); ++i)
+    values(static_cast<Eigen::Index>(i)) = At(i).AsDouble();
   return values;
 }
 

@@ -1,10 +1,10 @@
 #pragma once
 
-#include <string>
-#include <vector>
+#include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
-#include <yaml-cpp/yaml.h>
+#include <string>
+#include <vector>
 
 #include "common/config_error.h"
 

@@ -4,11 +4,13 @@ namespace neurodmc::config {
 namespace {
 
 // A list of values, or the word `capture` (when allowed). Returns whether it was `capture`.
-bool ReadValuesOrCapture(const ConfigNode& node, int size, bool capture_allowed, Eigen::VectorXd* values) {
+bool ReadValuesOrCapture(const ConfigNode& node, int size, bool capture_allowed,
+                         Eigen::VectorXd* values) {
   if (!node.IsSequence()) {
     if (capture_allowed && node.AsString() == "capture") return true;
-    node.Fail(capture_allowed ? "expected a list of " + std::to_string(size) + " numbers or 'capture'"
-                              : "expected a list of " + std::to_string(size) + " numbers");
+    node.Fail(capture_allowed
+                  ? "expected a list of " + std::to_string(size) + " numbers or 'capture'"
+                  : "expected a list of " + std::to_string(size) + " numbers");
   }
   *values = node.AsVector(size);
   return false;
@@ -32,8 +34,8 @@ controller::OperatingPoint ReadOperatingPoint(const ConfigNode& node, const Plan
     ReadValuesOrCapture(node["inputs"], plant.num_inputs(), false, &point.inputs);
   }
   if (node.Has("disturbances")) {
-    point.capture_disturbances =
-        ReadValuesOrCapture(node["disturbances"], plant.num_disturbances(), true, &point.disturbances);
+    point.capture_disturbances = ReadValuesOrCapture(node["disturbances"], plant.num_disturbances(),
+                                                     true, &point.disturbances);
   }
   return point;
 }

@@ -59,7 +59,8 @@ Eigen::VectorXd SteadyStateOf(const std::vector<SignalInfo>& signals) {
 }
 
 SteadyState SteadyStateOf(const PlantFile& file) {
-  return {SteadyStateOf(file.outputs), SteadyStateOf(file.inputs), SteadyStateOf(file.disturbances)};
+  return {SteadyStateOf(file.outputs), SteadyStateOf(file.inputs),
+          SteadyStateOf(file.disturbances)};
 }
 
 PlantFile LoadPlantFile(const std::string& path) {
@@ -81,8 +82,9 @@ PlantFile LoadPlantFile(const std::string& path) {
                                                : std::vector<SignalInfo>{};
   if (williams_otto) {
     if (file.num_outputs() != 2 || file.num_inputs() != 2 || file.num_disturbances() != 1) {
-      root.Fail("a williams_otto plant has 2 outputs (x_c, x_g), 2 inputs (F_a, T_r) and 1 "
-                "disturbance (F_b)");
+      root.Fail(
+          "a williams_otto plant has 2 outputs (x_c, x_g), 2 inputs (F_a, T_r) and 1 "
+          "disturbance (F_b)");
     }
     if (root.Has("parameters")) {
       const ConfigNode p = root["parameters"];
@@ -91,8 +93,10 @@ PlantFile LoadPlantFile(const std::string& path) {
     }
     if (root.Has("solver")) {
       const ConfigNode s = root["solver"];
-      if (s.Has("relative_tolerance")) file.tolerances.relative = s["relative_tolerance"].AsPositiveDouble();
-      if (s.Has("absolute_tolerance")) file.tolerances.absolute = s["absolute_tolerance"].AsPositiveDouble();
+      if (s.Has("relative_tolerance"))
+        file.tolerances.relative = s["relative_tolerance"].AsPositiveDouble();
+      if (s.Has("absolute_tolerance"))
+        file.tolerances.absolute = s["absolute_tolerance"].AsPositiveDouble();
     }
     // The CVs' operating values are what the reactor settles at with these inputs.
     try {
@@ -119,9 +123,8 @@ std::unique_ptr<plant::Plant> MakePlant(const PlantFile& file) {
     return std::make_unique<plant::TransferFunctionPlant>(*file.transfer_functions,
                                                           file.sample_time);
   }
-  const plant::WilliamsOttoOperatingPoint point{file.inputs[0].steady_state,
-                                                file.inputs[1].steady_state,
-                                                file.disturbances[0].steady_state};
+  const plant::WilliamsOttoOperatingPoint point{
+      file.inputs[0].steady_state, file.inputs[1].steady_state, file.disturbances[0].steady_state};
   return std::make_unique<plant::WilliamsOttoPlant>(file.williams_otto, point, file.sample_time,
                                                     file.tolerances);
 }

@@ -69,7 +69,8 @@ LearnerConfig ReadLearner(const ConfigNode& node, const PlantFile& plant) {
     }
   }
   config.disturbance_scale = node["disturbance_scale"].AsVector(plant.num_disturbances());
-  if ((config.disturbance_scale.array() <= 0.0).any()) node["disturbance_scale"].Fail("must be > 0");
+  if ((config.disturbance_scale.array() <= 0.0).any())
+    node["disturbance_scale"].Fail("must be > 0");
   return config;
 }
 
@@ -100,7 +101,8 @@ Scenario LoadScenario(const std::string& path) {
     scenario.fault_fraction = fault["fraction"].AsNonNegativeDouble();
     if (scenario.fault_fraction > 1.0) fault["fraction"].Fail("must be in [0, 1]");
     const ConfigNode seeds = fault["seeds"];
-    for (std::size_t i = 0; i < seeds.size(); ++i) scenario.fault_seeds.push_back(seeds.At(i).AsSeed());
+    for (std::size_t i = 0; i < seeds.size(); ++i)
+      scenario.fault_seeds.push_back(seeds.At(i).AsSeed());
     if (scenario.fault_seeds.empty()) seeds.Fail("needs at least one seed");
     if (experiments.Has("mismatch")) {
       const ConfigNode plant = experiments["mismatch"]["plant"];
@@ -125,7 +127,7 @@ controller::StepResponseModel BuildModel(const Scenario& scenario) {
       const PlantFile source = LoadPlantFile(scenario.model.file);
       if (!source.transfer_functions) where.Fail("'" + source.path + "' has no transfer functions");
       model = modeling::SampleStepResponse(*source.transfer_functions, plant.sample_time,
-                                             scenario.model.horizon);
+                                           scenario.model.horizon);
       break;
     }
     case ModelSpec::Source::kStepTest: {
@@ -134,8 +136,8 @@ controller::StepResponseModel BuildModel(const Scenario& scenario) {
                    std::to_string(plant.num_inputs() + plant.num_disturbances()) + ")");
       }
       const auto simulator = MakePlant(plant);
-      model = modeling::MeasureStepResponse(*simulator, scenario.model.horizon,
-                                              scenario.model.step);
+      model =
+          modeling::MeasureStepResponse(*simulator, scenario.model.horizon, scenario.model.step);
       break;
     }
     case ModelSpec::Source::kCsv:

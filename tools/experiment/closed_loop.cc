@@ -11,7 +11,8 @@ ClosedLoop::ClosedLoop(std::unique_ptr<plant::Plant> plant, controller::NeuralDm
   action_ = controller_.MakeControlStep();
 }
 
-metrics::CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, bool learn, metrics::Trace* trace) {
+metrics::CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, bool learn,
+                                         metrics::Trace* trace) {
   const int samples = schedule.num_samples();
   const int ny = plant_->num_outputs();
   const int nu = plant_->num_inputs();

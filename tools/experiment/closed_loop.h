@@ -1,8 +1,7 @@
 #pragma once
 
-#include <memory>
-
 #include <Eigen/Core>
+#include <memory>
 
 #include "controller/neural_dmc.h"
 #include "plant/plant.h"
@@ -21,7 +20,8 @@ class ClosedLoop {
 
   /// Runs one schedule. With `learn` the network learns online. Fills `trace` when given.
   /// @throws std::runtime_error when the plant or the controller reports a failure.
-  metrics::CycleStats RunCycle(const plant::SignalSchedule& schedule, bool learn, metrics::Trace* trace = nullptr);
+  metrics::CycleStats RunCycle(const plant::SignalSchedule& schedule, bool learn,
+                               metrics::Trace* trace = nullptr);
 
   controller::NeuralDmc& controller() { return controller_; }
   plant::Plant& plant() { return *plant_; }

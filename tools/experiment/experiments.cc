@@ -7,9 +7,9 @@
 #include "learner/weight_file.h"
 #include "tools/config/config_node.h"
 #include "tools/experiment/closed_loop.h"
+#include "tools/metrics/atomic_file.h"
 #include "tools/metrics/csv_file.h"
 #include "tools/metrics/figure.h"
-#include "tools/metrics/atomic_file.h"
 
 namespace neurodmc::experiment {
 
@@ -19,7 +19,9 @@ using config::ControllerKind;
 using config::Scenario;
 using nlohmann::json;
 
-json ToJson(const Eigen::VectorXd& v) { return json(std::vector<double>(v.data(), v.data() + v.size())); }
+json ToJson(const Eigen::VectorXd& v) {
+  return json(std::vector<double>(v.data(), v.data() + v.size()));
+}
 
 metrics::SignalNames NamesOf(const config::PlantFile& plant) {
   metrics::SignalNames names;
@@ -80,7 +82,8 @@ void Tick(const ExperimentContext& c, const std::string& label) {
 }
 
 // The cost of a baseline in the periodic regime: the second pass of the pattern.
-metrics::CycleStats SteadyCycle(ClosedLoop& loop, const plant::SignalSchedule& pattern, metrics::Trace* trace) {
+metrics::CycleStats SteadyCycle(ClosedLoop& loop, const plant::SignalSchedule& pattern,
+                                metrics::Trace* trace) {
   loop.RunCycle(pattern, false);
   return loop.RunCycle(pattern, false, trace);
 }
@@ -90,8 +93,8 @@ struct TrainingRun {
   metrics::Trace first, last;
 };
 
-TrainingRun Train(const ExperimentContext& c, ClosedLoop& loop, const plant::SignalSchedule& pattern,
-                  const std::string& label) {
+TrainingRun Train(const ExperimentContext& c, ClosedLoop& loop,
+                  const plant::SignalSchedule& pattern, const std::string& label) {
   TrainingRun run;
   const int cycles = c.scenario->training.cycles;
   for (int cycle = 0; cycle < cycles; ++cycle) {
@@ -104,7 +107,8 @@ TrainingRun Train(const ExperimentContext& c, ClosedLoop& loop, const plant::Sig
 }
 
 // A fresh loop that runs one pattern from rest, for comparisons on a test pattern.
-metrics::CycleStats RunFromRest(ClosedLoop& loop, const plant::SignalSchedule& pattern, metrics::Trace* trace) {
+metrics::CycleStats RunFromRest(ClosedLoop& loop, const plant::SignalSchedule& pattern,
+                                metrics::Trace* trace) {
   loop.plant().Reset();
   loop.controller().Reset();
   return loop.RunCycle(pattern, false, trace);
@@ -120,17 +124,18 @@ std::string FormatIse(const Eigen::VectorXd& ise) {
 }
 
 // Panels of each CV over several traces written to CSV files in the folder.
-metrics::Figure OutputsFigure(const std::string& png, const std::string& title, const metrics::SignalNames& names,
-                     const std::vector<std::pair<std::string, std::string>>& csv_and_label,
-                     const metrics::TraceColumns& columns, bool with_disturbance) {
+metrics::Figure OutputsFigure(const std::string& png, const std::string& title,
+                              const metrics::SignalNames& names,
+                              const std::vector<std::pair<std::string, std::string>>& csv_and_label,
+                              const metrics::TraceColumns& columns, bool with_disturbance) {
   metrics::Figure figure{png, title, "time in the cycle", {}};
   for (std::size_t i = 0; i < names.outputs.size(); ++i) {
     metrics::Panel panel{"Δ" + names.outputs[i], false, {}};
     for (const auto& [csv, label] : csv_and_label) {
       panel.series.push_back({csv, columns.time(), columns.y(static_cast<int>(i)), label});
     }
-    panel.series.push_back({csv_and_label.front().first, columns.time(),
-                            columns.r(static_cast<int>(i)), "set point"});
+    panel.series.push_back(
+        {csv_and_label.front().first, columns.time(), columns.r(static_cast<int>(i)), "set point"});
     figure.panels.push_back(panel);
   }
   if (with_disturbance) {
@@ -153,8 +158,9 @@ void MaybeRender(const ExperimentContext& c, const metrics::Figure& figure) {
 }
 
 // ISE per cycle as a CSV: cycle, then one column per CV for each named run.
-void WriteIsePerCycle(const std::string& path, const metrics::SignalNames& names,
-                      const std::vector<std::pair<std::string, std::vector<Eigen::VectorXd>>>& runs) {
+void WriteIsePerCycle(
+    const std::string& path, const metrics::SignalNames& names,
+    const std::vector<std::pair<std::string, std::vector<Eigen::VectorXd>>>& runs) {
   std::vector<std::string> header{"cycle"};
   for (const auto& [label, _] : runs) {
     for (const std::string& y : names.outputs) header.push_back(label + ":" + y);
@@ -165,7 +171,8 @@ void WriteIsePerCycle(const std::string& path, const metrics::SignalNames& names
   for (int k = 0; k < cycles; ++k) {
     rows(k, 0) = k + 1;
     for (std::size_t r = 0; r < runs.size(); ++r) {
-      rows.block(k, 1 + ny * static_cast<int>(r), 1, ny) = runs[r].second[static_cast<std::size_t>(k)].transpose();
+      rows.block(k, 1 + ny * static_cast<int>(r), 1, ny) =
+          runs[r].second[static_cast<std::size_t>(k)].transpose();
     }
   }
   metrics::WriteTableCsv(header, rows, path);
@@ -208,14 +215,16 @@ TrainedAgainstBaselines TrainAgainstBaselines(const ExperimentContext& c, const 
   metrics::WriteTraceCsv(result.run.first, names, folder + "/nn_first_cycle.csv");
   metrics::WriteTraceCsv(result.run.last, names, folder + "/nn_last_cycle.csv");
   const std::vector<Eigen::VectorXd> nn_ise = IseOf(result.run.cycles);
-  WriteIsePerCycle(folder + "/ise_per_cycle.csv", names,
-                   {{"nn", nn_ise},
-                    {"dmc_alone", std::vector<Eigen::VectorXd>(nn_ise.size(), result.dmc_alone.ise)},
-                    {"ffdmc", std::vector<Eigen::VectorXd>(nn_ise.size(), result.feedforward.ise)}});
+  WriteIsePerCycle(
+      folder + "/ise_per_cycle.csv", names,
+      {{"nn", nn_ise},
+       {"dmc_alone", std::vector<Eigen::VectorXd>(nn_ise.size(), result.dmc_alone.ise)},
+       {"ffdmc", std::vector<Eigen::VectorXd>(nn_ise.size(), result.feedforward.ise)}});
   const int ny = s.plant.num_outputs();
   metrics::Figure figure{ise_png, ise_title, "training cycle", {}};
   for (int i = 0; i < ny; ++i) {
-    figure.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)], true,
+    figure.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)],
+                             true,
                              {{"ise_per_cycle.csv", 1, 2 + i, "DMC + NN (learning)"},
                               {"ise_per_cycle.csv", 1, 2 + ny + i, "DMC alone"},
                               {"ise_per_cycle.csv", 1, 2 + 2 * ny + i, "feedforward DMC"}}});
@@ -234,7 +243,9 @@ json IsePerCycleJson(const std::vector<metrics::CycleStats>& cycles) {
 
 long TrainingUnits(const Scenario& s) { return s.training.cycles; }
 long GeneralizationUnits(const Scenario& s) { return s.training.cycles; }
-long FaultUnits(const Scenario& s) { return s.training.cycles + static_cast<long>(s.fault_seeds.size()); }
+long FaultUnits(const Scenario& s) {
+  return s.training.cycles + static_cast<long>(s.fault_seeds.size());
+}
 long MismatchUnits(const Scenario& s) { return s.training.cycles; }
 long RandomUnits(const Scenario& s) { return s.random ? s.random->cycles : 0; }
 
@@ -242,21 +253,27 @@ ExperimentResult RunTraining(const ExperimentContext& c) {
   const Scenario& s = *c.scenario;
   const metrics::SignalNames names = NamesOf(s.plant);
   const metrics::TraceColumns columns = ColumnsOf(s);
-  const TrainedAgainstBaselines trained =
-      TrainAgainstBaselines(c, "training", "fig5_ise_per_cycle.png", "Fig. 5: ISE per training cycle");
+  const TrainedAgainstBaselines trained = TrainAgainstBaselines(
+      c, "training", "fig5_ise_per_cycle.png", "Fig. 5: ISE per training cycle");
   const metrics::CycleStats& dmc_alone = trained.dmc_alone;
   const metrics::CycleStats& feedforward = trained.feedforward;
   const TrainingRun& run = trained.run;
 
-  metrics::Figure fig6{"fig6_delta_u_disturbance.png", "Fig. 6: ΔU_d before vs after learning",
-              "time in the cycle", {}};
-  metrics::Figure fig7{"fig7_uc_vs_un.png", "Fig. 7: U_c vs U_n after learning", "time in the cycle", {}};
+  metrics::Figure fig6{"fig6_delta_u_disturbance.png",
+                       "Fig. 6: ΔU_d before vs after learning",
+                       "time in the cycle",
+                       {}};
+  metrics::Figure fig7{
+      "fig7_uc_vs_un.png", "Fig. 7: U_c vs U_n after learning", "time in the cycle", {}};
   for (int j = 0; j < s.plant.num_inputs(); ++j) {
     const std::string mv = names.inputs[static_cast<std::size_t>(j)];
-    fig6.panels.push_back({"ΔU_d " + mv, false,
-                           {{"nn_first_cycle.csv", 1, columns.delta_u_disturbance(j), "before (cycle 1)"},
-                            {"nn_last_cycle.csv", 1, columns.delta_u_disturbance(j), "after (last cycle)"}}});
-    fig7.panels.push_back({mv, false,
+    fig6.panels.push_back(
+        {"ΔU_d " + mv,
+         false,
+         {{"nn_first_cycle.csv", 1, columns.delta_u_disturbance(j), "before (cycle 1)"},
+          {"nn_last_cycle.csv", 1, columns.delta_u_disturbance(j), "after (last cycle)"}}});
+    fig7.panels.push_back({mv,
+                           false,
                            {{"nn_last_cycle.csv", 1, columns.u_dmc(j), "U_c (DMC)"},
                             {"nn_last_cycle.csv", 1, columns.u_network(j), "U_n (network)"}}});
   }
@@ -286,7 +303,8 @@ ExperimentResult RunTraining(const ExperimentContext& c) {
          << "- DMC + NN, cycle " << run.cycles.size() << ": " << FormatIse(run.cycles.back().ise)
          << "\n- RMS of ΔU_d, first → last cycle: " << FormatIse(run.cycles.front().dud_rms)
          << " → " << FormatIse(run.cycles.back().dud_rms) << "\n\n"
-         << "![Fig. 5](wb_train/fig5_ise_per_cycle.png)\n![Fig. 6](wb_train/fig6_delta_u_disturbance.png)\n"
+         << "![Fig. 5](wb_train/fig5_ise_per_cycle.png)\n![Fig. "
+            "6](wb_train/fig6_delta_u_disturbance.png)\n"
          << "![Fig. 7](wb_train/fig7_uc_vs_un.png)\n![CVs](wb_train/outputs.png)\n\n";
   return {"wb_train", summary, report.str()};
 }
@@ -319,11 +337,12 @@ ExperimentResult RunGeneralization(const ExperimentContext& c) {
   const metrics::CycleStats nn = RunFromRest(neural, test, &nn_trace);
   metrics::WriteTraceCsv(dmc_trace, names, folder + "/fig8a_dmc_alone.csv");
   metrics::WriteTraceCsv(nn_trace, names, folder + "/fig8b_trained_nn.csv");
-  MaybeRender(c, OutputsFigure("fig8ab_generalization.png",
-                               "Figs. 8a-b: an unseen pattern, DMC alone vs the trained network",
-                               names, {{"fig8a_dmc_alone.csv", "DMC alone"},
-                                       {"fig8b_trained_nn.csv", "trained DMC + NN"}},
-                               ColumnsOf(s), true));
+  MaybeRender(
+      c, OutputsFigure(
+             "fig8ab_generalization.png",
+             "Figs. 8a-b: an unseen pattern, DMC alone vs the trained network", names,
+             {{"fig8a_dmc_alone.csv", "DMC alone"}, {"fig8b_trained_nn.csv", "trained DMC + NN"}},
+             ColumnsOf(s), true));
   json summary;
   summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
   summary["nn_ise"] = ToJson(nn.ise);
@@ -368,10 +387,10 @@ ExperimentResult RunFault(const ExperimentContext& c) {
   metrics::WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
   metrics::WriteTraceCsv(nn_trace, names, folder + "/trained_nn.csv");
   metrics::WriteTraceCsv(damaged_trace, names, folder + "/fig8c_damaged_nn.csv");
-  MaybeRender(c, OutputsFigure("fig8c_fault.png", "Fig. 8c: half of the weights set to zero",
-                               names, {{"dmc_alone.csv", "DMC alone"},
-                                       {"trained_nn.csv", "trained DMC + NN"},
-                                       {"fig8c_damaged_nn.csv", "damaged DMC + NN (first seed)"}},
+  MaybeRender(c, OutputsFigure("fig8c_fault.png", "Fig. 8c: half of the weights set to zero", names,
+                               {{"dmc_alone.csv", "DMC alone"},
+                                {"trained_nn.csv", "trained DMC + NN"},
+                                {"fig8c_damaged_nn.csv", "damaged DMC + NN (first seed)"}},
                                ColumnsOf(s), false));
   json summary;
   summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
@@ -385,7 +404,8 @@ ExperimentResult RunFault(const ExperimentContext& c) {
   std::ostringstream report;
   report << "## wb-fault: damaged weights (Fig. 8c)\n\n"
          << zeroed << " of " << trained.num_weights() << " weights zeroed, over "
-         << s.fault_seeds.size() << " damage seeds.\n\n- DMC alone ISE: " << FormatIse(dmc_alone.ise)
+         << s.fault_seeds.size()
+         << " damage seeds.\n\n- DMC alone ISE: " << FormatIse(dmc_alone.ise)
          << "\n- trained DMC + NN ISE: " << FormatIse(nn.ise)
          << "\n- damaged DMC + NN, mean ISE: " << FormatIse(mean) << "\n\n"
          << "![Fig. 8c](wb_fault/fig8c_fault.png)\n\n";
@@ -411,12 +431,13 @@ ExperimentResult RunMismatch(const ExperimentContext& c) {
   metrics::WriteTraceCsv(dmc_trace, names, folder + "/fig8d_dmc_alone.csv");
   metrics::WriteTraceCsv(nn_trace, names, folder + "/fig8e_trained_nn.csv");
   metrics::WriteTraceCsv(ff_trace, names, folder + "/fig8f_ffdmc.csv");
-  MaybeRender(c, OutputsFigure("fig8def_mismatch.png",
-                               "Figs. 8d-f: process/model mismatch (plant Eq. 15, model Eq. 14)",
-                               names, {{"fig8d_dmc_alone.csv", "DMC alone"},
-                                       {"fig8e_trained_nn.csv", "trained DMC + NN"},
-                                       {"fig8f_ffdmc.csv", "feedforward DMC"}},
-                               ColumnsOf(s), false));
+  MaybeRender(
+      c, OutputsFigure("fig8def_mismatch.png",
+                       "Figs. 8d-f: process/model mismatch (plant Eq. 15, model Eq. 14)", names,
+                       {{"fig8d_dmc_alone.csv", "DMC alone"},
+                        {"fig8e_trained_nn.csv", "trained DMC + NN"},
+                        {"fig8f_ffdmc.csv", "feedforward DMC"}},
+                       ColumnsOf(s), false));
   json summary;
   summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
   summary["nn_ise"] = ToJson(nn.ise);
@@ -463,10 +484,11 @@ ExperimentResult RunRandom(const ExperimentContext& c) {
   WriteIsePerCycle(folder + "/ise_per_cycle.csv", names, {{"nn", nn_ise}, {"dmc_alone", dmc_ise}});
   metrics::WriteTableCsv({"cycle", "nn_over_dmc_alone"}, ratios, folder + "/ratio_per_cycle.csv");
   const int ny = s.plant.num_outputs();
-  metrics::Figure fig9{"fig9_random_patterns.png", "Fig. 9: ISE per 320-min cycle of random steps",
-              "cycle", {}};
+  metrics::Figure fig9{
+      "fig9_random_patterns.png", "Fig. 9: ISE per 320-min cycle of random steps", "cycle", {}};
   for (int i = 0; i < ny; ++i) {
-    fig9.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)], true,
+    fig9.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)],
+                           true,
                            {{"ise_per_cycle.csv", 1, 2 + i, "DMC + NN (learning)"},
                             {"ise_per_cycle.csv", 1, 2 + ny + i, "DMC alone"}}});
   }
@@ -504,12 +526,13 @@ ExperimentResult RunWilliamsOtto(const ExperimentContext& c) {
   const metrics::CycleStats& feedforward = trained.feedforward;
   const TrainingRun& run = trained.run;
 
-  MaybeRender(c, OutputsFigure("fig10_williams_otto.png",
-                               "Fig. 10: Williams-Otto, DMC vs feedforward DMC vs trained network",
-                               names, {{"dmc_alone.csv", "DMC alone"},
-                                       {"ffdmc.csv", "feedforward DMC"},
-                                       {"nn_last_cycle.csv", "trained DMC + NN"}},
-                               ColumnsOf(s), true));
+  MaybeRender(
+      c, OutputsFigure("fig10_williams_otto.png",
+                       "Fig. 10: Williams-Otto, DMC vs feedforward DMC vs trained network", names,
+                       {{"dmc_alone.csv", "DMC alone"},
+                        {"ffdmc.csv", "feedforward DMC"},
+                        {"nn_last_cycle.csv", "trained DMC + NN"}},
+                       ColumnsOf(s), true));
 
   json summary;
   summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
@@ -520,7 +543,8 @@ ExperimentResult RunWilliamsOtto(const ExperimentContext& c) {
   std::ostringstream report;
   report << "## wo: Williams-Otto reactor (Fig. 10)\n\n"
          << "Model from a unit-step test of the nonlinear plant; NN ISE is the last of "
-         << run.cycles.size() << " training cycles.\n\n- DMC alone ISE: " << FormatIse(dmc_alone.ise)
+         << run.cycles.size()
+         << " training cycles.\n\n- DMC alone ISE: " << FormatIse(dmc_alone.ise)
          << "\n- feedforward DMC ISE: " << FormatIse(feedforward.ise)
          << "\n- trained DMC + NN ISE: " << FormatIse(run.cycles.back().ise) << "\n\n"
          << "![Fig. 10](wo/fig10_williams_otto.png)\n![ISE](wo/ise_per_cycle.png)\n\n";

@@ -1,10 +1,9 @@
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "plant/signal_pattern.h"
 #include "tools/config/scenario.h"
@@ -15,7 +14,7 @@ namespace neurodmc::experiment {
 /// What an experiment needs besides its scenario.
 struct ExperimentContext {
   const config::Scenario* scenario = nullptr;
-  std::string folder;           ///< where its CSV and PNG files go (created if missing)
+  std::string folder;  ///< where its CSV and PNG files go (created if missing)
   Progress* progress = nullptr;
   /// Replaces the random training pattern (e.g. from --disturbance-csv).
   std::optional<plant::SignalSchedule> training_pattern;

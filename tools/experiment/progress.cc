@@ -19,9 +19,8 @@ void Progress::Advance(const std::string& label, long units) {
   const int percent = static_cast<int>(100 * done_ / total_);
   if (terminal_) {
     const int filled = percent / 4;
-    std::fprintf(stderr, "\r[%.*s%.*s] %3d%%  %-40.40s", filled,
-                 "#########################", 25 - filled, ".........................", percent,
-                 label.c_str());
+    std::fprintf(stderr, "\r[%.*s%.*s] %3d%%  %-40.40s", filled, "#########################",
+                 25 - filled, ".........................", percent, label.c_str());
     std::fflush(stderr);
   } else if (percent / 10 != last_percent_ / 10) {
     std::fprintf(stderr, "progress %3d%%  %s\n", percent, label.c_str());

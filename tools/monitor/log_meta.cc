@@ -3,9 +3,8 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
-#include <stdexcept>
-
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "tools/monitor/vector_text.h"
 

@@ -1,10 +1,9 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <variant>
-
-#include <Eigen/Core>
 
 #include "idl/types.h"
 

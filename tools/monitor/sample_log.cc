@@ -1,6 +1,7 @@
 #include "tools/monitor/sample_log.h"
 
 #include <fcntl.h>
+#include <spdlog/spdlog.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -8,8 +9,6 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
-
-#include <spdlog/spdlog.h>
 
 #include "tools/monitor/sqlite_db.h"
 #include "tools/monitor/vector_text.h"

@@ -1,5 +1,7 @@
 #include "tools/process/process_support.h"
 
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -8,9 +10,6 @@
 #include <iostream>
 #include <mutex>
 #include <thread>
-
-#include <spdlog/sinks/stdout_color_sinks.h>
-#include <spdlog/spdlog.h>
 
 #include "common/config_error.h"
 
@@ -22,8 +21,8 @@ void AddCommonOptions(CLI::App& app, CommonOptions* options, bool config_require
       ->capture_default_str();
   app.add_option("--loop-id", options->loop_id, "the loop (keyed instance) this process serves")
       ->capture_default_str();
-  auto* config = app.add_option("--config", options->config, "scenario YAML file")
-                     ->check(CLI::ExistingFile);
+  auto* config =
+      app.add_option("--config", options->config, "scenario YAML file")->check(CLI::ExistingFile);
   if (config_required) config->required();
   app.add_option("--log-level", options->log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))

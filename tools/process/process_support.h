@@ -1,19 +1,18 @@
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <functional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 namespace neurodmc::process {
 
 /// What every neurodmc process means by its exit code.
 enum ExitCode : int {
   kExitOk = 0,
-  kExitFailure = 1,      ///< a run-time failure (a participant, a plant, a file)
-  kExitBadConfig = 2,    ///< a bad scenario or command line, found before any DDS entity
-  kExitTimeout = 3,      ///< a peer did not answer within its bound (lockstep, discovery)
+  kExitFailure = 1,    ///< a run-time failure (a participant, a plant, a file)
+  kExitBadConfig = 2,  ///< a bad scenario or command line, found before any DDS entity
+  kExitTimeout = 3,    ///< a peer did not answer within its bound (lockstep, discovery)
 };
 
 /// The options every process takes: --domain, --loop-id, --config, --log-level.

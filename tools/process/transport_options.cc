@@ -11,7 +11,8 @@ void AddTransportOptions(CLI::App& app, TransportOptions* options) {
                  "instead of multicast");
 }
 
-dds::ParticipantOptions ToParticipantOptions(const TransportOptions& options, const std::string& name) {
+dds::ParticipantOptions ToParticipantOptions(const TransportOptions& options,
+                                             const std::string& name) {
   dds::ParticipantOptions participant;
   participant.qos_file = options.qos;
   participant.profile = options.udp ? dds::kParticipantUdpProfile : dds::kParticipantProfile;

@@ -1,8 +1,7 @@
 #pragma once
 
-#include <string>
-
 #include <CLI/CLI.hpp>
+#include <string>
 
 #include "idl/participant.h"
 
@@ -10,13 +9,15 @@ namespace neurodmc::process {
 
 /// How a process reaches its peers: --qos, --udp, --discovery-server.
 struct TransportOptions {
-  std::string qos;               ///< QoS profile file; empty: the one shipped
-  bool udp = false;              ///< UDPv4 only (no shared memory)
-  std::string discovery_server;  ///< "address:port" of a Fast DDS Discovery Server; empty: multicast
+  std::string qos;   ///< QoS profile file; empty: the one shipped
+  bool udp = false;  ///< UDPv4 only (no shared memory)
+  std::string
+      discovery_server;  ///< "address:port" of a Fast DDS Discovery Server; empty: multicast
 };
 void AddTransportOptions(CLI::App& app, TransportOptions* options);
 
 /// The Participant options these transport options ask for, under @p name.
-dds::ParticipantOptions ToParticipantOptions(const TransportOptions& options, const std::string& name);
+dds::ParticipantOptions ToParticipantOptions(const TransportOptions& options,
+                                             const std::string& name);
 
 }  // namespace neurodmc::process

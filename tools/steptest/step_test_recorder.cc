@@ -13,10 +13,11 @@ StepTestRecorder::StepTestRecorder(const controller::StepTestPlan& plan, int num
                                    int num_disturbances, double sample_time)
     : plan_(plan), sample_time_(sample_time) {
   if (num_outputs < 1 || num_disturbances < 0 || !(sample_time > 0.0)) {
-    throw std::invalid_argument("step-test recorder: need ≥ 1 output, ≥ 0 disturbances and a "
-                                "sample time > 0, got " + std::to_string(num_outputs) + ", " +
-                                std::to_string(num_disturbances) + ", " +
-                                std::to_string(sample_time));
+    throw std::invalid_argument(
+        "step-test recorder: need ≥ 1 output, ≥ 0 disturbances and a "
+        "sample time > 0, got " +
+        std::to_string(num_outputs) + ", " + std::to_string(num_disturbances) + ", " +
+        std::to_string(sample_time));
   }
   const int samples = plan.total_samples();
   outputs_.resize(samples, num_outputs);
@@ -57,7 +58,8 @@ std::optional<StepTestRecorder::Answer> StepTestRecorder::OnMeasurement(
 }
 
 void StepTestRecorder::OnControlWritten(long index, double time) {
-  if (index >= 0 && index < plan_.total_samples() && std::isnan(written_[static_cast<std::size_t>(index)])) {
+  if (index >= 0 && index < plan_.total_samples() &&
+      std::isnan(written_[static_cast<std::size_t>(index)])) {
     written_[static_cast<std::size_t>(index)] = time;
   }
 }
@@ -73,7 +75,8 @@ bool StepTestRecorder::OnDisturbance(std::uint64_t sequence,
   return true;
 }
 
-bool StepTestRecorder::StoreDisturbance(long index, const Eigen::Ref<const Eigen::VectorXd>& values) {
+bool StepTestRecorder::StoreDisturbance(long index,
+                                        const Eigen::Ref<const Eigen::VectorXd>& values) {
   if (index >= plan_.total_samples() || have_disturbance_[static_cast<std::size_t>(index)]) {
     return false;
   }

@@ -1,12 +1,11 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "controller/step_response_identification.h"
 #include "controller/step_test_plan.h"

@@ -31,12 +31,10 @@ json ReportJson(const StepTestSummary& summary, const controller::Identification
   report["loop_id"] = summary.loop_id;
   report["domain"] = summary.domain;
   report["model_csv"] = summary.model_csv;
-  report["plan"] = {{"base", ToJson(summary.plan.base)},
-                    {"step", ToJson(summary.plan.step)},
-                    {"hold", summary.plan.hold},
-                    {"repeats", summary.plan.repeats},
-                    {"settle", summary.plan.settle},
-                    {"both_directions", summary.plan.both_directions}};
+  report["plan"] = {
+      {"base", ToJson(summary.plan.base)}, {"step", ToJson(summary.plan.step)},
+      {"hold", summary.plan.hold},         {"repeats", summary.plan.repeats},
+      {"settle", summary.plan.settle},     {"both_directions", summary.plan.both_directions}};
   report["samples"] = summary.samples;
   report["first_sequence"] = summary.first_sequence;
   report["sample_time"] = model.sample_time;
@@ -91,8 +89,8 @@ void WriteRecordCsv(const controller::StepTestRecord& record, const StepTestSumm
   for (const auto& name : summary.outputs) header.push_back("y:" + name);
   const auto samples = record.outputs.rows();
   Eigen::MatrixXd rows(samples, static_cast<Eigen::Index>(header.size()));
-  rows << Eigen::VectorXd::LinSpaced(samples, 0.0, static_cast<double>(samples - 1)),
-      record.inputs, record.disturbances, record.outputs;
+  rows << Eigen::VectorXd::LinSpaced(samples, 0.0, static_cast<double>(samples - 1)), record.inputs,
+      record.disturbances, record.outputs;
   metrics::WriteTableCsv(header, rows, path);
 }
 
@@ -102,19 +100,21 @@ bool PlotStepResponses(const StepTestSummary& summary, bool with_disturbances,
   const std::string folder =
       png_path.has_parent_path() ? png_path.parent_path().string() : std::string(".");
   // gnuplot runs in the PNG's folder: name the CSV from there.
-  const std::string csv =
-      std::filesystem::relative(std::filesystem::absolute(model_csv),
-                                std::filesystem::absolute(folder)).string();
+  const std::string csv = std::filesystem::relative(std::filesystem::absolute(model_csv),
+                                                    std::filesystem::absolute(folder))
+                              .string();
   const int nu = static_cast<int>(summary.inputs.size());
   const int nd = static_cast<int>(summary.disturbances.size());
   metrics::Figure figure{png_path.filename().string(),
-                            "Identified step responses (" + summary.plant + ")", "time (" + summary.time_unit + ")", {}};
+                         "Identified step responses (" + summary.plant + ")",
+                         "time (" + summary.time_unit + ")",
+                         {}};
   for (std::size_t o = 0; o < summary.outputs.size(); ++o) {
     metrics::Panel panel{summary.outputs[o] + " per unit step", false, {}};
     for (int c = 0; c < nu + (with_disturbances ? nd : 0); ++c) {
       // The model CSV is output-major: time, then y_o:u1.., y_o:d1.. for each output o.
-      panel.series.push_back({csv, 1, 2 + static_cast<int>(o) * (nu + nd) + c,
-                              ColumnName(summary, c)});
+      panel.series.push_back(
+          {csv, 1, 2 + static_cast<int>(o) * (nu + nd) + c, ColumnName(summary, c)});
     }
     figure.panels.push_back(panel);
   }

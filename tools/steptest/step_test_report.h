@@ -1,9 +1,8 @@
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "controller/step_response_identification.h"
 #include "controller/step_test_plan.h"
@@ -23,7 +22,7 @@ struct StepTestSummary {
   unsigned long long first_sequence = 0;
   double wall_seconds = 0.0;
   long late_controls = 0;  ///< controls the plant did not have in time (real time only)
-  std::string model_csv;  ///< as written
+  std::string model_csv;   ///< as written
 };
 
 /// The settings, the fit (rows, residual RMS, noise σ̂, largest standard error and gain of

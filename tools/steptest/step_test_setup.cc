@@ -23,7 +23,6 @@ std::vector<std::string> SignalNames(const std::vector<config::SignalInfo>& sign
   return names;
 }
 
-
 StepTestSetup MakeStepTestSetup(const StepTestRequest& request, const config::Scenario& scenario) {
   StepTestSetup s;
   const config::PlantFile& plant = scenario.plant;

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/test_domain.h"
 #include "tests/idl/test_support.h"
+#include "tests/support/test_domain.h"
 #include "tests/support/wait_until.h"
 
 namespace neurodmc::controller {

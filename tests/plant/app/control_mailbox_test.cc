@@ -1,11 +1,11 @@
 #include "plant/app/control_mailbox.h"
 
-#include "tests/support/eigen_vectors.h"
-
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <thread>
+
+#include "tests/support/eigen_vectors.h"
 
 namespace neurodmc::plant {
 namespace {

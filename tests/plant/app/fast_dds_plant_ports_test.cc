@@ -10,9 +10,9 @@
 #include "idl/typed_reader.h"
 #include "idl/typed_writer.h"
 #include "idl/wire_vector.h"
+#include "tests/idl/test_support.h"
 #include "tests/support/eigen_vectors.h"
 #include "tests/support/test_domain.h"
-#include "tests/idl/test_support.h"
 
 namespace neurodmc::plant {
 namespace {

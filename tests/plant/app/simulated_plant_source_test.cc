@@ -4,8 +4,8 @@
 
 #include <stdexcept>
 
-#include "tools/config/plant_scenario.h"
 #include "tools/config/plant_file.h"
+#include "tools/config/plant_scenario.h"
 
 namespace neurodmc::plant {
 namespace {

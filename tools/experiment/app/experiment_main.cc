@@ -4,15 +4,15 @@
 //                 → DIR/<experiment>/*.csv, *.png → DIR/report.md, DIR/summary.json
 //
 // Exit codes: 0 done, 1 a run failed, 2 bad configuration or command line.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
-
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "tools/config/config_node.h"
 #include "tools/experiment/experiments.h"
@@ -36,7 +36,8 @@ const std::vector<ExperimentEntry>& Experiments() {
   namespace e = neurodmc::experiment;
   static const std::vector<ExperimentEntry> entries{
       {"wb-train", "wb_train", "wood_berry.yaml", e::RunTraining, e::TrainingUnits},
-      {"wb-generalize", "wb_generalize", "wood_berry.yaml", e::RunGeneralization, e::GeneralizationUnits},
+      {"wb-generalize", "wb_generalize", "wood_berry.yaml", e::RunGeneralization,
+       e::GeneralizationUnits},
       {"wb-fault", "wb_fault", "wood_berry.yaml", e::RunFault, e::FaultUnits},
       {"wb-mismatch", "wb_mismatch", "wood_berry.yaml", e::RunMismatch, e::MismatchUnits},
       {"wb-random", "wb_random", "wood_berry.yaml", e::RunRandom, e::RandomUnits},
@@ -83,8 +84,9 @@ void WriteSummaries(const std::string& out, const std::vector<ExperimentResult>&
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Runs the experiments of Lee & Park (1992) in-process and writes CSV time series, "
-               "PNG plots, report.md and summary.json."};
+  CLI::App app{
+      "Runs the experiments of Lee & Park (1992) in-process and writes CSV time series, "
+      "PNG plots, report.md and summary.json."};
   app.require_subcommand(1, 1);
   app.fallthrough();  // options may stand before or after the subcommand
   std::string out = "out/experiments";

@@ -69,7 +69,8 @@ int RunExport(const Options& options) {
 
 int RunLive(const Options& options) {
   // Everything that can be wrong with the configuration fails here, before DDS.
-  const neurodmc::config::PlantScenario scenario = neurodmc::config::LoadPlantScenario(options.common.config);
+  const neurodmc::config::PlantScenario scenario =
+      neurodmc::config::LoadPlantScenario(options.common.config);
   const monitor::LiveSetup setup = monitor::MakeLiveSetup(
       scenario, {options.common.domain, options.common.loop_id, options.all_loops,
                  options.cycle_samples, options.db, options.out, options.common.config});

@@ -70,7 +70,7 @@ int Run(const ReplayOptions& options, const std::string& loop_id_given) {
     std::filesystem::create_directories(options.out);
     neurodmc::metrics::WriteTextFile(options.out + "/comparison.csv", comparison.Csv());
     neurodmc::metrics::WriteTextFile(options.out + "/summary.json",
-                                        replayer.Summary(comparison, wall_seconds).dump(2) + "\n");
+                                     replayer.Summary(comparison, wall_seconds).dump(2) + "\n");
   }
   if (code != kExitOk) return code;
   if (options.expect_match && !ShutdownSignal::requested() &&

@@ -1,4 +1,3 @@
-#include "tools/config/plant_scenario.h"
 #include "tools/replay/app/replayer.h"
 
 #include <fmt/format.h>
@@ -10,6 +9,7 @@
 
 #include "plant/app/plant_runner.h"
 #include "plant/app/run_clock.h"
+#include "tools/config/plant_scenario.h"
 #include "tools/replay/read_recording.h"
 #include "tools/replay/recording_source.h"
 #include "tools/replay/replay_pace.h"
