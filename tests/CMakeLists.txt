@@ -6,10 +6,14 @@ include(GoogleTest)
 add_library(neurodmc_test_support STATIC support/malloc_counter.cc)
 target_include_directories(neurodmc_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 
-# neurodmc_add_test(name SOURCES a.cc b.cc LIBS lib1 lib2 [LABEL integration]): one test
-# binary. Tests labelled integration start real processes; the sanitizer run leaves them out.
+# neurodmc_add_test(name SOURCES a.cc b.cc LIBS lib1 lib2 [LABEL integration]
+#                   [PARALLEL gtest-filter]): one test binary. Tests labelled integration start
+# real processes; the sanitizer run leaves them out. They run one at a time: real-time runs
+# on 2 cores must not compete with each other for the CPU, or their controls come late.
+# PARALLEL names those of them whose verdict reads no clock (lockstep runs, exit codes):
+# they run beside the others, each on DDS domains of its own (tests/support/test_domain.h).
 function(neurodmc_add_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL;PARALLEL" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL)
     set(ARG_LABEL unit)
   endif()
@@ -19,17 +23,20 @@ function(neurodmc_add_test name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NEURODMC_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  # Multi-process tests run one at a time: real-time runs on 2 cores must not compete
-  # with each other for the CPU, or their controls come late.
-  set(serial FALSE)
-  if(ARG_LABEL STREQUAL "integration")
-    set(serial TRUE)
-  else()
+  set(environment "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(NOT ARG_LABEL STREQUAL "integration")
     set_property(GLOBAL APPEND PROPERTY NEURODMC_UNIT_TEST_TARGETS ${name})
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+      PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL})
+  elseif(ARG_PARALLEL)
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "${ARG_PARALLEL}"
+      PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL})
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "-${ARG_PARALLEL}"
+      PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL} RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+      PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL} RUN_SERIAL TRUE)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-    PROPERTIES ENVIRONMENT "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}" LABELS ${ARG_LABEL}
-               RUN_SERIAL ${serial})
 endfunction()
 
 neurodmc_add_test(neurodmc_support_test SOURCES support/malloc_counter_test.cc support/test_domain_test.cc

@@ -15,15 +15,15 @@ namespace {
 
 ControllerNode MakeNode() { return ControllerNode(testing::WoodBerryNeuralDmc(false), true); }
 
-const Eigen::VectorXd fixed_d = Eigen::VectorXd::Constant(1, 0.3);
+const Eigen::VectorXd kFixedD = Eigen::VectorXd::Constant(1, 0.3);
 
 TEST(ControllerNodeTest, PairsMeasurementAndDisturbanceInEitherOrder) {
   ControllerNode node = MakeNode();
-  EXPECT_FALSE(node.OnDisturbance(0, fixed_d).has_value());
+  EXPECT_FALSE(node.OnDisturbance(0, kFixedD).has_value());
   const auto first = node.OnMeasurement(0, 0.0, Eigen::Vector2d(0.1, 0.2));
   ASSERT_TRUE(first && first->stepped);
   EXPECT_FALSE(node.OnMeasurement(1, 3.0, Eigen::Vector2d(0.1, 0.2)).has_value());  // waits
-  const auto second = node.OnDisturbance(1, fixed_d);
+  const auto second = node.OnDisturbance(1, kFixedD);
   ASSERT_TRUE(second && second->stepped);
   EXPECT_EQ(second->sequence_number, 1u);
   EXPECT_EQ(node.counters().samples, 2u);
@@ -31,7 +31,7 @@ TEST(ControllerNodeTest, PairsMeasurementAndDisturbanceInEitherOrder) {
 
 TEST(ControllerNodeTest, RejectsBadSamplesAndHoldsTheMvs) {
   ControllerNode node = MakeNode();
-  node.OnDisturbance(0, fixed_d);
+  node.OnDisturbance(0, kFixedD);
   ASSERT_TRUE(node.OnMeasurement(0, 0.0, Eigen::Vector2d(0.5, 0.2))->stepped);
   const Eigen::VectorXd held = node.last_step().u;
   const auto wrong = node.OnMeasurement(1, 3.0, Eigen::Vector3d(0, 0, 0));
@@ -43,7 +43,7 @@ TEST(ControllerNodeTest, RejectsBadSamplesAndHoldsTheMvs) {
   EXPECT_EQ(duplicate->rejection, Rejection::kDuplicate);
   EXPECT_FALSE(duplicate->stepped);
   EXPECT_TRUE(duplicate->publish_control);  // the same answer again, for a plant that lost it
-  node.OnDisturbance(5, fixed_d);
+  node.OnDisturbance(5, kFixedD);
   ASSERT_TRUE(node.OnMeasurement(5, 15.0, Eigen::Vector2d(0, 0))->stepped);
   EXPECT_EQ(node.OnMeasurement(4, 12.0, Eigen::Vector2d(0, 0))->rejection, Rejection::kOutOfOrder);
   EXPECT_FALSE(node.OnDisturbance(6, Eigen::Vector2d(1, 1)).has_value());  // bad disturbance first
@@ -59,14 +59,14 @@ TEST(ControllerNodeTest, NewerMeasurementSupersedesOneStillWaiting) {
   ASSERT_TRUE(superseded.has_value());
   EXPECT_EQ(superseded->rejection, Rejection::kSuperseded);
   EXPECT_EQ(superseded->sequence_number, 0u);
-  EXPECT_TRUE(node.OnDisturbance(1, fixed_d)->stepped);
+  EXPECT_TRUE(node.OnDisturbance(1, kFixedD)->stepped);
 }
 
 TEST(ControllerNodeTest, ReofferedSampleReplacesTheWaitingOne) {
   ControllerNode node = MakeNode();
   EXPECT_FALSE(node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0)).has_value());
   EXPECT_FALSE(node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0)).has_value());  // again
-  EXPECT_TRUE(node.OnDisturbance(0, fixed_d)->stepped);
+  EXPECT_TRUE(node.OnDisturbance(0, kFixedD)->stepped);
   EXPECT_EQ(node.counters().rejected, 0u);
 }
 
@@ -75,13 +75,13 @@ TEST(ControllerNodeTest, ManualHoldsAndSetPointIsChecked) {
   EXPECT_FALSE(node.OnSetPoint(Eigen::Vector3d(1, 2, 3)));
   EXPECT_TRUE(node.OnSetPoint(Eigen::Vector2d(1.0, 0.0)));
   node.set_auto(false);
-  node.OnDisturbance(0, fixed_d);
+  node.OnDisturbance(0, kFixedD);
   const auto held = node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0));
   EXPECT_FALSE(held->stepped);
   EXPECT_TRUE(held->publish_control);
   EXPECT_TRUE(held->step->u.isZero(0.0));
   node.set_auto(true);
-  node.OnDisturbance(1, fixed_d);
+  node.OnDisturbance(1, kFixedD);
   const auto stepped = node.OnMeasurement(1, 3.0, Eigen::Vector2d(0, 0));
   EXPECT_TRUE(stepped->stepped);
   EXPECT_EQ(*stepped->setpoint, Eigen::Vector2d(1.0, 0.0));

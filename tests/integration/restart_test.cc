@@ -9,6 +9,17 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// The ISE of each cycle, summed over the CVs.
+std::vector<double> CycleTotals(const nlohmann::json& summary) {
+  std::vector<double> totals;
+  for (const auto& cycle : summary["ise_per_cycle"]) {
+    double total = 0;
+    for (const auto& v : cycle) total += v.get<double>();
+    totals.push_back(total);
+  }
+  return totals;
+}
+
 TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
   const std::string folder = TestFolder("restart");
   const std::string weights = folder + "/weights.txt";
@@ -41,9 +52,9 @@ TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
   EXPECT_EQ(controller->Stop(), 0);
   EXPECT_TRUE(FileContains(folder + "/controller_2.log", "weights loaded from " + weights));
 
-  const std::vector<double> killed = IsePerCycle(ReadJson(folder + "/plant.json"));
+  const std::vector<double> killed = CycleTotals(ReadJson(folder + "/plant.json"));
   const std::vector<double> uninterrupted =
-      IsePerCycle(InProcessTraining(folder + "/in_process", cycles));
+      CycleTotals(InProcessTraining(folder + "/in_process", cycles));
   ASSERT_EQ(killed.size(), static_cast<std::size_t>(cycles));
   ASSERT_EQ(uninterrupted.size(), killed.size());
   // Before the kill: the uninterrupted run, to the wire's round-off.
@@ -51,11 +62,15 @@ TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
     EXPECT_NEAR(killed[c], uninterrupted[c], kWireRoundOff * uninterrupted[c]) << "cycle " << c + 1;
   }
   // After it the network has lost only the training since its checkpoint (up to the kill):
-  // the next cycles stay within 20 % of the uninterrupted run. A controller started afresh
-  // at the kill is far above it in cycle 5 (measured: see the closing note of issue 8).
+  // the next cycles stay within 20 % of the uninterrupted run (measured 1.3 % and 1.1 %). A
+  // controller started afresh at the kill is far above it: 66.6 against 14.9 in cycle 5, and
+  // 19.9 against 13.8 in cycle 6.
   for (int c = 4; c < cycles; ++c) {
     EXPECT_LT(killed[c], 1.2 * uninterrupted[c]) << "cycle " << c + 1;
   }
+  std::cout << "cycle ISE killed at sample 1050+ / uninterrupted:";
+  for (int c = 0; c < cycles; ++c) std::cout << " " << killed[c] << "/" << uninterrupted[c];
+  std::cout << "\n";
 }
 
 }  // namespace

@@ -8,7 +8,8 @@ neurodmc_add_test(neurodmc_replay_test
 neurodmc_add_test(neurodmc_replay_cli_test
   SOURCES replay_cli_test.cc
   LIBS neurodmc_replay neurodmc_process nlohmann_json::nlohmann_json
-  LABEL integration)
+  LABEL integration
+  PARALLEL "ReplayCliTest.Lockstep*:ReplayCliTest.Another*:ReplayCliTest.BadInput*")
 add_dependencies(neurodmc_replay_cli_test neurodmc-replay neurodmc-controller neurodmc-plant
                  neurodmc-launch neurodmc-monitor)
 

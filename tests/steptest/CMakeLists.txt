@@ -11,6 +11,7 @@ neurodmc_add_test(neurodmc_steptest_parts_test
 neurodmc_add_test(neurodmc_steptest_integration_test
   SOURCES steptest_integration_test.cc
   LIBS neurodmc_config neurodmc_modeling neurodmc_process nlohmann_json::nlohmann_json yaml-cpp
-  LABEL integration)
+  LABEL integration
+  PARALLEL "StepTestIntegrationTest.WoodBerry*:StepTestIntegrationTest.Identifying*:StepTestIntegrationTest.WilliamsOtto*:StepTestIntegrationTest.ControllerFrom*:StepTestIntegrationTest.NoPlant*")
 add_dependencies(neurodmc_steptest_integration_test neurodmc-steptest neurodmc-plant
                  neurodmc-experiment)

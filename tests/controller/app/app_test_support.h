@@ -26,8 +26,8 @@
 
 namespace neurodmc::testing {
 
-inline const Eigen::VectorXd fixed_disturbance = Eigen::VectorXd::Constant(1, 0.3);
-inline const Eigen::VectorXd fixed_measurement = Eigen::Vector2d(0.1, -0.2);
+inline const Eigen::VectorXd kFixedDisturbance = Eigen::VectorXd::Constant(1, 0.3);
+inline const Eigen::VectorXd kFixedMeasurement = Eigen::Vector2d(0.1, -0.2);
 
 // A fresh, empty folder for this test process.
 inline std::string ScratchFolder(const std::string& name) {
@@ -152,8 +152,8 @@ class FakePort : public controller::ControllerPort {
 // Sends measurement k and its disturbance of loop @p loop_id through @p receiver.
 inline void SendPair(controller::ControllerPort::Receiver& receiver, const std::string& loop_id,
                      std::uint64_t k) {
-  receiver.OnDisturbance(loop_id, k, fixed_disturbance);
-  receiver.OnMeasurement(loop_id, k, 3.0 * static_cast<double>(k), fixed_measurement);
+  receiver.OnDisturbance(loop_id, k, kFixedDisturbance);
+  receiver.OnMeasurement(loop_id, k, 3.0 * static_cast<double>(k), kFixedMeasurement);
 }
 
 }  // namespace neurodmc::testing

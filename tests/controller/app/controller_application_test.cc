@@ -167,8 +167,8 @@ TEST(ControllerApplicationTest, ClockedLoopTicksOnTheNewestSampleOfItsMailbox) {
   ASSERT_TRUE(held.has_value());
   EXPECT_FALSE(held->report.accepted);
   EXPECT_EQ(held->report.counters.late, held->report.handled);
-  receiver.OnDisturbance("c", 3, testing::fixed_disturbance);
-  receiver.OnMeasurement("c", 7, 21.0, testing::fixed_measurement);
+  receiver.OnDisturbance("c", 3, testing::kFixedDisturbance);
+  receiver.OnMeasurement("c", 7, 21.0, testing::kFixedMeasurement);
   const auto stepped = running.port().WaitFor(
       [](const Published& p) { return p.report.accepted && p.report.sequence_number == 7; });
   ASSERT_TRUE(stepped.has_value());

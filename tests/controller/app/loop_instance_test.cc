@@ -16,8 +16,8 @@
 namespace neurodmc::controller {
 namespace {
 
-using testing::fixed_disturbance;
-using testing::fixed_measurement;
+using testing::kFixedDisturbance;
+using testing::kFixedMeasurement;
 using testing::MakeTestLoop;
 using testing::TestLoopOptions;
 
@@ -35,11 +35,11 @@ TEST(LoopInstanceTest, TriggeredAnswersEachPairAsTheNodeDoes) {
   ASSERT_TRUE(loop->OnSetPoint(Eigen::Vector2d(0.5, -0.5)));
   twin.OnSetPoint(Eigen::Vector2d(0.5, -0.5));
   for (std::uint64_t k = 0; k < 3; ++k) {
-    EXPECT_FALSE(loop->OnDisturbance(k, fixed_disturbance, 0.0, &report));  // waits for k
+    EXPECT_FALSE(loop->OnDisturbance(k, kFixedDisturbance, 0.0, &report));  // waits for k
     ASSERT_TRUE(
-        loop->OnMeasurement(k, 3.0 * static_cast<double>(k), fixed_measurement, 0.0, &report));
-    twin.OnDisturbance(k, fixed_disturbance);
-    const auto expected = twin.OnMeasurement(k, 3.0 * static_cast<double>(k), fixed_measurement);
+        loop->OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement, 0.0, &report));
+    twin.OnDisturbance(k, kFixedDisturbance);
+    const auto expected = twin.OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement);
     EXPECT_EQ(report.loop_id, "loop-a");
     EXPECT_EQ(report.sequence_number, k);
     EXPECT_EQ(report.sample_time, 3.0 * static_cast<double>(k));
@@ -62,8 +62,8 @@ TEST(LoopInstanceTest, TriggeredAnswersEachPairAsTheNodeDoes) {
 TEST(LoopInstanceTest, TriggeredRejectionIsAnsweredWithTheHeldMvs) {
   auto loop = MakeTestLoop("loop-a");
   LoopReport report;
-  (void)loop->OnDisturbance(0, fixed_disturbance, 0.0, &report);
-  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, fixed_measurement, 0.0, &report));
+  (void)loop->OnDisturbance(0, kFixedDisturbance, 0.0, &report);
+  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, kFixedMeasurement, 0.0, &report));
   const std::vector<double> held = report.u;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   ASSERT_TRUE(loop->OnMeasurement(1, 3.0, Eigen::Vector2d(nan, 0.0), 0.0, &report));
@@ -73,7 +73,7 @@ TEST(LoopInstanceTest, TriggeredRejectionIsAnsweredWithTheHeldMvs) {
   EXPECT_EQ(report.counters.rejected, 1u);
   EXPECT_EQ(report.training_error, 0.0);
   // Sample 0 again: the last one used, so a duplicate, answered again with the same MVs.
-  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, fixed_measurement, 0.0, &report));
+  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, kFixedMeasurement, 0.0, &report));
   EXPECT_FALSE(report.accepted);
   EXPECT_EQ(report.u, held);
   EXPECT_TRUE(report.publish_control);
@@ -88,8 +88,8 @@ TEST(LoopInstanceTest, ClockedKeepsSamplesInItsMailboxAndTheTickSteps) {
   EXPECT_EQ(report.counters.late, 1u);
   EXPECT_EQ(report.sequence_number, 0u);
 
-  EXPECT_FALSE(loop->OnMeasurement(7, 21.0, fixed_measurement, 10.1, &report)) << "only kept";
-  EXPECT_FALSE(loop->OnDisturbance(3, fixed_disturbance, 10.1, &report));
+  EXPECT_FALSE(loop->OnMeasurement(7, 21.0, kFixedMeasurement, 10.1, &report)) << "only kept";
+  EXPECT_FALSE(loop->OnDisturbance(3, kFixedDisturbance, 10.1, &report));
   ASSERT_TRUE(loop->Tick(10.2, &report));
   EXPECT_TRUE(report.accepted);
   EXPECT_EQ(report.sequence_number, 7u);  // the measurement's, whatever the disturbance's
@@ -98,7 +98,7 @@ TEST(LoopInstanceTest, ClockedKeepsSamplesInItsMailboxAndTheTickSteps) {
 
   // The same step as a node stepping on those values.
   ControllerNode twin = Twin();
-  const NodeOutput expected = twin.StepOn(7, 21.0, fixed_measurement, fixed_disturbance);
+  const NodeOutput expected = twin.StepOn(7, 21.0, kFixedMeasurement, kFixedDisturbance);
   EXPECT_EQ(report.u, ToVector(*expected.u));
 
   ASSERT_TRUE(loop->Tick(10.7, &report));  // 0.6 s old: stale, held
@@ -111,8 +111,8 @@ TEST(LoopInstanceTest, ClockedKeepsSamplesInItsMailboxAndTheTickSteps) {
 TEST(LoopInstanceTest, ClockedRefusesABadSampleAndKeepsTheGoodOne) {
   auto loop = MakeTestLoop("loop-c", testing::Clocked(0.5));
   LoopReport report;
-  EXPECT_FALSE(loop->OnMeasurement(5, 15.0, fixed_measurement, 1.0, &report));
-  EXPECT_FALSE(loop->OnDisturbance(5, fixed_disturbance, 1.0, &report));
+  EXPECT_FALSE(loop->OnMeasurement(5, 15.0, kFixedMeasurement, 1.0, &report));
+  EXPECT_FALSE(loop->OnDisturbance(5, kFixedDisturbance, 1.0, &report));
   EXPECT_FALSE(loop->OnMeasurement(6, 18.0, Eigen::Vector3d(1, 2, 3), 1.1, &report));
   ASSERT_TRUE(loop->Tick(1.2, &report));
   EXPECT_TRUE(report.accepted);
@@ -123,25 +123,25 @@ TEST(LoopInstanceTest, CommandsSwitchLearningAndModeOnceEach) {
   auto loop = MakeTestLoop("loop-a");
   LoopReport report;
   loop->OnCommand({1, LoopCommand::Kind::kLearningOff, ""});
-  (void)loop->OnDisturbance(0, fixed_disturbance, 0.0, &report);
-  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, fixed_measurement, 0.0, &report));
+  (void)loop->OnDisturbance(0, kFixedDisturbance, 0.0, &report);
+  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, kFixedMeasurement, 0.0, &report));
   EXPECT_FALSE(report.learning);
 
   loop->OnCommand({2, LoopCommand::Kind::kManual, ""});
   const std::vector<double> held = report.u;
-  (void)loop->OnDisturbance(1, fixed_disturbance, 0.0, &report);
+  (void)loop->OnDisturbance(1, kFixedDisturbance, 0.0, &report);
   ASSERT_TRUE(loop->OnMeasurement(1, 3.0, Eigen::Vector2d(1.0, 1.0), 0.0, &report));
   EXPECT_FALSE(report.auto_mode);
   EXPECT_EQ(report.u, held) << "manual holds the MVs";
 
   loop->OnCommand({2, LoopCommand::Kind::kAuto, ""});  // a repeat of id 2: ignored
-  (void)loop->OnDisturbance(2, fixed_disturbance, 0.0, &report);
+  (void)loop->OnDisturbance(2, kFixedDisturbance, 0.0, &report);
   ASSERT_TRUE(loop->OnMeasurement(2, 6.0, Eigen::Vector2d(1.0, 1.0), 0.0, &report));
   EXPECT_FALSE(report.auto_mode);
 
   loop->OnCommand({3, LoopCommand::Kind::kAuto, ""});
   loop->OnCommand({4, LoopCommand::Kind::kLearningOn, ""});
-  (void)loop->OnDisturbance(3, fixed_disturbance, 0.0, &report);
+  (void)loop->OnDisturbance(3, kFixedDisturbance, 0.0, &report);
   ASSERT_TRUE(loop->OnMeasurement(3, 9.0, Eigen::Vector2d(1.0, 1.0), 0.0, &report));
   EXPECT_TRUE(report.auto_mode);
   EXPECT_TRUE(report.learning);
@@ -170,11 +170,11 @@ TEST(LoopInstanceTest, CheckpointsAreQueuedOnTheControlPathAndWrittenLater) {
   LoopReport report;
   std::vector<std::vector<Eigen::MatrixXd>> due;  // the twin's weights at each due checkpoint
   for (std::uint64_t k = 0; k < 4; ++k) {
-    (void)loop->OnDisturbance(k, fixed_disturbance, 0.0, &report);
+    (void)loop->OnDisturbance(k, kFixedDisturbance, 0.0, &report);
     ASSERT_TRUE(
-        loop->OnMeasurement(k, 3.0 * static_cast<double>(k), fixed_measurement, 0.0, &report));
-    twin.OnDisturbance(k, fixed_disturbance);
-    (void)twin.OnMeasurement(k, 3.0 * static_cast<double>(k), fixed_measurement);
+        loop->OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement, 0.0, &report));
+    twin.OnDisturbance(k, kFixedDisturbance);
+    (void)twin.OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement);
     EXPECT_EQ(report.checkpoint_due, k % 2 == 1) << "sample " << k;
     if (report.checkpoint_due) {
       loop->QueueCheckpoint();
@@ -189,10 +189,10 @@ TEST(LoopInstanceTest, CheckpointsAreQueuedOnTheControlPathAndWrittenLater) {
   EXPECT_FALSE(loop->SavePendingCheckpoint()) << "the queue is empty";
   EXPECT_NE(due[0], due[1]) << "learning moved the weights between checkpoints";
 
-  (void)loop->OnDisturbance(4, fixed_disturbance, 0.0, &report);
-  ASSERT_TRUE(loop->OnMeasurement(4, 12.0, fixed_measurement, 0.0, &report));
-  twin.OnDisturbance(4, fixed_disturbance);
-  (void)twin.OnMeasurement(4, 12.0, fixed_measurement);
+  (void)loop->OnDisturbance(4, kFixedDisturbance, 0.0, &report);
+  ASSERT_TRUE(loop->OnMeasurement(4, 12.0, kFixedMeasurement, 0.0, &report));
+  twin.OnDisturbance(4, kFixedDisturbance);
+  (void)twin.OnMeasurement(4, 12.0, kFixedMeasurement);
   loop->SaveAtExit();
   EXPECT_EQ(learner::LoadWeights(file).weights(), twin.controller().learner().network().weights());
 }
@@ -233,11 +233,11 @@ TEST(LoopInstanceTest, PerSampleHandlingDoesNotAllocate) {
     const double t = 3.0 * static_cast<double>(k);
     {
       testing::MallocCounter counter;
-      (void)triggered->OnDisturbance(k, fixed_disturbance, t, &report);
-      ASSERT_TRUE(triggered->OnMeasurement(k, t, fixed_measurement, t, &report));
+      (void)triggered->OnDisturbance(k, kFixedDisturbance, t, &report);
+      ASSERT_TRUE(triggered->OnMeasurement(k, t, kFixedMeasurement, t, &report));
       if (report.checkpoint_due) triggered->QueueCheckpoint();
-      (void)clocked->OnMeasurement(k, t, fixed_measurement, t, &report);
-      (void)clocked->OnDisturbance(k, fixed_disturbance, t, &report);
+      (void)clocked->OnMeasurement(k, t, kFixedMeasurement, t, &report);
+      (void)clocked->OnDisturbance(k, kFixedDisturbance, t, &report);
       ASSERT_TRUE(clocked->Tick(t + 0.5, &report));
       ASSERT_TRUE(report.accepted);
       if (k >= 8) allocations += counter.count();  // after a warm-up of 8 samples

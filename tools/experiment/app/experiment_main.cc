@@ -34,7 +34,7 @@ struct ExperimentEntry {
 
 const std::vector<ExperimentEntry>& Experiments() {
   namespace e = neurodmc::experiment;
-  static const std::vector<ExperimentEntry> entries{
+  static const std::vector<ExperimentEntry> kEntries{
       {"wb-train", "wb_train", "wood_berry.yaml", e::RunTraining, e::TrainingUnits},
       {"wb-generalize", "wb_generalize", "wood_berry.yaml", e::RunGeneralization,
        e::GeneralizationUnits},
@@ -43,7 +43,7 @@ const std::vector<ExperimentEntry>& Experiments() {
       {"wb-random", "wb_random", "wood_berry.yaml", e::RunRandom, e::RandomUnits},
       {"wo", "wo", "williams_otto.yaml", e::RunWilliamsOtto, e::TrainingUnits},
   };
-  return entries;
+  return kEntries;
 }
 
 std::string ScenarioFolder() {
