@@ -11,10 +11,6 @@ namespace neurodmc::monitor {
 namespace {
 
 using testing::Feed;
-using testing::MakeControlAction;
-using testing::MakeDisturbance;
-using testing::MakeMeasurement;
-using testing::MakeStatus;
 using testing::SmallShape;
 
 ViewContext Context(std::uint64_t target_samples) {

@@ -13,10 +13,6 @@ namespace neurodmc::monitor {
 namespace {
 
 using testing::Feed;
-using testing::MakeControlAction;
-using testing::MakeDisturbance;
-using testing::MakeMeasurement;
-using testing::MakeStatus;
 using testing::SmallShape;
 using testing::TestFolder;
 using Outcome = MonitorLoop::Outcome;
