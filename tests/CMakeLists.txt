@@ -28,6 +28,10 @@ function(neurodmc_add_test name)
     set_property(GLOBAL APPEND PROPERTY NEURODMC_UNIT_TEST_TARGETS ${name})
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
       PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL})
+  elseif(NEURODMC_SANITIZE)
+    # The sanitizer tree builds only the unit tests (tools/test --sanitize): an integration
+    # test registered there would be a binary never built.
+    return()
   elseif(ARG_PARALLEL)
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "${ARG_PARALLEL}"
       PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL})
