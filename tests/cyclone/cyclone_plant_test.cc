@@ -11,12 +11,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-double Total(const nlohmann::json& ise) {
-  double total = 0;
-  for (double x : ise) total += x;
-  return total;
-}
-
 // Its exit code; one still running after `timeout` is stopped (and fails the test).
 int ExitCode(process::ChildProcess& child, std::chrono::seconds timeout) {
   const std::optional<int> code = child.Wait(timeout);
@@ -64,7 +58,7 @@ TEST(CyclonePlantTest, LockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess
     }
   }
   // Learning on the repeated pattern: the last cycle costs well under half the first.
-  EXPECT_LT(Total(ise[cycles - 1]), 0.5 * Total(ise[0])) << ise.dump();
+  EXPECT_LT(CycleTotal(ise[cycles - 1]), 0.5 * CycleTotal(ise[0])) << ise.dump();
 
   // The CVs end at their set points (x_D 96.25, x_B 0.5 mol%): within 0.02 mol%, against
   // disturbance excursions of a few tenths.
@@ -143,7 +137,8 @@ TEST(CyclonePlantTest, RealTimeLoopWithFastDdsControllerLearns) {
             << run["samples"].get<long>() << "\n";
   // In-process the later cycles cost 0.36 and 0.26 of the first; wall-clock timing on a
   // shared machine can disturb one cycle, so the better of the two counts.
-  EXPECT_LT(std::min(Total(ise[1]), Total(ise[2])), 0.5 * Total(ise[0])) << ise.dump();
+  EXPECT_LT(std::min(CycleTotal(ise[1]), CycleTotal(ise[2])), 0.5 * CycleTotal(ise[0]))
+      << ise.dump();
 }
 
 TEST(CyclonePlantTest, UnknownPatternIsAConfigErrorBeforeAnyDdsEntity) {

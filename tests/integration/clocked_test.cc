@@ -29,9 +29,7 @@ TEST(ClockedTest, LearnsAgainstAPlantPublishingTenTimesPerPeriodAndHoldsOnStaleI
       << ReadFile(folder + "/plant.log") << ReadFile(folder + "/controller.log");
   const nlohmann::json summary = ReadJson(folder + "/plant.json");
   ASSERT_EQ(summary["publications"].get<long>(), 3 * 300 * 10) << summary;
-  std::vector<double> cycle_ise;
-  for (const auto& cycle : summary["ise_per_cycle"])
-    cycle_ise.push_back(cycle[0].get<double>() + cycle[1].get<double>());
+  const std::vector<double> cycle_ise = CycleTotals(summary);
   ASSERT_EQ(cycle_ise.size(), 3u) << summary;
   // Learning works on the clock, if more slowly than in lockstep (68.3, 24.8, 18.0, 16.2):
   // samples taken between the plant's instants and a tick that jitters with the machine's

@@ -80,14 +80,10 @@ TEST(ClosedLoopTest, RealTimeRunLearnsWithNoRejectedSample) {
   ASSERT_EQ(run.exit_code, 0) << Logs(folder);
   const auto& ise = run.summary["ise_per_cycle"];
   ASSERT_EQ(ise.size(), 4u) << run.summary;
-  auto total = [](const nlohmann::json& v) {
-    double t = 0;
-    for (double x : v) t += x;
-    return t;
-  };
   // Wall-clock timing on a shared machine can disturb one cycle; learning shows in the
   // better of the last two against the untrained first.
-  EXPECT_LT(std::min(total(ise[2]), total(ise[3])), 0.5 * total(ise[0])) << run.summary;
+  EXPECT_LT(std::min(CycleTotal(ise[2]), CycleTotal(ise[3])), 0.5 * CycleTotal(ise[0]))
+      << run.summary;
   EXPECT_EQ(run.summary["rejected"].get<long>(), 0);
 }
 

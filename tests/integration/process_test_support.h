@@ -112,6 +112,20 @@ inline std::vector<double> IsePerCycle(const nlohmann::json& summary) {
   return values;
 }
 
+// The ISE of one cycle of a summary's ise_per_cycle, summed over the CVs.
+inline double CycleTotal(const nlohmann::json& cycle) {
+  double total = 0;
+  for (const auto& v : cycle) total += v.get<double>();
+  return total;
+}
+
+// Those totals for every cycle of a summary.
+inline std::vector<double> CycleTotals(const nlohmann::json& summary) {
+  std::vector<double> totals;
+  for (const auto& cycle : summary["ise_per_cycle"]) totals.push_back(CycleTotal(cycle));
+  return totals;
+}
+
 // Every number of a text file after its first line (a weight file's header).
 inline std::vector<double> NumbersAfterHeader(const std::string& path) {
   std::istringstream text(ReadFile(path));

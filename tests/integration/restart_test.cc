@@ -9,17 +9,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// The ISE of each cycle, summed over the CVs.
-std::vector<double> CycleTotals(const nlohmann::json& summary) {
-  std::vector<double> totals;
-  for (const auto& cycle : summary["ise_per_cycle"]) {
-    double total = 0;
-    for (const auto& v : cycle) total += v.get<double>();
-    totals.push_back(total);
-  }
-  return totals;
-}
-
 TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
   const std::string folder = TestFolder("restart");
   const std::string weights = folder + "/weights.txt";

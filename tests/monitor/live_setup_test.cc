@@ -2,18 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/column_scenario.h"
+
 namespace neurodmc::monitor {
 namespace {
 
 // Wood-Berry's shape: two CVs, two MVs, one disturbance, 1-min samples, 300 to a cycle.
 config::PlantScenario Column() {
-  config::PlantScenario scenario;
-  scenario.plant.name = "column";
-  scenario.plant.time_unit = "min";
-  scenario.plant.sample_time = 1.0;
-  scenario.plant.outputs = {{"x_d", "mol%", 96.25}, {"x_b", "mol%", 0.5}};
-  scenario.plant.inputs = {{"R", "lb/min", 1.95}, {"S", "lb/min", 1.71}};
-  scenario.plant.disturbances = {{"F", "lb/min", 2.45}};
+  auto scenario = neurodmc::testing::ColumnScenario<config::PlantScenario>();
   scenario.training.cycle_duration = 300.0;
   return scenario;
 }

@@ -133,12 +133,8 @@ inline void ExpectEqualsInProcess(const LoopResult& run, const std::string& fold
   EXPECT_LE(MaxRelativeDifference(
                 weights, NumbersAfterHeader(folder + "/in_process/wb_train/final_weights.txt")),
             kWireRoundOff);
-  auto total = [](const nlohmann::json& v) {
-    double t = 0;
-    for (double x : v) t += x;
-    return t;
-  };
-  EXPECT_LT(total(ise[cycles - 1]), total(ise[0])) << "learning did not lower the ISE: " << ise;
+  EXPECT_LT(CycleTotal(ise[cycles - 1]), CycleTotal(ise[0]))
+      << "learning did not lower the ISE: " << ise;
 }
 
 }  // namespace neurodmc::testing

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "tests/support/column_scenario.h"
 #include "tools/config/config_node.h"
 
 namespace neurodmc::steptest {
@@ -11,13 +12,7 @@ namespace {
 
 // Two MVs at 1.95 and 1.71, two CVs, one disturbance; a model horizon of 20.
 config::Scenario Column() {
-  config::Scenario scenario;
-  scenario.plant.name = "column";
-  scenario.plant.time_unit = "min";
-  scenario.plant.sample_time = 1.0;
-  scenario.plant.outputs = {{"x_d", "mol%", 96.25}, {"x_b", "mol%", 0.5}};
-  scenario.plant.inputs = {{"R", "lb/min", 1.95}, {"S", "lb/min", 1.71}};
-  scenario.plant.disturbances = {{"F", "lb/min", 2.45}};
+  auto scenario = neurodmc::testing::ColumnScenario<config::Scenario>();
   scenario.model.horizon = 20;
   return scenario;
 }

@@ -40,7 +40,7 @@ struct FakeRun {
     plan.discovery_seconds = 60.0;
     plan.run_seconds = 60.0;
     plan.monitor = Script(ReadyThen("exit 0"));
-    plan.controller = Script("exec sleep 60");
+    plan.controller = Script("exec tail -f /dev/null");
     plan.plant = Script(PlantStarts("exit 0"));
   }
 
@@ -102,7 +102,7 @@ TEST(LaunchSupervisorTest, AControllerThatEndsEarlyIsExitOneAndEndsThePlant) {
   FakeRun run("controller_ends");
   run.plan.controller =
       FakeRun::Script("while [ ! -e " + run.Started() + " ]; do sleep 0.01; done; exit 1");
-  run.plan.plant = FakeRun::Script(run.PlantStarts("exec sleep 60"));
+  run.plan.plant = FakeRun::Script(run.PlantStarts("exec tail -f /dev/null"));
   EXPECT_EQ(run.Run(), 1);
   EXPECT_TRUE(Contains(run.err, "a process ended early (see " + run.plan.out + "/*.log)"))
       << run.err.str();
@@ -117,7 +117,7 @@ TEST(LaunchSupervisorTest, AControllerThatEndsEarlyIsExitOneAndEndsThePlant) {
 TEST(LaunchSupervisorTest, AMonitorThatFailsIsExitOne) {
   FakeRun run("monitor_fails");
   run.plan.monitor = FakeRun::Script(run.ReadyThen("exit 5"));
-  run.plan.plant = FakeRun::Script(run.PlantStarts("exec sleep 60"));
+  run.plan.plant = FakeRun::Script(run.PlantStarts("exec tail -f /dev/null"));
   EXPECT_EQ(run.Run(), 1);
   EXPECT_TRUE(Contains(run.err, "a process ended early")) << run.err.str();
 }
@@ -127,7 +127,7 @@ TEST(LaunchSupervisorTest, NoPlantStartsUntilTheMonitorHearsTheController) {
   // A ready file left by an earlier run is not taken for this monitor's word.
   fs::create_directories(run.plan.out);
   std::ofstream(run.plan.ready_file) << "ready\n";
-  run.plan.monitor = FakeRun::Script("exec sleep 60");
+  run.plan.monitor = FakeRun::Script("exec tail -f /dev/null");
   run.plan.discovery_seconds = 0.2;
   EXPECT_EQ(run.Run(), 3);
   EXPECT_TRUE(Contains(run.err, "the monitor and the controller did not find each other (see " +
@@ -138,7 +138,7 @@ TEST(LaunchSupervisorTest, NoPlantStartsUntilTheMonitorHearsTheController) {
 
 TEST(LaunchSupervisorTest, AControllerThatDiesBeforeDiscoveryEndsTheWaitAtOnce) {
   FakeRun run("controller_dies");
-  run.plan.monitor = FakeRun::Script("exec sleep 60");
+  run.plan.monitor = FakeRun::Script("exec tail -f /dev/null");
   run.plan.controller = FakeRun::Script("exit 2");
   EXPECT_EQ(run.Run(), 3);  // long before the 60 s of discovery
   EXPECT_TRUE(Contains(run.err, "did not find each other")) << run.err.str();
@@ -147,7 +147,7 @@ TEST(LaunchSupervisorTest, AControllerThatDiesBeforeDiscoveryEndsTheWaitAtOnce) 
 
 TEST(LaunchSupervisorTest, ARunLongerThanItsBoundIsExitThree) {
   FakeRun run("too_long");
-  run.plan.plant = FakeRun::Script(run.PlantStarts("exec sleep 60"));
+  run.plan.plant = FakeRun::Script(run.PlantStarts("exec tail -f /dev/null"));
   run.plan.run_seconds = 0.3;
   EXPECT_EQ(run.Run(), 3);
   EXPECT_TRUE(Contains(run.err, "the run did not finish within 0.3 s")) << run.err.str();
@@ -155,7 +155,7 @@ TEST(LaunchSupervisorTest, ARunLongerThanItsBoundIsExitThree) {
 
 TEST(LaunchSupervisorTest, AStopRequestEndsEveryProcessWithExit130) {
   FakeRun run("interrupted");
-  run.plan.plant = FakeRun::Script(run.PlantStarts("exec sleep 60"));
+  run.plan.plant = FakeRun::Script(run.PlantStarts("exec tail -f /dev/null"));
   const std::string started = run.Started();
   EXPECT_EQ(run.Run([&](std::chrono::milliseconds pace) {
     std::this_thread::sleep_for(pace);

@@ -60,32 +60,32 @@ TEST(ChildProcessTest, AProgramThatCannotStartThrows) {
 }
 
 TEST(ChildProcessTest, StopEndsARunningChildWithSigterm) {
-  ChildProcess child({"/bin/sleep", "30"});
+  ChildProcess child({"/usr/bin/tail", "-f", "/dev/null"});
   EXPECT_FALSE(child.Wait(0s).has_value());
   EXPECT_FALSE(child.Finished());
   EXPECT_EQ(child.Stop(30s), 128 + SIGTERM);
 }
 
 TEST(ChildProcessTest, AChildThatIgnoresSigtermGetsSigkillAfterTheGrace) {
-  // Ignored signals stay ignored across exec: this sleep does not end on SIGTERM. It says
-  // so once it ignores them.
+  // Ignored signals stay ignored across exec: this tail (which never ends by itself) does not end
+  // on SIGTERM. It says so once it ignores them.
   const std::string log = LogPath("child_ignores");
   std::filesystem::remove(log);
-  ChildProcess child({"/bin/sh", "-c", "trap '' TERM; echo ignoring; exec /bin/sleep 30"}, log);
+  ChildProcess child({"/bin/sh", "-c", "trap '' TERM; echo ignoring; exec tail -f /dev/null"}, log);
   ASSERT_TRUE(testing::WaitUntil([&] { return ReadFile(log) == "ignoring\n"; }, 30s));
   EXPECT_EQ(child.Stop(200ms), 128 + SIGKILL);
   EXPECT_TRUE(child.Finished());
 }
 
 TEST(ChildProcessTest, KillEndsItAtOnce) {
-  ChildProcess child({"/bin/sleep", "30"});
+  ChildProcess child({"/usr/bin/tail", "-f", "/dev/null"});
   EXPECT_EQ(child.Kill(), 128 + SIGKILL);
 }
 
 TEST(ChildProcessTest, TheDestructorEndsAChildStillRunning) {
   pid_t pid = -1;
   {
-    ChildProcess child({"/bin/sleep", "30"});
+    ChildProcess child({"/usr/bin/tail", "-f", "/dev/null"});
     pid = child.pid();
   }
   // Reaped by the destructor: no process of ours has that PID any more.
@@ -93,7 +93,7 @@ TEST(ChildProcessTest, TheDestructorEndsAChildStillRunning) {
 }
 
 TEST(ChildProcessTest, AMovedFromChildEndsNothing) {
-  ChildProcess child({"/bin/sleep", "30"});
+  ChildProcess child({"/usr/bin/tail", "-f", "/dev/null"});
   ChildProcess moved(std::move(child));
   EXPECT_EQ(child.Stop(), -1);  // NOLINT(bugprone-use-after-move): what a moved-from one does
   EXPECT_FALSE(moved.Finished());
