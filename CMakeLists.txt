@@ -7,9 +7,10 @@ option(NEURODMC_BUILD_TESTS "Build the unit and integration tests" ON)
 option(NEURODMC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(NEURODMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # Each target's sources compiled as a few combined files: the heavy headers (Fast DDS, Eigen,
-# CLI11, gtest) are parsed once per batch, not once per file. It halves a clean build on two
-# cores. The sanitizer build of tools/test compiles file by file, so every file still has to
-# include what it uses.
+# CLI11, gtest) are parsed once per batch, not once per file. With -O2 (below) a clean
+# Release build on two cores went from 11 to 7 minutes. A batch can hide a file's missing
+# include when an earlier file of the batch has it: -DNEURODMC_UNITY_BUILD=OFF compiles
+# file by file and shows it.
 option(NEURODMC_UNITY_BUILD "Compile each target's sources in batches" ON)
 set(CMAKE_UNITY_BUILD ${NEURODMC_UNITY_BUILD})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
@@ -22,8 +23,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 # -O2 rather than CMake's -O3: the same results to the bit (no fast-math, no FMA on the
-# baseline x86-64), the per-sample path as fast in the benchmarks, and a third less
-# compile time.
+# baseline x86-64; summary.json of neurodmc-experiment all is byte-identical), the per-sample
+# path no slower in neurodmc-bench-core, and the heaviest files compile in about two thirds
+# of the time.
 string(REPLACE "-O3" "-O2" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
 
 # Every executable lands in build/bin/ and is named neurodmc-*.
