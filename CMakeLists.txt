@@ -33,7 +33,11 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_compile_options(-Wall -Wextra -Wshadow -Werror)
 if(NEURODMC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+  # -O1 -g1, as the ASan manual advises: Eigen at -O0 made two identification tests take
+  # 90 and 72 s, and line tables are all a sanitizer's stack trace needs. GCC 12's
+  # maybe-uninitialized warns falsely inside libstdc++'s <regex> at -O1 with ASan.
+  add_compile_options(-O1 -g1 -Wno-maybe-uninitialized
+                      -fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
@@ -54,6 +58,7 @@ add_subdirectory(idl)
 add_subdirectory(plant)
 add_subdirectory(controller)
 add_subdirectory(tools)
+neurodmc_add_header_check()
 include(tools/cmake/neurodmc_install.cmake)
 
 if(NEURODMC_BUILD_TESTS)

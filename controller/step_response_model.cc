@@ -1,9 +1,9 @@
 #include "controller/step_response_model.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -58,6 +58,29 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   return fields;
 }
 
+// A column of the header, "yI:uJ" or "yI:dJ" with 1-based I and J. (A hand parser: <regex>
+// cost this file 6 s of compile time, 17 s under the sanitizers.)
+struct ColumnName {
+  int output = 0;
+  char kind = 'u';
+  int index = 0;
+};
+bool ParseColumnName(const std::string& name, ColumnName* column) {
+  const char* at = name.data();
+  const char* const end = at + name.size();
+  const auto digits = [&](int* value) {
+    if (at == end || *at < '0' || *at > '9') return false;
+    const auto [next, error] = std::from_chars(at, end, *value);
+    at = next;
+    return error == std::errc();
+  };
+  const auto letter = [&](char expected) { return at != end && *at++ == expected; };
+  if (!letter('y') || !digits(&column->output) || !letter(':')) return false;
+  if (at == end || (*at != 'u' && *at != 'd')) return false;
+  column->kind = *at++;
+  return digits(&column->index) && at == end;
+}
+
 }  // namespace
 
 StepResponseModel ReadStepResponseCsv(const std::string& path) {
@@ -79,14 +102,13 @@ StepResponseModel ReadStepResponseCsv(const std::string& path) {
     int index;
   };
   std::vector<Column> columns;
-  const std::regex pattern(R"(y([0-9]+):([ud])([0-9]+))");
   int ny = 0, nu = 0, nd = 0;
   for (std::size_t c = 1; c < header.size(); ++c) {
-    std::smatch match;
-    if (!std::regex_match(header[c], match, pattern)) {
+    ColumnName name;
+    if (!ParseColumnName(header[c], &name)) {
       throw fail(1, "column '" + header[c] + "' is not of the form yI:uJ or yI:dJ");
     }
-    Column column{std::stoi(match[1]) - 1, match[2] == "d", std::stoi(match[3]) - 1};
+    Column column{name.output - 1, name.kind == 'd', name.index - 1};
     if (column.output < 0 || column.index < 0) throw fail(1, "indices are 1-based");
     ny = std::max(ny, column.output + 1);
     (column.disturbance ? nd : nu) = std::max(column.disturbance ? nd : nu, column.index + 1);

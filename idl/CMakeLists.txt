@@ -59,7 +59,7 @@ add_library(neurodmc_idl
 neurodmc_expose_headers(neurodmc_idl FOLDER idl
   HEADERS participant.h qos.h typed_reader.h typed_writer.h types.h wire_vector.h)
 target_include_directories(neurodmc_idl PUBLIC $<BUILD_INTERFACE:${neurodmc_idl_generated_dir}>)
-target_link_libraries(neurodmc_idl PUBLIC fastrtps fastcdr neurodmc_topics)
+target_link_libraries(neurodmc_idl PUBLIC fastrtps fastcdr neurodmc_topics Eigen3::Eigen)
 
 # The QoS profiles ship with the build: a copy beside the binaries' folders (build/idl/),
 # which FindQosProfileFile() looks for relative to the running binary, then by the compiled-in

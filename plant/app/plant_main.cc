@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "common/duration.h"
 #include "idl/participant.h"
 #include "plant/app/fast_dds_plant_ports.h"
 #include "plant/app/measurement_noise.h"
@@ -67,7 +68,7 @@ int Run(const Options& options) {
                setup.plant_file.name, options.lockstep ? "lockstep" : "real time",
                options.wait_readers, options.common.domain);
   neurodmc::plant::SteadyRunClock clock;
-  if (!ports.WaitForPeers(clock.Now() + neurodmc::plant::ToRunDuration(options.discovery_timeout),
+  if (!ports.WaitForPeers(clock.Now() + neurodmc::FromSeconds(options.discovery_timeout),
                           options.wait_readers)) {
     spdlog::error("no controller found within {} s on domain {}", options.discovery_timeout,
                   options.common.domain);

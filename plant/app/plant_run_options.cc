@@ -1,5 +1,7 @@
 #include "plant/app/plant_run_options.h"
 
+#include <CLI/CLI.hpp>
+
 namespace neurodmc::plant {
 
 void AddPlantRunOptions(CLI::App& app, PlantRunOptions* options) {

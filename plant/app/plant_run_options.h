@@ -1,9 +1,12 @@
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <string>
 
 #include "tools/process/process_support.h"
+
+namespace CLI {
+class App;  // CLI11's parser; only the .cc that adds the options includes it (5 s a file)
+}  // namespace CLI
 
 namespace neurodmc::plant {
 

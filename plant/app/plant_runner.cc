@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "common/duration.h"
 #include "tools/process/process_support.h"
 
 namespace neurodmc::plant {
@@ -82,7 +83,7 @@ PlantRunStatus PlantRunner::Step() {
     if (k == 0) start_ = clock_.Now();
   }
   if (!options_.lockstep) {
-    const RunTime tick = start_ + ToRunDuration(source_.TickSeconds(k));
+    const RunTime tick = start_ + FromSeconds(source_.TickSeconds(k));
     AwaitAnswer(tick);
     clock_.SleepUntil(tick);
     if (clock_.StopRequested()) return Finish(PlantRunStatus::kStopped);

@@ -26,10 +26,4 @@ class SteadyRunClock final : public RunClock {
   bool StopRequested() override;
 };
 
-/// Seconds as a steady_clock duration.
-inline std::chrono::steady_clock::duration ToRunDuration(double seconds) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(seconds));
-}
-
 }  // namespace neurodmc::plant

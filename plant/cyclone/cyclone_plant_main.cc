@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "common/duration.h"
 #include "plant/app/plant_run_options.h"
 #include "plant/app/plant_runner.h"
 #include "plant/app/plant_setup.h"
@@ -62,7 +63,7 @@ int Run(const Options& options) {
   spdlog::info("{} on Cyclone DDS ({}): waiting for {} reader(s) and a controller on domain {}",
                setup.plant_file.name, options.lockstep ? "lockstep" : "real time",
                options.wait_readers, options.common.domain);
-  if (!ports.WaitForPeers(started + neurodmc::plant::ToRunDuration(options.discovery_timeout),
+  if (!ports.WaitForPeers(started + neurodmc::FromSeconds(options.discovery_timeout),
                           options.wait_readers)) {
     spdlog::error("no controller found within {} s on domain {} (matched: {})",
                   options.discovery_timeout, options.common.domain, ports.DescribeMatches());

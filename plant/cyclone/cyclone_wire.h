@@ -10,6 +10,8 @@
 #include <cstring>
 #include <string>
 
+#include "plant/cyclone/cyclone_types.h"  // idlc's dds_sequence_double
+
 namespace neurodmc::cyclone {
 
 /// A sequence that lends `values`' storage to one write: Cyclone only reads it, and never

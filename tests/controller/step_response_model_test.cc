@@ -47,7 +47,11 @@ TEST(StepResponseModelTest, CsvErrorsNameTheProblem) {
     }
   };
   expect_error("k,y1:u1\n1,0.5\n", "'time'");
-  expect_error("time,y1:x1\n1,0.5\n", "yI:uJ");
+  for (const char* column : {"y1:x1", "y1:u", "y:u1", "y1u1", "y1:u1x", "Y1:u1", "y+1:u1",
+                             "y-1:u1", "y1:d 1", "y99999999999:u1"}) {
+    expect_error(std::string("time,") + column + "\n1,0.5\n", "is not of the form yI:uJ");
+  }
+  expect_error("time,y0:u1\n1,0.5\n", "1-based");
   expect_error("time,y1:u1,y2:u2\n1,0.5,0.1\n", "every one");
   expect_error("time,y1:u1\n1,0.5\n2,nan\n", "broken.csv:3");
   expect_error("time,y1:u1\n1,0.5\n3,0.7\n", "times must be");

@@ -8,9 +8,9 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/idl/test_support.h"
 
@@ -130,16 +130,18 @@ TEST(WireTypes, IdlFilesFollowTheInteroperabilityRules) {
     const std::string path = std::string(NEURODMC_SOURCE_DIR) + "/idl/" + name + ".idl";
     std::ifstream in(path);
     ASSERT_TRUE(in) << path;
-    std::stringstream text;
-    text << in.rdbuf();
-    // Strip comments before looking at annotations.
-    const std::string code = std::regex_replace(text.str(), std::regex("//[^\n]*"), std::string());
-    const std::regex any_struct("\\bstruct\\s+\\w+");
-    const std::regex final_struct("@final\\s+struct\\s+\\w+");
-    const auto structs = std::distance(std::sregex_iterator(code.begin(), code.end(), any_struct),
-                                       std::sregex_iterator());
-    const auto finals = std::distance(std::sregex_iterator(code.begin(), code.end(), final_struct),
-                                      std::sregex_iterator());
+    // The code without its comments, and its words.
+    std::string code, line;
+    while (std::getline(in, line)) code += line.substr(0, line.find("//")) + "\n";
+    std::vector<std::string> words;
+    std::istringstream split(code);
+    for (std::string word; split >> word;) words.push_back(word);
+    int structs = 0, finals = 0;
+    for (std::size_t i = 0; i + 1 < words.size(); ++i) {
+      if (words[i] != "struct") continue;
+      ++structs;
+      if (i > 0 && words[i - 1] == "@final") ++finals;
+    }
     EXPECT_GT(structs, 0) << path;
     EXPECT_EQ(structs, finals) << path << ": every struct must be @final";
     EXPECT_EQ(code.find("@optional"), std::string::npos) << path;

@@ -66,6 +66,20 @@ class BadInputTest : public ::testing::Test {
     ASSERT_TRUE(commands_->WaitForMatch(20s));
     ASSERT_TRUE(controls_->WaitForMatch(20s));
     ASSERT_TRUE(statuses_->WaitForMatch(20s));
+    ASSERT_NO_FATAL_FAILURE(Handshake());
+  }
+
+  // Sample 0, y = 0, offered every second until its control comes: our endpoints matching
+  // the controller's does not mean that the controller's know ours yet, and a sample (or a
+  // control) sent before they do is lost. Every plant does the same (idl/README.md). A
+  // re-offer the controller had already used is answered as a duplicate: the tests count
+  // only the statuses of samples 1 and later.
+  void Handshake() {
+    for (int offer = 0; offer < 10; ++offer) {
+      Send(0, {0.0, 0.0});
+      if (received_.WaitFor([&] { return received_.controls.count(0) > 0; }, 1s)) return;
+    }
+    FAIL() << "no control answered sample 0 within 10 s\n" << ReadFile(folder_ + "/controller.log");
   }
 
   void TearDown() override {
@@ -88,9 +102,14 @@ class BadInputTest : public ::testing::Test {
     ASSERT_TRUE(measurements_->Write(measurement));
   }
 
-  std::size_t StatusCount() {
-    std::lock_guard<std::mutex> lock(received_.mutex);
-    return received_.statuses.size();
+  // The statuses that reject a sample other than the handshake's. Call with the mutex held
+  // (as WaitFor's condition is).
+  int RejectedAfterHandshake() const {
+    int rejected = 0;
+    for (const auto& status : received_.statuses) {
+      rejected += status.sequence_number() != 0 && !status.accepted() ? 1 : 0;
+    }
+    return rejected;
   }
 
   // Asks the controller to save its weights to `path` and waits until the file is there.
@@ -118,8 +137,9 @@ class BadInputTest : public ::testing::Test {
 };
 
 TEST_F(BadInputTest, RejectsEachBadSampleHoldsTheMvsAndLearnsNothingFromThem) {
-  // Twenty good samples of a disturbance the network learns from.
-  for (std::uint64_t k = 0; k < 20; ++k) {
+  // Twenty good samples of a disturbance the network learns from (sample 0 was the
+  // handshake's).
+  for (std::uint64_t k = 1; k < 20; ++k) {
     Send(k, {0.05 * static_cast<double>(k), -0.02 * static_cast<double>(k)});
     ASSERT_TRUE(received_.WaitFor([&] { return received_.controls.count(k) > 0; }, 10s)) << k;
   }
@@ -133,9 +153,7 @@ TEST_F(BadInputTest, RejectsEachBadSampleHoldsTheMvsAndLearnsNothingFromThem) {
   Send(23, {0.1, 0.2}, {});   // a disturbance of the wrong length
   Send(19, {0.1, 0.2});       // duplicate of the last used sequence number
   Send(5, {0.1, 0.2});        // out of order
-  ASSERT_TRUE(received_.WaitFor(
-      [&] { return !received_.statuses.empty() && received_.statuses.back().rejected() == 6; },
-      10s))
+  ASSERT_TRUE(received_.WaitFor([&] { return RejectedAfterHandshake() == 6; }, 10s))
       << ReadFile(folder_ + "/controller.log");
   const std::string after = SaveWeights("after.txt", 2);
 
@@ -148,9 +166,7 @@ TEST_F(BadInputTest, RejectsEachBadSampleHoldsTheMvsAndLearnsNothingFromThem) {
   for (const auto& [k, control] : received_.controls) {
     for (double u : control.u()) EXPECT_TRUE(std::isfinite(u)) << "sample " << k;
   }
-  int rejected_statuses = 0;
-  for (const auto& status : received_.statuses) rejected_statuses += status.accepted() ? 0 : 1;
-  EXPECT_EQ(rejected_statuses, 6);
+  EXPECT_EQ(RejectedAfterHandshake(), 6);
   const std::string log = ReadFile(folder_ + "/controller.log");
   for (const char* reason : {"wrong vector length", "NaN or infinity", "duplicate sequence number",
                              "out-of-order sequence number"}) {
@@ -167,13 +183,17 @@ namespace {
 using namespace std::chrono_literals;
 
 TEST_F(BadInputTest, ObeysOperatorCommands) {
-  std::uint64_t next = 0;
+  std::uint64_t next = 1;  // 0 was the handshake's
   // One good sample; returns its status once its control has come.
   auto step = [&]() {
     const std::uint64_t k = next++;
     Send(k, {0.05 * static_cast<double>(k % 7), -0.03 * static_cast<double>(k % 5)});
     EXPECT_TRUE(received_.WaitFor(
-        [&] { return received_.controls.count(k) > 0 && received_.statuses.size() >= k + 1; }, 10s))
+        [&] {
+          return received_.controls.count(k) > 0 && !received_.statuses.empty() &&
+                 received_.statuses.back().sequence_number() >= k;
+        },
+        10s))
         << k;
     std::lock_guard<std::mutex> lock(received_.mutex);
     return received_.statuses.back();

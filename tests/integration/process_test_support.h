@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "tests/support/test_domain.h"
+#include "tests/support/test_folder.h"
 #include "tests/support/wait_until.h"
 #include "tools/process/child_process.h"
 
@@ -53,13 +54,6 @@ class LoopCommand {
  private:
   std::vector<std::string> common_;
 };
-
-inline std::string TestFolder(const std::string& name) {
-  const std::string folder = ::testing::TempDir() + name + "-" + std::to_string(getpid());
-  std::filesystem::remove_all(folder);
-  std::filesystem::create_directories(folder);
-  return folder;
-}
 
 inline std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "idl/types.h"
+#include "tests/support/test_folder.h"
 #include "tests/support/wait_until.h"
 #include "tests/support/wire_samples.h"
 #include "tools/monitor/log_meta.h"
@@ -25,13 +26,7 @@
 
 namespace neurodmc::monitor::testing {
 
-inline std::string TestFolder(const std::string& name) {
-  const std::string folder =
-      ::testing::TempDir() + "neurodmc-monitor-" + name + "-" + std::to_string(getpid());
-  std::filesystem::remove_all(folder);
-  std::filesystem::create_directories(folder);
-  return folder;
-}
+using neurodmc::testing::TestFolder;
 
 // Two CVs, two MVs and one disturbance, like Wood-Berry; 4 samples a cycle.
 inline LoopShape SmallShape(int cycle_samples = 4) {

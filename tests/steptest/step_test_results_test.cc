@@ -8,7 +8,7 @@
 
 #include "controller/step_response_model.h"
 #include "tests/support/log_capture.h"
-#include "tests/support/test_domain.h"
+#include "tests/support/test_folder.h"
 
 namespace neurodmc::steptest {
 namespace {
@@ -70,10 +70,7 @@ TEST(StepTestResultsTest, WritesTheRecordTheModelAndTheReport) {
   PureGain test;
   StepTestRecorder recorder(*test.plan, 1, 0, 1.0);
   test.Run(recorder);
-  const std::string folder =
-      ::testing::TempDir() + neurodmc::testing::TestLoopId("step_test_results");
-  fs::remove_all(folder);
-  fs::create_directories(folder);
+  const std::string folder = neurodmc::testing::TestFolder("step_test_results");
   const StepTestFiles files = ResolveFiles(folder + "/gain.csv", "", "", "", /*no_plot=*/true);
   LogCapture log;
   const nlohmann::json report = WriteStepTestResults(recorder, test.summary, files);

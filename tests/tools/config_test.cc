@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <regex>
 #include <string>
 
 #include "tools/config/config_node.h"
@@ -58,16 +57,28 @@ transfer_functions:
             plant::AdvanceStatus::kOk);
 }
 
+// @p text with every @p from replaced by @p to.
+std::string ReplaceAll(std::string text, const std::string& from, const std::string& to) {
+  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+// The shipped Wood-Berry scenario, its relative plant paths made absolute.
+std::string WoodBerryScenarioText() {
+  std::ifstream in(kScenarios + "wood_berry.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  return ReplaceAll(text, "../../plant", std::string(NEURODMC_SOURCE_DIR) + "/plant");
+}
+
 // Writes the Wood-Berry scenario with one line replaced, and expects a ConfigError that
 // names the file and the key.
 void ExpectConfigError(const std::string& from, const std::string& to, const std::string& key,
                        const std::string& reason) {
-  std::ifstream in(kScenarios + "wood_berry.yaml");
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  text = std::regex_replace(text, std::regex("\\.\\./\\.\\./plant"),
-                            std::string(NEURODMC_SOURCE_DIR) + "/plant");
-  const std::string changed = std::regex_replace(text, std::regex(from), to);
-  ASSERT_NE(changed, text) << "pattern " << from << " not found";
+  const std::string text = WoodBerryScenarioText();
+  const std::string changed = ReplaceAll(text, from, to);
+  ASSERT_NE(changed, text) << "'" << from << "' not found";
   const std::string path = ::testing::TempDir() + "bad_scenario.yaml";
   std::ofstream(path) << changed;
   try {
@@ -84,12 +95,12 @@ void ExpectConfigError(const std::string& from, const std::string& to, const std
 TEST(ConfigTest, BadValuesNameFileKeyAndReason) {
   ExpectConfigError("  prediction_horizon: 40", "  prediction_horizon: -4",
                     "dmc.prediction_horizon", "positive integer");
-  ExpectConfigError("  control_horizon: 5.*", "", "dmc.control_horizon", "missing");
-  ExpectConfigError("output_weights: \\[1, 1\\]", "output_weights: [1, 1, 1]", "dmc.output_weights",
+  ExpectConfigError("  control_horizon: 5       # N", "", "dmc.control_horizon", "missing");
+  ExpectConfigError("output_weights: [1, 1]", "output_weights: [1, 1, 1]", "dmc.output_weights",
                     "expected 2 entries");
   ExpectConfigError("learning_rate: 0.01", "learning_rate: .nan", "learner.learning_rate",
                     "finite");
-  ExpectConfigError("disturbance_scale: \\[0.5\\]", "disturbance_scale: [0]",
+  ExpectConfigError("disturbance_scale: [0.5]", "disturbance_scale: [0]",
                     "learner.disturbance_scale", "> 0");
   ExpectConfigError("  horizon: 200", "  horizon: 20", "model", "shorter than the prediction");
   ExpectConfigError("seed: 11", "seed: eleven", "experiments.training.seed", "seed");
@@ -98,12 +109,8 @@ TEST(ConfigTest, BadValuesNameFileKeyAndReason) {
 
 // Writes the Wood-Berry scenario with @p extra appended, and loads it.
 Scenario WoodBerryWith(const std::string& extra) {
-  std::ifstream in(kScenarios + "wood_berry.yaml");
-  std::string text((std::istreambuf_iterator<char>(in)), {});
-  text = std::regex_replace(text, std::regex("\\.\\./\\.\\./plant"),
-                            std::string(NEURODMC_SOURCE_DIR) + "/plant");
   const std::string path = ::testing::TempDir() + "operating_point_scenario.yaml";
-  std::ofstream(path) << text << "\n" << extra;
+  std::ofstream(path) << WoodBerryScenarioText() << "\n" << extra;
   return LoadScenario(path);
 }
 

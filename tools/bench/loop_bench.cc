@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "common/duration.h"
 #include "idl/participant.h"
 #include "idl/qos.h"
 #include "plant/app/plant_runner.h"
@@ -164,7 +165,7 @@ int LoopBench::Run(nlohmann::json* out) {
   spdlog::info("waiting for the controller (domain {}) and the echo (domain {})", loop_domain,
                echo_domain);
   const Clock::time_point discovery_deadline =
-      Clock::now() + plant::ToRunDuration(options_.discovery_timeout);
+      Clock::now() + FromSeconds(options_.discovery_timeout);
   while (!(loop_end->Matched(true) && echo_end->Matched(false))) {
     if (controller.Finished() || echo.Finished()) {
       spdlog::error("a peer ended during discovery: controller {}, echo {}", Describe(controller),

@@ -1,5 +1,7 @@
 #include "tools/process/transport_options.h"
 
+#include <CLI/CLI.hpp>
+
 namespace neurodmc::process {
 
 void AddTransportOptions(CLI::App& app, TransportOptions* options) {

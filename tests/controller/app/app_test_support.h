@@ -23,20 +23,12 @@
 #include "controller/clocked_inputs.h"
 #include "controller/controller_node.h"
 #include "tests/controller/wood_berry_fixture.h"
+#include "tests/support/test_folder.h"
 
 namespace neurodmc::testing {
 
 inline const Eigen::VectorXd kFixedDisturbance = Eigen::VectorXd::Constant(1, 0.3);
 inline const Eigen::VectorXd kFixedMeasurement = Eigen::Vector2d(0.1, -0.2);
-
-// A fresh, empty folder for this test process.
-inline std::string ScratchFolder(const std::string& name) {
-  const auto folder = std::filesystem::temp_directory_path() /
-                      ("neurodmc-" + name + "-" + std::to_string(getpid()));
-  std::filesystem::remove_all(folder);
-  std::filesystem::create_directories(folder);
-  return folder.string();
-}
 
 struct TestLoopOptions {
   std::string checkpoint;  // empty: none

@@ -110,7 +110,7 @@ TEST(ControllerApplicationTest, ReturnsOnceEveryLoopHasAnsweredTheSamplesAskedFo
 }
 
 TEST(ControllerApplicationTest, StopEndsTheRunAndWritesEachLoopsExitCheckpoint) {
-  const std::string folder = testing::ScratchFolder("application-stop");
+  const std::string folder = testing::TestFolder("application-stop");
   std::vector<std::unique_ptr<LoopInstance>> loops;
   loops.push_back(MakeTestLoop("a", testing::Checkpointed(folder + "/a.txt", 0)));
   loops.push_back(MakeTestLoop("b", testing::Checkpointed(folder + "/b.txt", 0)));
@@ -134,7 +134,7 @@ TEST(ControllerApplicationTest, StopBeforeRunMakesRunReturnAtOnce) {
 }
 
 TEST(ControllerApplicationTest, PeriodicCheckpointsAreWrittenWhileItRuns) {
-  const std::string folder = testing::ScratchFolder("application-checkpoint");
+  const std::string folder = testing::TestFolder("application-checkpoint");
   const std::string file = folder + "/a.txt";
   std::vector<std::unique_ptr<LoopInstance>> loops;
   loops.push_back(MakeTestLoop("a", testing::Checkpointed(file, 2)));

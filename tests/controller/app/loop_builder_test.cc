@@ -89,7 +89,7 @@ TEST(LoopBuilderTest, ClockedLoopsOfOneProcessShareOnePeriod) {
 }
 
 TEST(LoopBuilderTest, EachLoopLoadsItsOwnWeightsWhichMustFitTheNetwork) {
-  const std::string folder = testing::ScratchFolder("loop-builder-weights");
+  const std::string folder = testing::TestFolder("loop-builder-weights");
   learner::Mlp trained({4, 10, 2});
   trained.InitializeRandom(5, 0.2);
   learner::SaveWeights(trained, folder + "/a.txt");

@@ -149,7 +149,7 @@ TEST(LoopInstanceTest, CommandsSwitchLearningAndModeOnceEach) {
 }
 
 TEST(LoopInstanceTest, SaveAndResetWeightsOnCommand) {
-  const std::string folder = testing::ScratchFolder("loop-instance-commands");
+  const std::string folder = testing::TestFolder("loop-instance-commands");
   auto loop = MakeTestLoop("loop-a");
   loop->OnCommand({1, LoopCommand::Kind::kSaveWeights, folder + "/start.txt"});
   const learner::Mlp start = learner::LoadWeights(folder + "/start.txt");
@@ -163,7 +163,7 @@ TEST(LoopInstanceTest, SaveAndResetWeightsOnCommand) {
 }
 
 TEST(LoopInstanceTest, CheckpointsAreQueuedOnTheControlPathAndWrittenLater) {
-  const std::string folder = testing::ScratchFolder("loop-instance-checkpoints");
+  const std::string folder = testing::TestFolder("loop-instance-checkpoints");
   const std::string file = folder + "/weights.txt";
   auto loop = MakeTestLoop("loop-a", testing::Checkpointed(file, 2));
   ControllerNode twin = Twin();
@@ -198,7 +198,7 @@ TEST(LoopInstanceTest, CheckpointsAreQueuedOnTheControlPathAndWrittenLater) {
 }
 
 TEST(LoopInstanceTest, AFullQueueWaitsForRoomUntilStopped) {
-  const std::string folder = testing::ScratchFolder("loop-instance-queue");
+  const std::string folder = testing::TestFolder("loop-instance-queue");
   auto loop = MakeTestLoop("loop-a", testing::Checkpointed(folder + "/w.txt", 1));
   loop->QueueCheckpoint();
   loop->QueueCheckpoint();  // the queue holds two
@@ -224,7 +224,7 @@ TEST(LoopInstanceTest, AFullQueueWaitsForRoomUntilStopped) {
 // checkpoint is a copy into a slot made at construction.
 TEST(LoopInstanceTest, PerSampleHandlingDoesNotAllocate) {
   if (!testing::MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
-  const std::string folder = testing::ScratchFolder("loop-instance-malloc");
+  const std::string folder = testing::TestFolder("loop-instance-malloc");
   auto triggered = MakeTestLoop("loop-t", testing::Checkpointed(folder + "/t.txt", 4));
   auto clocked = MakeTestLoop("loop-c", testing::Clocked(100.0));
   LoopReport report;

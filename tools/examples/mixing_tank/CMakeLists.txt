@@ -52,6 +52,8 @@ add_executable(mixing-tank-plant
   control_hold.cc
   loop_record.cc
   tank_endpoints.cc
+  tank_options.cc
+  tank_run.cc
   ${generated_sources})
 target_include_directories(mixing-tank-plant PRIVATE ${generated_dir} ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mixing-tank-plant PRIVATE fastrtps fastcdr CLI11::CLI11)

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/duration.h"
 #include "plant/app/plant_runner.h"
 #include "plant/app/run_clock.h"
 #include "tools/config/plant_scenario.h"
@@ -49,7 +50,7 @@ int Replayer::Run() {
       options_.wait_readers);
   plant::SteadyRunClock clock;
   // Samples written before discovery are lost: wait for the controller, as the plant does.
-  if (!ports_.WaitForPeers(clock.Now() + plant::ToRunDuration(options_.discovery_timeout),
+  if (!ports_.WaitForPeers(clock.Now() + FromSeconds(options_.discovery_timeout),
                            options_.wait_readers)) {
     if (clock.StopRequested()) return process::kExitOk;
     spdlog::error("no controller found within {} s on domain {}", options_.discovery_timeout,
@@ -87,7 +88,7 @@ void Replayer::AwaitTheLastAnswers() {
     const ReplaySample& last = recording_.samples[sent_ - 1];
     last_answered = ports_.inbox().WaitForAnswer(
         last.sequence_number, !last.recorded_u.has_value(),
-        std::chrono::steady_clock::now() + plant::ToRunDuration(options_.linger));
+        std::chrono::steady_clock::now() + FromSeconds(options_.linger));
     if (!last_answered) {
       spdlog::warn("the last sample was not answered within {} s", options_.linger);
     }
