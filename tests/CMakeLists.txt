@@ -1,6 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The code under test is compiled for speed, the tests' own code for compile time: the
+# libraries keep -O2 (Release) or -O1 (sanitizers), the test files take -O1 or -O0. On one
+# combined test file that was 31 s against 23 s (Release), 50 s against 29 s (ASan).
+if(NEURODMC_SANITIZE)
+  add_compile_options(-O0)
+elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O1)
+endif()
+
 # Support code every test binary may link: a malloc counter that proves a step
 # allocates nothing.
 add_library(neurodmc_test_support STATIC support/malloc_counter.cc)

@@ -2,11 +2,8 @@
 
 #include <string>
 
+#include "tools/process/cli_app_fwd.h"
 #include "tools/process/process_support.h"
-
-namespace CLI {
-class App;  // CLI11's parser; only the .cc that adds the options includes it (5 s a file)
-}  // namespace CLI
 
 namespace neurodmc::plant {
 

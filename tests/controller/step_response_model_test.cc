@@ -47,8 +47,8 @@ TEST(StepResponseModelTest, CsvErrorsNameTheProblem) {
     }
   };
   expect_error("k,y1:u1\n1,0.5\n", "'time'");
-  for (const char* column : {"y1:x1", "y1:u", "y:u1", "y1u1", "y1:u1x", "Y1:u1", "y+1:u1",
-                             "y-1:u1", "y1:d 1", "y99999999999:u1"}) {
+  for (const char* column : {"y1:x1", "y1:u", "y:u1", "y1u1", "y1:u1x", "Y1:u1", "y+1:u1", "y-1:u1",
+                             "y1:d 1", "y99999999999:u1"}) {
     expect_error(std::string("time,") + column + "\n1,0.5\n", "is not of the form yI:uJ");
   }
   expect_error("time,y0:u1\n1,0.5\n", "1-based");

@@ -4,9 +4,7 @@
 #include <functional>
 #include <string>
 
-namespace CLI {
-class App;  // CLI11's parser; only the .cc that adds the options includes it (5 s a file)
-}  // namespace CLI
+#include "tools/process/cli_app_fwd.h"
 
 namespace neurodmc::process {
 

@@ -3,10 +3,7 @@
 #include <string>
 
 #include "idl/participant.h"
-
-namespace CLI {
-class App;  // CLI11's parser; only the .cc that adds the options includes it (5 s a file)
-}  // namespace CLI
+#include "tools/process/cli_app_fwd.h"
 
 namespace neurodmc::process {
 

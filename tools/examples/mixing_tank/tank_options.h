@@ -4,9 +4,9 @@
 
 #include <string>
 
-namespace CLI {
-class App;
-}
+namespace CLI {  // NOLINT(readability-identifier-naming): CLI11 names it
+class App;       // declared only: the .cc that adds the options includes CLI11
+}  // namespace CLI
 
 namespace mixing_tank {
 
