@@ -6,6 +6,9 @@ project(neurodmc VERSION 0.1.0 LANGUAGES CXX)
 option(NEURODMC_BUILD_TESTS "Build the unit and integration tests" ON)
 option(NEURODMC_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(NEURODMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# tools/test --sanitize turns this off: the unit tests then run once, in the sanitizer tree,
+# and the Release tree builds and runs the multi-process and house tests only.
+option(NEURODMC_RELEASE_UNIT_TESTS "Build and run the unit tests in this (non-sanitizer) tree" ON)
 # Each target's sources compiled as a few combined files: the heavy headers (Fast DDS, Eigen,
 # CLI11, gtest) are parsed once per batch, not once per file. With -O2 (below) a clean
 # Release build on two cores went from 11 to 7 minutes. A batch can hide a file's missing

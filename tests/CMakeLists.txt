@@ -4,10 +4,12 @@ include(GoogleTest)
 # The code under test is compiled for speed, the tests' own code for compile time: the
 # libraries keep -O2 (Release) or -O1 (sanitizers), the test files take -O1 or -O0. On one
 # combined test file that was 31 s against 23 s (Release), 50 s against 29 s (ASan).
+# GCC 12's maybe-uninitialized warns falsely inside Eigen's copies at -O1; the libraries
+# keep it.
 if(NEURODMC_SANITIZE)
   add_compile_options(-O0)
 elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
-  add_compile_options(-O1)
+  add_compile_options(-O1 -Wno-maybe-uninitialized)
 endif()
 
 # Support code every test binary may link: a malloc counter that proves a step
@@ -35,6 +37,10 @@ function(neurodmc_add_test name)
   set(environment "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   if(NOT ARG_LABEL STREQUAL "integration")
     set_property(GLOBAL APPEND PROPERTY NEURODMC_UNIT_TEST_TARGETS ${name})
+    if(NOT NEURODMC_RELEASE_UNIT_TESTS AND NOT NEURODMC_SANITIZE)
+      set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+      return()
+    endif()
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
       PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL})
   elseif(NEURODMC_SANITIZE)

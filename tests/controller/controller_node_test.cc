@@ -160,7 +160,7 @@ TEST(ControllerNodeTest, RefusesAPointOfTheWrongSize) {
 // The per-sample path of the controller process: after the first pair, pairing a
 // disturbance with its measurement and stepping DMC + network (learning) allocates nothing.
 TEST(ControllerNodeTest, PairingAndSteppingDoNotAllocate) {
-  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
+  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   ControllerNode node(testing::WoodBerryNeuralDmc(true), true);
   const Eigen::VectorXd y = Eigen::Vector2d(0.1, -0.1);
   const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.2);

@@ -171,7 +171,7 @@ TEST(DmcTest, RejectsBadTuning) {
 }
 
 TEST(DmcTest, StepDoesNotAllocate) {
-  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
+  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   Dmc dmc = MakeDmc(200, PaperTuning(true));
   DmcMoves moves = dmc.MakeMoves();
   const Eigen::VectorXd y = Eigen::Vector2d(0.1, -0.1);

@@ -88,7 +88,7 @@ TEST(NeuralDmcTest, RejectsLearnerOfWrongShape) {
 // One Wood-Berry control step — DMC with the split, one learning step and the network's
 // forward pass — allocates nothing.
 TEST(NeuralDmcTest, ControlStepDoesNotAllocate) {
-  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
+  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   NeuralDmc neural(PaperDmc(), PaperLearner());
   ControlStep step = neural.MakeControlStep();
   const Eigen::VectorXd y = Eigen::Vector2d(0.1, -0.1);

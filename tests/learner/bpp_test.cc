@@ -118,7 +118,7 @@ TEST(BppTest, ResetForgetsHistory) {
 }
 
 TEST(BppTest, PushDoesNotAllocate) {
-  if (!MallocCounter::supported()) GTEST_SKIP() << "malloc counting is off under ASan";
+  if (!MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   Bpp bpp(MakeSpec({0, 1, 2, 3}, {2.0, 1.0}));
   const Eigen::Vector2d d(1.0, -1.0);
   MallocCounter counter;

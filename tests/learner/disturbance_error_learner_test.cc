@@ -186,7 +186,7 @@ TEST(DisturbanceErrorLearnerTest, ResetForgetsThePreviousPassAndHistory) {
 }
 
 TEST(DisturbanceErrorLearnerTest, StepDoesNotAllocate) {
-  if (!MallocCounter::supported()) GTEST_SKIP() << "malloc counting is off under ASan";
+  if (!MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   DisturbanceErrorLearner learner(MakeNet(9, 0.1), MakeBpp(),
                                   MakeSpec(0.05, Eigen::Vector2d(1.0, 1.0)));
   const Eigen::VectorXd d = Disturbance(0.7);

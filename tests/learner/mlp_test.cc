@@ -220,7 +220,7 @@ TEST(MlpTest, LearningRateScalesTheStep) {
 }
 
 TEST(MlpTest, ForwardAndBackpropagateDoNotAllocate) {
-  if (!MallocCounter::supported()) GTEST_SKIP() << "malloc counting is off under ASan";
+  if (!MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   for (const BackpropCase& c : {BackpropCase{{4, 10, 2}, false}, BackpropCase{{3, 5, 4, 2}, true},
                                 BackpropCase{{20, 64, 64, 8}, true}}) {
     Mlp net(c.layer_sizes, c.bias);

@@ -113,7 +113,7 @@ TEST(TransferFunctionPlantTest, RejectsBadConstruction) {
 }
 
 TEST(TransferFunctionPlantTest, AdvanceDoesNotAllocate) {
-  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
+  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   TransferFunctionPlant plant(WoodBerry(), 3.0);
   const Eigen::VectorXd u = Eigen::Vector2d(0.1, -0.2);
   const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.3);

@@ -2,13 +2,22 @@
 
 #include <cstdlib>
 
+// Under AddressSanitizer, which owns malloc, the counter uses the sanitizer's allocation
+// hook instead of interposing malloc itself.
 #if defined(__SANITIZE_ADDRESS__)
-#define NEURODMC_NO_MALLOC_HOOK 1
+#define NEURODMC_SANITIZER_MALLOC_HOOK 1
 #endif
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer)
-#define NEURODMC_NO_MALLOC_HOOK 1
+#define NEURODMC_SANITIZER_MALLOC_HOOK 1
 #endif
+#endif
+#if defined(NEURODMC_SANITIZER_MALLOC_HOOK)
+// The sanitizer runtime's hook (sanitizer/allocator_interface.h, which GCC does not ship).
+// NOLINTNEXTLINE(readability-identifier-naming)
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 #endif
 
 namespace {
@@ -16,7 +25,16 @@ thread_local bool counting = false;
 thread_local std::size_t allocations = 0;
 }  // namespace
 
-#if !defined(NEURODMC_NO_MALLOC_HOOK)
+#if defined(NEURODMC_SANITIZER_MALLOC_HOOK)
+namespace {
+void CountAllocation(const volatile void*, std::size_t) {
+  if (counting) ++allocations;
+}
+void IgnoreFree(const volatile void*) {}
+// Installed before main; the sanitizer calls it on every malloc, calloc, realloc and new.
+const int kHookInstalled = __sanitizer_install_malloc_and_free_hooks(CountAllocation, IgnoreFree);
+}  // namespace
+#else
 extern "C" {
 // glibc's own names for its allocator.
 // NOLINTBEGIN(readability-identifier-naming)
@@ -52,8 +70,8 @@ MallocCounter::~MallocCounter() { counting = false; }
 std::size_t MallocCounter::count() const { return allocations; }
 
 bool MallocCounter::supported() {
-#if defined(NEURODMC_NO_MALLOC_HOOK)
-  return false;
+#if defined(NEURODMC_SANITIZER_MALLOC_HOOK)
+  return kHookInstalled != 0;
 #else
   return true;
 #endif

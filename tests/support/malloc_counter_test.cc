@@ -11,7 +11,7 @@ namespace {
 
 // The guard other tests rely on must see both operator new and Eigen's allocations.
 TEST(MallocCounterTest, SeesNewAndEigenAllocations) {
-  if (!MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
+  if (!MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   {
     MallocCounter counter;
     auto boxed = std::make_unique<std::vector<int>>(100);

@@ -76,7 +76,7 @@ TEST(ClockedMailboxTest, ReadsAreWholeSamplesWhileAnotherThreadWrites) {
 }
 
 TEST(ClockedMailboxTest, PutAndReadDoNotAllocateOnceFilled) {
-  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
+  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   ClockedMailbox mailbox(ClockedInputs(2, 1, 1.0, 1.0));
   TickInputs tick = mailbox.MakeTickInputs();
   const Eigen::VectorXd y = Eigen::Vector2d(1, 2);

@@ -87,7 +87,7 @@ TEST(ControlAdapterTest, ConvertsEveryCommandKind) {
 }
 
 TEST(ControlAdapterTest, FillingReusedMessagesDoesNotAllocate) {
-  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
+  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   const LoopReport report = MakeReport(1);
   neurodmc::ControlAction control;
   neurodmc::ControllerStatus status;

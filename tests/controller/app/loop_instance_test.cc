@@ -223,7 +223,7 @@ TEST(LoopInstanceTest, AFullQueueWaitsForRoomUntilStopped) {
 // The loop's per-sample handling allocates nothing once warmed up, in both modes; queueing a
 // checkpoint is a copy into a slot made at construction.
 TEST(LoopInstanceTest, PerSampleHandlingDoesNotAllocate) {
-  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
+  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   const std::string folder = testing::TestFolder("loop-instance-malloc");
   auto triggered = MakeTestLoop("loop-t", testing::Checkpointed(folder + "/t.txt", 4));
   auto clocked = MakeTestLoop("loop-c", testing::Clocked(100.0));

@@ -52,7 +52,7 @@ class WirePort : public ControllerPort {
 };
 
 TEST(PerSamplePathTest, RoutingSteppingAndFillingTheWireDoNotAllocate) {
-  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "malloc hook off under ASan";
+  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   const std::string folder = testing::TestFolder("per-sample-path");
   std::vector<std::unique_ptr<LoopInstance>> loops;
   loops.push_back(testing::MakeTestLoop("a", testing::Checkpointed(folder + "/a.txt", 5)));
