@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cerrno>
 #include <condition_variable>
 #include <csignal>
 #include <iostream>
@@ -48,8 +49,27 @@ int wake_pipe[2] = {-1, -1};
 // A signal handler may only do async-signal-safe work: it writes one byte to a pipe, and
 // a watcher thread turns that into the flag and the notification.
 void OnSignal(int) {
+  const int saved_errno = errno;  // the interrupted thread may be about to read it
   const char byte = 1;
   [[maybe_unused]] const ssize_t written = write(wake_pipe[1], &byte, 1);
+  errno = saved_errno;
+}
+
+// The watcher's loop. The signal can land on this very thread, blocked in read(): without
+// SA_RESTART that read failed with EINTR, the watcher ended, and the byte its handler had
+// just written was never read, so the process ignored SIGTERM for good (seen under load).
+void WatchForSignals() {
+  char byte = 0;
+  for (;;) {
+    const ssize_t got = read(wake_pipe[0], &byte, 1);
+    if (got == 1) {
+      ShutdownSignal::Request();
+    } else if (got < 0 && errno == EINTR) {
+      continue;
+    } else {
+      return;  // the pipe is gone: the process is ending
+    }
+  }
 }
 
 }  // namespace
@@ -58,12 +78,10 @@ void ShutdownSignal::Install() {
   static std::once_flag once;
   std::call_once(once, [] {
     if (pipe(wake_pipe) != 0) throw std::runtime_error("cannot create the signal pipe");
-    std::thread([] {
-      char byte = 0;
-      while (read(wake_pipe[0], &byte, 1) == 1) Request();
-    }).detach();
+    std::thread(WatchForSignals).detach();
     struct sigaction action {};
     action.sa_handler = OnSignal;
+    action.sa_flags = SA_RESTART;  // no EINTR in the middleware's or SQLite's blocking calls
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);

@@ -2,12 +2,15 @@
 
 #include <gtest/gtest.h>
 #include <spdlog/spdlog.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -62,6 +65,41 @@ TEST_F(ShutdownSignalTest, SigtermAndSigintBecomeAStopRequestOnceInstalled) {
         ::testing::ExitedWithCode(0), "")
         << "signal " << signal;
   }
+}
+
+// The threads of this process other than the calling one, once each is asleep (blocked).
+std::vector<pid_t> OtherThreadsOnceAsleep() {
+  std::vector<pid_t> threads;
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    threads.clear();
+    bool all_asleep = true;
+    for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+      const pid_t tid = std::stoi(task.path().filename().string());
+      if (tid == static_cast<pid_t>(syscall(SYS_gettid))) continue;
+      std::ifstream stat(task.path() / "stat");
+      std::string text((std::istreambuf_iterator<char>(stat)), {});
+      const auto state = text.find(") ");  // the state follows the parenthesised name
+      all_asleep = all_asleep && state != std::string::npos && text[state + 2] == 'S';
+      threads.push_back(tid);
+    }
+    if (all_asleep && !threads.empty()) return threads;
+    std::this_thread::sleep_for(1ms);
+  }
+  return {};
+}
+
+// The kernel gives a process's signal to any thread, the signal watcher included: blocked
+// in read() on its pipe, it must still turn the signal into a stop request.
+TEST_F(ShutdownSignalTest, ASignalLandingOnTheWatcherThreadStillStops) {
+  EXPECT_EXIT(
+      {
+        ShutdownSignal::Install();
+        const std::vector<pid_t> others = OtherThreadsOnceAsleep();
+        if (others.empty()) std::exit(2);
+        for (const pid_t tid : others) syscall(SYS_tgkill, getpid(), tid, SIGTERM);
+        std::exit(ShutdownSignal::WaitFor(10s) ? 0 : 1);
+      },
+      ::testing::ExitedWithCode(0), "");
 }
 
 TEST_F(ShutdownSignalTest, WithoutInstallSigtermEndsTheProcess) {
