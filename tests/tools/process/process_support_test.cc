@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "common/config_error.h"
+#include "tests/support/wait_until.h"
 
 namespace neurodmc::process {
 namespace {
@@ -67,25 +68,19 @@ TEST_F(ShutdownSignalTest, SigtermAndSigintBecomeAStopRequestOnceInstalled) {
   }
 }
 
-// The threads of this process other than the calling one, once each is asleep (blocked).
-std::vector<pid_t> OtherThreadsOnceAsleep() {
+// The threads of this process other than the calling one, if each is asleep (blocked).
+std::vector<pid_t> OtherThreadsIfAsleep() {
   std::vector<pid_t> threads;
-  for (int attempt = 0; attempt < 1000; ++attempt) {
-    threads.clear();
-    bool all_asleep = true;
-    for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
-      const pid_t tid = std::stoi(task.path().filename().string());
-      if (tid == static_cast<pid_t>(syscall(SYS_gettid))) continue;
-      std::ifstream stat(task.path() / "stat");
-      std::string text((std::istreambuf_iterator<char>(stat)), {});
-      const auto state = text.find(") ");  // the state follows the parenthesised name
-      all_asleep = all_asleep && state != std::string::npos && text[state + 2] == 'S';
-      threads.push_back(tid);
-    }
-    if (all_asleep && !threads.empty()) return threads;
-    std::this_thread::sleep_for(1ms);
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    const pid_t tid = std::stoi(task.path().filename().string());
+    if (tid == static_cast<pid_t>(syscall(SYS_gettid))) continue;
+    std::ifstream stat(task.path() / "stat");
+    const std::string text((std::istreambuf_iterator<char>(stat)), {});
+    const auto state = text.find(") ");  // the state follows the parenthesised name
+    if (state == std::string::npos || text[state + 2] != 'S') return {};
+    threads.push_back(tid);
   }
-  return {};
+  return threads;
 }
 
 // The kernel gives a process's signal to any thread, the signal watcher included: blocked
@@ -94,8 +89,11 @@ TEST_F(ShutdownSignalTest, ASignalLandingOnTheWatcherThreadStillStops) {
   EXPECT_EXIT(
       {
         ShutdownSignal::Install();
-        const std::vector<pid_t> others = OtherThreadsOnceAsleep();
-        if (others.empty()) std::exit(2);
+        std::vector<pid_t> others;
+        if (!neurodmc::testing::WaitUntil(
+                [&] { return !(others = OtherThreadsIfAsleep()).empty(); }, 5s)) {
+          std::exit(2);
+        }
         for (const pid_t tid : others) syscall(SYS_tgkill, getpid(), tid, SIGTERM);
         std::exit(ShutdownSignal::WaitFor(10s) ? 0 : 1);
       },
