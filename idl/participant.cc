@@ -7,6 +7,7 @@
 #include <climits>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantFactoryQos.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
@@ -122,7 +123,20 @@ ParticipantCore::ParticipantCore(int domain_id, const ParticipantOptions& option
   if (!options.name.empty()) qos.name(options.name);
   if (!options.discovery_server.empty()) UseDiscoveryServer(options.discovery_server, &qos);
 
-  participant_.reset(factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos));
+  {
+    // Whether a new participant starts enabled is the factory's (process-wide) setting:
+    // switched for this creation only, under a lock, so that no other thread's participant
+    // is made disabled by accident.
+    static std::mutex factory_mutex;
+    const std::lock_guard<std::mutex> lock(factory_mutex);
+    fdds::DomainParticipantFactoryQos factory_qos;
+    factory->get_qos(factory_qos);
+    factory_qos.entity_factory().autoenable_created_entities = !options.enable_later;
+    factory->set_qos(factory_qos);
+    participant_.reset(factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos));
+    factory_qos.entity_factory().autoenable_created_entities = true;
+    factory->set_qos(factory_qos);
+  }
   if (!participant_) {
     throw std::runtime_error("Fast DDS could not create a participant on domain " +
                              std::to_string(domain_id) + " with profile '" + options.profile +
@@ -141,6 +155,16 @@ ParticipantCore::ParticipantCore(int domain_id, const ParticipantOptions& option
 }
 
 ParticipantCore::~ParticipantCore() = default;
+
+void ParticipantCore::Enable() {
+  if (participant_->is_enabled()) return;
+  // The participant's own QoS keeps autoenable_created_entities, so enabling it enables the
+  // publisher, the subscriber and their writers and readers, before discovery starts.
+  if (participant_->enable() != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("Fast DDS could not enable the participant on domain " +
+                             std::to_string(domain_id_));
+  }
+}
 
 fdds::Topic* ParticipantCore::AcquireTopic(const std::string& topic_name,
                                            const fdds::TypeSupport& type) {

@@ -32,6 +32,12 @@ struct ParticipantOptions {
   /// "address:port" of a Fast DDS Discovery Server to discover peers through, as a client
   /// (no multicast); empty: the profile's discovery (multicast on the loopback/LAN).
   std::string discovery_server;
+  /// Create the participant disabled: the readers and writers made from it wait, invisible
+  /// to discovery, until Participant::Enable(). A process that creates its endpoints while
+  /// discovery already pairs them with a peer's can deadlock inside Fast DDS 2.9 (two
+  /// endpoint locks taken in opposite orders, eProsima/Fast-DDS#3496); creating them all
+  /// first and then enabling closes that window.
+  bool enable_later = false;
 };
 
 namespace detail {
@@ -51,6 +57,9 @@ class ParticipantCore {
   ~ParticipantCore();
   ParticipantCore(const ParticipantCore&) = delete;
   ParticipantCore& operator=(const ParticipantCore&) = delete;
+
+  /// See Participant::Enable().
+  void Enable();
 
   /// Registers @p type (once per type name) and returns the topic @p topic_name, creating it
   /// on first use. Each call must be paired with ReleaseTopic. Thread-safe.
@@ -107,6 +116,11 @@ class Participant {
   ~Participant() = default;
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
+
+  /// Made with ParticipantOptions::enable_later: enables the participant and every reader
+  /// and writer made from it so far, and starts discovery. Does nothing on an enabled one.
+  /// @throws std::runtime_error when Fast DDS refuses.
+  void Enable() { core_->Enable(); }
 
   int domain_id() const { return core_->domain_id(); }
   /// The QoS profile file that was loaded.

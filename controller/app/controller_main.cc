@@ -111,7 +111,8 @@ int Serve(Options& options) {
   options.application.period_s = builder.period_s();
   options.application.where = "on domain " + std::to_string(options.common.domain);
 
-  const neurodmc::dds::Participant participant(
+  // Enabled by the port once every reader exists (ToParticipantOptions: enable_later).
+  neurodmc::dds::Participant participant(
       options.common.domain,
       neurodmc::process::ToParticipantOptions(options.transport, "neurodmc-controller"));
   neurodmc::controller::DdsControllerPort port(participant);

@@ -17,7 +17,7 @@ std::string_view View(const eprosima::fastrtps::fixed_string<64>& id) {
 
 }  // namespace
 
-DdsControllerPort::DdsControllerPort(const dds::Participant& participant)
+DdsControllerPort::DdsControllerPort(dds::Participant& participant)
     : participant_(participant), control_writer_(participant), status_writer_(participant) {}
 
 void DdsControllerPort::Open(Receiver* receiver) {
@@ -47,6 +47,7 @@ void DdsControllerPort::Open(Receiver* receiver) {
     disturbance_reader_.emplace(participant_, std::move(on_disturbance));
     setpoint_reader_.emplace(participant_, std::move(on_setpoint));
     command_reader_.emplace(participant_, std::move(on_command));
+    participant_.Enable();
   } catch (...) {
     Close();
     throw;

@@ -18,11 +18,14 @@ namespace neurodmc::controller {
 /// ControlAction and ControllerStatus. Samples of every loop come; the receiver routes.
 class DdsControllerPort final : public ControllerPort {
  public:
-  /// Creates the writers on @p participant, which must outlive the port.
+  /// Creates the writers on @p participant, which must outlive the port. Make it with
+  /// ParticipantOptions::enable_later: Open() enables it once every endpoint exists.
   /// @throws std::runtime_error when Fast DDS refuses a topic or a writer.
-  explicit DdsControllerPort(const dds::Participant& participant);
+  explicit DdsControllerPort(dds::Participant& participant);
 
-  /// Creates the readers. @throws std::runtime_error when Fast DDS refuses one.
+  /// Creates the readers, then enables the participant (discovery starts only now, so no
+  /// endpoint is created while Fast DDS pairs the plant's).
+  /// @throws std::runtime_error when Fast DDS refuses one.
   void Open(Receiver* receiver) override;
   /// Deletes the readers.
   void Close() override;
@@ -32,7 +35,7 @@ class DdsControllerPort final : public ControllerPort {
   [[nodiscard]] bool Flush(std::chrono::nanoseconds timeout) override;
 
  private:
-  const dds::Participant& participant_;
+  dds::Participant& participant_;
   dds::TypedWriter<neurodmc::ControlAction> control_writer_;
   dds::TypedWriter<neurodmc::ControllerStatus> status_writer_;
   std::atomic<bool> control_reader_seen_{false};

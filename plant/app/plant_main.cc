@@ -62,6 +62,7 @@ int Run(const Options& options) {
       neurodmc::process::ToParticipantOptions(options.transport, "neurodmc-plant"));
   neurodmc::plant::FastDdsPlantPorts ports(participant, options.common.loop_id,
                                            setup.steady.inputs);
+  participant.Enable();  // every endpoint exists: discovery may start
 
   // Samples written before discovery are lost: wait for the controller (and the monitor).
   spdlog::info("{} ({}): waiting for {} reader(s) and a controller on domain {}",

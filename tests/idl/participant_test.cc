@@ -135,6 +135,46 @@ TEST(Participant, EndpointsKeepTheEntitiesAliveInAnyDestructionOrder) {
   EXPECT_EQ(ParticipantsOn(domain), 1u);  // only `other`
 }
 
+// enable_later: the endpoints exist but take no part in discovery until Enable(), which
+// brings every one of them up at once (how the controller avoids creating readers while
+// Fast DDS pairs a plant's writers).
+TEST(Participant, MadeToEnableLaterShowsNothingUntilEnabledThenEverything) {
+  const int domain = neurodmc::testing::TestDomain();
+  const std::string loop = neurodmc::testing::TestLoopId("later");
+  ParticipantOptions later;
+  later.enable_later = true;
+  Participant quiet(domain, later);
+  testing::Inbox<Measurement> inbox;
+  ReaderOptions<Measurement> options;
+  options.on_sample = [&](const Measurement& m, const fdds::SampleInfo&) {
+    if (m.loop_id() == loop) inbox.Push(m);
+  };
+  TypedReader<Measurement> reader(quiet, options);
+  TypedWriter<SetPoint> set_points(quiet);
+  EXPECT_FALSE(quiet.native()->is_enabled());
+  EXPECT_FALSE(quiet.core()->subscriber()->is_enabled());
+  EXPECT_FALSE(quiet.core()->publisher()->is_enabled());
+
+  // The factory's setting was switched for that one creation only.
+  Participant peer(domain);
+  EXPECT_TRUE(peer.native()->is_enabled());
+  TypedWriter<Measurement> writer(peer);
+  TypedReader<SetPoint> set_point_reader(peer);
+
+  quiet.Enable();
+  EXPECT_TRUE(quiet.native()->is_enabled());
+  EXPECT_TRUE(quiet.core()->subscriber()->is_enabled());
+  EXPECT_TRUE(quiet.core()->publisher()->is_enabled());
+  // Both endpoints made before Enable() now match the peer's, and data flows.
+  ASSERT_TRUE(writer.WaitForMatch(seconds(10)));
+  ASSERT_TRUE(set_point_reader.WaitForMatch(seconds(10)));
+  ASSERT_TRUE(writer.Write(testing::MakeMeasurement(loop, 1)));
+  ASSERT_TRUE(inbox.WaitFor(1, seconds(10)));
+  EXPECT_EQ(inbox.items().front(), testing::MakeMeasurement(loop, 1));
+  quiet.Enable();  // again: nothing happens
+  EXPECT_TRUE(quiet.native()->is_enabled());
+}
+
 TEST(Participant, AFailedEndpointLeavesNothingBehind) {
   Participant p(neurodmc::testing::TestDomain());
   const std::string error =

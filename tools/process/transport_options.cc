@@ -20,6 +20,8 @@ dds::ParticipantOptions ToParticipantOptions(const TransportOptions& options,
   participant.profile = options.udp ? dds::kParticipantUdpProfile : dds::kParticipantProfile;
   participant.name = name;
   participant.discovery_server = options.discovery_server;
+  // Every process creates all its readers and writers first, then enables the participant.
+  participant.enable_later = true;
   return participant;
 }
 

@@ -16,7 +16,9 @@ struct TransportOptions {
 };
 void AddTransportOptions(CLI::App& app, TransportOptions* options);
 
-/// The Participant options these transport options ask for, under @p name.
+/// The Participant options these transport options ask for, under @p name. The participant
+/// is made to enable later (ParticipantOptions::enable_later): call Participant::Enable()
+/// once the process's readers and writers exist.
 dds::ParticipantOptions ToParticipantOptions(const TransportOptions& options,
                                              const std::string& name);
 

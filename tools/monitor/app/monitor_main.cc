@@ -90,6 +90,7 @@ int RunLive(const Options& options) {
         options.common.domain,
         process::ToParticipantOptions(options.transport, "neurodmc-monitor"));
     monitor::MonitorSubscriber subscriber(participant, hub);
+    participant.Enable();  // every endpoint exists: discovery may start
     spdlog::info(
         "recording {} on domain {} into {} ({} samples per cycle)",
         options.all_loops ? std::string("every loop") : "loop '" + options.common.loop_id + "'",

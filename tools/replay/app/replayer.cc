@@ -39,6 +39,7 @@ Replayer::Replayer(const ReplayOptions& options, const Recording& recording, std
       ports_(participant_, loop_id_) {}
 
 int Replayer::Run() {
+  participant_.Enable();  // every endpoint exists: discovery may start
   spdlog::info(
       "{} samples of {}{} → loop '{}' on domain {} ({}); waiting for {} reader(s) and "
       "a controller",

@@ -69,6 +69,7 @@ int Run(const Options& options) {
   // The MVs the deviations on the wire (u_dmc) are taken from: the plant's steady state.
   steptest::StepTestEndpoints endpoints(participant, session, loop_id,
                                         neurodmc::config::SteadyStateOf(plant.inputs));
+  participant.Enable();  // every endpoint exists: discovery may start
   spdlog::info(
       "{}: step test of {} samples ({} {} of plant time) on domain {}, loop '{}': "
       "waiting for the plant",
