@@ -39,7 +39,7 @@ if(NEURODMC_SANITIZE)
   # -O1 -g1, as the ASan manual advises: Eigen at -O0 made two identification tests take
   # 90 and 72 s, and line tables are all a sanitizer's stack trace needs. GCC 12's
   # maybe-uninitialized warns falsely inside libstdc++'s <regex> at -O1 with ASan.
-  add_compile_options(-O1 -g1 -Wno-maybe-uninitialized
+  add_compile_options(-O1 -g1 $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>
                       -fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

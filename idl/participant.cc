@@ -214,13 +214,20 @@ Participant::Participant(int domain_id, const ParticipantOptions& options)
 
 }  // namespace neurodmc::dds
 
-#if defined(__SANITIZE_ADDRESS__)
+// GCC says ASan with __SANITIZE_ADDRESS__, Clang with __has_feature(address_sanitizer).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define NEURODMC_ADDRESS_SANITIZER 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(NEURODMC_ADDRESS_SANITIZER)
 // Fast DDS 2.9 deletes its statistics writer through a base pointer of another size
 // (StatisticsWriterImpl, inside delete_datawriter), which AddressSanitizer reports as a
 // new-delete-type-mismatch and aborts on. It is in the library, not in our code, and every
 // process that deletes a writer hits it, so ASan builds of anything that links neurodmc_idl
-// skip that one check. Weak: a binary that defines its own options wins.
-extern "C" __attribute__((weak)) const char* __asan_default_options() {
+// skip that one check. Not weak: Clang links its ASan runtime statically, and that
+// runtime's own weak default would otherwise be the one kept.
+extern "C" const char* __asan_default_options() {
   return "new_delete_type_mismatch=0";
 }
 #endif

@@ -9,7 +9,7 @@ include(GoogleTest)
 if(NEURODMC_SANITIZE)
   add_compile_options(-O0)
 elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
-  add_compile_options(-O1 -Wno-maybe-uninitialized)
+  add_compile_options(-O1 $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endif()
 
 # Support code every test binary may link: a malloc counter that proves a step
@@ -19,10 +19,13 @@ target_include_directories(neurodmc_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 
 # neurodmc_add_test(name SOURCES a.cc b.cc LIBS lib1 lib2 [LABEL integration]
 #                   [PARALLEL gtest-filter]): one test binary. Tests labelled integration start
-# real processes; the sanitizer run leaves them out. They run one at a time: real-time runs
-# on 2 cores must not compete with each other for the CPU, or their controls come late.
-# PARALLEL names those of them whose verdict reads no clock (lockstep runs, exit codes):
-# they run beside the others, each on DDS domains of its own (tests/support/test_domain.h).
+# real processes; the sanitizer run leaves them out. Those whose verdict reads a clock (real
+# time, pacing, network namespaces) hold the lock neurodmc_realtime: one at a time, so that
+# two real-time loops never compete for 2 cores, but each beside one other test (a lockstep
+# loop is about two busy processes: the load the real-time paths must hold under).
+# PARALLEL names the integration tests whose verdict reads no clock (lockstep runs, exit
+# codes): they take no lock. Every test runs on DDS domains of its own
+# (tests/support/test_domain.h).
 function(neurodmc_add_test name)
   cmake_parse_arguments(ARG "" "LABEL;PARALLEL" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL)
@@ -51,10 +54,10 @@ function(neurodmc_add_test name)
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "${ARG_PARALLEL}"
       PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL})
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "-${ARG_PARALLEL}"
-      PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL} RUN_SERIAL TRUE)
+      PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL} RESOURCE_LOCK neurodmc_realtime)
   else()
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
-      PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL} RUN_SERIAL TRUE)
+      PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL} RESOURCE_LOCK neurodmc_realtime)
   endif()
 endfunction()
 

@@ -47,7 +47,9 @@ inline controller::StepTestRecord SimulateStepTest(plant::Plant& plant,
     const Eigen::VectorXd d = settings.disturbance_path.rows() > 0
                                   ? Eigen::VectorXd(settings.disturbance_path.row(k).transpose())
                                   : settings.disturbance_base;
-    record.disturbances.row(k) = d.transpose();
+    // A plant without disturbances has no columns: row() of it offsets a null pointer
+    // (Clang's UBSan says so).
+    if (record.disturbances.cols() > 0) record.disturbances.row(k) = d.transpose();
     for (int o = 0; o < plant.num_outputs(); ++o) {
       record.outputs(k, o) =
           settings.output_base(o) + plant.output()(o) +

@@ -2,7 +2,7 @@
 # example is its own CMake project, so a fixture installs the IDL into the build tree and
 # builds the example there (FIXTURES_SETUP); the test needs it (FIXTURES_REQUIRED). Both
 # are labelled integration, so the sanitizer run leaves them out; the build runs beside the
-# unit tests, the real-time test alone.
+# unit tests, the real-time test beside one other (lock neurodmc_realtime, tests/CMakeLists.txt).
 set(mixing_tank_prefix ${CMAKE_BINARY_DIR}/tests/examples/install)
 set(mixing_tank_build ${CMAKE_BINARY_DIR}/tests/examples/mixing_tank)
 add_test(NAME mixing_tank_example_build
@@ -28,5 +28,5 @@ add_dependencies(neurodmc_mixing_tank_example_test neurodmc-controller)
 # One ctest test for the whole binary (its few cases run one after the other).
 add_test(NAME mixing_tank_example COMMAND neurodmc_mixing_tank_example_test)
 set_tests_properties(mixing_tank_example PROPERTIES
-  FIXTURES_REQUIRED mixing_tank_example LABELS integration RUN_SERIAL TRUE TIMEOUT 300
+  FIXTURES_REQUIRED mixing_tank_example LABELS integration RESOURCE_LOCK neurodmc_realtime TIMEOUT 300
   ENVIRONMENT "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

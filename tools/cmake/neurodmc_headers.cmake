@@ -71,6 +71,8 @@ function(neurodmc_add_header_check)
     endforeach()
     add_library(${target}_header_check OBJECT EXCLUDE_FROM_ALL ${sources})
     set_target_properties(${target}_header_check PROPERTIES UNITY_BUILD OFF)
+    # Parsing is the check: no code, no object file (ninja does not ask for one).
+    target_compile_options(${target}_header_check PRIVATE -fsyntax-only)
     target_link_libraries(${target}_header_check PRIVATE ${target})
     add_dependencies(neurodmc_header_check ${target}_header_check)
   endforeach()
