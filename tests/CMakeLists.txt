@@ -16,6 +16,9 @@ endif()
 # allocates nothing.
 add_library(neurodmc_test_support STATIC support/malloc_counter.cc)
 target_include_directories(neurodmc_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+# Linked into every test binary as an object (so that its static initializer is kept): a
+# crash prints the crashing thread's stack.
+add_library(neurodmc_crash_report OBJECT support/crash_report.cc)
 
 # neurodmc_add_test(name SOURCES a.cc b.cc LIBS lib1 lib2 [LABEL integration]
 #                   [PARALLEL gtest-filter]): one test binary. Tests labelled integration start
@@ -32,9 +35,11 @@ function(neurodmc_add_test name)
     set(ARG_LABEL unit)
   endif()
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} neurodmc_crash_report GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  # ENABLE_EXPORTS (-rdynamic): a crash report names our functions, not only offsets.
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests
+    ENABLE_EXPORTS ON)
   target_compile_definitions(${name} PRIVATE
     NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NEURODMC_BINARY_DIR="${CMAKE_BINARY_DIR}")
   set(environment "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
@@ -62,6 +67,7 @@ function(neurodmc_add_test name)
 endfunction()
 
 neurodmc_add_test(neurodmc_support_test SOURCES support/malloc_counter_test.cc support/test_domain_test.cc
+  support/crash_report_test.cc
   LIBS neurodmc_test_support Eigen3::Eigen)
 
 add_subdirectory(plant)

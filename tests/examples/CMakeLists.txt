@@ -17,7 +17,7 @@ set_tests_properties(mixing_tank_example_build PROPERTIES
 
 add_executable(neurodmc_mixing_tank_example_test mixing_tank_example_test.cc)
 target_link_libraries(neurodmc_mixing_tank_example_test PRIVATE
-  neurodmc_process nlohmann_json::nlohmann_json GTest::gtest_main)
+  neurodmc_process nlohmann_json::nlohmann_json neurodmc_crash_report GTest::gtest_main)
 target_include_directories(neurodmc_mixing_tank_example_test PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(neurodmc_mixing_tank_example_test PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

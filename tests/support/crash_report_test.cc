@@ -1,0 +1,31 @@
+// The crash report that every test binary links (crash_report.cc): a crash names its signal
+// and prints a stack, and still ends the process with that signal.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+#define NEURODMC_SANITIZER_HANDLES_CRASHES 1
+#endif
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define NEURODMC_SANITIZER_HANDLES_CRASHES 1
+#endif
+#endif
+
+void CrashOnPurpose(int signal_number) { raise(signal_number); }
+
+TEST(CrashReportTest, ACrashNamesItsSignalPrintsTheStackAndStillDiesOfIt) {
+#if defined(NEURODMC_SANITIZER_HANDLES_CRASHES)
+  GTEST_SKIP() << "AddressSanitizer reports crashes itself";
+#else
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(CrashOnPurpose(SIGSEGV), ::testing::KilledBySignal(SIGSEGV),
+              "crashed with SIGSEGV; stack of the crashing thread.*\n.*neurodmc_support_test"
+              ".*\n.*gsignal.*\n.*neurodmc_support_test\\(");
+  EXPECT_EXIT(CrashOnPurpose(SIGABRT), ::testing::KilledBySignal(SIGABRT), "crashed with SIGABRT");
+#endif
+}
+
+}  // namespace
