@@ -14,7 +14,9 @@ namespace {
 #endif
 #endif
 
+#if !defined(NEURODMC_SANITIZER_HANDLES_CRASHES)
 void CrashOnPurpose(int signal_number) { raise(signal_number); }
+#endif
 
 TEST(CrashReportTest, ACrashNamesItsSignalPrintsTheStackAndStillDiesOfIt) {
 #if defined(NEURODMC_SANITIZER_HANDLES_CRASHES)
