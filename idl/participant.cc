@@ -227,7 +227,5 @@ Participant::Participant(int domain_id, const ParticipantOptions& options)
 // process that deletes a writer hits it, so ASan builds of anything that links neurodmc_idl
 // skip that one check. Not weak: Clang links its ASan runtime statically, and that
 // runtime's own weak default would otherwise be the one kept.
-extern "C" const char* __asan_default_options() {
-  return "new_delete_type_mismatch=0";
-}
+extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
 #endif
