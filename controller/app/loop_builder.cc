@@ -55,6 +55,15 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
   }
   LoopSettings settings{loop_id, ForLoop(options_.checkpoint, loop_id), options_.checkpoint_every,
                         scenario.learner.seed, scenario.learner.initial_weight_scale};
+  if (!settings.checkpoint.empty() && controller.has_learner()) {
+    // The first checkpoint, now: a path that cannot be written stops the controller here,
+    // before it joins the domain, not after a run whose weights are then lost.
+    try {
+      learner::SaveWeights(controller.learner().network(), settings.checkpoint);
+    } catch (const std::runtime_error& e) {
+      throw config::ConfigError(settings.checkpoint, "", std::string("--checkpoint: ") + e.what());
+    }
+  }
   ControllerNode node(std::move(controller), !options_.no_learning, scenario.operating_point);
   const OperatingPoint& point = node.operating_point();
   spdlog::info("loop '{}': {} mode, operating point CVs {}, MVs {}, disturbances {}", loop_id,

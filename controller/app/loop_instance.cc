@@ -198,7 +198,8 @@ bool LoopInstance::SavePendingCheckpoint() {
   checkpoint_room_.notify_one();
   try {  // without the lock: the control path goes on meanwhile
     learner::SaveWeights(*saving_, settings_.checkpoint);
-    spdlog::info("weights saved to {} at sample {} (periodic)", settings_.checkpoint, samples);
+    // Debug: a periodic save every N samples is routine, and at info it filled the log.
+    spdlog::debug("weights saved to {} at sample {} (periodic)", settings_.checkpoint, samples);
   } catch (const std::exception& e) {
     spdlog::error("cannot save weights: {}", e.what());
   }

@@ -6,7 +6,7 @@ neurodmc_add_test(neurodmc_process_support_test
   SOURCES process/process_support_test.cc
   LIBS neurodmc_process)
 neurodmc_add_test(neurodmc_config_test
-  SOURCES config_test.cc
+  SOURCES config_test.cc key_schema_test.cc file_schemas_test.cc
   LIBS neurodmc_config)
 neurodmc_add_test(neurodmc_experiment_test
   SOURCES paper_claims_test.cc
@@ -17,3 +17,8 @@ neurodmc_add_test(neurodmc_experiment_cli_test
 add_dependencies(neurodmc_experiment_cli_test neurodmc-experiment)
 add_subdirectory(modeling)
 add_subdirectory(process)
+neurodmc_add_test(neurodmc_config_cli_test
+  SOURCES config_cli_test.cc
+  LABEL integration PARALLEL "ConfigCliTest.*")
+add_dependencies(neurodmc_config_cli_test neurodmc-plant neurodmc-controller neurodmc-monitor
+  neurodmc-launch neurodmc-experiment neurodmc-steptest)

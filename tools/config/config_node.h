@@ -51,6 +51,7 @@ class ConfigNode {
 
   [[noreturn]] void Fail(const std::string& reason) const;
   const std::string& file() const { return file_; }
+  const YAML::Node& yaml() const { return node_; }
   const std::string& key() const { return key_; }
 
  private:

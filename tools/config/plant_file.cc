@@ -2,6 +2,7 @@
 
 #include "plant/transfer_function_plant.h"
 #include "tools/config/config_node.h"
+#include "tools/config/file_schemas.h"
 
 namespace neurodmc::config {
 
@@ -65,6 +66,7 @@ SteadyState SteadyStateOf(const PlantFile& file) {
 
 PlantFile LoadPlantFile(const std::string& path) {
   const ConfigNode root = ConfigNode::LoadFile(path);
+  CheckKnownKeys(root.yaml(), PlantFileSchema(), path);
   PlantFile file;
   file.path = path;
   file.name = root["name"].AsString();

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "tools/config/config_node.h"
+#include "tools/config/file_schemas.h"
 
 namespace neurodmc::config {
 
@@ -39,6 +40,9 @@ int PlantScenario::SamplesIn(double duration) const {
 
 PlantScenario LoadPlantScenario(const std::string& path) {
   const ConfigNode root = ConfigNode::LoadFile(path);
+  // The whole file, the controller's sections too: every process that reads a scenario
+  // refuses the same misspelled key with the same message.
+  CheckKnownKeys(root.yaml(), ScenarioSchema(), path);
   PlantScenario scenario;
   scenario.path = path;
   scenario.plant = LoadPlantFile(root["plant"].AsPath());

@@ -97,13 +97,16 @@ Scenario LoadScenario(const std::string& path) {
 
   if (root.Has("experiments")) {
     const ConfigNode experiments = root["experiments"];
-    const ConfigNode fault = experiments["fault"];
-    scenario.fault_fraction = fault["fraction"].AsNonNegativeDouble();
-    if (scenario.fault_fraction > 1.0) fault["fraction"].Fail("must be in [0, 1]");
-    const ConfigNode seeds = fault["seeds"];
-    for (std::size_t i = 0; i < seeds.size(); ++i)
-      scenario.fault_seeds.push_back(seeds.At(i).AsSeed());
-    if (scenario.fault_seeds.empty()) seeds.Fail("needs at least one seed");
+    // Optional: only wb-fault needs it (and says so when it is missing).
+    if (experiments.Has("fault")) {
+      const ConfigNode fault = experiments["fault"];
+      scenario.fault_fraction = fault["fraction"].AsNonNegativeDouble();
+      if (scenario.fault_fraction > 1.0) fault["fraction"].Fail("must be in [0, 1]");
+      const ConfigNode seeds = fault["seeds"];
+      for (std::size_t i = 0; i < seeds.size(); ++i)
+        scenario.fault_seeds.push_back(seeds.At(i).AsSeed());
+      if (scenario.fault_seeds.empty()) seeds.Fail("needs at least one seed");
+    }
     if (experiments.Has("mismatch")) {
       const ConfigNode plant = experiments["mismatch"]["plant"];
       scenario.mismatch_plant = LoadPlantFile(plant.AsPath());

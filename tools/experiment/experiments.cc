@@ -362,6 +362,9 @@ ExperimentResult RunFault(const ExperimentContext& c) {
   const Scenario& s = *c.scenario;
   const std::string folder = Folder(c);
   const metrics::SignalNames names = NamesOf(s.plant);
+  if (s.fault_seeds.empty()) {
+    throw config::ConfigError(s.path, "experiments.fault", "missing (wb-fault needs it)");
+  }
   const controller::StepResponseModel model = BuildModel(s);
   const plant::SignalSchedule test = PatternFor(c, s.generalization_seed);
 
@@ -414,7 +417,9 @@ ExperimentResult RunFault(const ExperimentContext& c) {
 
 ExperimentResult RunMismatch(const ExperimentContext& c) {
   const Scenario& s = *c.scenario;
-  if (!s.mismatch_plant) throw config::ConfigError(s.path, "experiments.mismatch", "missing");
+  if (!s.mismatch_plant) {
+    throw config::ConfigError(s.path, "experiments.mismatch", "missing (wb-mismatch needs it)");
+  }
   const std::string folder = Folder(c);
   const metrics::SignalNames names = NamesOf(s.plant);
   const controller::StepResponseModel model = BuildModel(s);  // the model stays Eq. 14

@@ -1,0 +1,71 @@
+// Every process that reads a scenario, run as a user runs it, on one with a misspelled
+// section: each stops with exit code 2 and the same message (the key and the suggestion),
+// before it joins the DDS domain.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/run_command.h"
+#include "tests/support/test_domain.h"
+#include "tests/support/test_folder.h"
+
+namespace neurodmc::testing {
+namespace {
+
+const std::string kSource = NEURODMC_SOURCE_DIR;
+const std::string kBin = std::string(NEURODMC_BINARY_DIR) + "/bin/";
+
+// The Wood-Berry scenario with its learner section misspelled `lerner:`, its plant paths
+// absolute.
+std::string MisspelledScenario() {
+  std::ifstream in(kSource + "/tools/scenarios/wood_berry.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  for (auto at = text.find("../../plant"); at != std::string::npos; at = text.find("../../plant")) {
+    text.replace(at, 11, kSource + "/plant");
+  }
+  text.replace(text.find("\nlearner:"), 9, "\nlerner:");
+  const std::string path = TestFolder("config-cli") + "/lerner.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(ConfigCliTest, EveryProcessRefusesAMisspelledSectionWithExitTwoAndTheSameMessage) {
+  const std::string scenario = MisspelledScenario();
+  const std::string expected = scenario + ": key 'lerner': unknown key (did you mean 'learner'?)";
+  const std::string domain = " --domain " + std::to_string(TestDomain());
+  const std::string out = TestFolder("config-cli-out");
+  const std::vector<std::string> commands{
+      "neurodmc-plant --config " + scenario + domain,
+      "neurodmc-controller --config " + scenario + domain,
+      "neurodmc-monitor --config " + scenario + domain + " --out " + out + "/monitor",
+      "neurodmc-launch " + scenario + domain + " --out " + out + "/launch",
+      "neurodmc-experiment wb-train --scenario " + scenario + " --out " + out + "/experiment",
+      "neurodmc-steptest --config " + scenario + domain + " --out " + out + "/model.csv",
+  };
+  for (const std::string& command : commands) {
+    const CommandResult run = RunCommand(kBin + command, /*merge_stderr=*/true);
+    EXPECT_EQ(run.exit_code, 2) << command << "\n" << run.output;
+    EXPECT_NE(run.output.find(expected), std::string::npos) << command << "\n" << run.output;
+  }
+}
+
+// Weights that could not be saved used to be found lost at the end of a run (16 "cannot save
+// weights" lines, exit 0): the checkpoint is now written once at start.
+TEST(ConfigCliTest, ACheckpointThatCannotBeWrittenStopsTheControllerBeforeTheFirstSample) {
+  const std::string checkpoint = TestFolder("config-cli-checkpoint") + "/no/such/folder/w.txt";
+  const CommandResult run =
+      RunCommand(kBin + "neurodmc-controller --config " + kSource +
+                     "/tools/scenarios/wood_berry.yaml --domain " + std::to_string(TestDomain()) +
+                     " --checkpoint " + checkpoint,
+                 /*merge_stderr=*/true);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find(checkpoint + ": --checkpoint: SaveWeights: cannot write"),
+            std::string::npos)
+      << run.output;
+  EXPECT_EQ(run.output.find("waiting for measurements"), std::string::npos) << run.output;
+}
+
+}  // namespace
+}  // namespace neurodmc::testing
