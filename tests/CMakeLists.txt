@@ -19,6 +19,7 @@ target_include_directories(neurodmc_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 # Linked into every test binary as an object (so that its static initializer is kept): a
 # crash prints the crashing thread's stack.
 add_library(neurodmc_crash_report OBJECT support/crash_report.cc)
+target_include_directories(neurodmc_crash_report PRIVATE ${PROJECT_SOURCE_DIR})
 
 # neurodmc_add_test(name SOURCES a.cc b.cc LIBS lib1 lib2 [LABEL integration]
 #                   [PARALLEL gtest-filter]): one test binary. Tests labelled integration start

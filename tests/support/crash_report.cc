@@ -10,16 +10,9 @@
 
 #include <cstring>
 
-#if defined(__SANITIZE_ADDRESS__)
-#define NEURODMC_SANITIZER_HANDLES_CRASHES 1
-#endif
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define NEURODMC_SANITIZER_HANDLES_CRASHES 1
-#endif
-#endif
+#include "tests/support/address_sanitizer.h"
 
-#if !defined(NEURODMC_SANITIZER_HANDLES_CRASHES)
+#if !defined(NEURODMC_ADDRESS_SANITIZER)
 namespace {
 
 constexpr int kCrashSignals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};

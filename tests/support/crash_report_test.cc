@@ -3,23 +3,16 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include "tests/support/address_sanitizer.h"
+
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-#define NEURODMC_SANITIZER_HANDLES_CRASHES 1
-#endif
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define NEURODMC_SANITIZER_HANDLES_CRASHES 1
-#endif
-#endif
-
-#if !defined(NEURODMC_SANITIZER_HANDLES_CRASHES)
+#if !defined(NEURODMC_ADDRESS_SANITIZER)
 void CrashOnPurpose(int signal_number) { raise(signal_number); }
 #endif
 
 TEST(CrashReportTest, ACrashNamesItsSignalPrintsTheStackAndStillDiesOfIt) {
-#if defined(NEURODMC_SANITIZER_HANDLES_CRASHES)
+#if defined(NEURODMC_ADDRESS_SANITIZER)
   GTEST_SKIP() << "AddressSanitizer reports crashes itself";
 #else
   GTEST_FLAG_SET(death_test_style, "threadsafe");

@@ -2,17 +2,11 @@
 
 #include <cstdlib>
 
+#include "tests/support/address_sanitizer.h"
+
 // Under AddressSanitizer, which owns malloc, the counter uses the sanitizer's allocation
 // hook instead of interposing malloc itself.
-#if defined(__SANITIZE_ADDRESS__)
-#define NEURODMC_SANITIZER_MALLOC_HOOK 1
-#endif
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define NEURODMC_SANITIZER_MALLOC_HOOK 1
-#endif
-#endif
-#if defined(NEURODMC_SANITIZER_MALLOC_HOOK)
+#if defined(NEURODMC_ADDRESS_SANITIZER)
 // The sanitizer runtime's hook (sanitizer/allocator_interface.h, which GCC does not ship).
 // NOLINTNEXTLINE(readability-identifier-naming)
 extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
@@ -25,7 +19,7 @@ thread_local bool counting = false;
 thread_local std::size_t allocations = 0;
 }  // namespace
 
-#if defined(NEURODMC_SANITIZER_MALLOC_HOOK)
+#if defined(NEURODMC_ADDRESS_SANITIZER)
 namespace {
 void CountAllocation(const volatile void*, std::size_t) {
   if (counting) ++allocations;
@@ -70,7 +64,7 @@ MallocCounter::~MallocCounter() { counting = false; }
 std::size_t MallocCounter::count() const { return allocations; }
 
 bool MallocCounter::supported() {
-#if defined(NEURODMC_SANITIZER_MALLOC_HOOK)
+#if defined(NEURODMC_ADDRESS_SANITIZER)
   return kHookInstalled != 0;
 #else
   return true;
