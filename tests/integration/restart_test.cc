@@ -17,7 +17,9 @@ TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
   // UDP only: a process killed with -9 leaves no shared-memory port behind.
   std::optional<process::ChildProcess> controller;
   controller.emplace(
-      argv("neurodmc-controller", {"--checkpoint", weights, "--checkpoint-every", "150", "--udp"}),
+      // Debug: the periodic "weights saved ... at sample N" line is logged at debug.
+      argv("neurodmc-controller",
+           {"--checkpoint", weights, "--checkpoint-every", "150", "--udp", "--log-level", "debug"}),
       folder + "/controller_1.log");
   // Lockstep: the plant waits (re-offering its sample) while no controller answers, so
   // every cycle is complete and its ISE is the plant's own sum, whatever the kill lost.
