@@ -63,8 +63,10 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
     const Eigen::Ref<const Eigen::VectorXd>& values) {
   if (last_used_ && sequence_number == *last_used_) {
     // Answer it again with the same control: a plant that re-offers a sample lost the
-    // answer. It is not used twice.
-    return Reject(sequence_number, sample_time, Rejection::kDuplicate, true);
+    // answer. It is not used twice, and not counted as rejected: re-offering is the
+    // contract's handshake (idl/README.md), not a bad sample, and how often it happens
+    // depends only on how fast discovery was.
+    return Reject(sequence_number, sample_time, Rejection::kDuplicate, true, /*counted=*/false);
   }
   if (last_used_ && sequence_number < *last_used_) {
     return Reject(sequence_number, sample_time, Rejection::kOutOfOrder, false);
@@ -154,8 +156,8 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
 }
 
 NodeOutput ControllerNode::Reject(std::uint64_t sequence_number, double sample_time, Rejection why,
-                                  bool publish_control) {
-  ++counters_.rejected;
+                                  bool publish_control, bool counted) {
+  if (counted) ++counters_.rejected;
   NodeOutput out;
   out.sequence_number = sequence_number;
   out.sample_time = sample_time;

@@ -27,7 +27,8 @@ struct NodeOutput {
 /// Counters every status reports.
 struct NodeCounters {
   std::uint64_t samples = 0;   ///< measurements that were stepped
-  std::uint64_t rejected = 0;  ///< measurements (or clocked ticks) that were not
+  std::uint64_t rejected = 0;  ///< measurements (or clocked ticks) that were not, but for
+                               ///< re-offers of the last used sample (answered again)
   std::uint64_t late = 0;      ///< clocked ticks held because an input was missing or stale
 };
 
@@ -80,8 +81,9 @@ class ControllerNode {
 
  private:
   NodeOutput Step(std::uint64_t sequence_number, double sample_time);
+  // @p counted: whether it counts in counters().rejected (a re-offer does not).
   NodeOutput Reject(std::uint64_t sequence_number, double sample_time, Rejection why,
-                    bool publish_control);
+                    bool publish_control, bool counted = true);
 
   NeuralDmc controller_;
   bool learning_;

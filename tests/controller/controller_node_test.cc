@@ -48,7 +48,7 @@ TEST(ControllerNodeTest, RejectsBadSamplesAndHoldsTheMvs) {
   EXPECT_EQ(node.OnMeasurement(4, 12.0, Eigen::Vector2d(0, 0))->rejection, Rejection::kOutOfOrder);
   EXPECT_FALSE(node.OnDisturbance(6, Eigen::Vector2d(1, 1)).has_value());  // bad disturbance first
   EXPECT_EQ(node.OnMeasurement(6, 18.0, Eigen::Vector2d(0, 0))->rejection, Rejection::kWrongLength);
-  EXPECT_EQ(node.counters().rejected, 5u);
+  EXPECT_EQ(node.counters().rejected, 4u);  // not the duplicate: a re-offer is no bad sample
   EXPECT_EQ(node.counters().samples, 2u);
 }
 

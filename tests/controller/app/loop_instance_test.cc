@@ -77,6 +77,7 @@ TEST(LoopInstanceTest, TriggeredRejectionIsAnsweredWithTheHeldMvs) {
   EXPECT_FALSE(report.accepted);
   EXPECT_EQ(report.u, held);
   EXPECT_TRUE(report.publish_control);
+  EXPECT_EQ(report.counters.rejected, 1u) << "a re-offer is answered, not counted as rejected";
 }
 
 TEST(LoopInstanceTest, ClockedKeepsSamplesInItsMailboxAndTheTickSteps) {
