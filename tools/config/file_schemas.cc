@@ -270,13 +270,13 @@ KeySpec MakePlantFileSchema() {
 }  // namespace
 
 const KeySpec& ScenarioSchema() {
-  static const KeySpec schema = MakeScenarioSchema();
-  return schema;
+  static const KeySpec kSchema = MakeScenarioSchema();
+  return kSchema;
 }
 
 const KeySpec& PlantFileSchema() {
-  static const KeySpec schema = MakePlantFileSchema();
-  return schema;
+  static const KeySpec kSchema = MakePlantFileSchema();
+  return kSchema;
 }
 
 std::string ConfigKeyReference() {
