@@ -70,13 +70,13 @@ void DdsControllerPort::Publish(const LoopReport& report) {
   if (report.publish_control) FillControlAction(report, &control);
   FillControllerStatus(report, &status);
   if (report.publish_control) {
-    // Only the first control waits (a plant that has gone must not stall the clock or the
-    // exit).
-    if (!control_reader_seen_.load() && control_writer_.matched_readers() == 0 &&
-        !control_writer_.WaitForMatch(std::chrono::seconds(5))) {
-      spdlog::warn("no reader for the control of sample {}", control.sequence_number());
+    // Never waits for the plant's reader: in triggered mode this is a Fast DDS receive
+    // thread, and blocking it can stall discovery itself. A control written before our
+    // writer sees the plant's reader is lost; the plant re-offers sample 0 until one comes
+    // (idl/README.md), and a clocked plant holds its last control.
+    if (control_writer_.matched_readers() == 0) {
+      spdlog::debug("no reader yet for the control of sample {}", control.sequence_number());
     }
-    control_reader_seen_.store(true);
     if (!control_writer_.Write(control)) spdlog::error("control write failed");
   }
   if (!status_writer_.Write(status)) spdlog::error("status write failed");

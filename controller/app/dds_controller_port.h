@@ -1,6 +1,5 @@
 #pragma once
 
-#include <atomic>
 #include <chrono>
 #include <optional>
 
@@ -29,8 +28,7 @@ class DdsControllerPort final : public ControllerPort {
   void Open(Receiver* receiver) override;
   /// Deletes the readers.
   void Close() override;
-  /// The first control waits (up to 5 s) for a reader: discovery is not symmetric, and a
-  /// control written before our writer sees the plant's reader is lost.
+  /// Writes the control and the status; never waits for a reader (see the .cc).
   void Publish(const LoopReport& report) override;
   [[nodiscard]] bool Flush(std::chrono::nanoseconds timeout) override;
 
@@ -38,7 +36,6 @@ class DdsControllerPort final : public ControllerPort {
   dds::Participant& participant_;
   dds::TypedWriter<neurodmc::ControlAction> control_writer_;
   dds::TypedWriter<neurodmc::ControllerStatus> status_writer_;
-  std::atomic<bool> control_reader_seen_{false};
   std::optional<dds::TypedReader<neurodmc::Measurement>> measurement_reader_;
   std::optional<dds::TypedReader<neurodmc::Disturbance>> disturbance_reader_;
   std::optional<dds::TypedReader<neurodmc::SetPoint>> setpoint_reader_;

@@ -1,6 +1,8 @@
 // The three processes in closed loop over DDS, started by neurodmc-launch.
 #include <gtest/gtest.h>
+#include <signal.h>
 
+#include <cstring>
 #include <iostream>
 #include <thread>
 
@@ -108,6 +110,46 @@ TEST(ClosedLoopTest, ParallelLaunchesOnTwoDomainsDoNotCrossTalk) {
   EXPECT_EQ(ra.summary["samples"].get<long>(), 900);
   EXPECT_EQ(rb.summary["samples"].get<long>(), 900);
 }
+
+// The PIDs the launcher says it started ("monitor pid N, controller pid N", "plant pid N").
+std::vector<pid_t> ChildPids(const std::string& launch_log) {
+  std::vector<pid_t> pids;
+  const std::string text = ReadFile(launch_log);
+  for (std::size_t at = text.find(" pid "); at != std::string::npos;
+       at = text.find(" pid ", at + 1)) {
+    pids.push_back(static_cast<pid_t>(std::stol(text.substr(at + 5))));
+  }
+  return pids;
+}
+
+// SIGKILL cannot be caught: the children end by their parent-death signal. SIGHUP (the
+// terminal closed) is a stop request, like Ctrl-C.
+class LauncherEndsTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(LauncherEndsTest, NoChildOutlivesTheLauncher) {
+  const int signal_number = GetParam();
+  const std::string folder = TestFolder("launcher_signal_" + std::to_string(signal_number));
+  process::ChildProcess launch =
+      StartLaunch(folder, TestDomain(signal_number), TestLoopId("sig"), {"--lockstep"});
+  // Every child has started once the plant has: the launcher starts it last.
+  ASSERT_TRUE(WaitUntil([&] { return ChildPids(folder + ".launch.log").size() == 3; }, 60s))
+      << Logs(folder);
+  const std::vector<pid_t> children = ChildPids(folder + ".launch.log");
+  ASSERT_EQ(kill(launch.pid(), signal_number), 0);
+  const int code = launch.Wait(30s).value_or(-1);
+  EXPECT_EQ(code, signal_number == SIGKILL ? 128 + SIGKILL : 130) << Logs(folder);
+  for (const pid_t child : children) {
+    EXPECT_TRUE(WaitUntil([&] { return ProcessGone(child); }, 20s))
+        << "child " << child << " survived the launcher\n"
+        << DescribeStuckProcess(child);
+    if (!ProcessGone(child)) kill(child, SIGKILL);  // this test's to end, whatever happened
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, LauncherEndsTest, ::testing::Values(SIGKILL, SIGHUP),
+                         [](const auto& signal_case) {
+                           return std::string(strsignal(signal_case.param));
+                         });
 
 }  // namespace
 }  // namespace neurodmc::testing

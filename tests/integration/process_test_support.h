@@ -157,6 +157,15 @@ inline std::string DescribeStuckProcess(pid_t pid) {
   return report;
 }
 
+// Whether no process runs under @p pid: none exists, or only its zombie is left (a child
+// reparented to an init that has not reaped it yet has ended all the same).
+inline bool ProcessGone(pid_t pid) {
+  const std::string stat = ReadFile("/proc/" + std::to_string(pid) + "/stat");
+  if (stat.empty()) return true;
+  const std::size_t paren = stat.rfind(')');  // the name in parentheses may hold spaces
+  return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] == 'Z';
+}
+
 // wb-train in-process (neurodmc-experiment), for the same seeds and cycles: the reference a
 // loop over DDS must equal to round-off. Returns summary.json's experiments.wb_train.
 inline nlohmann::json InProcessTraining(const std::string& folder, int cycles) {

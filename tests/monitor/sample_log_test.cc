@@ -6,6 +6,8 @@
 
 #include <csignal>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "tests/monitor/monitor_test_support.h"
 #include "tools/monitor/log_reader.h"
@@ -133,6 +135,7 @@ TEST(SampleLogTest, AKilledWriterLeavesEveryCommittedSampleReadable) {
   EXPECT_TRUE(std::filesystem::exists(path + "-wal"));
   const SampleLogContents contents = ReadSampleLog(path);
   EXPECT_EQ(contents.meta_rows.count("finished_at"), 0u);
+  EXPECT_TRUE(contents.run.finished_at.empty());
   std::uint64_t measurements = 0;
   for (const LogRecord& record : contents.records) {
     if (const auto* m = std::get_if<neurodmc::Measurement>(&record.item)) {
@@ -158,19 +161,107 @@ TEST(SampleLogTest, TwoLogsNeverShareAFile) {
   EXPECT_TRUE(first.Flush(10s));
 }
 
-TEST(SampleLogTest, ANewLogReplacesAnOldOne) {
-  const std::string path = TestFolder("replace") + "/sub/dir/log.sqlite";  // folders made
+std::size_t MeasurementsIn(const SampleLogContents& contents) {
+  std::size_t n = 0;
+  for (const LogRecord& record : contents.records) {
+    n += std::holds_alternative<neurodmc::Measurement>(record.item) ? 1 : 0;
+  }
+  return n;
+}
+
+TEST(SampleLogTest, AnExistingLogGetsANewRunAndKeepsEveryEarlierRow) {
+  const std::string path = TestFolder("append") + "/sub/dir/log.sqlite";  // folders made
+  {
+    SampleLog log(path, SmallMeta("loop-a"), {"neurodmc-monitor --first"});
+    EXPECT_EQ(log.run().id, 1);
+    for (std::uint64_t k = 0; k < 5; ++k) log.Append(MakeMeasurement("loop-a", k));
+  }
+  EXPECT_FALSE(std::filesystem::exists(path + ".lock")) << "a closed log leaves no lock file";
+  {
+    SampleLog log(path, SmallMeta("loop-a"), {"neurodmc-monitor --second"});
+    EXPECT_EQ(log.run().id, 2);
+    EXPECT_EQ(log.run().first_rx, 6u);  // after the 5 rows of run 1
+    for (std::uint64_t k = 0; k < 3; ++k) log.Append(MakeMeasurement("loop-a", 100 + k));
+  }
+  const SampleLogContents last = ReadSampleLog(path);
+  ASSERT_EQ(last.runs.size(), 2u);
+  EXPECT_EQ(last.run.id, 2);
+  EXPECT_EQ(MeasurementsIn(last), 3u);
+  EXPECT_EQ(std::get<neurodmc::Measurement>(last.records.front().item).sequence_number(), 100u);
+  EXPECT_EQ(last.runs[0].command, "neurodmc-monitor --first");
+  EXPECT_EQ(last.runs[1].command, "neurodmc-monitor --second");
+  EXPECT_FALSE(last.runs[0].finished_at.empty());
+  EXPECT_FALSE(last.runs[1].finished_at.empty());
+  const SampleLogContents first = ReadSampleLog(path, "", 1);
+  EXPECT_EQ(MeasurementsIn(first), 5u);
+  EXPECT_THROW(ReadSampleLog(path, "", 3), std::runtime_error);
+  SqliteDb db(path, SqliteDb::Mode::kReadOnly);
+  EXPECT_EQ(Count(db, "measurement"), 8);
+  EXPECT_EQ(db.QueryText("PRAGMA integrity_check"), "ok");
+}
+
+TEST(SampleLogTest, AnotherRecordingIsRefusedUnlessItMayReplaceTheFile) {
+  const std::string path = TestFolder("other_recording") + "/log.sqlite";
   {
     SampleLog log(path, SmallMeta("old"));
     for (std::uint64_t k = 0; k < 5; ++k) log.Append(MakeMeasurement("old", k));
   }
-  {
+  try {
     SampleLog log(path, SmallMeta("new"));
+    FAIL() << "a log of another loop was appended to";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds another recording (loop_id 'old'"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("--overwrite"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ReadSampleLog(path).records.size(), 5u) << "the refused run touched the log";
+  {
+    SampleLog log(path, SmallMeta("new"), {"", /*replace_existing=*/true});
     log.Append(MakeMeasurement("new", 0));
   }
   const SampleLogContents contents = ReadSampleLog(path);
   EXPECT_EQ(contents.meta.loop_id, "new");
+  EXPECT_EQ(contents.runs.size(), 1u);
   ASSERT_EQ(contents.records.size(), 1u);
+}
+
+TEST(SampleLogTest, AFileThatIsNotALogIsRefusedAndLeftAsItWas) {
+  const std::string path = TestFolder("not_a_log") + "/notes.sqlite";
+  { std::ofstream(path) << "my notes\n"; }
+  try {
+    SampleLog log(path, SmallMeta("loop-a"));
+    FAIL() << "a text file was taken for a log";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("is not a neurodmc-monitor sample log"), std::string::npos)
+        << e.what();
+  }
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "my notes\n");
+}
+
+TEST(SampleLogTest, AVersionOneLogReadsAsOneRunAndIsAppendedTo) {
+  const std::string path = TestFolder("version_one") + "/log.sqlite";
+  {
+    SampleLog log(path, SmallMeta("loop-a"));
+    for (std::uint64_t k = 0; k < 4; ++k) log.Append(MakeMeasurement("loop-a", k));
+  }
+  {  // what a monitor of schema version 1 left: no run table
+    SqliteDb db(path, SqliteDb::Mode::kReadWrite);
+    db.Exec("DROP TABLE run; UPDATE meta SET value = '1' WHERE key = 'schema_version'");
+  }
+  const SampleLogContents old = ReadSampleLog(path);
+  ASSERT_EQ(old.runs.size(), 1u);
+  EXPECT_EQ(MeasurementsIn(old), 4u);
+  EXPECT_FALSE(old.run.finished_at.empty());
+  {
+    SampleLog log(path, SmallMeta("loop-a"));
+    EXPECT_EQ(log.run().id, 2);
+    log.Append(MakeMeasurement("loop-a", 4));
+  }
+  EXPECT_EQ(MeasurementsIn(ReadSampleLog(path, "", 1)), 4u);
+  EXPECT_EQ(MeasurementsIn(ReadSampleLog(path, "", 2)), 1u);
 }
 
 TEST(SampleLogTest, RecordsCyclesAndRefusesWhatIsNotALog) {

@@ -31,8 +31,18 @@ int LaunchSupervisor::Run() {
   fs::create_directories(plan_.out);
   out_ << Headline(plan_) << std::endl;
   fs::remove(plan_.ready_file);
-  ChildProcess monitor(plan_.monitor);  // its live view is the user's
-  ChildProcess controller(plan_.controller, plan_.controller_log);
+  // Should the launcher die without stopping them (SIGKILL, a crash), the kernel sends each
+  // child SIGTERM, so that none runs on; they share the launcher's process group, so a
+  // Ctrl-C at the terminal reaches all of them too.
+  const auto child = [](std::string log) {
+    process::ChildOptions options;
+    options.log_path = std::move(log);
+    options.end_with_parent = true;
+    return options;
+  };
+  ChildProcess monitor(plan_.monitor, child(""));  // its live view is the user's
+  ChildProcess controller(plan_.controller, child(plan_.controller_log));
+  out_ << "monitor pid " << monitor.pid() << ", controller pid " << controller.pid() << std::endl;
   const Clock::time_point discovery_deadline = After(plan_.discovery_seconds);
   while (!fs::exists(plan_.ready_file)) {
     if (controller.Finished() || monitor.Finished() || Clock::now() > discovery_deadline ||
@@ -42,7 +52,8 @@ int LaunchSupervisor::Run() {
       return process::kExitTimeout;
     }
   }
-  ChildProcess plant(plan_.plant, plan_.plant_log);
+  ChildProcess plant(plan_.plant, child(plan_.plant_log));
+  out_ << "plant pid " << plant.pid() << std::endl;
 
   const Clock::time_point deadline = After(plan_.run_seconds);
   int status = process::kExitOk;
@@ -77,10 +88,15 @@ int LaunchSupervisor::Run() {
     if (!monitor_code || *monitor_code != 0) status = status ? status : process::kExitFailure;
   }
   plant.Stop();
-  monitor.Stop();
+  const int monitor_code = monitor.Stop();
   controller.Stop();
+  std::error_code ignored;
+  fs::remove(plan_.ready_file, ignored);  // it said "ready" to this launch only
   out_ << ResultsText(plan_);
-  out_ << IseSummary((fs::path(plan_.out) / "plots" / "summary.json").string(), plan_.loop_id);
+  // A monitor that finished printed its report, ISE per cycle included: say it once.
+  if (monitor_code != process::kExitOk) {
+    out_ << IseSummary((fs::path(plan_.out) / "plots" / "summary.json").string(), plan_.loop_id);
+  }
   out_.flush();
   return status;
 }

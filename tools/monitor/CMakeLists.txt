@@ -9,6 +9,7 @@ add_library(neurodmc_monitor
   vector_text.cc
   sqlite_db.cc
   log_meta.cc
+  log_runs.cc
   sample_log.cc
   log_reader.cc
   loop_view.cc

@@ -10,6 +10,10 @@ std::string ExportReport(const ExportResult& result, const std::string& db) {
   std::ostringstream text;
   text << "database: " << db << "\n";
   for (const LoopExport& loop : result.loops) {
+    if (loop.summary.value("runs", 1) > 1) {
+      text << "run " << loop.summary["run"] << " of the " << loop.summary["runs"]
+           << " in this log (--export with --run N for another)\n";
+    }
     text << "loop '" << loop.loop_id << "':\n"
          << "  csv:     " << loop.trace_csv << "\n"
          << "           " << loop.ise_csv << "\n";

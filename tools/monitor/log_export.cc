@@ -206,7 +206,9 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
   s["cycles"] = cycle_numbers;
   s["ise_per_cycle"] = ise;
   s["ise_total_per_cycle"] = totals;
-  s["finished"] = contents.meta_rows.count("finished_at") > 0;
+  s["finished"] = !contents.run.finished_at.empty();
+  s["run"] = contents.run.id;
+  s["runs"] = contents.runs.size();
   s["db"] = db_path;
   s["trace_csv"] = out.trace_csv;
   s["ise_csv"] = out.ise_csv;
@@ -229,7 +231,7 @@ std::string SafeFileName(const std::string& loop_id) {
 
 ExportResult ExportSampleLog(const std::string& db_path, const ExportOptions& options) {
   const bool one_loop = !options.loop_id.empty();
-  SampleLogContents contents = ReadSampleLog(db_path, options.loop_id);
+  SampleLogContents contents = ReadSampleLog(db_path, options.loop_id, options.run);
   LoopShape shape = contents.meta.shape;
   if (options.cycle_samples > 0) shape.cycle_samples = options.cycle_samples;
   std::filesystem::create_directories(options.out_dir);

@@ -16,6 +16,8 @@ struct ExportOptions {
   /// Overrides the recorded cycle length when > 0.
   int cycle_samples = 0;
   bool plots = true;
+  /// The run to export (log_runs.h); 0: the last one.
+  int run = 0;
 };
 
 /// What was written for one loop.
@@ -49,8 +51,9 @@ struct ExportResult {
 ///                      "not_accepted", "invalid_measurements", "stale", "joined", "in_ise",
 ///                      "cycle_samples", "sample_time", "time_unit", "outputs", "cycles" (the
 ///                      1-based numbers of the complete cycles), "ise_per_cycle" ([per CV] for
-///                      each of them), "ise_total_per_cycle", "finished" (the log was closed
-///                      cleanly), "db", "trace_csv", "ise_csv"}
+///                      each of them), "ise_total_per_cycle", "finished" (the run was closed
+///                      cleanly), "run" (its id), "runs" (how many the log holds), "db",
+///                      "trace_csv", "ise_csv"}
 /// and out_dir/summary.json: the loop's summary, or {"loops": [...]} with several loops.
 /// @throws std::runtime_error when the log cannot be read or a file cannot be written.
 ExportResult ExportSampleLog(const std::string& db_path, const ExportOptions& options);

@@ -51,9 +51,11 @@ LogMeta LogMeta::FromRows(const std::map<std::string, std::string>& rows) {
       throw std::runtime_error("meta key '" + key + "' is not a list of names: '" + get(key) + "'");
     }
   };
-  if (get_int("schema_version") != kSampleLogSchemaVersion) {
-    throw std::runtime_error("schema version " + get("schema_version") + ", this build reads " +
-                             std::to_string(kSampleLogSchemaVersion));
+  // Version 1 differs only in having no run table (log_runs.h reads it as one run).
+  const int version = get_int("schema_version");
+  if (version < 1 || version > kSampleLogSchemaVersion) {
+    throw std::runtime_error("schema version " + get("schema_version") +
+                             ", this build reads 1 to " + std::to_string(kSampleLogSchemaVersion));
   }
   LogMeta meta;
   meta.domain = get_int("domain");

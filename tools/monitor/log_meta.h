@@ -27,7 +27,7 @@ struct LogMeta {
 };
 
 /// The version of the schema that SampleLog writes (meta key "schema_version").
-inline constexpr int kSampleLogSchemaVersion = 1;
+inline constexpr int kSampleLogSchemaVersion = 2;  // 2: the run table (log_runs.h)
 
 /// Now, as ISO 8601 UTC with milliseconds ("2024-05-01T12:00:00.123Z").
 std::string NowIso8601();

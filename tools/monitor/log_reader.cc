@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "tools/monitor/log_runs.h"
 #include "tools/monitor/sqlite_db.h"
 #include "tools/monitor/vector_text.h"
 
@@ -41,13 +42,24 @@ const std::string& LoopIdOf(const LogItem& item, std::string& scratch) {
       item);
 }
 
-// Runs "SELECT ... FROM table [WHERE loop_id = ?]" and hands each row to read.
+// The rows of one run: first ≤ rx < end (end 0: no end).
+struct RxRange {
+  std::uint64_t first = 1;
+  std::uint64_t end = 0;
+};
+
+// Runs "SELECT ... FROM table WHERE rx in range [AND loop_id = ?]" and hands each row to read.
 template <class Read>
 void ReadTable(SqliteDb& db, const std::string& columns, const std::string& table,
-               const std::string& loop_id, std::vector<LogRecord>* out, Read&& read) {
+               const std::string& loop_id, RxRange range, std::vector<LogRecord>* out,
+               Read&& read) {
   SqliteStatement q(db, "SELECT rx, received_at, " + columns + " FROM " + table +
-                            (loop_id.empty() ? "" : " WHERE loop_id = ?"));
-  if (!loop_id.empty()) q.Bind(1, loop_id);
+                            " WHERE rx >= ? AND (? = 0 OR rx < ?)" +
+                            (loop_id.empty() ? "" : " AND loop_id = ?"));
+  q.Bind(1, static_cast<std::int64_t>(range.first));
+  q.Bind(2, static_cast<std::int64_t>(range.end));
+  q.Bind(3, static_cast<std::int64_t>(range.end));
+  if (!loop_id.empty()) q.Bind(4, loop_id);
   while (q.Step()) {
     LogRecord record;
     record.rx = AsUint64(q.ColumnInt(0));
@@ -69,7 +81,7 @@ std::vector<std::string> SampleLogContents::LoopIds() const {
   return {ids.begin(), ids.end()};
 }
 
-SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop_id) {
+SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop_id, int run) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
   // Read-write, so that SQLite can recover the WAL of a writer that was killed; read-only
   // when the file is not ours to write.
@@ -94,31 +106,43 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
   } catch (const std::runtime_error& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
+  contents.runs = ReadRuns(*db);
+  if (contents.runs.empty()) throw std::runtime_error(path + ": the log holds no run");
+  if (run < 0 || run > static_cast<int>(contents.runs.size())) {
+    throw std::runtime_error(path + ": no run " + std::to_string(run) + " (it holds runs 1 to " +
+                             std::to_string(contents.runs.size()) + ")");
+  }
+  const std::size_t index = run == 0 ? contents.runs.size() - 1 : static_cast<std::size_t>(run - 1);
+  contents.run = contents.runs[index];
+  RxRange range{contents.run.first_rx,
+                index + 1 < contents.runs.size() ? contents.runs[index + 1].first_rx : 0};
   auto& out = contents.records;
-  ReadTable(*db, "loop_id, seq, t, y", "measurement", loop_id, &out, [](const SqliteStatement& q) {
-    neurodmc::Measurement m;
-    m.loop_id(q.ColumnText(2));
-    m.sequence_number(AsUint64(q.ColumnInt(3)));
-    m.sample_time(RealOrNan(q, 4));
-    m.values(DecodeVector(q.ColumnText(5)));
-    return LogItem{std::move(m)};
-  });
-  ReadTable(*db, "loop_id, seq, t, d", "disturbance", loop_id, &out, [](const SqliteStatement& q) {
-    neurodmc::Disturbance d;
-    d.loop_id(q.ColumnText(2));
-    d.sequence_number(AsUint64(q.ColumnInt(3)));
-    d.sample_time(RealOrNan(q, 4));
-    d.values(DecodeVector(q.ColumnText(5)));
-    return LogItem{std::move(d)};
-  });
-  ReadTable(*db, "loop_id, t, r", "set_point", loop_id, &out, [](const SqliteStatement& q) {
+  ReadTable(*db, "loop_id, seq, t, y", "measurement", loop_id, range, &out,
+            [](const SqliteStatement& q) {
+              neurodmc::Measurement m;
+              m.loop_id(q.ColumnText(2));
+              m.sequence_number(AsUint64(q.ColumnInt(3)));
+              m.sample_time(RealOrNan(q, 4));
+              m.values(DecodeVector(q.ColumnText(5)));
+              return LogItem{std::move(m)};
+            });
+  ReadTable(*db, "loop_id, seq, t, d", "disturbance", loop_id, range, &out,
+            [](const SqliteStatement& q) {
+              neurodmc::Disturbance d;
+              d.loop_id(q.ColumnText(2));
+              d.sequence_number(AsUint64(q.ColumnInt(3)));
+              d.sample_time(RealOrNan(q, 4));
+              d.values(DecodeVector(q.ColumnText(5)));
+              return LogItem{std::move(d)};
+            });
+  ReadTable(*db, "loop_id, t, r", "set_point", loop_id, range, &out, [](const SqliteStatement& q) {
     neurodmc::SetPoint p;
     p.loop_id(q.ColumnText(2));
     p.sample_time(RealOrNan(q, 3));
     p.values(DecodeVector(q.ColumnText(4)));
     return LogItem{std::move(p)};
   });
-  ReadTable(*db, "loop_id, seq, t, u, u_dmc, u_network", "control_action", loop_id, &out,
+  ReadTable(*db, "loop_id, seq, t, u, u_dmc, u_network", "control_action", loop_id, range, &out,
             [](const SqliteStatement& q) {
               neurodmc::ControlAction c;
               c.loop_id(q.ColumnText(2));
@@ -133,7 +157,7 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
             "loop_id, seq, t, delta_u_model, delta_u_disturbance, disturbance_estimate, setpoint, "
             "accepted, learning, auto_mode, training_error, compute_time_us, samples, rejected, "
             "late",
-            "controller_status", loop_id, &out, [](const SqliteStatement& q) {
+            "controller_status", loop_id, range, &out, [](const SqliteStatement& q) {
               neurodmc::ControllerStatus s;
               s.loop_id(q.ColumnText(2));
               s.sequence_number(AsUint64(q.ColumnInt(3)));
@@ -152,8 +176,8 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
               s.late(AsUint64(q.ColumnInt(16)));
               return LogItem{std::move(s)};
             });
-  ReadTable(*db, "loop_id, cycle, first_seq, samples, ise, dud_rms", "cycle_ise", loop_id, &out,
-            [](const SqliteStatement& q) {
+  ReadTable(*db, "loop_id, cycle, first_seq, samples, ise, dud_rms", "cycle_ise", loop_id, range,
+            &out, [](const SqliteStatement& q) {
               CycleRecord c;
               c.loop_id = q.ColumnText(2);
               c.cycle = AsUint64(q.ColumnInt(3));

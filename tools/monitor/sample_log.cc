@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 
 #include "tools/monitor/sqlite_db.h"
@@ -74,32 +75,37 @@ struct SampleLog::Statements {
       controller_status, cycle_ise;
 };
 
-SampleLog::SampleLog(const std::string& path, const LogMeta& meta) : path_(path) {
+SampleLog::SampleLog(const std::string& path, const LogMeta& meta, const RecordingRun& recording)
+    : path_(path) {
   const std::filesystem::path file(path);
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
   // Two monitors writing one file would corrupt each other's record: the lock says who owns
   // it. flock is released by the kernel when the process dies, even by kill -9.
-  const std::string lock_path = path + ".lock";
-  lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  lock_path_ = path + ".lock";
+  lock_fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd_ < 0) {
-    throw std::runtime_error(lock_path + ": cannot create the lock file: " + std::strerror(errno));
+    throw std::runtime_error(lock_path_ + ": cannot create the lock file: " + std::strerror(errno));
   }
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(lock_fd_);
-    throw std::runtime_error(path + " is being recorded by another monitor (lock " + lock_path +
+    throw std::runtime_error(path + " is being recorded by another monitor (lock " + lock_path_ +
                              "); give this one another --db");
   }
   try {
-    // A fresh log per run: an old one of the same name would mix two runs.
-    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
-      std::filesystem::remove(path + suffix);
+    const bool append = std::filesystem::exists(path) && !recording.replace_existing;
+    if (!append) {
+      for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+        std::filesystem::remove(path + suffix);
+    }
     db_ = std::make_unique<SqliteDb>(path, SqliteDb::Mode::kCreate);
+    if (append) CheckAppendable(*db_, meta);  // before anything is written to it
     if (db_->QueryText("PRAGMA journal_mode=WAL") != "wal") {
       throw std::runtime_error(path + ": SQLite refused WAL mode");
     }
     db_->Exec("PRAGMA synchronous=NORMAL");
     db_->Exec("BEGIN");
-    db_->Exec(kSchema);
+    if (!append) db_->Exec(kSchema);
+    EnsureRunTable(*db_);
     statements_ = std::make_unique<Statements>(*db_);
     for (const auto& [key, value] : meta.ToRows()) {
       statements_->meta.Bind(1, key);
@@ -107,6 +113,9 @@ SampleLog::SampleLog(const std::string& path, const LogMeta& meta) : path_(path)
       statements_->meta.Step();
       statements_->meta.Reset();
     }
+    db_->Exec("DELETE FROM meta WHERE key = 'finished_at'");  // this run has not finished
+    run_ = BeginRun(*db_, meta.started_at, recording.command, meta.config);
+    appended_ = run_.first_rx - 1;  // rx goes on where the earlier runs ended
     db_->Exec("COMMIT");
   } catch (...) {
     statements_.reset();
@@ -115,6 +124,38 @@ SampleLog::SampleLog(const std::string& path, const LogMeta& meta) : path_(path)
     throw;
   }
   writer_ = std::thread([this] { WriterLoop(); });
+}
+
+void SampleLog::CheckAppendable(SqliteDb& db, const LogMeta& meta) const {
+  const std::string advice = ": give another --db, or --overwrite to replace it";
+  std::map<std::string, std::string> rows;
+  try {
+    if (!db.HasTable("meta") || !db.HasTable("measurement")) {
+      throw std::runtime_error("no meta or measurement table");
+    }
+    SqliteStatement q(db, "SELECT key, value FROM meta");
+    while (q.Step()) rows[q.ColumnText(0)] = q.ColumnText(1);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(path_ + " exists and is not a neurodmc-monitor sample log (" +
+                             e.what() + ")" + advice);
+  }
+  const std::string version = rows["schema_version"];
+  if (version != "1" && version != std::to_string(kSampleLogSchemaVersion)) {
+    throw std::runtime_error(path_ + " is a sample log of schema version " + version +
+                             ", this build appends to versions 1 and " +
+                             std::to_string(kSampleLogSchemaVersion) + advice);
+  }
+  // What makes the rows of two runs the same kind of record.
+  for (const auto& [key, value] : meta.ToRows()) {
+    if (key != "loop_id" && key != "all_loops" && key != "num_outputs" && key != "num_inputs" &&
+        key != "num_disturbances" && key != "sample_time" && key != "time_unit") {
+      continue;
+    }
+    if (rows[key] != value) {
+      throw std::runtime_error(path_ + " holds another recording (" + key + " '" + rows[key] +
+                               "', this one's is '" + value + "')" + advice);
+    }
+  }
 }
 
 SampleLog::~SampleLog() { Close(); }
@@ -140,19 +181,33 @@ bool SampleLog::Flush(std::chrono::nanoseconds timeout) {
 }
 
 void SampleLog::Close() {
+  std::string finished_at;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (closed_) return;
     closed_ = true;
     // The last row of a run that ended cleanly; a log without it was cut short.
-    queue_.push_back(LogRecord{0, WallClockSeconds(), MetaRecord{"finished_at", NowIso8601()}});
+    finished_at = NowIso8601();
+    queue_.push_back(LogRecord{0, WallClockSeconds(), MetaRecord{"finished_at", finished_at}});
     stopping_ = true;
   }
   queued_.notify_one();
   if (writer_.joinable()) writer_.join();
+  if (db_) {
+    try {  // the writer is done: this thread has the connection to itself
+      EndRun(*db_, run_.id, finished_at);
+    } catch (const std::exception& e) {
+      spdlog::error("sample log: cannot mark run {} finished: {}", run_.id, e.what());
+    }
+  }
   statements_.reset();
   db_.reset();  // the last connection: SQLite checkpoints the WAL into the main file
-  if (lock_fd_ >= 0) ::close(lock_fd_);
+  if (lock_fd_ >= 0) {
+    // Removed while still locked, so that no other monitor can have locked it meanwhile.
+    std::error_code ignored;
+    std::filesystem::remove(lock_path_, ignored);
+    ::close(lock_fd_);
+  }
   lock_fd_ = -1;
 }
 

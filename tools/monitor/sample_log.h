@@ -11,10 +11,17 @@
 
 #include "tools/monitor/log_meta.h"
 #include "tools/monitor/log_record.h"
+#include "tools/monitor/log_runs.h"
 
 namespace neurodmc::monitor {
 
 class SqliteDb;
+
+/// How a monitor opens its log.
+struct RecordingRun {
+  std::string command;            ///< its command line, for the run table
+  bool replace_existing = false;  ///< --overwrite: a new file instead of a new run
+};
 
 /// Records samples to an SQLite database in WAL mode, on a writer thread of its own, so that
 /// the DDS listener threads that call Append never wait for the disk.
@@ -31,6 +38,7 @@ class SqliteDb;
 /// seconds; a vector is a JSON array text whose numbers read back bit for bit, NaN as null
 /// and ±∞ as ±1e999, see EncodeVector; uint64 values are stored as int64, two's complement):
 ///   meta(key TEXT PRIMARY KEY, value TEXT)                      see LogMeta::ToRows
+///   run(id, first_rx, started_at, finished_at, command, config)  see log_runs.h
 ///   measurement(rx, received_at, loop_id, seq, t, y)
 ///   disturbance(rx, received_at, loop_id, seq, t, d)
 ///   set_point(rx, received_at, loop_id, t, r)
@@ -42,12 +50,16 @@ class SqliteDb;
 /// with an index on (loop_id, seq) (cycle_ise: (loop_id, cycle)) of every table.
 class SampleLog {
  public:
-  /// Creates the database at @p path (replacing any earlier one, and its -wal and -shm
-  /// files), with the schema and @p meta, and starts the writer. Holds an advisory lock on
-  /// "<path>.lock" while it exists, so that two monitors never record into one file.
-  /// @throws std::runtime_error when the file is locked by another monitor, or SQLite cannot
-  ///         create it or switch it to WAL mode.
-  SampleLog(const std::string& path, const LogMeta& meta);
+  /// Opens the database at @p path for a new run (see log_runs.h) and starts the writer.
+  /// An existing log of the same recording (loop id, signal counts, sample time and time
+  /// unit) is appended to: its rows stay and this run's come after them. A new file, or
+  /// with @p recording.replace_existing a fresh one in place of the old (and of its -wal
+  /// and -shm files), gets the schema. @p meta is written to the meta table (it describes
+  /// the latest run). Holds an advisory lock on "<path>.lock" while it is open, and removes
+  /// that file at Close, so that two monitors never record into one file.
+  /// @throws std::runtime_error when the file is locked by another monitor, is not a sample
+  ///         log, holds another recording, or SQLite cannot create it or switch it to WAL.
+  SampleLog(const std::string& path, const LogMeta& meta, const RecordingRun& recording = {});
   /// Close().
   ~SampleLog();
   SampleLog(const SampleLog&) = delete;
@@ -71,13 +83,19 @@ class SampleLog {
   /// The first write error, or "" while every write succeeded.
   std::string error() const;
   const std::string& path() const { return path_; }
+  /// This monitor's run: its id and first rx.
+  const LogRun& run() const { return run_; }
 
  private:
+  /// Throws unless the existing log at path_ can take a run recorded with @p meta.
+  void CheckAppendable(SqliteDb& db, const LogMeta& meta) const;
   void WriterLoop();
   void WriteBatch(const std::vector<LogRecord>& batch);
 
   std::string path_;
+  std::string lock_path_;
   int lock_fd_ = -1;
+  LogRun run_;
   std::unique_ptr<SqliteDb> db_;
   struct Statements;
   std::unique_ptr<Statements> statements_;

@@ -85,6 +85,7 @@ void ShutdownSignal::Install() {
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
+    sigaction(SIGHUP, &action, nullptr);  // the terminal closed: stop as cleanly as on Ctrl-C
   });
 }
 
@@ -127,6 +128,20 @@ double SecondsPerTimeUnit(const std::string& unit) {
   if (unit == "min") return 60.0;
   if (unit == "h") return 3600.0;
   throw std::invalid_argument("unknown time unit '" + unit + "' (expected s, min or h)");
+}
+
+std::string ShellCommandLine(int argc, const char* const* argv) {
+  std::string line;
+  for (int i = 0; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg.empty() || arg.find_first_of(" \t'\"\\$") != std::string::npos) {
+      std::string quoted = "'";
+      for (const char c : arg) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+      arg = quoted + "'";
+    }
+    line += (i ? " " : "") + arg;
+  }
+  return line;
 }
 
 }  // namespace neurodmc::process

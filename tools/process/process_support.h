@@ -28,7 +28,7 @@ void AddCommonOptions(CLI::App& app, CommonOptions* options, bool config_require
 /// spdlog on stderr, each line tagged with the process name and its PID.
 void SetUpLogging(const std::string& process_name, const std::string& level);
 
-/// SIGINT and SIGTERM ask the process to stop; the main loop polls or waits on this.
+/// SIGINT, SIGTERM and SIGHUP ask the process to stop; the main loop polls or waits on this.
 class ShutdownSignal {
  public:
   static void Install();
@@ -49,5 +49,9 @@ int RunProcess(const std::string& process_name, const std::function<int()>& body
 /// The plant's time unit in seconds ("s", "min", "h"); 1 for an empty unit.
 /// @throws std::invalid_argument for an unknown unit.
 double SecondsPerTimeUnit(const std::string& unit);
+
+/// argv as one line that a POSIX shell reads back to the same arguments: an argument that
+/// is empty or holds a space, tab, quote, backslash or $ is single-quoted.
+std::string ShellCommandLine(int argc, const char* const* argv);
 
 }  // namespace neurodmc::process

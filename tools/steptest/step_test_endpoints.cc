@@ -37,10 +37,13 @@ void StepTestEndpoints::Answer(const neurodmc::Measurement& m, double source_tim
       session_.OnMeasurement(m.sequence_number(), dds::FromWire(m.values()), source_time);
   if (!answer) return;
   FillControlAction(loop_id_, m, answer->u, operating_inputs_, &control);
-  // Discovery is not symmetric: the plant may see our reader before we see its.
-  if (control_writer_.matched_readers() == 0 &&
-      !control_writer_.WaitForMatch(std::chrono::seconds(5))) {
-    spdlog::warn("no reader for the control of sample {}", m.sequence_number());
+  // Discovery is not symmetric: the plant may see our reader before we see its, and then
+  // this control is lost. Never wait for the match here: this is a Fast DDS receive thread,
+  // and blocking it stalled discovery itself (the writer then never matched, about 1 run in
+  // 25). The plant re-offers sample 0 every second until its control comes (idl/README.md),
+  // and the recorder answers a re-offer again.
+  if (control_writer_.matched_readers() == 0) {
+    spdlog::debug("no reader yet for the control of sample {}", m.sequence_number());
   }
   // On the clock of the source timestamps, to tell a control that came late (Record).
   // Taken before the write: a lockstep plant may advance and publish y(k+1) before

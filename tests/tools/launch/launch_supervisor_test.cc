@@ -84,9 +84,22 @@ TEST(LaunchSupervisorTest, ARunThatEndsWellIsExitZeroAndShowsItsResults) {
   EXPECT_EQ(run.Run(), 0) << run.err.str();
   EXPECT_TRUE(Contains(run.out, Headline(run.plan) + "\n")) << run.out.str();
   EXPECT_TRUE(Contains(run.out, ResultsText(run.plan))) << run.out.str();
+  // The monitor's own report has the ISE table: not printed a second time.
+  EXPECT_FALSE(Contains(run.out, "ISE per cycle")) << run.out.str();
+  EXPECT_TRUE(Contains(run.out, "monitor pid ")) << run.out.str();
+  EXPECT_TRUE(Contains(run.out, "plant pid ")) << run.out.str();
+  EXPECT_FALSE(fs::exists(run.plan.ready_file)) << "the ready file is cleaned up";
+  EXPECT_EQ(run.err.str(), "");
+}
+
+TEST(LaunchSupervisorTest, AMonitorThatFailsAfterItsSummaryLeavesTheLauncherToShowTheIse) {
+  FakeRun run("monitor_fails_late");
+  run.plan.monitor = FakeRun::Script(run.ReadyThen(
+      "mkdir -p " + run.plan.out + "/plots; echo '{\"ise_per_cycle\": [[2, 0.5]]}' > " +
+      run.plan.out + "/plots/summary.json; exit 1"));
+  EXPECT_EQ(run.Run(), 1) << run.err.str();
   EXPECT_TRUE(Contains(run.out, "ISE per cycle (loop 'north'):\n  cycle 1: 2 0.5   (total 2.5)"))
       << run.out.str();
-  EXPECT_EQ(run.err.str(), "");
 }
 
 TEST(LaunchSupervisorTest, APlantThatFailsGivesItsExitCode) {

@@ -210,5 +210,23 @@ TEST(SetUpLoggingTest, MakesTheNamedLoggerTheDefaultAtTheGivenLevel) {
   EXPECT_EQ(spdlog::default_logger()->level(), spdlog::level::warn);
 }
 
+// The truth is a shell: it must read the line back to the very arguments.
+TEST(ShellCommandLineTest, AShellReadsItBackToTheSameArguments) {
+  const std::vector<std::string> args{
+      "neurodmc-monitor", "--db",  "a b.sqlite", "it's", "", "$HOME",
+      "back\\slash",      "\"q\"", "plain"};
+  std::vector<const char*> argv;
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  const std::string line = ShellCommandLine(static_cast<int>(argv.size()), argv.data());
+  EXPECT_EQ(line.rfind("neurodmc-monitor --db 'a b.sqlite' ", 0), 0u) << line;
+  const std::string out = ::testing::TempDir() + "shell_command_line.txt";
+  const std::string script = "for a in " + line + "; do printf '%s\\n' \"$a\"; done > " + out;
+  ASSERT_EQ(std::system(script.c_str()), 0) << script;
+  std::ifstream in(out);
+  std::vector<std::string> read_back;
+  for (std::string arg; std::getline(in, arg);) read_back.push_back(arg);
+  EXPECT_EQ(read_back, args) << line;
+}
+
 }  // namespace
 }  // namespace neurodmc::process

@@ -53,6 +53,9 @@ struct Options {
   process::TransportOptions transport;
   std::string ready_file;
   bool loop_id_given = false;
+  bool overwrite = false;
+  int run = 0;
+  std::string command;  // as it was started, for the log's run table
 };
 
 int RunExport(const Options& options) {
@@ -61,6 +64,7 @@ int RunExport(const Options& options) {
   e.loop_id = options.loop_id_given ? options.common.loop_id : std::string();
   e.cycle_samples = options.cycle_samples;
   e.plots = !options.no_plots;
+  e.run = options.run;
   std::cout << monitor::ExportReport(monitor::ExportSampleLog(options.export_db, e),
                                      options.export_db)
             << std::flush;
@@ -75,7 +79,13 @@ int RunLive(const Options& options) {
       scenario, {options.common.domain, options.common.loop_id, options.all_loops,
                  options.cycle_samples, options.db, options.out, options.common.config});
   const monitor::LoopShape& shape = setup.meta.shape;
-  monitor::SampleLog log(setup.db, setup.meta);
+  monitor::SampleLog log(setup.db, setup.meta, {options.command, options.overwrite});
+  if (log.run().id > 1) {
+    spdlog::info(
+        "{} exists: recording run {} after its earlier runs, which stay (--overwrite "
+        "replaces the file)",
+        setup.db, log.run().id);
+  }
   monitor::Monitor hub({options.common.loop_id, options.all_loops, shape}, &log);
   monitor::ConsoleView view(monitor::ChooseViewMode(options.view, isatty(STDOUT_FILENO) != 0),
                             {options.common.domain, setup.db, setup.meta.names,
@@ -114,6 +124,7 @@ int RunLive(const Options& options) {
   monitor::ExportOptions e;
   e.out_dir = setup.out;
   e.plots = !options.no_plots;
+  e.run = log.run().id;
   const monitor::ExportResult result = monitor::ExportSampleLog(setup.db, e);
   monitor::CheckReplayAgainstLive(result, hub);
   std::cout << monitor::ExportReport(result, setup.db) << std::flush;
@@ -145,7 +156,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--db", options.db,
                  "the SQLite file (default: out/monitor/<loop id>.sqlite, or "
-                 "out/monitor/all-loops.sqlite; an existing one is replaced)");
+                 "out/monitor/all-loops.sqlite). An existing log of the same loop gets a new "
+                 "run after the ones it holds (see --overwrite)");
+  app.add_flag("--overwrite", options.overwrite,
+               "replace an existing --db instead of adding a run to it");
   app.add_option("--out", options.out,
                  "folder for the CSV, plots and summary.json (default: the --db path without "
                  "its extension)");
@@ -153,6 +167,9 @@ int main(int argc, char** argv) {
                  "export an existing database and exit (no DDS, no --config needed; --loop-id "
                  "picks one loop of it)")
       ->check(CLI::ExistingFile);
+  app.add_option("--run", options.run,
+                 "with --export: the run of the log to export (1, 2, …; default: the last)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--no-plots", options.no_plots, "write the CSV and summary only");
   app.add_option("--linger", options.linger,
                  "with --samples: seconds to wait for the statuses and actions of the last "
@@ -168,6 +185,7 @@ int main(int argc, char** argv) {
                  "write this file once the controller's actions and statuses reach the monitor");
   CLI11_PARSE(app, argc, argv);
   options.loop_id_given = app.count("--loop-id") > 0;
+  options.command = process::ShellCommandLine(argc, argv);
 
   return process::RunProcess("neurodmc-monitor", [&] {
     process::SetUpLogging("monitor", options.common.log_level);
