@@ -52,12 +52,13 @@ neurodmc_expose_headers(neurodmc_topics FOLDER idl HEADERS topics.h)
 add_library(neurodmc_idl
   ${neurodmc_idl_sources}
   participant.cc
+  participant_id.cc
   qos.cc
   typed_reader.cc
   typed_writer.cc
 )
 neurodmc_expose_headers(neurodmc_idl FOLDER idl
-  HEADERS participant.h qos.h typed_reader.h typed_writer.h types.h wire_vector.h)
+  HEADERS participant.h participant_id.h qos.h typed_reader.h typed_writer.h types.h wire_vector.h)
 target_include_directories(neurodmc_idl PUBLIC $<BUILD_INTERFACE:${neurodmc_idl_generated_dir}>)
 target_link_libraries(neurodmc_idl PUBLIC fastrtps fastcdr neurodmc_topics Eigen3::Eigen)
 

@@ -15,6 +15,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "idl/participant_id.h"
+
 namespace neurodmc::dds {
 
 namespace fdds = eprosima::fastdds::dds;
@@ -121,6 +123,11 @@ ParticipantCore::ParticipantCore(int domain_id, const ParticipantOptions& option
                              qos_file_);
   }
   if (!options.name.empty()) qos.name(options.name);
+  // Not the lowest free id, which a process restarted after kill -9 shares with its dead
+  // predecessor, whose ports its peers still write into (participant_id.h).
+  if (qos.wire_protocol().participant_id < 0) {
+    qos.wire_protocol().participant_id = FreshParticipantId(domain_id);
+  }
   if (!options.discovery_server.empty()) UseDiscoveryServer(options.discovery_server, &qos);
 
   {

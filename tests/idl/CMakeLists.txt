@@ -6,7 +6,8 @@ set_target_properties(neurodmc_idl_test_writer PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 neurodmc_add_test(neurodmc_idl_test
-  SOURCES types_test.cc qos_test.cc participant_test.cc typed_writer_reader_test.cc
+  SOURCES types_test.cc qos_test.cc participant_test.cc participant_id_test.cc
+          typed_writer_reader_test.cc
   LIBS neurodmc_idl)
 add_dependencies(neurodmc_idl_test neurodmc_idl_test_writer)
 target_compile_definitions(neurodmc_idl_test PRIVATE

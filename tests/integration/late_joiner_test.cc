@@ -1,49 +1,13 @@
 // A monitor that joins a running loop late still gets the current set point and records
 // from then on; killed with -9 it leaves a readable log of every sample up to the kill.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
-
+#include "tests/integration/log_database.h"
 #include "tests/integration/process_test_support.h"
 
 namespace neurodmc::testing {
 namespace {
 
 using namespace std::chrono_literals;
-
-// A read-only look at the monitor's database while (or after) it is written.
-class Database {
- public:
-  explicit Database(const std::string& path) {
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-      sqlite3_close(db_);
-      db_ = nullptr;
-    }
-  }
-  ~Database() { sqlite3_close(db_); }
-  bool ok() const { return db_ != nullptr; }
-
-  // The first column of each row of a query, as text ("" on an error).
-  std::vector<std::string> Column(const std::string& sql) const {
-    std::vector<std::string> values;
-    sqlite3_stmt* statement = nullptr;
-    if (!db_ || sqlite3_prepare_v2(db_, sql.c_str(), -1, &statement, nullptr) != SQLITE_OK) {
-      return values;
-    }
-    while (sqlite3_step(statement) == SQLITE_ROW) {
-      const unsigned char* text = sqlite3_column_text(statement, 0);
-      values.emplace_back(text ? reinterpret_cast<const char*>(text) : "");
-    }
-    sqlite3_finalize(statement);
-    return values;
-  }
-  long Number(const std::string& sql) const {
-    const auto values = Column(sql);
-    return values.empty() || values[0].empty() ? -1 : std::stol(values[0]);
-  }
-
- private:
-  sqlite3* db_ = nullptr;
-};
 
 TEST(LateJoinerTest, LateMonitorGetsTheSetPointAndSurvivesKillMinus9) {
   const std::string folder = TestFolder("late_joiner");
@@ -64,14 +28,14 @@ TEST(LateJoinerTest, LateMonitorGetsTheSetPointAndSurvivesKillMinus9) {
       folder + "/monitor.log");
   ASSERT_TRUE(WaitUntil(
       [&] {
-        const Database log(db);
+        const LogDatabase log(db);
         return log.Number("SELECT COUNT(*) FROM measurement") >= 200;
       },
       60s))
       << ReadFile(folder + "/monitor.log");
   EXPECT_EQ(monitor.Kill(), 128 + 9);
 
-  const Database log(db);
+  const LogDatabase log(db);
   ASSERT_TRUE(log.ok());
   EXPECT_EQ(log.Column("PRAGMA integrity_check"), std::vector<std::string>{"ok"});
   // The set point went out before the monitor existed; TRANSIENT_LOCAL brought it.

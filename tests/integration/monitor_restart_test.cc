@@ -1,0 +1,85 @@
+// A monitor killed with -9 and started again with the same command, at many moments of a
+// running loop: every restart records, the rows of the earlier runs stay, and the file stays
+// sound. (Seen before: a restart about 3.7 s after the kill recorded nothing in 2 of 5
+// tries, and a restart replaced the earlier log.)
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <random>
+
+#include "tests/integration/log_database.h"
+#include "tests/integration/process_test_support.h"
+
+namespace neurodmc::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+// The measurements the log holds for run @p run (-1 while that run does not exist yet).
+long MeasurementsOfRun(const std::string& db, int run) {
+  const LogDatabase log(db);
+  const std::string first = "(SELECT first_rx FROM run WHERE id = " + std::to_string(run) + ")";
+  const std::string next = "(SELECT first_rx FROM run WHERE id = " + std::to_string(run + 1) + ")";
+  if (log.Number("SELECT COUNT(*) FROM run WHERE id = " + std::to_string(run)) != 1) return -1;
+  return log.Number("SELECT COUNT(*) FROM measurement WHERE rx >= " + first +
+                    " AND (rx < " + next + " OR " + next + " IS NULL)");
+}
+
+TEST(MonitorRestartTest, EveryRestartAfterKillMinus9RecordsAndKeepsTheEarlierRows) {
+  const std::string folder = TestFolder("monitor_restart");
+  const std::string db = folder + "/log.sqlite";
+  const LoopCommand argv(TestDomain(), TestLoopId("mrestart"));
+  // Default transports (shared memory and UDP), where the empty restarts were seen.
+  process::ChildProcess controller(argv("neurodmc-controller", {}), folder + "/controller.log");
+  // Real time, 5 ms a sample, far longer than the test: it is ended by PID.
+  process::ChildProcess plant(
+      argv("neurodmc-plant", {"--time-scale", "36000", "--cycles", "100", "--wait-readers", "1"}),
+      folder + "/plant.log");
+  const std::vector<std::string> monitor_command =
+      argv("neurodmc-monitor", {"--db", db, "--view", "none", "--no-plots"});
+
+  // The moments: how many samples a run records before its kill (1 to 300), and how long
+  // the monitor stays dead (0 to 5 s: either side of the 4 s discovery lease in which the
+  // others still believe in the killed one).
+  std::mt19937 random(20261218);
+  std::uniform_int_distribution<long> samples_before_kill(1, 300);
+  std::uniform_int_distribution<int> dead_ms(0, 5000);
+  const int restarts = 20;
+  std::vector<long> recorded;
+  for (int run = 1; run <= restarts + 1; ++run) {
+    const std::string log = folder + "/monitor_" + std::to_string(run) + ".log";
+    process::ChildProcess monitor(monitor_command, log);
+    const long kill_after = samples_before_kill(random);
+    const bool recording =
+        WaitUntil([&] { return MeasurementsOfRun(db, run) >= kill_after; }, 30s);
+    recorded.push_back(MeasurementsOfRun(db, run));
+    ASSERT_TRUE(recording) << "run " << run << " recorded " << recorded.back() << " of "
+                           << kill_after << " samples\n"
+                           << ReadFile(log) << DescribeStuckProcess(monitor.pid());
+    if (run > restarts) {
+      EXPECT_EQ(monitor.Stop(), 0) << ReadFile(log);
+      break;
+    }
+    EXPECT_EQ(monitor.Kill(), 128 + 9);
+    std::this_thread::sleep_for(std::chrono::milliseconds(dead_ms(random)));  // the moment
+  }
+
+  const LogDatabase log(db);
+  ASSERT_TRUE(log.ok());
+  EXPECT_EQ(log.Column("PRAGMA integrity_check"), std::vector<std::string>{"ok"});
+  EXPECT_EQ(log.Number("SELECT COUNT(*) FROM run"), restarts + 1);
+  EXPECT_EQ(log.Number("SELECT COUNT(*) FROM run WHERE finished_at IS NOT NULL"), 1)
+      << "only the last run was closed cleanly";
+  for (int run = 1; run <= restarts + 1; ++run) {
+    EXPECT_GE(MeasurementsOfRun(db, run), recorded[static_cast<std::size_t>(run - 1)])
+        << "rows of run " << run << " were lost";
+  }
+  std::cout << "measurements per run:";
+  for (const long n : recorded) std::cout << " " << n;
+  std::cout << "\n";
+  EXPECT_EQ(plant.Stop(), 0) << ReadFile(folder + "/plant.log");
+  EXPECT_EQ(controller.Stop(), 0) << ReadFile(folder + "/controller.log");
+}
+
+}  // namespace
+}  // namespace neurodmc::testing
