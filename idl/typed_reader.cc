@@ -82,4 +82,33 @@ ReaderBase::~ReaderBase() {
   core_->ReleaseTopic(topic_);
 }
 
+void InstanceLoopIds::Remember(const eprosima::fastrtps::rtps::InstanceHandle_t& handle,
+                               std::string_view loop_id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = loop_ids_.find(handle);
+  if (it != loop_ids_.end() && it->second == loop_id) return;
+  loop_ids_[handle] = std::string(loop_id);
+}
+
+std::string InstanceLoopIds::Find(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = loop_ids_.find(handle);
+  return it == loop_ids_.end() ? std::string() : it->second;
+}
+
+void ReportInstanceEnd(
+    const InstanceLoopIds& loop_ids, const eprosima::fastdds::dds::SampleInfo& info,
+    const std::function<void(const std::string& loop_id, InstanceEnd how)>& callback) {
+  InstanceEnd how;
+  if (info.instance_state == fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) {
+    how = InstanceEnd::kDisposed;
+  } else if (info.instance_state == fdds::NOT_ALIVE_NO_WRITERS_INSTANCE_STATE) {
+    how = InstanceEnd::kNoWriters;
+  } else {
+    return;
+  }
+  const std::string loop_id = loop_ids.Find(info.instance_handle);
+  if (!loop_id.empty()) callback(loop_id, how);
+}
+
 }  // namespace neurodmc::dds::detail

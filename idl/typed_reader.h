@@ -15,10 +15,13 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include "idl/participant.h"
 #include "idl/types.h"
@@ -44,6 +47,12 @@ struct ReaderEvents {
   std::function<void(const eprosima::fastdds::dds::SampleRejectedStatus&)> on_sample_rejected;
 };
 
+/// How a loop's instance of a topic ended (idl/README.md, "The end of a run").
+enum class InstanceEnd {
+  kDisposed,   ///< its writer disposed it: the end of that writer's run, on purpose
+  kNoWriters,  ///< every writer of it is gone without disposing it (crashed, or lease lost)
+};
+
 /// Options of a TypedReader<T>.
 template <class T>
 struct ReaderOptions : ReaderEvents {
@@ -53,6 +62,10 @@ struct ReaderOptions : ReaderEvents {
   /// The sample reference is valid only during the call. It must not throw. Leave it empty
   /// to use Take().
   std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)> on_sample;
+  /// With on_sample: a loop's instance ended (its loop_id, and how), on the Fast DDS thread.
+  /// Only instances of which a valid sample came first are reported (that is how the loop id
+  /// of an instance handle is known).
+  std::function<void(const std::string& loop_id, InstanceEnd how)> on_instance_ended;
   /// Overrides the profile's deadline period. Request no shorter a period than the writers
   /// offer, or they will not match.
   std::optional<std::chrono::nanoseconds> deadline;
@@ -94,28 +107,67 @@ class ReaderListenerBase : public eprosima::fastdds::dds::DataReaderListener {
   int matched_ = 0;
 };
 
-// Takes every available sample of @p reader into @p sample and hands each valid one to @p fn.
-template <class T, class Fn>
+// Takes every available sample of @p reader into @p sample and hands each valid one to @p fn
+// and the info of each invalid one (an instance's disposal or unregistration) to
+// @p on_invalid.
+template <class T, class Fn, class OnInvalid>
 std::size_t TakeAll(eprosima::fastdds::dds::DataReader* reader, T& sample, Fn&& fn,
-                    std::size_t max_samples) {
+                    std::size_t max_samples, OnInvalid&& on_invalid) {
   eprosima::fastdds::dds::SampleInfo info;
   std::size_t taken = 0;
   while (taken < max_samples && reader->take_next_sample(&sample, &info) ==
                                     eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-    // Invalid samples only announce an instance's disposal or unregistration.
-    if (!info.valid_data) continue;
+    if (!info.valid_data) {
+      on_invalid(static_cast<const eprosima::fastdds::dds::SampleInfo&>(info));
+      continue;
+    }
     ++taken;
     fn(static_cast<const T&>(sample), static_cast<const eprosima::fastdds::dds::SampleInfo&>(info));
   }
   return taken;
 }
 
+template <class T, class Fn>
+std::size_t TakeAll(eprosima::fastdds::dds::DataReader* reader, T& sample, Fn&& fn,
+                    std::size_t max_samples) {
+  return TakeAll(reader, sample, std::forward<Fn>(fn), max_samples,
+                 [](const eprosima::fastdds::dds::SampleInfo&) {});
+}
+
+// The loop id of each instance handle a reader has seen a valid sample of: an invalid
+// sample carries only the handle. Its mutex is held only for the lookup.
+class InstanceLoopIds {
+ public:
+  // Called for every valid sample; allocates only for a new instance.
+  void Remember(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, std::string_view loop_id);
+  // The loop id of @p handle, or "" for one never seen.
+  std::string Find(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::string> loop_ids_;
+};
+
+// Hands an ended instance (an invalid sample) to @p callback with its loop id.
+void ReportInstanceEnd(
+    const InstanceLoopIds& loop_ids, const eprosima::fastdds::dds::SampleInfo& info,
+    const std::function<void(const std::string& loop_id, InstanceEnd how)>& callback);
+
 template <class T>
 class ReaderListener final : public ReaderListenerBase {
  public:
   explicit ReaderListener(ReaderOptions<T> options)
       : ReaderListenerBase(static_cast<ReaderEvents&&>(options)),
-        on_sample_(std::move(options.on_sample)) {}
+        on_sample_(std::move(options.on_sample)),
+        on_instance_ended_(std::move(options.on_instance_ended)) {
+    if (on_instance_ended_ && on_sample_) {
+      on_sample_ = [this, deliver = std::move(on_sample_)](
+                       const T& sample, const eprosima::fastdds::dds::SampleInfo& info) {
+        loop_ids_.Remember(info.instance_handle, sample.loop_id().c_str());
+        deliver(sample, info);
+      };
+    }
+  }
 
   bool takes_samples() const override { return static_cast<bool>(on_sample_); }
 
@@ -124,18 +176,23 @@ class ReaderListener final : public ReaderListenerBase {
     // capacity). A nested call (the callback wrote to a topic that this reader also reads,
     // in-process) or a concurrent one from another receive thread uses a local buffer
     // instead; no mutex is held while the callback runs.
+    const auto on_invalid = [this](const eprosima::fastdds::dds::SampleInfo& info) {
+      if (on_instance_ended_) ReportInstanceEnd(loop_ids_, info, on_instance_ended_);
+    };
     bool expected = false;
     if (buffer_busy_.compare_exchange_strong(expected, true, std::memory_order_acquire)) {
-      TakeAll(reader, buffer_, on_sample_, std::numeric_limits<std::size_t>::max());
+      TakeAll(reader, buffer_, on_sample_, std::numeric_limits<std::size_t>::max(), on_invalid);
       buffer_busy_.store(false, std::memory_order_release);
     } else {
       T local;
-      TakeAll(reader, local, on_sample_, std::numeric_limits<std::size_t>::max());
+      TakeAll(reader, local, on_sample_, std::numeric_limits<std::size_t>::max(), on_invalid);
     }
   }
 
  private:
-  const std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)> on_sample_;
+  std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)> on_sample_;
+  const std::function<void(const std::string&, InstanceEnd)> on_instance_ended_;
+  InstanceLoopIds loop_ids_;
   std::atomic<bool> buffer_busy_{false};
   T buffer_;
 };

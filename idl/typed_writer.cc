@@ -75,4 +75,10 @@ bool WriterBase::WriteUntyped(const void* sample) {
   return writer_->write(const_cast<void*>(sample));
 }
 
+bool WriterBase::DisposeUntyped(const void* sample) {
+  return writer_->dispose(const_cast<void*>(sample),
+                          eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) ==
+         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+}
+
 }  // namespace neurodmc::dds::detail

@@ -77,6 +77,7 @@ class WriterBase {
 
  protected:
   bool WriteUntyped(const void* sample);
+  bool DisposeUntyped(const void* sample);
 
   std::shared_ptr<ParticipantCore> core_;
   std::unique_ptr<WriterListener> listener_;  // outlives writer_ (deleted after it)
@@ -116,6 +117,11 @@ class TypedWriter : private detail::WriterBase {
   /// listener takes. Returns false if Fast DDS refused the sample.
   /// Real-time safe in the sense of Fast DDS's synchronous publish mode (no exception).
   [[nodiscard]] bool Write(const T& sample) { return WriteUntyped(&sample); }
+
+  /// Disposes the instance of @p sample's loop_id (only the key is read): the end of this
+  /// writer's run for that loop, which every reader sees as InstanceEnd::kDisposed after
+  /// the samples written before. Returns false if Fast DDS refused it.
+  [[nodiscard]] bool Dispose(const T& sample) { return DisposeUntyped(&sample); }
 
   /// Waits until at least @p min_readers readers have matched, at most @p timeout.
   /// Returns whether they have.

@@ -184,6 +184,12 @@ void ControllerApplication::OnCommand(std::string_view loop_id, const LoopComman
   if (LoopInstance* loop = Find(loop_id)) loop->OnCommand(command);
 }
 
+void ControllerApplication::OnRunEnded(std::string_view loop_id) {
+  if (Find(loop_id) != nullptr) {
+    spdlog::info("loop '{}': the plant ended its run; ready for another", loop_id);
+  }
+}
+
 // Clocked mode: every loop once per period, on an absolute schedule (no drift). A period
 // missed altogether (the machine stalled) is skipped, not run late in a burst.
 void ControllerApplication::RunClock() {

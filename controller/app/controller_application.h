@@ -61,6 +61,8 @@ class ControllerApplication : private ControllerPort::Receiver {
   void OnSetPoint(std::string_view loop_id,
                   const Eigen::Ref<const Eigen::VectorXd>& values) override;
   void OnCommand(std::string_view loop_id, const LoopCommand& command) override;
+  /// Says so in the log; the loop stays ready for a new run.
+  void OnRunEnded(std::string_view loop_id) override;
 
   // The loop a sample is for; nullptr for another loop's (a binary search, no allocation).
   LoopInstance* Find(std::string_view loop_id) const;

@@ -27,6 +27,8 @@ class ControllerPort {
     virtual void OnSetPoint(std::string_view loop_id,
                             const Eigen::Ref<const Eigen::VectorXd>& values) = 0;
     virtual void OnCommand(std::string_view loop_id, const LoopCommand& command) = 0;
+    /// The plant of @p loop_id announced the end of its run (idl/README.md).
+    virtual void OnRunEnded(std::string_view loop_id) = 0;
   };
 
   virtual ~ControllerPort() = default;

@@ -36,6 +36,7 @@ class FastDdsPlantPorts final : public PlantPorts {
   bool TakeHeldControl(std::uint64_t sequence_number, Eigen::VectorXd* u) override {
     return mailbox_.Take(sequence_number, u);
   }
+  bool AnnounceEnd() override { return writers_.AnnounceEnd(); }
 
   /// Whether @p sample_readers read the samples, @p setpoint_readers the set points, and a
   /// controller's writer is matched to the control reader, now.

@@ -91,8 +91,9 @@ int Run(const Options& options) {
   if (result.status != neurodmc::plant::PlantRunStatus::kDone && !stopped) {
     return neurodmc::plant::ExitCodeOf(result.status);
   }
-  // A normal end lets the readers take the last samples; a stop request does not wait.
-  if (!stopped && !ports.writers().WaitSamplesAcknowledged(std::chrono::seconds(5))) {
+  // A normal end lets the readers take the last samples and the end of the run; a stop
+  // request waits less.
+  if (!ports.writers().WaitSamplesAcknowledged(std::chrono::seconds(stopped ? 1 : 5))) {
     spdlog::warn("not every measurement was acknowledged before exit");
   }
   const long malformed = ports.mailbox().malformed();

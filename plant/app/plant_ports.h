@@ -29,6 +29,9 @@ class PlantPorts {
   /// Copies the absolute u held now into @p u; returns whether it answers sample
   /// @p sequence_number.
   virtual bool TakeHeldControl(std::uint64_t sequence_number, Eigen::VectorXd* u) = 0;
+  /// Announces the end of the run, after every sample published (idl/README.md, "The end
+  /// of a run"): disposes the loop's measurement and disturbance instances. False: it failed.
+  [[nodiscard]] virtual bool AnnounceEnd() = 0;
 };
 
 }  // namespace neurodmc::plant

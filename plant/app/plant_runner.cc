@@ -147,6 +147,10 @@ void PlantRunner::AddToCost() {
 
 PlantRunStatus PlantRunner::Finish(PlantRunStatus status) {
   result_.status = status;
+  // However it ended, the run is over: the readers are told so, after its last sample.
+  if (result_.published > 0 && !ports_.AnnounceEnd()) {
+    spdlog::warn("the end of the run could not be announced");
+  }
   return status;
 }
 

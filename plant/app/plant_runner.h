@@ -66,6 +66,7 @@ struct PlantRunResult {
 ///    due control that has not come by then is late, and the held one stays in force;
 /// 5. the ISE of the sample (noise-free y against r, as the in-process experiments sum it);
 /// 6. apply the held control (the simulator advances).
+/// However the run ends (done, stopped, failed), the ports announce its end.
 /// The ports and the clock are all it sees of the world.
 class PlantRunner {
  public:

@@ -49,6 +49,13 @@ bool SampleWriters::PublishSample(const PlantSample& sample) {
   return measurement_writer_.Write(measurement_);
 }
 
+bool SampleWriters::AnnounceEnd() {
+  // The disturbance first, as every sample: a reader that sees the measurement's end has
+  // every disturbance.
+  const bool disturbance = disturbance_writer_.Dispose(disturbance_);
+  return measurement_writer_.Dispose(measurement_) && disturbance;
+}
+
 bool SampleWriters::WaitSamplesAcknowledged(std::chrono::nanoseconds timeout) {
   return measurement_writer_.WaitForAcknowledgments(timeout);
 }

@@ -23,6 +23,8 @@ class SampleWriters {
   [[nodiscard]] bool WaitSetPointAcknowledged(std::chrono::nanoseconds timeout);
   /// The disturbance (when the sample has one), then the measurement.
   [[nodiscard]] bool PublishSample(const PlantSample& sample);
+  /// Disposes the loop's measurement and disturbance instances: the end of the run.
+  [[nodiscard]] bool AnnounceEnd();
   /// Waits until every reader has acknowledged every measurement, at most @p timeout.
   [[nodiscard]] bool WaitSamplesAcknowledged(std::chrono::nanoseconds timeout);
 

@@ -109,4 +109,11 @@ bool Endpoint::WriteUntyped(const void* sample, std::string* error) const {
   return false;
 }
 
+bool Endpoint::DisposeUntyped(const void* sample, std::string* error) const {
+  const dds_return_t rc = dds_dispose(endpoint_, sample);
+  if (rc == DDS_RETCODE_OK) return true;
+  if (error) *error = dds_strretcode(rc);
+  return false;
+}
+
 }  // namespace neurodmc::cyclone

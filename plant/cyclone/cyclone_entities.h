@@ -52,6 +52,7 @@ class Endpoint {
   bool WaitForData(std::chrono::nanoseconds timeout) const;
   /// Writer: false (and the reason in `error`) when Cyclone refuses the sample.
   bool WriteUntyped(const void* sample, std::string* error) const;
+  bool DisposeUntyped(const void* sample, std::string* error) const;
 
  private:
   void DeleteAll();
@@ -73,6 +74,8 @@ class Writer {
                   CycloneTopic<T>::MakeQos(), Endpoint::Kind::kWriter) {}
   /// False when Cyclone refuses the sample (the reason is logged by the caller via error()).
   [[nodiscard]] bool Write(const T& sample) { return endpoint_.WriteUntyped(&sample, &error_); }
+  /// Disposes the instance of @p sample's loop_id (its key): the end of this writer's run.
+  [[nodiscard]] bool Dispose(const T& sample) { return endpoint_.DisposeUntyped(&sample, &error_); }
   const std::string& error() const { return error_; }
   int matched_readers() const { return endpoint_.matched(); }
   bool WaitForMatch(std::chrono::nanoseconds timeout, int count = 1) const {

@@ -88,8 +88,9 @@ int Run(const Options& options) {
   if (result.status != neurodmc::plant::PlantRunStatus::kDone && !stopped) {
     return neurodmc::plant::ExitCodeOf(result.status);
   }
-  // A normal end lets the readers take the last samples; a stop request does not wait.
-  if (!stopped && !ports.WaitSamplesAcknowledged(std::chrono::seconds(5))) {
+  // A normal end lets the readers take the last samples and the end of the run; a stop
+  // request waits less.
+  if (!ports.WaitSamplesAcknowledged(std::chrono::seconds(stopped ? 1 : 5))) {
     spdlog::warn("not every measurement was acknowledged before exit");
   }
   spdlog::info("done: {} samples, {} late controls, {} malformed controls", result.applied,

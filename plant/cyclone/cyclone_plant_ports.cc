@@ -69,6 +69,15 @@ bool CyclonePlantPorts::PublishSample(const plant::PlantSample& sample) {
   return false;
 }
 
+bool CyclonePlantPorts::AnnounceEnd() {
+  // The disturbance first, as every sample; the key (loop_id) is all dds_dispose reads.
+  const bool disturbance = disturbance_writer_.Dispose(disturbance_);
+  if (measurement_writer_.Dispose(measurement_) && disturbance) return true;
+  spdlog::error("the end of the run was not announced: {}{}", disturbance_writer_.error(),
+                measurement_writer_.error());
+  return false;
+}
+
 bool CyclonePlantPorts::WaitForAnswer(const plant::PlantSample& sample, plant::RunTime deadline) {
   for (;;) {
     Drain();

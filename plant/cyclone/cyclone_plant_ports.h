@@ -27,6 +27,7 @@ class CyclonePlantPorts final : public plant::PlantPorts {
   bool PublishSample(const plant::PlantSample& sample) override;
   bool WaitForAnswer(const plant::PlantSample& sample, plant::RunTime deadline) override;
   bool TakeHeldControl(std::uint64_t sequence_number, Eigen::VectorXd* u) override;
+  bool AnnounceEnd() override;
 
   /// Waits until the measurement and disturbance writers have @p readers readers and a
   /// controller's writer is matched, at most until @p deadline.

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "idl/typed_writer.h"
 #include "tests/idl/test_support.h"
 #include "tests/support/test_domain.h"
+#include "tests/support/wait_until.h"
 
 extern char** environ;
 
@@ -116,6 +118,44 @@ TYPED_TEST(TypedEndpointTest, TakeLoopReceivesEverySampleExactly) {
     });
   }
   EXPECT_EQ(received, sent);
+}
+
+// The end of a run (idl/README.md): a disposed instance reaches the reader after the samples
+// written before it, with its loop id, and only that instance ends.
+TYPED_TEST(TypedEndpointTest, ADisposedInstanceEndsAfterItsSamplesWithItsLoopId) {
+  using T = TypeParam;
+  Participant participant(neurodmc::testing::TestDomain());
+  const std::vector<std::string> loops = LoopIds("dispose");
+  std::mutex mutex;
+  std::vector<std::string> events;  // "sample <loop>" or "ended <loop> <how>", in order
+  ReaderOptions<T> options;
+  options.on_sample = [&](const T& sample, const fdds::SampleInfo&) {
+    std::lock_guard<std::mutex> lock(mutex);
+    events.push_back("sample " + sample.loop_id().to_string());
+  };
+  options.on_instance_ended = [&](const std::string& loop_id, InstanceEnd how) {
+    std::lock_guard<std::mutex> lock(mutex);
+    events.push_back("ended " + loop_id + (how == InstanceEnd::kDisposed ? " disposed" : " gone"));
+  };
+  TypedReader<T> reader(participant, options);
+  TypedWriter<T> writer(participant);
+  ASSERT_TRUE(writer.WaitForMatch(kMatchTimeout));
+  ASSERT_TRUE(reader.WaitForMatch(kMatchTimeout));
+  ASSERT_TRUE(writer.Write(MakeSample<T>(loops[0], 1)));
+  ASSERT_TRUE(writer.Write(MakeSample<T>(loops[1], 2)));
+  ASSERT_TRUE(writer.Dispose(MakeSample<T>(loops[0], 0)));
+  const std::vector<std::string> expected{"sample " + loops[0], "sample " + loops[1],
+                                          "ended " + loops[0] + " disposed"};
+  const auto ours = [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::vector<std::string> mine;
+    for (const std::string& e : events) {
+      if (e.find(neurodmc::testing::TestLoopId("dispose")) != std::string::npos) mine.push_back(e);
+    }
+    return mine;
+  };
+  EXPECT_TRUE(neurodmc::testing::WaitUntil([&] { return ours().size() >= 3; }, kDeliveryTimeout));
+  EXPECT_EQ(ours(), expected);
 }
 
 TEST(TypedReader, TakeNextTakesOneSampleAtATime) {

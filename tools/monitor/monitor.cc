@@ -32,6 +32,7 @@ void Monitor::Take(const T& sample) {
   const std::uint64_t samples_before = view.counters().samples;
   view.Add(sample);
   if constexpr (std::is_same_v<T, neurodmc::Measurement>) {
+    ended_.erase(loop_id);
     auto [it, inserted] = last_measurement_.try_emplace(loop_id, sample.sequence_number());
     if (!inserted) it->second = std::max(it->second, sample.sequence_number());
     samples_.fetch_add(view.counters().samples - samples_before);
@@ -43,6 +44,21 @@ void Monitor::Receive(const neurodmc::Disturbance& d) { Take(d); }
 void Monitor::Receive(const neurodmc::SetPoint& p) { Take(p); }
 void Monitor::Receive(const neurodmc::ControlAction& c) { Take(c); }
 void Monitor::Receive(const neurodmc::ControllerStatus& s) { Take(s); }
+
+void Monitor::RunEnded(const std::string& loop_id) {
+  if (!options_.all_loops && loop_id != options_.loop_id) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  ended_.insert(loop_id);
+}
+
+bool Monitor::AllRunsEnded() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (last_measurement_.empty()) return false;
+  for (const auto& [id, last] : last_measurement_) {
+    if (ended_.count(id) == 0) return false;
+  }
+  return true;
+}
 
 void Monitor::Finish() {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -77,6 +93,7 @@ MonitorSnapshot Monitor::Snapshot(std::size_t recent_cycles) const {
       loop.recent_cycles.assign(cycles.begin() + static_cast<std::ptrdiff_t>(first), cycles.end());
       loop.cycles = cycles.size();
       loop.pending = view->pending();
+      loop.run_ended = ended_.count(id) > 0;
       snapshot.loops.push_back(std::move(loop));
     }
   }

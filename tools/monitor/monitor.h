@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@ struct LoopSnapshot {
   std::vector<CycleResult> recent_cycles;  ///< the last few complete cycles, oldest first
   std::size_t cycles = 0;                  ///< complete cycles so far
   std::size_t pending = 0;                 ///< samples waiting for the rest of their topics
+  bool run_ended = false;                  ///< its plant announced the end of its run
 };
 
 struct MonitorSnapshot {
@@ -55,6 +57,11 @@ class Monitor {
   void Receive(const neurodmc::ControlAction& c);
   void Receive(const neurodmc::ControllerStatus& s);
 
+  /// The plant of @p loop_id announced the end of its run (it disposed its measurement
+  /// instance). A later measurement of that loop (a new run) makes it run again.
+  void RunEnded(const std::string& loop_id);
+  /// Whether a run has been seen and every loop with samples has ended its run.
+  bool AllRunsEnded() const;
   /// The end of the run: every loop hands on its pending samples (and logs its last cycles).
   /// Samples received later are still logged and joined.
   void Finish();
@@ -84,6 +91,7 @@ class Monitor {
   mutable std::mutex mutex_;
   std::map<std::string, std::unique_ptr<LoopView>> views_;
   std::map<std::string, std::uint64_t> last_measurement_;
+  std::set<std::string> ended_;  // loops whose plant announced the end of its run
   std::atomic<std::uint64_t> samples_{0};
 };
 

@@ -33,6 +33,16 @@ MonitorLoop::Outcome MonitorLoop::Run(const Ports& ports) {
       spdlog::info("{} s passed: stopping", rule_.limits().duration);
     } else if (verdict == StopRule::Verdict::kSamplesJoined) {
       spdlog::info("{} samples recorded: stopping", hub_.samples());
+    } else if (verdict == StopRule::Verdict::kRunEnded) {
+      const std::uint64_t asked = rule_.limits().samples;
+      if (asked > 0 && hub_.samples() < asked) {
+        spdlog::warn(
+            "the plant ended its run with {} samples recorded, {} fewer than --samples "
+            "{} (missed or never sent): stopping",
+            hub_.samples(), asked - hub_.samples(), asked);
+      } else {
+        spdlog::info("the plant ended its run: stopping with {} samples recorded", hub_.samples());
+      }
     } else if (verdict == StopRule::Verdict::kLingerPassed) {
       spdlog::warn(
           "{} samples recorded, but the last ones were not joined within {} s "

@@ -20,7 +20,13 @@ MonitorSubscriber::MonitorSubscriber(const dds::Participant& participant, Monito
   status_.emplace(participant, OptionsFor<neurodmc::ControllerStatus>(monitor, true));
   control_action_.emplace(participant, OptionsFor<neurodmc::ControlAction>(monitor, true));
   disturbance_.emplace(participant, OptionsFor<neurodmc::Disturbance>(monitor, true));
-  measurement_.emplace(participant, OptionsFor<neurodmc::Measurement>(monitor, true));
+  // The plant disposes its measurement instance at the end of its run (idl/README.md).
+  dds::ReaderOptions<neurodmc::Measurement> measurements =
+      OptionsFor<neurodmc::Measurement>(monitor, true);
+  measurements.on_instance_ended = [&monitor](const std::string& loop_id, dds::InstanceEnd how) {
+    if (how == dds::InstanceEnd::kDisposed) monitor.RunEnded(loop_id);
+  };
+  measurement_.emplace(participant, std::move(measurements));
 }
 
 bool MonitorSubscriber::WaitForWriters(std::chrono::nanoseconds timeout, bool measurement,

@@ -10,8 +10,13 @@ StopRule::Verdict StopRule::Check(const Monitor& hub, double elapsed_seconds) {
     marks_ = hub.LastMeasurements();
     linger_until_ = elapsed_seconds + limits_.linger;
   }
+  if (!marks_ && hub.AllRunsEnded()) {
+    marks_ = hub.LastMeasurements();
+    linger_until_ = elapsed_seconds + limits_.linger;
+    run_ended_ = true;
+  }
   if (!marks_) return Verdict::kGoOn;
-  if (hub.JoinedThrough(*marks_)) return Verdict::kSamplesJoined;
+  if (hub.JoinedThrough(*marks_)) return run_ended_ ? Verdict::kRunEnded : Verdict::kSamplesJoined;
   if (elapsed_seconds >= linger_until_) return Verdict::kLingerPassed;
   return Verdict::kGoOn;
 }

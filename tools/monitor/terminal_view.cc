@@ -52,6 +52,7 @@ void RenderLoop(std::ostringstream& out, const LoopSnapshot& loop, const ViewCon
     out << "  " << (v.auto_mode ? "AUTO" : "MANUAL") << "  learning "
         << (v.learning ? "on" : "off");
   }
+  if (loop.run_ended) out << "  the plant ended its run";
   out << "\n";
   out << "  samples " << n.samples;
   if (context.target_samples > 0) out << "/" << context.target_samples;
@@ -120,6 +121,7 @@ std::string RenderProgressLine(const MonitorSnapshot& snapshot, const ViewContex
           << "%)";
     }
     out << " samples, " << loop.cycles << " cycles";
+    if (loop.run_ended) out << ", run ended";
     if (!loop.recent_cycles.empty()) {
       out << ", last ISE " << Vector(loop.recent_cycles.back().stats.ise);
     }

@@ -72,14 +72,35 @@ void StepTestSession::OnDisturbance(std::uint64_t sequence,
   changed_.notify_all();
 }
 
+void StepTestSession::OnRunEnded() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!run_ended_) run_ended_ = Clock::now();
+  }
+  changed_.notify_all();
+}
+
 StepTestSession::End StepTestSession::Wait(double timeout_seconds,
                                            const std::function<bool()>& stop_requested) {
   const auto timeout =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_seconds));
+  // The end of the run comes after the last measurement; a disturbance (another writer) may
+  // still be on its way for a moment.
+  constexpr auto kAfterTheEnd = std::chrono::seconds(2);
   bool timed_out = false;
+  bool run_ended = false;
   std::unique_lock<std::mutex> lock(mutex_);
   while (!recorder_.complete()) {
     if (stop_requested() || failed_.load()) break;
+    if (run_ended_ && Clock::now() - *run_ended_ > kAfterTheEnd) {
+      spdlog::error(
+          "the plant ended its run at sample {} of the {} this step test needs (run "
+          "neurodmc-plant for at least {} samples on domain {}, loop '{}')",
+          recorder_.measurements(), plan_.total_samples(), plan_.total_samples(), peer_.domain,
+          peer_.loop_id);
+      run_ended = true;
+      break;
+    }
     if (Clock::now() - last_sample_ > timeout) {
       spdlog::error(
           "no measurement for {} s, at sample {} of {} (is neurodmc-plant running for at least "
@@ -95,6 +116,7 @@ StepTestSession::End StepTestSession::Wait(double timeout_seconds,
       first_sample_ ? std::chrono::duration<double>(Clock::now() - *first_sample_).count() : 0.0;
   if (failed_.load()) return End::kFailed;
   if (timed_out) return End::kTimedOut;
+  if (run_ended) return End::kRunEnded;
   return recorder_.complete() ? End::kComplete : End::kStopped;
 }
 
@@ -111,6 +133,7 @@ int StepTestSession::ExitCode(End end) const {
       return process::kExitFailure;
     }
     case End::kFailed:
+    case End::kRunEnded:
       break;
   }
   return process::kExitFailure;

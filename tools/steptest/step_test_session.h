@@ -34,6 +34,7 @@ class StepTestSession {
     kStopped,   ///< a stop request (SIGINT, SIGTERM) came first
     kFailed,    ///< a malformed sample: the test cannot go on
     kTimedOut,  ///< no measurement for the timeout
+    kRunEnded,  ///< the plant ended its run before the plan's last sample
   };
 
   /// @p plan and @p plant must outlive the session.
@@ -49,6 +50,8 @@ class StepTestSession {
   void OnControlWritten(long index, double time);
   /// From a listener: records d(k); a malformed one fails the test.
   void OnDisturbance(std::uint64_t sequence, const Eigen::Ref<const Eigen::VectorXd>& values);
+  /// The plant announced the end of its run (idl/README.md).
+  void OnRunEnded();
 
   /// Blocks until the test is complete, fails, @p stop_requested says so (asked every
   /// 100 ms), or no measurement came for @p timeout_seconds (then it says so in the log).
@@ -76,6 +79,7 @@ class StepTestSession {
   Clock::time_point last_sample_;
   std::optional<Clock::time_point> first_sample_;
   std::atomic<bool> failed_{false};
+  std::optional<Clock::time_point> run_ended_;  // under mutex_
   std::atomic<int> logged_segment_{-1};
   double wall_seconds_ = 0.0;
 };

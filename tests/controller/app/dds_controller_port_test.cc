@@ -43,6 +43,9 @@ class Recorder : public ControllerPort::Receiver {
   void OnCommand(std::string_view loop_id, const LoopCommand& command) override {
     inbox.Push({"command", std::string(loop_id), 0, 0.0, {}, command});
   }
+  void OnRunEnded(std::string_view loop_id) override {
+    inbox.Push({"run ended", std::string(loop_id), 0, 0.0, {}, std::nullopt});
+  }
   Inbox<Received> inbox;
 
  private:
@@ -123,6 +126,13 @@ TEST(DdsControllerPortTest, HandsEverySampleToTheReceiverAndPublishesTheAnswers)
   EXPECT_EQ(command->command->kind, LoopCommand::Kind::kSaveWeights);
   EXPECT_EQ(command->command->id, 5u);
   EXPECT_EQ(command->command->argument, "w.txt");
+  EXPECT_EQ(Find(got, "run ended"), nullptr);
+  // The plant's end of its run (a disposed measurement instance) comes after its samples.
+  ASSERT_TRUE(measurements.Dispose(m));
+  ASSERT_TRUE(recorder.inbox.WaitFor(5, 10s));
+  const Received* ended = Find(recorder.inbox.items(), "run ended");
+  ASSERT_NE(ended, nullptr);
+  EXPECT_EQ(ended->loop_id, loop);
 
   LoopReport report;
   report.loop_id = loop;

@@ -35,7 +35,7 @@ class FakeClock final : public RunClock {
 
 // What went out, in order.
 struct Publication {
-  enum Kind { kSetPoint, kSample } kind;
+  enum Kind { kSetPoint, kSample, kEnd } kind;
   std::uint64_t sequence_number;
   RunTime at;
   Eigen::VectorXd values;
@@ -87,6 +87,11 @@ class FakePorts final : public PlantPorts {
     while (!pending_.empty() && pending_.front().at <= clock_.Now()) Deliver();
     *u = hold_.u();
     return hold_.Answers(sequence_number);
+  }
+
+  bool AnnounceEnd() override {
+    published.push_back({Publication::kEnd, 0, clock_.Now(), {}});
+    return true;
   }
 
   int offers(std::uint64_t sequence) { return offers_[sequence]; }
@@ -388,6 +393,41 @@ TEST(PlantRunnerTest, AFailedWriteOrPlantEndsTheRunWithTheFailureCode) {
     EXPECT_EQ(runner.Run().status, PlantRunStatus::kPlantFailed);
     EXPECT_EQ(ExitCodeOf(runner.result().status), 1);
     EXPECT_EQ(runner.result().applied, 1);
+  }
+}
+
+// The end of the run is announced once, after its last sample, however it ended.
+TEST(PlantRunnerTest, EveryEndOfARunIsAnnouncedOnceAfterItsLastSample) {
+  const auto ends_once_last = [](const FakePorts& ports) {
+    return ports.Only(Publication::kEnd).size() == 1 && !ports.published.empty() &&
+           ports.published.back().kind == Publication::kEnd;
+  };
+  {
+    FakeClock clock;
+    FakeSource source(5, 0, 0.0);
+    FakePorts ports(clock, 2, AnswerAfter(1ms));
+    PlantRunner runner(source, ports, clock, Lockstep());
+    EXPECT_EQ(runner.Run().status, PlantRunStatus::kDone);
+    EXPECT_TRUE(ends_once_last(ports));
+    EXPECT_EQ(runner.Step(), PlantRunStatus::kDone);  // asked again: not announced again
+    EXPECT_TRUE(ends_once_last(ports));
+  }
+  {
+    FakeClock clock;
+    FakeSource source(10, 0, 0.0);
+    FakePorts ports(clock, 2, AnswerAfter(1ms));
+    ports.fail_sample = 2;
+    PlantRunner runner(source, ports, clock, Lockstep());
+    EXPECT_EQ(runner.Run().status, PlantRunStatus::kWriteFailed);
+    EXPECT_TRUE(ends_once_last(ports));
+  }
+  {
+    FakeClock clock;
+    FakeSource source(10, 0, 0.0);
+    FakePorts ports(clock, 2, [](std::uint64_t, int) { return std::nullopt; });
+    PlantRunner runner(source, ports, clock, Lockstep());
+    EXPECT_EQ(runner.Run().status, PlantRunStatus::kTimeout);
+    EXPECT_TRUE(ends_once_last(ports));
   }
 }
 

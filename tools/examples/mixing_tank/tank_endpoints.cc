@@ -132,6 +132,12 @@ bool TankEndpoints::WaitForController(int readers, std::chrono::nanoseconds time
          control_listener_.count.WaitFor(1, deadline);
 }
 
+bool TankEndpoints::AnnounceEnd(neurodmc::Disturbance& d, neurodmc::Measurement& m) {
+  const eprosima::fastrtps::rtps::InstanceHandle_t any;  // found from the key
+  const bool disturbance = disturbance_writer_->dispose(&d, any) == ReturnCode_t::RETCODE_OK;
+  return measurement_writer_->dispose(&m, any) == ReturnCode_t::RETCODE_OK && disturbance;
+}
+
 bool TankEndpoints::SetPointAcknowledged(std::chrono::nanoseconds timeout) {
   return setpoint_writer_->wait_for_acknowledgments(ToDuration(timeout)) ==
          ReturnCode_t::RETCODE_OK;

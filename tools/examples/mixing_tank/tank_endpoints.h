@@ -86,6 +86,10 @@ class TankEndpoints {
   bool Write(neurodmc::Disturbance& d) { return disturbance_writer_->write(&d); }
   bool Write(neurodmc::SetPoint& s) { return setpoint_writer_->write(&s); }
 
+  // The end of the run (the contract's rule): disposes this loop's disturbance and
+  // measurement instances, whose loop_id is all that is read of the samples.
+  bool AnnounceEnd(neurodmc::Disturbance& d, neurodmc::Measurement& m);
+
   // Whether every matched reader acknowledged what the writer sent, within the timeout.
   bool SetPointAcknowledged(std::chrono::nanoseconds timeout);
   bool MeasurementsAcknowledged(std::chrono::nanoseconds timeout);

@@ -153,6 +153,10 @@ int RunTank(const TankOptions& options, const std::atomic<bool>& stop) {
     }
   }
 
+  // Our readers learn that the run is over (after its last sample) instead of waiting on.
+  if (k > 0 && !endpoints.AnnounceEnd(disturbance, measurement)) {
+    std::fprintf(stderr, "mixing-tank-plant: warning: the end of the run was not announced\n");
+  }
   RunFacts facts;
   if (!options.open_loop && k > 0) {
     // A control still on its way is late, not missing; and the controller should get the

@@ -36,6 +36,7 @@ class ReplayPorts final : public plant::PlantPorts {
   bool TakeHeldControl(std::uint64_t sequence_number, Eigen::VectorXd*) override {
     return inbox_.Answered(sequence_number, false);
   }
+  bool AnnounceEnd() override { return writers_.AnnounceEnd(); }
 
   /// Waits until @p sample_readers read the samples, a reader the set points, and a
   /// controller's writer is matched to the control reader, at most until @p deadline.

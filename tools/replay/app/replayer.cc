@@ -94,10 +94,9 @@ void Replayer::AwaitTheLastAnswers() {
       spdlog::warn("the last sample was not answered within {} s", options_.linger);
     }
   }
-  // An answered last sample reached the controller; other readers (monitors) may still be
-  // taking theirs. (The acknowledgment of the last one can take a heartbeat period.)
-  if ((!last_answered || options_.wait_readers > 1) &&
-      !ports_.writers().WaitSamplesAcknowledged(std::chrono::seconds(5))) {
+  // Every reader should have the last samples and the end of the run (the PlantRunner
+  // announced it). The acknowledgment can take a heartbeat period.
+  if (!ports_.writers().WaitSamplesAcknowledged(std::chrono::seconds(5))) {
     spdlog::warn("not every measurement was acknowledged before exit");
   }
 }
