@@ -58,6 +58,13 @@ std::optional<NodeOutput> ControllerNode::OnDisturbance(
   return std::nullopt;
 }
 
+void ControllerNode::EndRun() {
+  last_used_.reset();
+  pending_measurement_.reset();
+  disturbance_sequence_.reset();
+  bad_disturbance_.reset();
+}
+
 std::optional<NodeOutput> ControllerNode::OnMeasurement(
     std::uint64_t sequence_number, double sample_time,
     const Eigen::Ref<const Eigen::VectorXd>& values) {

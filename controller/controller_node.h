@@ -61,6 +61,10 @@ class ControllerNode {
   NodeOutput StepOn(std::uint64_t sequence_number, double sample_time,
                     const Eigen::Ref<const Eigen::VectorXd>& measurement,
                     const Eigen::Ref<const Eigen::VectorXd>& disturbance);
+  /// The plant ended its run: the next run's sequence numbers start again (at 0), so
+  /// nothing it sends is taken for a duplicate or an old sample. The network, the DMC's
+  /// past moves and the operating point stay.
+  void EndRun();
   /// Clocked mode: a tick that cannot step (@p why: kMissing or kStale) holds the MVs.
   NodeOutput Hold(std::uint64_t sequence_number, double sample_time, Rejection why);
 

@@ -185,8 +185,9 @@ void ControllerApplication::OnCommand(std::string_view loop_id, const LoopComman
 }
 
 void ControllerApplication::OnRunEnded(std::string_view loop_id) {
-  if (Find(loop_id) != nullptr) {
-    spdlog::info("loop '{}': the plant ended its run; ready for another", loop_id);
+  if (LoopInstance* loop = Find(loop_id)) {
+    loop->OnRunEnded();
+    spdlog::info("loop '{}': the plant ended its run; ready for another (from sample 0)", loop_id);
   }
 }
 

@@ -138,6 +138,11 @@ bool LoopInstance::OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values) {
   return node_.OnSetPoint(values);
 }
 
+void LoopInstance::OnRunEnded() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  node_.EndRun();
+}
+
 void LoopInstance::OnCommand(const LoopCommand& command) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (last_command_ && *last_command_ == command.id) return;  // a repeat of the same command

@@ -53,6 +53,8 @@ class LoopInstance {
   /// false: a wrong length or a non-finite value (ignored).
   bool OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values);
   void OnCommand(const LoopCommand& command);
+  /// The plant ended its run (ControllerNode::EndRun).
+  void OnRunEnded();
 
   /// Copies the weights for the main thread to write (no allocation, no I/O). If the writes
   /// are so far behind that the queue is full, it waits for room: no checkpoint is skipped.

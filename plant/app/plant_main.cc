@@ -75,6 +75,11 @@ int Run(const Options& options) {
                   options.common.domain);
     return kExitTimeout;
   }
+  const int readers =
+      ports.writers().SettleReaders(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::duration<double>(options.settle)),
+                                    clock.Now() + neurodmc::FromSeconds(options.discovery_timeout));
+  spdlog::info("{} reader(s) of the measurements", readers);
   spdlog::info("running {} samples ({} cycles of {}), one every {:.3f} s of wall clock", total,
                setup.cycles, setup.schedule->cycle_samples(),
                options.lockstep ? 0.0 : setup.run.tick_seconds);

@@ -34,6 +34,12 @@ void AddPlantRunOptions(CLI::App& app, PlantRunOptions* options) {
                  "measurement readers to wait for before starting (controller + monitors)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--settle", options->settle,
+                 "then wait until no new reader has matched for this many seconds (so that a "
+                 "monitor started before the plant, but discovered after the controller, "
+                 "records from sample 0; 0: start at once)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
 }
 
 }  // namespace neurodmc::plant

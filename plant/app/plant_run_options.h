@@ -21,6 +21,8 @@ struct PlantRunOptions {
   double timeout = 10.0;
   double discovery_timeout = 15.0;
   int wait_readers = 1;
+  /// Then, until no new measurement reader has matched for this long (seconds).
+  double settle = 0.5;
 };
 
 /// The common options (--domain, --loop-id, --config, --log-level) and the run's.

@@ -1,5 +1,7 @@
 #include "plant/app/sample_writers.h"
 
+#include <thread>
+
 #include "idl/wire_vector.h"
 
 namespace neurodmc::plant {
@@ -58,6 +60,23 @@ bool SampleWriters::AnnounceEnd() {
 
 bool SampleWriters::WaitSamplesAcknowledged(std::chrono::nanoseconds timeout) {
   return measurement_writer_.WaitForAcknowledgments(timeout);
+}
+
+int SampleWriters::SettleReaders(std::chrono::nanoseconds quiet, RunTime deadline) const {
+  // Polled: a match count offers nothing to block on but the next match, which may never come.
+  constexpr auto kPoll = std::chrono::milliseconds(10);
+  int readers = measurement_writer_.matched_readers();
+  RunTime last_change = std::chrono::steady_clock::now();
+  for (RunTime now = last_change; now - last_change < quiet && now < deadline;
+       now = std::chrono::steady_clock::now()) {
+    std::this_thread::sleep_for(kPoll);
+    const int seen = measurement_writer_.matched_readers();
+    if (seen != readers) {
+      readers = seen;
+      last_change = std::chrono::steady_clock::now();
+    }
+  }
+  return readers;
 }
 
 bool SampleWriters::Matched(int sample_readers, int setpoint_readers) const {

@@ -34,6 +34,11 @@ class SampleWriters {
   /// Waits for Matched(...) until @p deadline. Returns whether it came.
   bool WaitForReaders(RunTime deadline, int sample_readers, int setpoint_readers) const;
 
+  /// Waits until no new measurement reader has matched for @p quiet, at most until
+  /// @p deadline: discovery is not symmetric, and a reader started before this process (a
+  /// monitor) may be matched a moment after the one it waited for. Returns the readers.
+  int SettleReaders(std::chrono::nanoseconds quiet, RunTime deadline) const;
+
   /// When the measurement of the last sample published was first written (just before the
   /// write): where a round trip starts.
   RunTime first_offer_time() const { return first_offer_time_; }

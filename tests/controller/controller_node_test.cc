@@ -70,6 +70,22 @@ TEST(ControllerNodeTest, ReofferedSampleReplacesTheWaitingOne) {
   EXPECT_EQ(node.counters().rejected, 0u);
 }
 
+TEST(ControllerNodeTest, AfterTheEndOfARunTheNextRunStartsAgainAtSampleZero) {
+  ControllerNode node = MakeNode();
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    node.OnDisturbance(k, kFixedD);
+    ASSERT_TRUE(node.OnMeasurement(k, 3.0 * k, Eigen::Vector2d(0, 0))->stepped);
+  }
+  EXPECT_EQ(node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0))->rejection, Rejection::kOutOfOrder);
+  node.EndRun();
+  node.OnDisturbance(0, kFixedD);
+  const auto first = node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0));
+  ASSERT_TRUE(first.has_value());
+  EXPECT_TRUE(first->stepped);
+  EXPECT_EQ(node.counters().samples, 4u);
+  EXPECT_EQ(node.counters().rejected, 1u);
+}
+
 TEST(ControllerNodeTest, ManualHoldsAndSetPointIsChecked) {
   ControllerNode node = MakeNode();
   EXPECT_FALSE(node.OnSetPoint(Eigen::Vector3d(1, 2, 3)));

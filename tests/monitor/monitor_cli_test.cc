@@ -149,6 +149,39 @@ TEST(MonitorCliTest, SigtermStopsItCleanlyAndItStillExports) {
   EXPECT_EQ(summary["loop_id"], "loop1");
 }
 
+// A plant that skips samples never brings --samples N in: the end of its run ends the monitor,
+// which says how many samples it got and exports them.
+TEST(MonitorCliTest, WithSamplesMissingTheEndOfThePlantsRunEndsItAndSaysHowMany) {
+  const std::string folder = TestFolder("cli_run_ends");
+  const std::string loop = TestLoopId("cli-ends");
+  const std::string db = folder + "/log.sqlite";
+  Publisher publisher(TestDomain());
+  ChildProcess monitor(
+      {MonitorBinary(), "--config", Scenario(), "--domain", std::to_string(TestDomain()),
+       "--loop-id", loop, "--samples", "10", "--cycle-samples", "4", "--db", db, "--out",
+       folder + "/out", "--view", "plain", "--no-plots"},
+      folder + "/monitor.log");
+  ASSERT_TRUE(publisher.WaitForMonitor(15s)) << ReadFile(folder + "/monitor.log");
+  const std::vector<std::uint64_t> sent{0, 1, 2, 4, 6, 9};  // 3, 5, 7 and 8 never come
+  for (std::size_t i = 0; i < sent.size(); ++i) {
+    publisher.Publish(loop, sent[i]);
+    const auto recorded = static_cast<std::int64_t>(i + 1);
+    ASSERT_TRUE(WaitUntil([&] { return Rows(db, "controller_status") == recorded; }, 20000ms))
+        << "sample " << sent[i];
+  }
+  ASSERT_TRUE(publisher.disturbance.Dispose(MakeDisturbance(loop, 0)));
+  ASSERT_TRUE(publisher.measurement.Dispose(MakeMeasurement(loop, 0)));
+  ASSERT_EQ(monitor.Wait(30s).value_or(-1), 0) << ReadFile(folder + "/monitor.log");
+  const std::string out = ReadFile(folder + "/monitor.log");
+  EXPECT_NE(out.find("the plant ended its run with 6 samples recorded, 4 fewer than --samples 10"),
+            std::string::npos)
+      << out;
+  const nlohmann::json summary = ReadJson(folder + "/out/summary.json");
+  ASSERT_FALSE(summary.is_discarded()) << out;
+  EXPECT_EQ(summary["samples"], 6);
+  EXPECT_EQ(summary["finished"], true);
+}
+
 TEST(MonitorCliTest, StopsAtSamplesFlushesExportsAndExitsZero) {
   const std::string folder = TestFolder("cli_run");
   const std::string loop = TestLoopId("cli");

@@ -151,7 +151,7 @@ int LoopBench::Run(nlohmann::json* out) {
   // The peers start while this process makes its participants. Those are deleted before
   // the children are ended (declared after them), on every path: a peer then has no reader
   // left whose acknowledgment it would wait for on its way out.
-  const process::ChildOptions child_options{"", cpus.peers, /*end_with_parent=*/true};
+  const process::ChildOptions child_options{"", cpus.peers, /*end_with_parent=*/true, {}};
   process::ChildProcess controller(controller_argv, child_options);
   process::ChildProcess echo(echo_argv, child_options);
   spdlog::info("started the controller (pid {}) and the echo (pid {})", controller.pid(),

@@ -26,7 +26,7 @@ int ExitCodeOf(int status) {
 // The child's side, between fork and exec: async-signal-safe calls only. A failure is
 // reported to the parent through the pipe (its errno) before the child exits.
 [[noreturn]] void StartChild(char* const* args, int log_fd, int error_fd, const cpu_set_t* cpus,
-                             bool end_with_parent, pid_t parent) {
+                             bool end_with_parent, pid_t parent, const char* working_dir) {
   if (end_with_parent) {
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(127);  // the parent is already gone
@@ -37,6 +37,11 @@ int ExitCodeOf(int status) {
     _exit(127);
   }
   close(STDIN_FILENO);
+  if (working_dir != nullptr && chdir(working_dir) != 0) {
+    const int error = errno;
+    [[maybe_unused]] const ssize_t n = write(error_fd, &error, sizeof error);
+    _exit(127);
+  }
   if (cpus != nullptr && sched_setaffinity(0, sizeof *cpus, cpus) != 0) {
     const int error = errno;
     [[maybe_unused]] const ssize_t n = write(error_fd, &error, sizeof error);
@@ -51,7 +56,7 @@ int ExitCodeOf(int status) {
 }  // namespace
 
 ChildProcess::ChildProcess(std::vector<std::string> argv, const std::string& log_path)
-    : ChildProcess(std::move(argv), ChildOptions{log_path, -1, false}) {}
+    : ChildProcess(std::move(argv), ChildOptions{log_path, -1, false, {}}) {}
 
 ChildProcess::ChildProcess(std::vector<std::string> argv, const ChildOptions& options) {
   if (argv.empty()) throw std::invalid_argument("ChildProcess needs a program");
@@ -81,7 +86,8 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, const ChildOptions& op
   pid_ = fork();
   if (pid_ == 0) {
     StartChild(args.data(), log_fd, error_pipe[1], options.cpu >= 0 ? &cpus : nullptr,
-               options.end_with_parent, parent);
+               options.end_with_parent, parent,
+               options.working_dir.empty() ? nullptr : options.working_dir.c_str());
   }
   const int fork_error = errno;
   close(error_pipe[1]);

@@ -18,6 +18,8 @@ struct ChildOptions {
   /// Should this process die without ending the child (kill -9, a test's timeout), the
   /// kernel sends the child SIGTERM (PR_SET_PDEATHSIG: tied to the thread that starts it).
   bool end_with_parent = false;
+  /// The child's working directory; empty: the parent's.
+  std::string working_dir;
 };
 
 /// A child process that is always ended by PID: Stop() sends SIGTERM, waits a bounded

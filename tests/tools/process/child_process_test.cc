@@ -120,5 +120,26 @@ TEST(ChildProcessTest, PinsTheChildToTheCpuAsked) {
   EXPECT_EQ(ReadFile(log), "Cpus_allowed_list:\t" + std::to_string(cpu) + "\n");
 }
 
+TEST(ChildProcessTest, StartsInTheWorkingDirectoryAskedOrSaysItCannot) {
+  const std::string folder = ::testing::TempDir() + "child_cwd_" + std::to_string(getpid());
+  std::filesystem::create_directories(folder);
+  const std::string log = LogPath("child_cwd");
+  std::filesystem::remove(log);
+  ChildOptions options;
+  options.log_path = log;
+  options.working_dir = folder;
+  ChildProcess child({"/bin/sh", "-c", "pwd -P"}, options);
+  ASSERT_EQ(child.Wait(30s), 0);
+  EXPECT_EQ(ReadFile(log), std::filesystem::canonical(folder).string() + "\n");
+  options.working_dir = folder + "/missing";
+  try {
+    ChildProcess missing({"/bin/true"}, options);
+    FAIL() << "started in a folder that does not exist";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace neurodmc::process
