@@ -40,6 +40,10 @@ ControllerApplication::ControllerApplication(ApplicationSettings settings,
 }
 
 void ControllerApplication::Run() {
+  listen_until_.store((Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(settings_.listen_s)))
+                          .time_since_epoch()
+                          .count());
   port_.Open(this);
   spdlog::info(
       "{} loop(s){}{}: waiting for measurements", loops_.size(),
@@ -134,6 +138,9 @@ LoopInstance* ControllerApplication::Find(std::string_view loop_id) const {
 
 template <class Decide>
 void ControllerApplication::Answer(LoopInstance& loop, Decide&& decide) {
+  if (!loop.drives()) return;  // a standby, or another controller drives this loop
+  // Still listening for another controller of the loop (a plant re-offers its sample 0).
+  if (Clock::now().time_since_epoch().count() < listen_until_.load()) return;
   LoopReport& report = ThreadReport();
   if (!decide(&report)) return;
   port_.Publish(report);
@@ -189,6 +196,17 @@ void ControllerApplication::OnRunEnded(std::string_view loop_id) {
     loop->OnRunEnded();
     spdlog::info("loop '{}': the plant ended its run; ready for another (from sample 0)", loop_id);
   }
+}
+
+void ControllerApplication::OnOtherController(std::string_view loop_id, const std::string& other,
+                                              std::uint64_t other_samples, const std::string& own) {
+  LoopInstance* loop = Find(loop_id);
+  if (loop == nullptr || !loop->OnOtherController(other, other_samples, own)) return;
+  for (const auto& each : loops_) {
+    if (each->drives() || each->standby()) return;
+  }
+  refused_.store(true);
+  Stop();
 }
 
 // Clocked mode: every loop once per period, on an absolute schedule (no drift). A period

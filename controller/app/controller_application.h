@@ -24,6 +24,9 @@ struct ApplicationSettings {
   double idle_exit_s = 0.0;   ///< stop when no measurement has come for this long (0: never)
   double period_s = 0.0;      ///< clocked: every loop ticks once per period (s); 0: triggered
   std::string where;          ///< where the samples come from, for the log ("on domain 3")
+  /// Answers nothing for this long after the port opens (s): time to hear another
+  /// controller of its loops before driving them (one controller per loop).
+  double listen_s = 0.0;
 };
 
 /// The controller process without its transport: many loops (LoopInstance), each sample
@@ -49,6 +52,9 @@ class ControllerApplication : private ControllerPort::Receiver {
   void Run();
   /// Asks Run() to return; from any thread, before or during Run().
   void Stop();
+  /// Whether Run() returned because another controller drives every loop this one serves
+  /// (and none is a standby): the process exits with process::kExitRefused.
+  bool refused() const { return refused_.load(); }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -63,6 +69,10 @@ class ControllerApplication : private ControllerPort::Receiver {
   void OnCommand(std::string_view loop_id, const LoopCommand& command) override;
   /// Says so in the log; the loop stays ready for a new run.
   void OnRunEnded(std::string_view loop_id) override;
+  /// One controller per loop (LoopInstance::OnOtherController); when every loop has stopped
+  /// driving, Run() returns.
+  void OnOtherController(std::string_view loop_id, const std::string& other,
+                         std::uint64_t other_samples, const std::string& own) override;
 
   // The loop a sample is for; nullptr for another loop's (a binary search, no allocation).
   LoopInstance* Find(std::string_view loop_id) const;
@@ -87,6 +97,8 @@ class ControllerApplication : private ControllerPort::Receiver {
   bool checkpoints_queued_ = false;
   bool samples_reached_ = false;
   bool clock_running_ = true;
+  std::atomic<bool> refused_{false};
+  std::atomic<Clock::rep> listen_until_{0};  // steady_clock ticks: no answer before
 };
 
 }  // namespace neurodmc::controller

@@ -30,11 +30,18 @@
 
 namespace {
 
+// A process listens for another controller of its loops for a second before it drives them.
+neurodmc::controller::ApplicationSettings ListenFirst() {
+  neurodmc::controller::ApplicationSettings settings;
+  settings.listen_s = 1.0;
+  return settings;
+}
+
 struct Options {
   neurodmc::process::CommonOptions common;
   std::vector<std::string> loops;  // ID or ID=SCENARIO
   neurodmc::controller::LoopOptions loop;
-  neurodmc::controller::ApplicationSettings application;
+  neurodmc::controller::ApplicationSettings application = ListenFirst();
   neurodmc::process::TransportOptions transport;
 };
 
@@ -57,6 +64,13 @@ void AddOptions(CLI::App& app, Options* options) {
       ->check(CLI::IsMember({"neural", "dmc", "ffdmc"}))
       ->capture_default_str();
   app.add_flag("--no-learning", loop.no_learning, "start with learning off");
+  app.add_flag("--standby", loop.standby,
+               "run beside the controller that drives the loop, answering nothing (without it, "
+               "a second controller on a loop stops driving it and exits with code 4)");
+  app.add_option("--listen", options->application.listen_s,
+                 "seconds to listen for another controller of the loop before driving it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--samples", options->application.samples,
                  "stop once every loop has handled this many samples (0: run until a signal)");
   app.add_option("--idle-exit", options->application.idle_exit_s,
@@ -120,7 +134,7 @@ int Serve(Options& options) {
                                                           port);
   const StopOnSignal stop_on_signal(application);
   application.Run();
-  return neurodmc::process::kExitOk;
+  return application.refused() ? neurodmc::process::kExitRefused : neurodmc::process::kExitOk;
 }
 
 }  // namespace

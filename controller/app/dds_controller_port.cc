@@ -7,6 +7,7 @@
 
 #include "controller/app/control_adapter.h"
 #include "idl/wire_vector.h"
+#include "idl/writer_id.h"
 
 namespace neurodmc::controller {
 namespace {
@@ -18,7 +19,11 @@ std::string_view View(const eprosima::fastrtps::fixed_string<64>& id) {
 }  // namespace
 
 DdsControllerPort::DdsControllerPort(dds::Participant& participant)
-    : participant_(participant), control_writer_(participant), status_writer_(participant) {}
+    : participant_(participant),
+      control_writer_(participant),
+      status_writer_(participant),
+      own_status_writer_(status_writer_.native()->get_instance_handle()),
+      own_writer_id_(dds::WriterId(own_status_writer_)) {}
 
 void DdsControllerPort::Open(Receiver* receiver) {
   using dds::FromWire;
@@ -45,7 +50,17 @@ void DdsControllerPort::Open(Receiver* receiver) {
       receiver->OnCommand(View(c.loop_id()), *command);
     }
   };
+  // The statuses of every controller of the domain: one of another writer on a loop we
+  // serve is a second controller on it.
+  ReaderOptions<neurodmc::ControllerStatus> on_status;
+  on_status.on_sample = [this, receiver](const neurodmc::ControllerStatus& s,
+                                         const eprosima::fastdds::dds::SampleInfo& info) {
+    if (info.publication_handle == own_status_writer_) return;
+    receiver->OnOtherController(View(s.loop_id()), dds::WriterId(info.publication_handle),
+                                s.samples(), own_writer_id_);
+  };
   try {
+    status_reader_.emplace(participant_, std::move(on_status));
     measurement_reader_.emplace(participant_, std::move(on_measurement));
     disturbance_reader_.emplace(participant_, std::move(on_disturbance));
     setpoint_reader_.emplace(participant_, std::move(on_setpoint));
@@ -58,6 +73,7 @@ void DdsControllerPort::Open(Receiver* receiver) {
 }
 
 void DdsControllerPort::Close() {
+  status_reader_.reset();
   measurement_reader_.reset();
   disturbance_reader_.reset();
   setpoint_reader_.reset();

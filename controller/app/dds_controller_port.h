@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <optional>
+#include <string>
 
 #include "controller/app/controller_port.h"
 #include "idl/participant.h"
@@ -36,6 +37,9 @@ class DdsControllerPort final : public ControllerPort {
   dds::Participant& participant_;
   dds::TypedWriter<neurodmc::ControlAction> control_writer_;
   dds::TypedWriter<neurodmc::ControllerStatus> status_writer_;
+  const eprosima::fastrtps::rtps::InstanceHandle_t own_status_writer_;
+  const std::string own_writer_id_;
+  std::optional<dds::TypedReader<neurodmc::ControllerStatus>> status_reader_;
   std::optional<dds::TypedReader<neurodmc::Measurement>> measurement_reader_;
   std::optional<dds::TypedReader<neurodmc::Disturbance>> disturbance_reader_;
   std::optional<dds::TypedReader<neurodmc::SetPoint>> setpoint_reader_;

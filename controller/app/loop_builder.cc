@@ -53,8 +53,12 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
                     options_.max_measurement_age > 0.0 ? options_.max_measurement_age : both,
                     options_.max_disturbance_age > 0.0 ? options_.max_disturbance_age : both);
   }
-  LoopSettings settings{loop_id, ForLoop(options_.checkpoint, loop_id), options_.checkpoint_every,
-                        scenario.learner.seed, scenario.learner.initial_weight_scale};
+  LoopSettings settings{loop_id,
+                        ForLoop(options_.checkpoint, loop_id),
+                        options_.checkpoint_every,
+                        scenario.learner.seed,
+                        scenario.learner.initial_weight_scale,
+                        options_.standby};
   if (!settings.checkpoint.empty() && controller.has_learner()) {
     // The first checkpoint, now: a path that cannot be written stops the controller here,
     // before it joins the domain, not after a run whose weights are then lost.

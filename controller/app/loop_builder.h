@@ -21,6 +21,7 @@ struct LoopOptions {
   double max_age = 0.0;         ///< clocked: both age limits in s (0: two periods)
   double max_measurement_age = 0.0;  ///< clocked: overrides max_age for the measurement
   double max_disturbance_age = 0.0;  ///< clocked: overrides max_age for the disturbance
+  bool standby = false;              ///< run beside the controller that drives the loops
 };
 
 /// Builds each loop from its scenario: everything that can be wrong fails here, before the

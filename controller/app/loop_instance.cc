@@ -25,7 +25,11 @@ void Assign(const Eigen::Ref<const Eigen::VectorXd>& values, std::vector<double>
 
 LoopInstance::LoopInstance(LoopSettings settings, ControllerNode node,
                            std::optional<ClockedInputs> clocked)
-    : settings_(std::move(settings)), node_(std::move(node)) {
+    : settings_(std::move(settings)), node_(std::move(node)), drives_(!settings_.standby) {
+  if (settings_.standby) {
+    spdlog::info("loop '{}': standby, it answers nothing (another controller drives the loop)",
+                 settings_.loop_id);
+  }
   if (clocked) {
     mailbox_.emplace(std::move(*clocked));
     tick_ = mailbox_->MakeTickInputs();
@@ -136,6 +140,36 @@ bool LoopInstance::Tick(double now_s, LoopReport* report) {
 bool LoopInstance::OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values) {
   std::lock_guard<std::mutex> lock(mutex_);
   return node_.OnSetPoint(values);
+}
+
+bool LoopInstance::OnOtherController(const std::string& other, std::uint64_t other_samples,
+                                     const std::string& own) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const bool first_time = other_controllers_.insert(other).second;
+  if (settings_.standby) {
+    if (first_time) {
+      spdlog::info("loop '{}': standby beside controller {} ({} samples answered)",
+                   settings_.loop_id, other, other_samples);
+    }
+    return false;
+  }
+  if (!drives_.load()) return false;
+  const bool yields = handled_ < other_samples || (handled_ == other_samples && own > other);
+  if (yields) {
+    drives_.store(false);
+    spdlog::error(
+        "loop '{}' is driven by another controller ({}, {} samples answered, this one {}): "
+        "this one does not drive it (start it with --standby to run beside it)",
+        settings_.loop_id, other, other_samples, handled_);
+    return true;
+  }
+  if (first_time) {
+    spdlog::warn(
+        "loop '{}': another controller ({}, {} samples answered) answers it too; it "
+        "should stand down, this one ({} answered) goes on",
+        settings_.loop_id, other, other_samples, handled_);
+  }
+  return false;
 }
 
 void LoopInstance::OnRunEnded() {

@@ -1,10 +1,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -24,6 +26,8 @@ struct LoopSettings {
   int checkpoint_every = 100;    ///< samples between checkpoints (0: only at exit)
   std::uint64_t reset_seed = 1;  ///< RESET_WEIGHTS re-initialises from this seed and scale
   double reset_scale = 0.01;
+  /// Runs beside the controller that drives the loop and never drives it (--standby).
+  bool standby = false;
 };
 
 /// One loop of a controller process: its ControllerNode (DMC + network), in triggered or
@@ -55,6 +59,15 @@ class LoopInstance {
   void OnCommand(const LoopCommand& command);
   /// The plant ended its run (ControllerNode::EndRun).
   void OnRunEnded();
+  /// Another controller answers this loop (a status from writer @p other, @p other_samples
+  /// answered; @p own: this controller's writer). One controller per loop: the one that has
+  /// answered fewer samples (on a tie, the greater writer id) stops driving it; the other
+  /// says so once per writer. Returns true when this loop has just stopped driving.
+  bool OnOtherController(const std::string& other, std::uint64_t other_samples,
+                         const std::string& own);
+  /// Whether it answers its samples: not as a standby, nor once another controller drives.
+  bool drives() const { return drives_.load(); }
+  bool standby() const { return settings_.standby; }
 
   /// Copies the weights for the main thread to write (no allocation, no I/O). If the writes
   /// are so far behind that the queue is full, it waits for room: no checkpoint is skipped.
@@ -82,6 +95,8 @@ class LoopInstance {
   bool holding_ = false;                   // clocked: the last tick held the MVs
   std::uint64_t held_ticks_ = 0;           // clocked: ticks held in the current outage
   std::optional<std::uint64_t> last_command_;
+  std::atomic<bool> drives_;
+  std::set<std::string> other_controllers_;  // the writers already reported, under mutex_
   std::uint64_t handled_ = 0;
   int since_checkpoint_ = 0;
   // A ring of snapshots not yet written, guarded by mutex_; saving_ is the main thread's.

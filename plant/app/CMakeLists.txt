@@ -20,8 +20,8 @@ target_link_libraries(neurodmc_plant_app PUBLIC neurodmc_plant_runner neurodmc_p
 
 add_library(neurodmc_plant_dds sample_writers.cc fast_dds_plant_ports.cc)
 neurodmc_expose_headers(neurodmc_plant_dds FOLDER plant/app
-  HEADERS sample_writers.h fast_dds_plant_ports.h)
-target_link_libraries(neurodmc_plant_dds PUBLIC neurodmc_plant_runner neurodmc_idl)
+  HEADERS sample_writers.h fast_dds_plant_ports.h answering_controllers.h)
+target_link_libraries(neurodmc_plant_dds PUBLIC neurodmc_plant_runner neurodmc_idl PRIVATE spdlog::spdlog)
 
 add_executable(neurodmc-plant plant_main.cc)
 target_link_libraries(neurodmc-plant PRIVATE neurodmc_plant_app neurodmc_plant_dds

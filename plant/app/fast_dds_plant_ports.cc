@@ -1,21 +1,32 @@
 #include "plant/app/fast_dds_plant_ports.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <utility>
 
 #include "idl/wire_vector.h"
+#include "idl/writer_id.h"
 
 namespace neurodmc::plant {
 
 namespace {
 
 dds::ReaderOptions<neurodmc::ControlAction> ControlOptions(const std::string& loop_id,
-                                                           ControlMailbox* mailbox) {
+                                                           ControlMailbox* mailbox,
+                                                           AnsweringControllers* controllers) {
   dds::ReaderOptions<neurodmc::ControlAction> options;
-  options.on_sample = [&loop_id, mailbox](const neurodmc::ControlAction& action, const auto&) {
+  options.on_sample = [&loop_id, mailbox, controllers](
+                          const neurodmc::ControlAction& action,
+                          const eprosima::fastdds::dds::SampleInfo& info) {
     const RunTime arrival = std::chrono::steady_clock::now();  // first, before any other work
-    if (action.loop_id() == loop_id) {
-      mailbox->Put(action.sequence_number(), dds::FromWire(action.u()), arrival);
+    if (action.loop_id() != loop_id) return;
+    mailbox->Put(action.sequence_number(), dds::FromWire(action.u()), arrival);
+    if (controllers->Note(info.publication_handle)) {
+      spdlog::error(
+          "loop '{}': a second controller answers it (writers {} and {}): the plant applies "
+          "whichever control came last; stop one of them, or start it with --standby",
+          loop_id, dds::WriterId(*controllers->first()), dds::WriterId(info.publication_handle));
     }
   };
   return options;
@@ -27,7 +38,7 @@ FastDdsPlantPorts::FastDdsPlantPorts(const dds::Participant& participant, std::s
                                      Eigen::VectorXd initial_u)
     : loop_id_(std::move(loop_id)),
       mailbox_(std::move(initial_u)),
-      control_reader_(participant, ControlOptions(loop_id_, &mailbox_)),
+      control_reader_(participant, ControlOptions(loop_id_, &mailbox_, &controllers_)),
       writers_(participant, loop_id_) {}
 
 bool FastDdsPlantPorts::Matched(int sample_readers, int setpoint_readers) const {

@@ -7,6 +7,7 @@
 #include "idl/participant.h"
 #include "idl/typed_reader.h"
 #include "idl/types.h"
+#include "plant/app/answering_controllers.h"
 #include "plant/app/control_mailbox.h"
 #include "plant/app/plant_ports.h"
 #include "plant/app/sample_writers.h"
@@ -51,6 +52,7 @@ class FastDdsPlantPorts final : public PlantPorts {
  private:
   const std::string loop_id_;
   ControlMailbox mailbox_;
+  AnsweringControllers controllers_;
   // The reader before the writers: the peer should know it before it answers (a VOLATILE
   // answer written before the peer's writer matched it would be lost).
   dds::TypedReader<neurodmc::ControlAction> control_reader_;

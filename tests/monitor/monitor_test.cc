@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "tests/monitor/monitor_test_support.h"
+#include "tests/support/log_capture.h"
 #include "tools/monitor/log_reader.h"
 
 namespace neurodmc::monitor {
@@ -57,6 +58,32 @@ TEST(MonitorTest, TakesOnlyItsLoopAndLogsEverySampleAndEveryCycle) {
   EXPECT_EQ(cycles[1].cycle, 2u);
   EXPECT_EQ(cycles[1].first_sequence, 4u);
   EXPECT_EQ(cycles[1].samples, 4);
+}
+
+TEST(MonitorTest, SaysWhenASecondControllerPublishesOnItsLoopAndWhenTheRunEnds) {
+  Monitor monitor({"mine", false, SmallShape(4)}, nullptr);
+  monitor.Receive(testing::MakeMeasurement("mine", 0));
+  EXPECT_FALSE(monitor.AllRunsEnded());
+  neurodmc::testing::LogCapture log;
+  monitor.NoteController("mine", "writer-a");
+  monitor.NoteController("mine", "writer-a");
+  monitor.NoteController("other", "writer-b");  // not its loop
+  EXPECT_EQ(monitor.Snapshot().loops.at(0).controllers, 1u);
+  EXPECT_FALSE(log.Contains("second controller"));
+  monitor.NoteController("mine", "writer-c");
+  monitor.NoteController("mine", "writer-d");
+  EXPECT_EQ(monitor.Snapshot().loops.at(0).controllers, 3u);
+  EXPECT_TRUE(
+      log.Contains("loop 'mine': a second controller publishes on it (writers writer-a "
+                   "and writer-c)"))
+      << log.text();
+  monitor.RunEnded("other");
+  EXPECT_FALSE(monitor.AllRunsEnded());
+  monitor.RunEnded("mine");
+  EXPECT_TRUE(monitor.AllRunsEnded());
+  EXPECT_TRUE(monitor.Snapshot().loops.at(0).run_ended);
+  monitor.Receive(testing::MakeMeasurement("mine", 1));  // a new run
+  EXPECT_FALSE(monitor.AllRunsEnded());
 }
 
 TEST(MonitorTest, AllLoopsKeepsEachLoopApartUnderConcurrentCallers) {

@@ -1,5 +1,7 @@
 #include "tools/monitor/monitor.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 
 namespace neurodmc::monitor {
@@ -51,6 +53,15 @@ void Monitor::RunEnded(const std::string& loop_id) {
   ended_.insert(loop_id);
 }
 
+void Monitor::NoteController(const std::string& loop_id, const std::string& writer) {
+  if (!options_.all_loops && loop_id != options_.loop_id) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::set<std::string>& writers = controllers_[loop_id];
+  if (!writers.insert(writer).second || writers.size() != 2) return;
+  spdlog::error("loop '{}': a second controller publishes on it (writers {} and {})", loop_id,
+                *writers.begin(), *writers.rbegin());
+}
+
 bool Monitor::AllRunsEnded() const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (last_measurement_.empty()) return false;
@@ -94,6 +105,8 @@ MonitorSnapshot Monitor::Snapshot(std::size_t recent_cycles) const {
       loop.cycles = cycles.size();
       loop.pending = view->pending();
       loop.run_ended = ended_.count(id) > 0;
+      const auto writers = controllers_.find(id);
+      loop.controllers = writers == controllers_.end() ? 0 : writers->second.size();
       snapshot.loops.push_back(std::move(loop));
     }
   }

@@ -32,6 +32,7 @@ struct LoopSnapshot {
   std::size_t cycles = 0;                  ///< complete cycles so far
   std::size_t pending = 0;                 ///< samples waiting for the rest of their topics
   bool run_ended = false;                  ///< its plant announced the end of its run
+  std::size_t controllers = 0;             ///< controllers seen publishing on it (one is right)
 };
 
 struct MonitorSnapshot {
@@ -60,6 +61,9 @@ class Monitor {
   /// The plant of @p loop_id announced the end of its run (it disposed its measurement
   /// instance). A later measurement of that loop (a new run) makes it run again.
   void RunEnded(const std::string& loop_id);
+  /// A controller's action or status of @p loop_id came from writer @p writer (any id that
+  /// tells writers apart). A second controller on a loop is logged, once.
+  void NoteController(const std::string& loop_id, const std::string& writer);
   /// Whether a run has been seen and every loop with samples has ended its run.
   bool AllRunsEnded() const;
   /// The end of the run: every loop hands on its pending samples (and logs its last cycles).
@@ -92,6 +96,7 @@ class Monitor {
   std::map<std::string, std::unique_ptr<LoopView>> views_;
   std::map<std::string, std::uint64_t> last_measurement_;
   std::set<std::string> ended_;  // loops whose plant announced the end of its run
+  std::map<std::string, std::set<std::string>> controllers_;  // the writers of each loop
   std::atomic<std::uint64_t> samples_{0};
 };
 

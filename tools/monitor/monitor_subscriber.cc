@@ -1,5 +1,7 @@
 #include "tools/monitor/monitor_subscriber.h"
 
+#include "idl/writer_id.h"
+
 namespace neurodmc::monitor {
 
 template <class T>
@@ -17,7 +19,15 @@ MonitorSubscriber::MonitorSubscriber(const dds::Participant& participant, Monito
   // The set point first: a late joiner gets the current one (TRANSIENT_LOCAL) before the
   // samples it applies to.
   set_point_.emplace(participant, OptionsFor<neurodmc::SetPoint>(monitor, false));
-  status_.emplace(participant, OptionsFor<neurodmc::ControllerStatus>(monitor, true));
+  // Their writers tell the controllers of a loop apart: one per loop is right.
+  dds::ReaderOptions<neurodmc::ControllerStatus> statuses;
+  statuses.on_sample = [&monitor](const neurodmc::ControllerStatus& s,
+                                  const eprosima::fastdds::dds::SampleInfo& info) {
+    monitor.Receive(s);
+    monitor.NoteController(s.loop_id().to_string(), dds::WriterId(info.publication_handle));
+  };
+  statuses.deadline = kDeadline;
+  status_.emplace(participant, std::move(statuses));
   control_action_.emplace(participant, OptionsFor<neurodmc::ControlAction>(monitor, true));
   disturbance_.emplace(participant, OptionsFor<neurodmc::Disturbance>(monitor, true));
   // The plant disposes its measurement instance at the end of its run (idl/README.md).

@@ -53,6 +53,7 @@ void RenderLoop(std::ostringstream& out, const LoopSnapshot& loop, const ViewCon
         << (v.learning ? "on" : "off");
   }
   if (loop.run_ended) out << "  the plant ended its run";
+  if (loop.controllers > 1) out << "  " << loop.controllers << " CONTROLLERS ON THIS LOOP";
   out << "\n";
   out << "  samples " << n.samples;
   if (context.target_samples > 0) out << "/" << context.target_samples;
@@ -122,6 +123,7 @@ std::string RenderProgressLine(const MonitorSnapshot& snapshot, const ViewContex
     }
     out << " samples, " << loop.cycles << " cycles";
     if (loop.run_ended) out << ", run ended";
+    if (loop.controllers > 1) out << ", " << loop.controllers << " CONTROLLERS";
     if (!loop.recent_cycles.empty()) {
       out << ", last ISE " << Vector(loop.recent_cycles.back().stats.ise);
     }

@@ -14,6 +14,7 @@ enum ExitCode : int {
   kExitFailure = 1,    ///< a run-time failure (a participant, a plant, a file)
   kExitBadConfig = 2,  ///< a bad scenario or command line, found before any DDS entity
   kExitTimeout = 3,    ///< a peer did not answer within its bound (lockstep, discovery)
+  kExitRefused = 4,    ///< another controller drives the loop (neurodmc-controller)
 };
 
 /// The options every process takes: --domain, --loop-id, --config, --log-level.

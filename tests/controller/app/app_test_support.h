@@ -35,6 +35,7 @@ struct TestLoopOptions {
   int checkpoint_every = 0;
   bool learning = true;
   std::optional<double> clocked_max_age_s;  // set: clocked, with this age limit
+  bool standby = false;
 };
 inline TestLoopOptions Clocked(double max_age_s) {
   TestLoopOptions options;
@@ -55,7 +56,8 @@ inline std::unique_ptr<controller::LoopInstance> MakeTestLoop(const std::string&
   if (options.clocked_max_age_s) {
     clocked.emplace(2, 1, *options.clocked_max_age_s, *options.clocked_max_age_s);
   }
-  controller::LoopSettings settings{loop_id, options.checkpoint, options.checkpoint_every, 1, 0.01};
+  controller::LoopSettings settings{loop_id, options.checkpoint, options.checkpoint_every, 1,
+                                    0.01,    options.standby};
   return std::make_unique<controller::LoopInstance>(
       std::move(settings), controller::ControllerNode(WoodBerryNeuralDmc(true), options.learning),
       std::move(clocked));

@@ -58,6 +58,48 @@ class Running {
   std::future<void> done_;
 };
 
+std::size_t PublishedFor(Running& running, const std::string& loop_id) {
+  std::size_t n = 0;
+  for (const Published& p : running.port().published()) n += p.loop_id == loop_id ? 1 : 0;
+  return n;
+}
+
+// One controller per loop: the one that has answered fewer samples stops driving it (on a
+// tie, the one with the greater writer id); once it drives no loop, it stops and says so.
+TEST(ControllerApplicationTest, ASecondControllerOfALoopStopsDrivingItAndTheFirstGoesOn) {
+  Running running({}, Loops({"a", "b"}));
+  auto& receiver = running.receiver();
+  SendPair(receiver, "a", 0);
+  SendPair(receiver, "b", 0);
+  ASSERT_EQ(running.port().published().size(), 2u);
+  receiver.OnOtherController("a", "ffff", 10, "0000");  // it has answered 10, we 1: we yield
+  SendPair(receiver, "a", 1);
+  EXPECT_EQ(PublishedFor(running, "a"), 1u) << "a loop another controller drives was answered";
+  receiver.OnOtherController("b", "0001", 0, "0000");  // a newcomer: it should yield, we go on
+  SendPair(receiver, "b", 1);
+  EXPECT_EQ(PublishedFor(running, "b"), 2u);
+  EXPECT_FALSE(running.Returned(0ms));
+  EXPECT_FALSE(running.application().refused());
+  receiver.OnOtherController("b", "0002", 2, "0003");  // a tie: the greater id (ours) yields
+  ASSERT_TRUE(running.Returned());
+  EXPECT_TRUE(running.application().refused());
+}
+
+TEST(ControllerApplicationTest, AStandbyAnswersNothingAndStaysBesideTheController) {
+  std::vector<std::unique_ptr<LoopInstance>> loops;
+  testing::TestLoopOptions standby;
+  standby.standby = true;
+  loops.push_back(MakeTestLoop("a", standby));
+  Running running({}, std::move(loops));
+  auto& receiver = running.receiver();
+  receiver.OnOtherController("a", "ffff", 10, "0000");
+  SendPair(receiver, "a", 0);
+  SendPair(receiver, "a", 1);
+  EXPECT_EQ(running.port().published().size(), 0u);
+  EXPECT_FALSE(running.Returned(0ms));
+  EXPECT_FALSE(running.application().refused());
+}
+
 TEST(ControllerApplicationTest, RoutesEachSampleToItsLoopAndIgnoresOtherLoops) {
   // Ids that share prefixes, given unsorted: the search must match them exactly.
   Running running({}, Loops({"loop10", "loop", "loop1"}));

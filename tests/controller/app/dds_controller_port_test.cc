@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "idl/writer_id.h"
 #include "tests/idl/test_support.h"
 #include "tests/support/test_domain.h"
 #include "tests/support/wait_until.h"
@@ -45,6 +46,15 @@ class Recorder : public ControllerPort::Receiver {
   }
   void OnRunEnded(std::string_view loop_id) override {
     inbox.Push({"run ended", std::string(loop_id), 0, 0.0, {}, std::nullopt});
+  }
+  void OnOtherController(std::string_view loop_id, const std::string& other,
+                         std::uint64_t other_samples, const std::string& own) override {
+    inbox.Push({"other " + other + (other == own ? " (own!)" : ""),
+                std::string(loop_id),
+                other_samples,
+                0.0,
+                {},
+                std::nullopt});
   }
   Inbox<Received> inbox;
 
@@ -130,7 +140,8 @@ TEST(DdsControllerPortTest, HandsEverySampleToTheReceiverAndPublishesTheAnswers)
   // The plant's end of its run (a disposed measurement instance) comes after its samples.
   ASSERT_TRUE(measurements.Dispose(m));
   ASSERT_TRUE(recorder.inbox.WaitFor(5, 10s));
-  const Received* ended = Find(recorder.inbox.items(), "run ended");
+  const std::vector<Received> after_the_end = recorder.inbox.items();
+  const Received* ended = Find(after_the_end, "run ended");
   ASSERT_NE(ended, nullptr);
   EXPECT_EQ(ended->loop_id, loop);
 
@@ -161,6 +172,31 @@ TEST(DdsControllerPortTest, HandsEverySampleToTheReceiverAndPublishesTheAnswers)
   EXPECT_EQ(status[0].setpoint(), (std::vector<double>{96.25, 0.5}));
   EXPECT_TRUE(status[0].accepted());
   EXPECT_EQ(status[1].sequence_number(), 4u);
+
+  // Its own statuses are no other controller; another writer's status of the loop is.
+  dds::TypedWriter<neurodmc::ControllerStatus> second_controller(plant_side);
+  ASSERT_TRUE(second_controller.WaitForMatch(10s, 2));  // ours and the plant side's reader
+  neurodmc::ControllerStatus theirs;
+  theirs.loop_id(loop);
+  theirs.samples(7);
+  ASSERT_TRUE(second_controller.Write(theirs));
+  ASSERT_TRUE(neurodmc::testing::WaitUntil(
+      [&] {
+        for (const Received& r : recorder.inbox.items()) {
+          if (r.kind.rfind("other ", 0) == 0) return true;
+        }
+        return false;
+      },
+      10s));
+  std::vector<Received> others;
+  for (const Received& r : recorder.inbox.items()) {
+    if (r.kind.rfind("other ", 0) == 0) others.push_back(r);
+  }
+  ASSERT_EQ(others.size(), 1u) << "its own statuses were taken for another controller's";
+  EXPECT_EQ(others[0].kind,
+            "other " + dds::WriterId(second_controller.native()->get_instance_handle()));
+  EXPECT_EQ(others[0].loop_id, loop);
+  EXPECT_EQ(others[0].sequence_number, 7u);  // the other's samples answered
 
   port.Close();  // the readers go: the peer's writers see them leave
   EXPECT_TRUE(neurodmc::testing::WaitUntil(

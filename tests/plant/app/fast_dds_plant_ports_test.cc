@@ -12,6 +12,7 @@
 #include "idl/wire_vector.h"
 #include "tests/idl/test_support.h"
 #include "tests/support/eigen_vectors.h"
+#include "tests/support/log_capture.h"
 #include "tests/support/test_domain.h"
 
 namespace neurodmc::plant {
@@ -145,6 +146,32 @@ TEST(FastDdsPlantPortsTest, OnlyAWellFormedControlOfItsLoopAnswers) {
   EXPECT_EQ(u, Vec(5.0, 6.0));
   EXPECT_EQ(ports.mailbox().malformed(), 2);
   EXPECT_FALSE(ports.WaitForAnswer(Sample(1), std::chrono::steady_clock::now() + 10ms));
+}
+
+// One controller per loop: a second one's controls are reported, once, by their writers.
+TEST(FastDdsPlantPortsTest, ASecondControllerAnsweringTheLoopIsReportedOnce) {
+  const int domain = neurodmc::testing::TestDomain();
+  const std::string loop = neurodmc::testing::TestLoopId("ports-two");
+  FakeController first(domain, loop), second(domain, loop);
+  first.answer = second.answer = false;
+  neurodmc::testing::LogCapture log;
+  dds::Participant participant(domain);
+  FastDdsPlantPorts ports(participant, loop, Vec(1.95, 1.71));
+  ASSERT_TRUE(ports.WaitForPeers(std::chrono::steady_clock::now() + 20s, 2, 2));
+  ASSERT_TRUE(first.WaitForPlant() && second.WaitForPlant());
+  ASSERT_TRUE(ports.PublishSample(Sample(0)));
+  ASSERT_TRUE(first.Send(loop, 0, {1.0, 2.0}));
+  ASSERT_TRUE(ports.WaitForAnswer(Sample(0), std::chrono::steady_clock::now() + 20s));
+  ASSERT_TRUE(first.Send(loop, 1, {1.0, 2.0}));
+  ASSERT_TRUE(ports.WaitForAnswer(Sample(1), std::chrono::steady_clock::now() + 20s));
+  EXPECT_FALSE(log.Contains("a second controller")) << "one controller's controls";
+  ASSERT_TRUE(second.Send(loop, 2, {3.0, 4.0}));
+  ASSERT_TRUE(second.Send(loop, 3, {3.0, 4.0}));
+  ASSERT_TRUE(ports.WaitForAnswer(Sample(3), std::chrono::steady_clock::now() + 20s));
+  const std::string text = log.text();
+  const std::size_t at = text.find("a second controller answers it (writers ");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_EQ(text.find("a second controller", at + 1), std::string::npos) << "said once: " << text;
 }
 
 }  // namespace
