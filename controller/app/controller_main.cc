@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
       "ControllerStatus."};
   Options options;
   AddOptions(app, &options);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   if (options.loop.checkpoint.empty()) options.loop.checkpoint = options.loop.weights;
   return neurodmc::process::RunProcess("neurodmc-controller", [&] { return Serve(options); });
 }

@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 
+#include "common/time_scale.h"
 #include "controller/app/loop_instance.h"
 #include "controller/app/loop_spec.h"
 
@@ -17,11 +18,11 @@ struct LoopOptions {
   bool no_learning = false;     ///< start with learning off
   bool clocked = false;         ///< step on the controller's own period
   double period = 0.0;          ///< clocked: the period in s (0: the plant's sample time)
-  double time_scale = 1.0;      ///< clocked: plant seconds per wall-clock second
-  double max_age = 0.0;         ///< clocked: both age limits in s (0: two periods)
-  double max_measurement_age = 0.0;  ///< clocked: overrides max_age for the measurement
-  double max_disturbance_age = 0.0;  ///< clocked: overrides max_age for the disturbance
-  bool standby = false;              ///< run beside the controller that drives the loops
+  double time_scale = kDefaultTimeScale;  ///< clocked: plant seconds per wall-clock second
+  double max_age = 0.0;                   ///< clocked: both age limits in s (0: two periods)
+  double max_measurement_age = 0.0;       ///< clocked: overrides max_age for the measurement
+  double max_disturbance_age = 0.0;       ///< clocked: overrides max_age for the disturbance
+  bool standby = false;                   ///< run beside the controller that drives the loops
 };
 
 /// Builds each loop from its scenario: everything that can be wrong fails here, before the

@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
       "write a JSON summary at exit: ISE per cycle (deviation from the set point at every "
       "publication), late and malformed controls");
   neurodmc::process::AddTransportOptions(app, &options.transport);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   return neurodmc::process::RunProcess("neurodmc-plant", [&] {
     neurodmc::process::SetUpLogging("plant", options.common.log_level);
     neurodmc::process::ShutdownSignal::Install();

@@ -18,7 +18,11 @@ void AddPlantRunOptions(CLI::App& app, PlantRunOptions* options) {
       ->check(CLI::PositiveNumber);
   app.add_option("--pattern", options->pattern, "training, generalization, random, csv or hold")
       ->capture_default_str();
-  app.add_option("--pattern-csv", options->pattern_csv, "the pattern file for --pattern csv")
+  app.add_option("--pattern-csv", options->pattern_csv,
+                 "the pattern file for --pattern csv: a header, then rows `time, d_1..d_nd[, "
+                 "r_1..r_ny]` (plant time unit, from 0, rising); each row holds until the next; "
+                 "the last row's time is where the pattern ends (rows at 0, T, .., nT run n "
+                 "samples)")
       ->check(CLI::ExistingFile);
   app.add_option("--plant", options->plant_file,
                  "simulate this plant file instead of the scenario's (e.g. a mismatched one)")

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "common/time_scale.h"
 #include "tools/process/cli_app_fwd.h"
 #include "tools/process/process_support.h"
 
@@ -12,7 +13,7 @@ namespace neurodmc::plant {
 struct PlantRunOptions {
   process::CommonOptions common;
   bool lockstep = false;
-  double time_scale = 600.0;
+  double time_scale = kDefaultTimeScale;
   int cycles = 0;
   long samples = 0;
   std::string pattern = "training";

@@ -41,7 +41,8 @@ RunSchedule::RunSchedule(const config::PlantScenario& s, PatternKind kind,
       try {
         current_ = ReadPatternCsv(csv_path, s.plant.sample_time, s.plant.num_disturbances(), ny);
       } catch (const std::runtime_error& e) {
-        throw config::ConfigError(csv_path, "", e.what());
+        // Its message starts with the file and the line already.
+        throw config::ConfigError("--pattern-csv", "", e.what());
       }
       break;
     case PatternKind::kHold: {  // a training cycle's length of zero deviations

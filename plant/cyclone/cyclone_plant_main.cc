@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
   app.add_option(
       "--summary", options.summary,
       "write the run's figures (ISE per cycle, final CVs, discovery time) to this JSON file");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   return neurodmc::process::RunProcess("neurodmc-cyclone-plant", [&] {
     neurodmc::process::SetUpLogging("cyclone-plant", options.common.log_level);
     neurodmc::process::ShutdownSignal::Install();

@@ -129,6 +129,27 @@ TEST(MonitorCliTest, ExitCodesSayWhatWentWrong) {
   EXPECT_NE(ReadFile(folder + "/no_participant.log").find("fatal"), std::string::npos);
 
   EXPECT_NE(RunMonitor({"--export", folder + "/missing.sqlite"}, folder + "/no_db.log"), 0);
+
+  // Every path it will write is checked before it records: exit 2, the option, the path.
+  std::ofstream(folder + "/a_file") << "not a folder\n";
+  EXPECT_EQ(RunMonitor({"--config", Scenario(), "--db", folder + "/d.sqlite", "--out",
+                        folder + "/a_file/plots", "--domain", std::to_string(TestDomain())},
+                       folder + "/bad_out.log"),
+            2);
+  EXPECT_NE(
+      ReadFile(folder + "/bad_out.log").find("--out: cannot create " + folder + "/a_file/plots"),
+      std::string::npos)
+      << ReadFile(folder + "/bad_out.log");
+  EXPECT_EQ(ReadFile(folder + "/bad_out.log").find("waiting for samples"), std::string::npos);
+  std::ofstream(folder + "/notes.sqlite") << "my notes\n";
+  EXPECT_EQ(RunMonitor({"--config", Scenario(), "--db", folder + "/notes.sqlite", "--domain",
+                        std::to_string(TestDomain())},
+                       folder + "/not_a_log.log"),
+            2);
+  EXPECT_NE(ReadFile(folder + "/not_a_log.log").find("is not a neurodmc-monitor sample log"),
+            std::string::npos)
+      << ReadFile(folder + "/not_a_log.log");
+  EXPECT_EQ(ReadFile(folder + "/notes.sqlite"), "my notes\n") << "the file was touched";
 }
 
 TEST(MonitorCliTest, SigtermStopsItCleanlyAndItStillExports) {

@@ -67,5 +67,28 @@ TEST(ConfigCliTest, ACheckpointThatCannotBeWrittenStopsTheControllerBeforeTheFir
   EXPECT_EQ(run.output.find("waiting for measurements"), std::string::npos) << run.output;
 }
 
+// A bad command line is bad input: exit 2, as documented, not CLI11's own codes (105 and up);
+// --help is exit 0; the launcher's one scenario is required, given either way.
+TEST(ConfigCliTest, EveryProcessGivesExitTwoForABadCommandLineAndZeroForHelp) {
+  const std::vector<std::string> binaries{
+      "neurodmc-plant",  "neurodmc-controller", "neurodmc-monitor",    "neurodmc-launch",
+      "neurodmc-replay", "neurodmc-steptest",   "neurodmc-experiment", "neurodmc-config-keys"};
+  for (const std::string& binary : binaries) {
+    const CommandResult bad = RunCommand(kBin + binary + " --no-such-option", true);
+    EXPECT_EQ(bad.exit_code, 2) << binary << "\n" << bad.output;
+    // CLI11's message (the first problem it finds) and where to look.
+    EXPECT_NE(bad.output.find("Run with --help"), std::string::npos) << binary << "\n"
+                                                                     << bad.output;
+    const CommandResult help = RunCommand(kBin + binary + " --help", true);
+    EXPECT_EQ(help.exit_code, 0) << binary << "\n" << help.output;
+  }
+  const CommandResult launch_help = RunCommand(kBin + "neurodmc-launch --help", true);
+  EXPECT_EQ(launch_help.output.find("REQUIRED"), std::string::npos) << launch_help.output;
+  const CommandResult no_scenario = RunCommand(kBin + "neurodmc-launch", true);
+  EXPECT_EQ(no_scenario.exit_code, 2) << no_scenario.output;
+  EXPECT_NE(no_scenario.output.find("a scenario is required"), std::string::npos)
+      << no_scenario.output;
+}
+
 }  // namespace
 }  // namespace neurodmc::testing

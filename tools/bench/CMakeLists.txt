@@ -28,6 +28,6 @@ add_dependencies(neurodmc-bench-loop neurodmc-bench-echo neurodmc-controller)
 
 # One controller process hosting 1, 8, 64 loops: its CPU and the round trip per size.
 add_executable(neurodmc-bench-scale scale_bench_main.cc)
-target_link_libraries(neurodmc-bench-scale PRIVATE neurodmc_bench_dds)
+target_link_libraries(neurodmc-bench-scale PRIVATE neurodmc_bench_dds neurodmc_process)
 target_compile_definitions(neurodmc-bench-scale PRIVATE NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(neurodmc-bench-scale neurodmc-controller)

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   app.add_flag("--status", status,
                "also publish a ControllerStatus per sample, as the controller does");
   app.add_option("--qos", qos, "QoS profile XML (default: the one shipped)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   return neurodmc::process::RunProcess("neurodmc-bench-echo", [&] {
     neurodmc::process::SetUpLogging("bench-echo", common.log_level);
     neurodmc::process::ShutdownSignal::Install();

@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   app.add_option("--child-log-level", options.child_log_level, "the peers' log level")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   return neurodmc::process::RunProcess("neurodmc-bench-loop", [&] {
     neurodmc::process::SetUpLogging("bench-loop", log_level);
     neurodmc::process::ShutdownSignal::Install();

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "tools/bench/scale_bench.h"
+#include "tools/process/process_support.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--warmup", options.warmup, "periods before measuring")->capture_default_str();
   app.add_option("--scenario", options.scenario, "the loops' scenario")->check(CLI::ExistingFile);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   try {
     const neurodmc::bench::ScaleBench bench(options);
     nlohmann::json results = nlohmann::json::array();

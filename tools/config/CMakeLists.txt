@@ -13,4 +13,4 @@ target_link_libraries(neurodmc_config PUBLIC neurodmc_plant_config neurodmc_cont
                       neurodmc_learner PRIVATE neurodmc_modeling)
 
 add_executable(neurodmc-config-keys key_reference_main.cc)
-target_link_libraries(neurodmc-config-keys PRIVATE neurodmc_plant_config CLI11::CLI11)
+target_link_libraries(neurodmc-config-keys PRIVATE neurodmc_plant_config neurodmc_process CLI11::CLI11)

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "tools/config/file_schemas.h"
+#include "tools/process/process_support.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -17,7 +18,7 @@ int main(int argc, char** argv) {
       "file (type, unit, default, meaning) in Markdown."};
   std::string out;
   app.add_option("--out", out, "write it to this file instead of stdout");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   const std::string reference = neurodmc::config::ConfigKeyReference();
   if (out.empty()) {
     std::cout << reference;

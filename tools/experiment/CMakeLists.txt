@@ -4,5 +4,6 @@ target_link_libraries(neurodmc_experiment PUBLIC neurodmc_config neurodmc_metric
                       nlohmann_json::nlohmann_json)
 
 add_executable(neurodmc-experiment app/experiment_main.cc)
-target_link_libraries(neurodmc-experiment PRIVATE neurodmc_experiment CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(neurodmc-experiment PRIVATE neurodmc_experiment neurodmc_process CLI11::CLI11
+                      spdlog::spdlog)
 target_compile_definitions(neurodmc-experiment PRIVATE NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

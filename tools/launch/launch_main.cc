@@ -24,9 +24,14 @@ int main(int argc, char** argv) {
       "neurodmc-launch: starts the monitor, the controller and the plant of a scenario "
       "on a fresh DDS domain, shows the run, and stops them cleanly by PID."};
   neurodmc::launch::LaunchOptions options;
-  app.add_option("scenario,--config", options.scenario, "scenario YAML")
-      ->required()
-      ->check(CLI::ExistingFile);
+  // One scenario, given either way (the other processes take --config): neither option is
+  // required on its own, so --help marks neither; a run without one is refused below.
+  CLI::Option* positional =
+      app.add_option("scenario", options.scenario, "the scenario YAML (required; or --config)")
+          ->check(CLI::ExistingFile);
+  app.add_option("--config", options.scenario, "the scenario YAML, as the other processes take it")
+      ->check(CLI::ExistingFile)
+      ->excludes(positional);
   app.add_option("--domain", options.domain, "DDS domain id (default: from the PID)")
       ->check(CLI::Range(0, 232));
   app.add_option("--loop-id", options.loop_id, "loop id")->capture_default_str();
@@ -45,7 +50,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--timeout", options.timeout,
                  "seconds the whole run may take (default: from its length)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
+  if (options.scenario.empty()) {
+    std::cerr << "neurodmc-launch: a scenario is required: neurodmc-launch SCENARIO.yaml (or "
+                 "--config SCENARIO.yaml); see --help\n";
+    return static_cast<int>(neurodmc::process::kExitBadConfig);
+  }
   return neurodmc::process::RunProcess("neurodmc-launch", [&] {
     neurodmc::process::ShutdownSignal::Install();
     // Check the scenario before starting anything.

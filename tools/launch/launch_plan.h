@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "common/time_scale.h"
 #include "tools/config/scenario.h"
 
 namespace neurodmc::launch {
@@ -13,8 +14,8 @@ struct LaunchOptions {
   int domain = -1;  ///< < 0: one from the PID
   std::string loop_id = "loop1";
   bool lockstep = false;
-  double time_scale = 36000.0;  ///< real time: simulated seconds per second
-  int cycles = 0;               ///< 0: the scenario's
+  double time_scale = kDefaultTimeScale;  ///< real time: simulated seconds per second
+  int cycles = 0;                         ///< 0: the scenario's
   std::string pattern = "training";
   std::string kind = "neural";
   std::string weights;  ///< the network's starting weights (empty: the scenario's seed)

@@ -1,7 +1,11 @@
 #include "tools/monitor/live_setup.h"
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 
+#include "common/config_error.h"
 #include "tools/monitor/log_export.h"
 
 namespace neurodmc::monitor {
@@ -37,6 +41,29 @@ std::string DefaultOutFor(const std::string& db) {
   std::filesystem::path out(db);
   out.replace_extension();
   return out == std::filesystem::path(db) ? db + ".export" : out.string();
+}
+
+void PrepareOutputFolders(const LiveSetup& setup) {
+  const auto make = [](const std::string& option, const std::filesystem::path& folder) {
+    if (folder.empty()) return;
+    std::error_code error;
+    std::filesystem::create_directories(folder, error);
+    if (error) {
+      throw config::ConfigError(option, "",
+                                "cannot create " + folder.string() + ": " + error.message());
+    }
+    // A folder that exists but is not ours to write (or not a folder) fails here too.
+    const std::filesystem::path probe = folder / ".neurodmc-write-probe";
+    if (FILE* f = std::fopen(probe.c_str(), "w")) {
+      std::fclose(f);
+      std::filesystem::remove(probe, error);
+    } else {
+      throw config::ConfigError(
+          option, "", "cannot write into " + folder.string() + ": " + std::strerror(errno));
+    }
+  };
+  make("--db", std::filesystem::path(setup.db).parent_path());
+  make("--out", setup.out);
 }
 
 }  // namespace neurodmc::monitor

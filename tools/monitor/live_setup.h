@@ -30,6 +30,11 @@ struct LiveSetup {
 /// the signal names and the default paths. Touches no file.
 LiveSetup MakeLiveSetup(const config::PlantScenario& scenario, const LiveRequest& request);
 
+/// Makes the folders of the log and of the export, so that a path that cannot be written
+/// stops the monitor before it records (not at the export, after the run).
+/// @throws config::ConfigError naming the option, the path and the reason.
+void PrepareOutputFolders(const LiveSetup& setup);
+
 /// The export folder for a log: its path without the extension (out/monitor/loop1.sqlite →
 /// out/monitor/loop1), or <db>.export when it has none.
 std::string DefaultOutFor(const std::string& db);

@@ -130,6 +130,22 @@ double SecondsPerTimeUnit(const std::string& unit) {
   throw std::invalid_argument("unknown time unit '" + unit + "' (expected s, min or h)");
 }
 
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    (void)app.exit(e);  // prints the message
+    return static_cast<int>(kExitBadConfig);
+  }
+  return std::nullopt;
+}
+
 std::string ShellCommandLine(int argc, const char* const* argv) {
   std::string line;
   for (int i = 0; i < argc; ++i) {

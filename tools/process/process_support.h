@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "tools/process/cli_app_fwd.h"
@@ -17,9 +18,14 @@ enum ExitCode : int {
   kExitRefused = 4,    ///< another controller drives the loop (neurodmc-controller)
 };
 
+/// The DDS domain of every process unless --domain says otherwise.
+inline constexpr int kDefaultDomain = 7;
+
 /// The options every process takes: --domain, --loop-id, --config, --log-level.
 struct CommonOptions {
-  int domain = 0;
+  /// Not DDS's 0, where ROS 2 and most other DDS applications of the machine meet: a loop
+  /// on it would see their topics' traffic and they ours.
+  int domain = kDefaultDomain;
   std::string loop_id = "loop1";
   std::string config;
   std::string log_level = "info";
@@ -50,6 +56,12 @@ int RunProcess(const std::string& process_name, const std::function<int()>& body
 /// The plant's time unit in seconds ("s", "min", "h"); 1 for an empty unit.
 /// @throws std::invalid_argument for an unknown unit.
 double SecondsPerTimeUnit(const std::string& unit);
+
+/// Parses the command line into @p app. Returns the exit code when the process should end
+/// now: 0 after --help (printed), kExitBadConfig after a bad command line (CLI11's message
+/// and a pointer to --help are printed on stderr; CLI11's own codes, 105 and up, would say
+/// nothing documented), or nothing when it should go on.
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* argv);
 
 /// argv as one line that a POSIX shell reads back to the same arguments: an argument that
 /// is empty or holds a space, tab, quote, backslash or $ is single-quoted.

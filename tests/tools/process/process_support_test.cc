@@ -192,7 +192,8 @@ TEST(CommonOptionsTest, HasDefaultsAndRefusesBadValues) {
   std::ofstream(config) << "{}\n";
   CommonOptions defaults;
   ASSERT_EQ(Parse(&defaults, {}, /*config_required=*/false), 0);
-  EXPECT_EQ(defaults.domain, 0);
+  EXPECT_EQ(defaults.domain, kDefaultDomain);
+  EXPECT_NE(defaults.domain, 0) << "ROS 2 and other DDS applications meet on 0";
   EXPECT_EQ(defaults.loop_id, "loop1");
   EXPECT_EQ(defaults.log_level, "info");
 
@@ -208,6 +209,20 @@ TEST(SetUpLoggingTest, MakesTheNamedLoggerTheDefaultAtTheGivenLevel) {
   SetUpLogging("process_support_test", "warn");
   EXPECT_EQ(spdlog::default_logger()->name(), "process_support_test");
   EXPECT_EQ(spdlog::default_logger()->level(), spdlog::level::warn);
+}
+
+TEST(ParseCommandLineTest, HelpIsZeroABadLineIsTwoAndAGoodOneGoesOn) {
+  const auto parse = [](std::vector<const char*> argv) {
+    CLI::App app{"test"};
+    int value = 0;
+    app.add_option("--value", value)->check(CLI::PositiveNumber);
+    argv.insert(argv.begin(), "test");
+    return ParseCommandLine(app, static_cast<int>(argv.size()), argv.data());
+  };
+  EXPECT_EQ(parse({"--help"}), std::optional<int>(0));
+  EXPECT_EQ(parse({"--no-such-option"}), std::optional<int>(kExitBadConfig));
+  EXPECT_EQ(parse({"--value", "-3"}), std::optional<int>(kExitBadConfig));
+  EXPECT_EQ(parse({"--value", "3"}), std::nullopt);
 }
 
 // The truth is a shell: it must read the line back to the very arguments.

@@ -17,6 +17,7 @@
 #include "tools/config/config_node.h"
 #include "tools/experiment/experiments.h"
 #include "tools/metrics/atomic_file.h"
+#include "tools/process/process_support.h"
 
 namespace {
 
@@ -112,7 +113,7 @@ int main(int argc, char** argv) {
     app.add_subcommand(entry.command, "the " + entry.key + " experiment");
   }
   app.add_subcommand("all", "every experiment above");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   const std::string command = app.get_subcommands().front()->get_name();
 
   std::vector<const ExperimentEntry*> chosen;

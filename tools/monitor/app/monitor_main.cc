@@ -19,7 +19,9 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <iostream>
+#include <memory>
 
+#include "common/config_error.h"
 #include "idl/participant.h"
 #include "tools/config/plant_scenario.h"
 #include "tools/monitor/console_view.h"
@@ -79,7 +81,18 @@ int RunLive(const Options& options) {
       scenario, {options.common.domain, options.common.loop_id, options.all_loops,
                  options.cycle_samples, options.db, options.out, options.common.config});
   const monitor::LoopShape& shape = setup.meta.shape;
-  monitor::SampleLog log(setup.db, setup.meta, {options.command, options.overwrite});
+  monitor::PrepareOutputFolders(setup);
+  // A --db that is not a log of this loop, or that another monitor records: bad input.
+  const auto open_log = [&] {
+    try {
+      return std::make_unique<monitor::SampleLog>(
+          setup.db, setup.meta, monitor::RecordingRun{options.command, options.overwrite});
+    } catch (const std::runtime_error& e) {
+      throw neurodmc::config::ConfigError("--db", "", e.what());
+    }
+  };
+  const std::unique_ptr<monitor::SampleLog> log_file = open_log();
+  monitor::SampleLog& log = *log_file;
   if (log.run().id > 1) {
     spdlog::info(
         "{} exists: recording run {} after its earlier runs, which stay (--overwrite "
@@ -183,7 +196,7 @@ int main(int argc, char** argv) {
   process::AddTransportOptions(app, &options.transport);
   app.add_option("--ready-file", options.ready_file,
                  "write this file once the controller's actions and statuses reach the monitor");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   options.loop_id_given = app.count("--loop-id") > 0;
   options.command = process::ShellCommandLine(argc, argv);
 

@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   neurodmc::process::AddTransportOptions(app, &options.transport);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   if (options.from > options.to) {
     std::cerr << "neurodmc-replay: --from " << options.from << " is after --to " << options.to
               << "\n";

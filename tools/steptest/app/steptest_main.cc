@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
   app.add_flag("--dry-run", options.dry_run,
                "check the settings, print the plan's length as JSON, and exit");
   process::AddTransportOptions(app, &options.transport);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   return process::RunProcess("neurodmc-steptest", [&] {
     process::SetUpLogging("steptest", options.common.log_level);
     process::ShutdownSignal::Install();
