@@ -191,6 +191,12 @@ FakePorts::Policy AnswerAfter(Duration delay) {
   return [delay](std::uint64_t, int) { return std::optional<Duration>(delay); };
 }
 
+// Whether the end of the run was announced once, as the last thing published.
+bool EndsOnceLast(const FakePorts& ports) {
+  return ports.Only(Publication::kEnd).size() == 1 && !ports.published.empty() &&
+         ports.published.back().kind == Publication::kEnd;
+}
+
 TEST(PlantRunnerTest, LockstepAppliesTheControlAnsweringEachSample) {
   FakeClock clock;
   FakeSource source(10, 0, 0.0);
@@ -383,6 +389,7 @@ TEST(PlantRunnerTest, AFailedWriteOrPlantEndsTheRunWithTheFailureCode) {
     EXPECT_EQ(runner.Run().status, PlantRunStatus::kWriteFailed);
     EXPECT_EQ(ExitCodeOf(runner.result().status), 1);
     EXPECT_EQ(runner.result().applied, 2);
+    EXPECT_TRUE(EndsOnceLast(ports));
   }
   {
     FakeClock clock;
@@ -393,33 +400,22 @@ TEST(PlantRunnerTest, AFailedWriteOrPlantEndsTheRunWithTheFailureCode) {
     EXPECT_EQ(runner.Run().status, PlantRunStatus::kPlantFailed);
     EXPECT_EQ(ExitCodeOf(runner.result().status), 1);
     EXPECT_EQ(runner.result().applied, 1);
+    EXPECT_TRUE(EndsOnceLast(ports));
   }
 }
 
-// The end of the run is announced once, after its last sample, however it ended.
+// The end of the run is announced once, after its last sample, however it ended (the
+// failures are in AFailedWriteOrPlantEndsTheRunWithTheFailureCode).
 TEST(PlantRunnerTest, EveryEndOfARunIsAnnouncedOnceAfterItsLastSample) {
-  const auto ends_once_last = [](const FakePorts& ports) {
-    return ports.Only(Publication::kEnd).size() == 1 && !ports.published.empty() &&
-           ports.published.back().kind == Publication::kEnd;
-  };
   {
     FakeClock clock;
     FakeSource source(5, 0, 0.0);
     FakePorts ports(clock, 2, AnswerAfter(1ms));
     PlantRunner runner(source, ports, clock, Lockstep());
     EXPECT_EQ(runner.Run().status, PlantRunStatus::kDone);
-    EXPECT_TRUE(ends_once_last(ports));
+    EXPECT_TRUE(EndsOnceLast(ports));
     EXPECT_EQ(runner.Step(), PlantRunStatus::kDone);  // asked again: not announced again
-    EXPECT_TRUE(ends_once_last(ports));
-  }
-  {
-    FakeClock clock;
-    FakeSource source(10, 0, 0.0);
-    FakePorts ports(clock, 2, AnswerAfter(1ms));
-    ports.fail_sample = 2;
-    PlantRunner runner(source, ports, clock, Lockstep());
-    EXPECT_EQ(runner.Run().status, PlantRunStatus::kWriteFailed);
-    EXPECT_TRUE(ends_once_last(ports));
+    EXPECT_TRUE(EndsOnceLast(ports));
   }
   {
     FakeClock clock;
@@ -427,7 +423,7 @@ TEST(PlantRunnerTest, EveryEndOfARunIsAnnouncedOnceAfterItsLastSample) {
     FakePorts ports(clock, 2, [](std::uint64_t, int) { return std::nullopt; });
     PlantRunner runner(source, ports, clock, Lockstep());
     EXPECT_EQ(runner.Run().status, PlantRunStatus::kTimeout);
-    EXPECT_TRUE(ends_once_last(ports));
+    EXPECT_TRUE(EndsOnceLast(ports));
   }
 }
 

@@ -56,6 +56,11 @@ struct FakeRun {
     return "echo $$ > " + plan.out + "/plant.pid; touch " + Started() + "; " + rest;
   }
   std::string Started() const { return plan.out + "/plant.started"; }
+  // The monitor's export: a summary of one cycle, then `rest`.
+  std::string SummaryThen(const std::string& rest) const {
+    return "mkdir -p " + plan.out + "/plots; echo '{\"ise_per_cycle\": [[2, 0.5]]}' > " + plan.out +
+           "/plots/summary.json; " + rest;
+  }
 
   int Run(LaunchSupervisor::StopWait stop_wait = {}) {
     if (!stop_wait) {
@@ -78,9 +83,7 @@ bool Contains(const std::ostringstream& stream, const std::string& text) {
 
 TEST(LaunchSupervisorTest, ARunThatEndsWellIsExitZeroAndShowsItsResults) {
   FakeRun run("ok");
-  run.plan.monitor = FakeRun::Script(run.ReadyThen(
-      "mkdir -p " + run.plan.out + "/plots; echo '{\"ise_per_cycle\": [[2, 0.5]]}' > " +
-      run.plan.out + "/plots/summary.json; exit 0"));
+  run.plan.monitor = FakeRun::Script(run.ReadyThen(run.SummaryThen("exit 0")));
   EXPECT_EQ(run.Run(), 0) << run.err.str();
   EXPECT_TRUE(Contains(run.out, Headline(run.plan) + "\n")) << run.out.str();
   EXPECT_TRUE(Contains(run.out, ResultsText(run.plan))) << run.out.str();
@@ -94,9 +97,7 @@ TEST(LaunchSupervisorTest, ARunThatEndsWellIsExitZeroAndShowsItsResults) {
 
 TEST(LaunchSupervisorTest, AMonitorThatFailsAfterItsSummaryLeavesTheLauncherToShowTheIse) {
   FakeRun run("monitor_fails_late");
-  run.plan.monitor = FakeRun::Script(run.ReadyThen(
-      "mkdir -p " + run.plan.out + "/plots; echo '{\"ise_per_cycle\": [[2, 0.5]]}' > " +
-      run.plan.out + "/plots/summary.json; exit 1"));
+  run.plan.monitor = FakeRun::Script(run.ReadyThen(run.SummaryThen("exit 1")));
   EXPECT_EQ(run.Run(), 1) << run.err.str();
   EXPECT_TRUE(Contains(run.out, "ISE per cycle (loop 'north'):\n  cycle 1: 2 0.5   (total 2.5)"))
       << run.out.str();
