@@ -4,9 +4,12 @@
 // tries, and a restart replaced the earlier log.)
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <iostream>
 #include <random>
 
+#include "idl/participant.h"
+#include "idl/typed_reader.h"
 #include "tests/integration/log_database.h"
 #include "tests/integration/process_test_support.h"
 
@@ -21,14 +24,24 @@ long MeasurementsOfRun(const std::string& db, int run) {
   const std::string first = "(SELECT first_rx FROM run WHERE id = " + std::to_string(run) + ")";
   const std::string next = "(SELECT first_rx FROM run WHERE id = " + std::to_string(run + 1) + ")";
   if (log.Number("SELECT COUNT(*) FROM run WHERE id = " + std::to_string(run)) != 1) return -1;
-  return log.Number("SELECT COUNT(*) FROM measurement WHERE rx >= " + first +
-                    " AND (rx < " + next + " OR " + next + " IS NULL)");
+  return log.Number("SELECT COUNT(*) FROM measurement WHERE rx >= " + first + " AND (rx < " + next +
+                    " OR " + next + " IS NULL)");
 }
 
 TEST(MonitorRestartTest, EveryRestartAfterKillMinus9RecordsAndKeepsTheEarlierRows) {
   const std::string folder = TestFolder("monitor_restart");
   const std::string db = folder + "/log.sqlite";
-  const LoopCommand argv(TestDomain(), TestLoopId("mrestart"));
+  const int domain = TestDomain();
+  const std::string loop = TestLoopId("mrestart");
+  const LoopCommand argv(domain, loop);
+  // The plant's samples as a reader of the test's own sees them: the clock of the moments.
+  dds::Participant observer(domain);
+  std::atomic<long> published{0};
+  dds::ReaderOptions<neurodmc::Measurement> count;
+  count.on_sample = [&](const neurodmc::Measurement& m, const auto&) {
+    if (m.loop_id() == loop) ++published;
+  };
+  dds::TypedReader<neurodmc::Measurement> counter(observer, count);
   // Default transports (shared memory and UDP), where the empty restarts were seen.
   process::ChildProcess controller(argv("neurodmc-controller", {}), folder + "/controller.log");
   // Real time, 5 ms a sample, far longer than the test: it is ended by PID.
@@ -38,20 +51,19 @@ TEST(MonitorRestartTest, EveryRestartAfterKillMinus9RecordsAndKeepsTheEarlierRow
   const std::vector<std::string> monitor_command =
       argv("neurodmc-monitor", {"--db", db, "--view", "none", "--no-plots"});
 
-  // The moments: how many samples a run records before its kill (1 to 300), and how long
-  // the monitor stays dead (0 to 5 s: either side of the 4 s discovery lease in which the
-  // others still believe in the killed one).
+  // The moments: how many samples a run records before its kill (1 to 300), and for how
+  // many of the plant's samples the monitor stays dead (0 to 1000 of 5 ms: either side of
+  // the 4 s discovery lease in which the others still believe in the killed one).
   std::mt19937 random(20261218);
   std::uniform_int_distribution<long> samples_before_kill(1, 300);
-  std::uniform_int_distribution<int> dead_ms(0, 5000);
+  std::uniform_int_distribution<long> dead_samples(0, 1000);
   const int restarts = 20;
   std::vector<long> recorded;
   for (int run = 1; run <= restarts + 1; ++run) {
     const std::string log = folder + "/monitor_" + std::to_string(run) + ".log";
     process::ChildProcess monitor(monitor_command, log);
     const long kill_after = samples_before_kill(random);
-    const bool recording =
-        WaitUntil([&] { return MeasurementsOfRun(db, run) >= kill_after; }, 30s);
+    const bool recording = WaitUntil([&] { return MeasurementsOfRun(db, run) >= kill_after; }, 30s);
     recorded.push_back(MeasurementsOfRun(db, run));
     ASSERT_TRUE(recording) << "run " << run << " recorded " << recorded.back() << " of "
                            << kill_after << " samples\n"
@@ -61,7 +73,10 @@ TEST(MonitorRestartTest, EveryRestartAfterKillMinus9RecordsAndKeepsTheEarlierRow
       break;
     }
     EXPECT_EQ(monitor.Kill(), 128 + 9);
-    std::this_thread::sleep_for(std::chrono::milliseconds(dead_ms(random)));  // the moment
+    const long killed_at = published.load();
+    const long dead_for = dead_samples(random);
+    ASSERT_TRUE(WaitUntil([&] { return published.load() >= killed_at + dead_for; }, 30s))
+        << "the plant stopped publishing";
   }
 
   const LogDatabase log(db);

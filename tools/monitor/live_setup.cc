@@ -1,5 +1,7 @@
 #include "tools/monitor/live_setup.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -64,6 +66,23 @@ void PrepareOutputFolders(const LiveSetup& setup) {
   };
   make("--db", std::filesystem::path(setup.db).parent_path());
   make("--out", setup.out);
+}
+
+std::unique_ptr<SampleLog> OpenLiveLog(const LiveSetup& setup, const RecordingRun& recording) {
+  PrepareOutputFolders(setup);
+  std::unique_ptr<SampleLog> log;
+  try {
+    log = std::make_unique<SampleLog>(setup.db, setup.meta, recording);
+  } catch (const std::runtime_error& e) {
+    throw config::ConfigError("--db", "", e.what());
+  }
+  if (log->run().id > 1) {
+    spdlog::info(
+        "{} exists: recording run {} after its earlier runs, which stay (--overwrite "
+        "replaces the file)",
+        setup.db, log->run().id);
+  }
+  return log;
 }
 
 }  // namespace neurodmc::monitor

@@ -1,9 +1,11 @@
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "tools/config/plant_scenario.h"
 #include "tools/monitor/log_meta.h"
+#include "tools/monitor/sample_log.h"
 
 namespace neurodmc::monitor {
 
@@ -34,6 +36,11 @@ LiveSetup MakeLiveSetup(const config::PlantScenario& scenario, const LiveRequest
 /// stops the monitor before it records (not at the export, after the run).
 /// @throws config::ConfigError naming the option, the path and the reason.
 void PrepareOutputFolders(const LiveSetup& setup);
+
+/// PrepareOutputFolders, then the log of @p setup opened for a new run (SampleLog).
+/// @throws config::ConfigError for a folder that cannot be written, or a --db that is not a
+///         log of this loop or that another monitor records (bad input: exit code 2).
+std::unique_ptr<SampleLog> OpenLiveLog(const LiveSetup& setup, const RecordingRun& recording);
 
 /// The export folder for a log: its path without the extension (out/monitor/loop1.sqlite →
 /// out/monitor/loop1), or <db>.export when it has none.

@@ -21,7 +21,6 @@
 #include <iostream>
 #include <memory>
 
-#include "common/config_error.h"
 #include "idl/participant.h"
 #include "tools/config/plant_scenario.h"
 #include "tools/monitor/console_view.h"
@@ -81,24 +80,9 @@ int RunLive(const Options& options) {
       scenario, {options.common.domain, options.common.loop_id, options.all_loops,
                  options.cycle_samples, options.db, options.out, options.common.config});
   const monitor::LoopShape& shape = setup.meta.shape;
-  monitor::PrepareOutputFolders(setup);
-  // A --db that is not a log of this loop, or that another monitor records: bad input.
-  const auto open_log = [&] {
-    try {
-      return std::make_unique<monitor::SampleLog>(
-          setup.db, setup.meta, monitor::RecordingRun{options.command, options.overwrite});
-    } catch (const std::runtime_error& e) {
-      throw neurodmc::config::ConfigError("--db", "", e.what());
-    }
-  };
-  const std::unique_ptr<monitor::SampleLog> log_file = open_log();
+  const std::unique_ptr<monitor::SampleLog> log_file =
+      monitor::OpenLiveLog(setup, {options.command, options.overwrite});
   monitor::SampleLog& log = *log_file;
-  if (log.run().id > 1) {
-    spdlog::info(
-        "{} exists: recording run {} after its earlier runs, which stay (--overwrite "
-        "replaces the file)",
-        setup.db, log.run().id);
-  }
   monitor::Monitor hub({options.common.loop_id, options.all_loops, shape}, &log);
   monitor::ConsoleView view(monitor::ChooseViewMode(options.view, isatty(STDOUT_FILENO) != 0),
                             {options.common.domain, setup.db, setup.meta.names,
