@@ -1,6 +1,7 @@
 // A monitor that joins a running loop late still gets the current set point and records
 // from then on; killed with -9 it leaves a readable log of every sample up to the kill.
 #include <gtest/gtest.h>
+
 #include "tests/integration/log_database.h"
 #include "tests/integration/process_test_support.h"
 
