@@ -14,18 +14,19 @@ TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
   const std::string weights = folder + "/weights.txt";
   const LoopCommand argv(TestDomain(), TestLoopId("restart"));
   const int cycles = 6;
-  // UDP only: a process killed with -9 leaves no shared-memory port behind.
+  // Default transports: the restarted controller does not take the killed one's
+  // shared-memory ports (idl/participant_id.h), which the plant still writes into.
   std::optional<process::ChildProcess> controller;
   controller.emplace(
       // Debug: the periodic "weights saved ... at sample N" line is logged at debug.
       argv("neurodmc-controller",
-           {"--checkpoint", weights, "--checkpoint-every", "150", "--udp", "--log-level", "debug"}),
+           {"--checkpoint", weights, "--checkpoint-every", "150", "--log-level", "debug"}),
       folder + "/controller_1.log");
   // Lockstep: the plant waits (re-offering its sample) while no controller answers, so
   // every cycle is complete and its ISE is the plant's own sum, whatever the kill lost.
   process::ChildProcess plant(
       argv("neurodmc-plant", {"--lockstep", "--cycles", std::to_string(cycles), "--timeout", "60",
-                              "--udp", "--summary", folder + "/plant.json"}),
+                              "--summary", folder + "/plant.json"}),
       folder + "/plant.log");
 
   // Kill it once it has checkpointed in the middle of cycle 4.
@@ -33,9 +34,8 @@ TEST(RestartTest, ControllerKilledMidRunResumesFromItsCheckpoint) {
       WaitUntil([&] { return FileContains(folder + "/controller_1.log", "at sample 1050 "); }, 60s))
       << ReadFile(folder + "/controller_1.log") << ReadFile(folder + "/plant.log");
   EXPECT_EQ(controller->Kill(), 128 + 9);
-  controller.emplace(
-      argv("neurodmc-controller", {"--weights", weights, "--checkpoint", weights, "--udp"}),
-      folder + "/controller_2.log");
+  controller.emplace(argv("neurodmc-controller", {"--weights", weights, "--checkpoint", weights}),
+                     folder + "/controller_2.log");
 
   const auto plant_code = plant.Wait(120s);
   ASSERT_TRUE(plant_code.has_value()) << ReadFile(folder + "/plant.log");
