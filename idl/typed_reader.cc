@@ -96,19 +96,11 @@ std::string InstanceLoopIds::Find(const eprosima::fastrtps::rtps::InstanceHandle
   return it == loop_ids_.end() ? std::string() : it->second;
 }
 
-void ReportInstanceEnd(
-    const InstanceLoopIds& loop_ids, const eprosima::fastdds::dds::SampleInfo& info,
-    const std::function<void(const std::string& loop_id, InstanceEnd how)>& callback) {
-  InstanceEnd how;
-  if (info.instance_state == fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) {
-    how = InstanceEnd::kDisposed;
-  } else if (info.instance_state == fdds::NOT_ALIVE_NO_WRITERS_INSTANCE_STATE) {
-    how = InstanceEnd::kNoWriters;
-  } else {
-    return;
-  }
+void ReportDisposal(const InstanceLoopIds& loop_ids, const eprosima::fastdds::dds::SampleInfo& info,
+                    const std::function<void(const std::string& loop_id)>& callback) {
+  if (info.instance_state != fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) return;
   const std::string loop_id = loop_ids.Find(info.instance_handle);
-  if (!loop_id.empty()) callback(loop_id, how);
+  if (!loop_id.empty()) callback(loop_id);
 }
 
 }  // namespace neurodmc::dds::detail

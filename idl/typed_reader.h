@@ -47,12 +47,6 @@ struct ReaderEvents {
   std::function<void(const eprosima::fastdds::dds::SampleRejectedStatus&)> on_sample_rejected;
 };
 
-/// How a loop's instance of a topic ended (idl/README.md, "The end of a run").
-enum class InstanceEnd {
-  kDisposed,   ///< its writer disposed it: the end of that writer's run, on purpose
-  kNoWriters,  ///< every writer of it is gone without disposing it (crashed, or lease lost)
-};
-
 /// Options of a TypedReader<T>.
 template <class T>
 struct ReaderOptions : ReaderEvents {
@@ -62,10 +56,11 @@ struct ReaderOptions : ReaderEvents {
   /// The sample reference is valid only during the call. It must not throw. Leave it empty
   /// to use Take().
   std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)> on_sample;
-  /// With on_sample: a loop's instance ended (its loop_id, and how), on the Fast DDS thread.
-  /// Only instances of which a valid sample came first are reported (that is how the loop id
-  /// of an instance handle is known).
-  std::function<void(const std::string& loop_id, InstanceEnd how)> on_instance_ended;
+  /// With on_sample: a writer disposed a loop's instance (its loop_id): the end of that
+  /// writer's run (idl/README.md, "The end of a run"), on the Fast DDS thread. Only instances
+  /// of which a valid sample came first are reported (that is how the loop id of an instance
+  /// handle is known).
+  std::function<void(const std::string& loop_id)> on_disposed;
   /// Overrides the profile's deadline period. Request no shorter a period than the writers
   /// offer, or they will not match.
   std::optional<std::chrono::nanoseconds> deadline;
@@ -148,10 +143,10 @@ class InstanceLoopIds {
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::string> loop_ids_;
 };
 
-// Hands an ended instance (an invalid sample) to @p callback with its loop id.
-void ReportInstanceEnd(
-    const InstanceLoopIds& loop_ids, const eprosima::fastdds::dds::SampleInfo& info,
-    const std::function<void(const std::string& loop_id, InstanceEnd how)>& callback);
+// Hands the loop id of a disposed instance (an invalid sample) to @p callback; an instance
+// unregistered or unknown is not reported.
+void ReportDisposal(const InstanceLoopIds& loop_ids, const eprosima::fastdds::dds::SampleInfo& info,
+                    const std::function<void(const std::string& loop_id)>& callback);
 
 template <class T>
 class ReaderListener final : public ReaderListenerBase {
@@ -159,8 +154,8 @@ class ReaderListener final : public ReaderListenerBase {
   explicit ReaderListener(ReaderOptions<T> options)
       : ReaderListenerBase(static_cast<ReaderEvents&&>(options)),
         on_sample_(std::move(options.on_sample)),
-        on_instance_ended_(std::move(options.on_instance_ended)) {
-    if (on_instance_ended_ && on_sample_) {
+        on_disposed_(std::move(options.on_disposed)) {
+    if (on_disposed_ && on_sample_) {
       on_sample_ = [this, deliver = std::move(on_sample_)](
                        const T& sample, const eprosima::fastdds::dds::SampleInfo& info) {
         loop_ids_.Remember(info.instance_handle, sample.loop_id().c_str());
@@ -177,7 +172,7 @@ class ReaderListener final : public ReaderListenerBase {
     // in-process) or a concurrent one from another receive thread uses a local buffer
     // instead; no mutex is held while the callback runs.
     const auto on_invalid = [this](const eprosima::fastdds::dds::SampleInfo& info) {
-      if (on_instance_ended_) ReportInstanceEnd(loop_ids_, info, on_instance_ended_);
+      if (on_disposed_) ReportDisposal(loop_ids_, info, on_disposed_);
     };
     bool expected = false;
     if (buffer_busy_.compare_exchange_strong(expected, true, std::memory_order_acquire)) {
@@ -191,7 +186,7 @@ class ReaderListener final : public ReaderListenerBase {
 
  private:
   std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)> on_sample_;
-  const std::function<void(const std::string&, InstanceEnd)> on_instance_ended_;
+  const std::function<void(const std::string&)> on_disposed_;
   InstanceLoopIds loop_ids_;
   std::atomic<bool> buffer_busy_{false};
   T buffer_;

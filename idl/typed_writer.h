@@ -119,7 +119,7 @@ class TypedWriter : private detail::WriterBase {
   [[nodiscard]] bool Write(const T& sample) { return WriteUntyped(&sample); }
 
   /// Disposes the instance of @p sample's loop_id (only the key is read): the end of this
-  /// writer's run for that loop, which every reader sees as InstanceEnd::kDisposed after
+  /// writer's run for that loop, which every reader sees (ReaderOptions::on_disposed) after
   /// the samples written before. Returns false if Fast DDS refused it.
   [[nodiscard]] bool Dispose(const T& sample) { return DisposeUntyped(&sample); }
 

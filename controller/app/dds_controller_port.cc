@@ -33,8 +33,8 @@ void DdsControllerPort::Open(Receiver* receiver) {
     receiver->OnMeasurement(View(m.loop_id()), m.sequence_number(), m.sample_time(),
                             FromWire(m.values()));
   };
-  on_measurement.on_instance_ended = [receiver](const std::string& loop_id, dds::InstanceEnd how) {
-    if (how == dds::InstanceEnd::kDisposed) receiver->OnRunEnded(loop_id);
+  on_measurement.on_disposed = [receiver](const std::string& loop_id) {
+    receiver->OnRunEnded(loop_id);
   };
   ReaderOptions<neurodmc::Disturbance> on_disturbance;
   on_disturbance.on_sample = [receiver](const neurodmc::Disturbance& d, const auto&) {

@@ -133,9 +133,9 @@ TYPED_TEST(TypedEndpointTest, ADisposedInstanceEndsAfterItsSamplesWithItsLoopId)
     std::lock_guard<std::mutex> lock(mutex);
     events.push_back("sample " + sample.loop_id().to_string());
   };
-  options.on_instance_ended = [&](const std::string& loop_id, InstanceEnd how) {
+  options.on_disposed = [&](const std::string& loop_id) {
     std::lock_guard<std::mutex> lock(mutex);
-    events.push_back("ended " + loop_id + (how == InstanceEnd::kDisposed ? " disposed" : " gone"));
+    events.push_back("ended " + loop_id + " disposed");
   };
   TypedReader<T> reader(participant, options);
   TypedWriter<T> writer(participant);

@@ -33,9 +33,7 @@ MonitorSubscriber::MonitorSubscriber(const dds::Participant& participant, Monito
   // The plant disposes its measurement instance at the end of its run (idl/README.md).
   dds::ReaderOptions<neurodmc::Measurement> measurements =
       OptionsFor<neurodmc::Measurement>(monitor, true);
-  measurements.on_instance_ended = [&monitor](const std::string& loop_id, dds::InstanceEnd how) {
-    if (how == dds::InstanceEnd::kDisposed) monitor.RunEnded(loop_id);
-  };
+  measurements.on_disposed = [&monitor](const std::string& loop_id) { monitor.RunEnded(loop_id); };
   measurement_.emplace(participant, std::move(measurements));
 }
 

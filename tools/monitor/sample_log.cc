@@ -146,11 +146,12 @@ void SampleLog::CheckAppendable(SqliteDb& db, const LogMeta& meta) const {
                              std::to_string(kSampleLogSchemaVersion) + advice);
   }
   // What makes the rows of two runs the same kind of record.
-  for (const auto& [key, value] : meta.ToRows()) {
-    if (key != "loop_id" && key != "all_loops" && key != "num_outputs" && key != "num_inputs" &&
-        key != "num_disturbances" && key != "sample_time" && key != "time_unit") {
-      continue;
-    }
+  static constexpr const char* kSameRecording[] = {"loop_id",         "all_loops",   "num_outputs",
+                                                   "num_inputs",      "sample_time", "time_unit",
+                                                   "num_disturbances"};
+  const std::map<std::string, std::string> ours = meta.ToRows();
+  for (const char* key : kSameRecording) {
+    const std::string& value = ours.at(key);
     if (rows[key] != value) {
       throw std::runtime_error(path_ + " holds another recording (" + key + " '" + rows[key] +
                                "', this one's is '" + value + "')" + advice);

@@ -22,8 +22,8 @@ StepTestEndpoints::StepTestEndpoints(const dds::Participant& participant, StepTe
     if (m.loop_id() != loop_id_) return;
     Answer(m, 1e-9 * static_cast<double>(info.source_timestamp.to_ns()));
   };
-  on_measurement.on_instance_ended = [this](const std::string& ended, dds::InstanceEnd how) {
-    if (ended == loop_id_ && how == dds::InstanceEnd::kDisposed) session_.OnRunEnded();
+  on_measurement.on_disposed = [this](const std::string& ended) {
+    if (ended == loop_id_) session_.OnRunEnded();
   };
   dds::ReaderOptions<neurodmc::Disturbance> on_disturbance;
   on_disturbance.on_sample = [this](const neurodmc::Disturbance& d, const auto&) {
