@@ -3,32 +3,43 @@
   neurodmc QoS profiles (Fast DDS 2.9 XML). Loaded explicitly by neurodmc::dds::LoadQosProfiles
   (FASTDDS_DEFAULT_PROFILES_FILE is not honoured in 2.9). The file is found by
   neurodmc::dds::FindQosProfileFile: an explicit path, else $NEURODMC_QOS_FILE, else the copy
-  next to the binary (build/idl/neurodmc_qos.xml), else this source file.
+  next to the binary or in ../idl/ from it (build/idl/neurodmc_qos.xml), else the compiled-in
+  build-tree copy and then this source file.
 
-  The profile names are constants in idl/qos.h; change both together.
+  The profile names are constants in idl/qos.h; change both together. Another DDS vendor
+  cannot load this file: idl/README.md ("QoS") gives the same values as a vendor-neutral
+  table, and plant/cyclone/cyclone_qos.cc sets them with the Cyclone C API.
 
-  Classes of traffic:
-    control path   Measurement, Disturbance, ControlAction   RELIABLE, VOLATILE, KEEP_LAST 16
-    status         ControllerStatus                          RELIABLE, VOLATILE, KEEP_LAST 32
-    set point      SetPoint                                  RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1
-    command        OperatorCommand                           RELIABLE, VOLATILE, KEEP_LAST 16
+  Classes of traffic (the writer and the reader profile of a class have the same values):
+    class          topics                                     reliability durability       history
+    control path   Measurement, Disturbance, ControlAction    RELIABLE    VOLATILE         KEEP_LAST 1024
+    status         ControllerStatus                           RELIABLE    VOLATILE         KEEP_LAST 1024
+    set point      SetPoint                                   RELIABLE    TRANSIENT_LOCAL  KEEP_LAST 1
+    command        OperatorCommand                            RELIABLE    VOLATILE         KEEP_LAST 16
 
   Silent peers: the control path and the status carry a 2 s DEADLINE (the reader hears of a
-  writer that stops writing; the writer hears that it stopped), and every endpoint has
-  AUTOMATIC LIVELINESS with a 2 s lease, asserted every 0.5 s (the reader hears of a writer
-  whose process died or hangs). Depths and limits are per instance, i.e. per loop_id.
+  writer that stops writing; the writer hears that it stopped); set points and commands
+  have none. Every endpoint has AUTOMATIC LIVELINESS with a 2 s lease, asserted every 0.5 s
+  by the writers (the reader hears of a writer whose process died or hangs). OWNERSHIP is
+  not set (SHARED).
 
-  Compatibility rules when overriding in code (TypedWriter/TypedReader options): a writer
-  may offer a SHORTER deadline than its readers request, never a longer one, or they do not
-  match (Fast DDS then reports an incompatible QoS on both sides). The same holds for the
-  liveliness lease. RELIABLE readers need RELIABLE writers; TRANSIENT_LOCAL readers need
-  TRANSIENT_LOCAL writers.
+  Compatibility rules when overriding in code (TypedWriter/TypedReader options) or when
+  matching these profiles from another vendor: a writer may offer a SHORTER deadline than
+  its readers request, never a longer one, or they do not match (Fast DDS then reports an
+  incompatible QoS on both sides, and no sample flows). The same holds for the liveliness
+  lease. RELIABLE readers need RELIABLE writers; TRANSIENT_LOCAL readers need
+  TRANSIENT_LOCAL writers. The DDS defaults do not match these readers: an infinite
+  deadline fails the control path and status readers, an infinite lease fails every
+  reader, a VOLATILE writer fails the set point reader.
 
   History: the control path and the status keep 1024 samples per loop, so a reader that
   falls behind for a moment (a monitor writing SQLite on a loaded machine) is caught up by
   the reliable protocol instead of losing the samples that a short KEEP_LAST overwrote.
 
-  Resource limits: up to 64 loops (instances) per endpoint; Fast DDS requires
+  Resource limits: up to 64 loops (instances) per endpoint. The depth and
+  max_samples_per_instance are per instance (per loop_id), max_samples is per endpoint:
+  control path and status 65536 / 64 / 1024, set point 64 / 64 / 1, command 1024 / 64 / 16
+  (max_samples / max_instances / max_samples_per_instance). Fast DDS requires
   max_samples >= max_instances * max_samples_per_instance and depth <= max_samples_per_instance.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
