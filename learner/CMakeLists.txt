@@ -6,6 +6,7 @@ add_library(neurodmc_learner
   disturbance_error_learner.cc
   weight_file.cc
   fault_injection.cc
+  learning_supervisor.cc
 )
 neurodmc_expose_headers(neurodmc_learner FOLDER learner)
 target_link_libraries(neurodmc_learner PUBLIC Eigen3::Eigen neurodmc_common)
