@@ -1,5 +1,6 @@
 #include "controller/controller_node.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace neurodmc::controller {
@@ -20,6 +21,9 @@ ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoi
       u_(point_.inputs),
       measurement_(Eigen::VectorXd::Zero(ny_)),
       disturbance_(Eigen::VectorXd::Zero(nd_)),
+      applied_(Eigen::VectorXd::Zero(nu_)),
+      correction_(Eigen::VectorXd::Zero(nu_)),
+      in_force_(point_.inputs),
       step_(controller_.MakeControlStep()) {
   if (point_.outputs.size() != ny_ || point_.inputs.size() != nu_ ||
       point_.disturbances.size() != nd_) {
@@ -65,9 +69,64 @@ void ControllerNode::EndRun() {
   bad_disturbance_.reset();
 }
 
+namespace {
+
+// Whether two MVs differ by more than round-off: readback from a simulated plant is exact,
+// a real final element's may carry the last bits of a conversion.
+bool Differs(double a, double b) {
+  return std::abs(a - b) > 1e-9 * std::max(1.0, std::max(std::abs(a), std::abs(b)));
+}
+
+bool Differs(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (Differs(a[i], b[i])) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 std::optional<NodeOutput> ControllerNode::OnMeasurement(
     std::uint64_t sequence_number, double sample_time,
     const Eigen::Ref<const Eigen::VectorXd>& values) {
+  return OnMeasurement(sequence_number, sample_time, values, Eigen::VectorXd());
+}
+
+bool ControllerNode::KeepReadback(const Eigen::Ref<const Eigen::VectorXd>& applied_u) {
+  applied_known_ = applied_u.size() > 0;
+  if (applied_known_) applied_ = applied_u;  // the same length: checked by the caller
+  return applied_known_;
+}
+
+Readback ControllerNode::ApplyReadback() {
+  if (!applied_known_) return Readback::kUnknown;
+  if (first_step_) {
+    // Nothing was sent yet: the readback is where the plant has been running. It is taken
+    // as settled (no move in the record): the outputs already show it.
+    if (point_.capture_inputs) point_.inputs = applied_;
+    correction_ = applied_ - point_.inputs;
+    controller_.mutable_dmc().StartFrom(correction_);
+    u_ = applied_;
+    in_force_ = applied_;
+    return Readback::kAsSent;
+  }
+  const Readback verdict = !Differs(applied_, u_)          ? Readback::kAsSent
+                           : !Differs(applied_, in_force_) ? Readback::kHeld
+                                                           : Readback::kOverridden;
+  // Always, even within round-off: the record is then exactly what was applied.
+  correction_ = applied_ - u_;
+  controller_.mutable_dmc().CorrectLastMove(correction_);
+  u_ = applied_;
+  in_force_ = applied_;
+  if (verdict == Readback::kHeld) ++counters_.held;
+  if (verdict == Readback::kOverridden) ++counters_.overridden;
+  return verdict;
+}
+
+std::optional<NodeOutput> ControllerNode::OnMeasurement(
+    std::uint64_t sequence_number, double sample_time,
+    const Eigen::Ref<const Eigen::VectorXd>& values,
+    const Eigen::Ref<const Eigen::VectorXd>& applied_u) {
   if (last_used_ && sequence_number == *last_used_) {
     // Answer it again with the same control: a plant that re-offers a sample lost the
     // answer. It is not used twice, and not counted as rejected: re-offering is the
@@ -82,11 +141,21 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
     return Reject(sequence_number, sample_time, Rejection::kWrongLength, true);
   }
   if (!values.allFinite()) return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+  if (applied_u.size() != 0 && applied_u.size() != nu_) {
+    return Reject(sequence_number, sample_time, Rejection::kWrongLength, true);
+  }
+  if (!applied_u.allFinite()) {
+    return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+  }
+  if (point_.capture_inputs && first_step_ && applied_u.size() == 0) {
+    return Reject(sequence_number, sample_time, Rejection::kNoReadback, true);
+  }
   if (!outputs_known_) {
     point_.outputs = values;  // bumpless: the first measurement is the operating one
     outputs_known_ = true;
   }
   measurement_ = values - point_.outputs;
+  KeepReadback(applied_u);
   std::optional<NodeOutput> superseded;
   // The same sample offered again (a plant re-offers what was not answered) replaces the
   // waiting one; only a newer one supersedes it.
@@ -124,6 +193,7 @@ NodeOutput ControllerNode::StepOn(std::uint64_t sequence_number, double sample_t
   }
   measurement_ = measurement - point_.outputs;
   disturbance_ = disturbance - point_.disturbances;
+  KeepReadback(Eigen::VectorXd());  // clocked mode does not use readback (idl/README.md)
   return Step(sequence_number, sample_time);
 }
 
@@ -148,15 +218,29 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
     setpoint_deviation_.setZero();
   }
   out.setpoint = &setpoint_;
-  if (!auto_) {  // manual: hold the MVs
+  last_readback_ = ApplyReadback();
+  out.readback = last_readback_;
+  first_step_ = false;
+  if (!auto_) {
+    // Manual: send the MVs held. With readback the DMC's record follows what the operator
+    // applied (time passes in it with no move of its own): the return to auto is bumpless.
+    if (applied_known_ && controller_.mutable_dmc().Idle(disturbance_) != DmcStatus::kOk) {
+      return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+    }
+    last_move_trusted_ = false;
     ++counters_.samples;
     return out;
   }
-  if (controller_.Step(measurement_, disturbance_, setpoint_deviation_, learning_, &step_) !=
+  // ΔU_d is a target only when the move before it was applied as sent (NOTES.md): after a
+  // held or overridden control, or a sample in manual, this one is not learned from.
+  const bool trusted = last_readback_ == Readback::kUnknown || last_readback_ == Readback::kAsSent;
+  const bool learn = learning_ && trusted && (last_move_trusted_ || counters_.samples == 0);
+  if (controller_.Step(measurement_, disturbance_, setpoint_deviation_, learn, &step_) !=
       DmcStatus::kOk) {
     return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
   }
   u_ = point_.inputs + step_.u;
+  last_move_trusted_ = true;
   out.stepped = true;
   ++counters_.samples;
   return out;

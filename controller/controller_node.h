@@ -12,6 +12,14 @@
 
 namespace neurodmc::controller {
 
+/// What the readback of one sample said about the last control sent.
+enum class Readback {
+  kUnknown,     ///< the sample carried no applied MVs: what was sent is assumed applied
+  kAsSent,      ///< the applied MVs are what was sent
+  kHeld,        ///< the MVs in force before the last control stayed (late or lost)
+  kOverridden,  ///< something else was applied (clipped, rate-limited, manual)
+};
+
 /// What the node decided for one measurement.
 struct NodeOutput {
   std::uint64_t sequence_number = 0;
@@ -22,6 +30,7 @@ struct NodeOutput {
   const ControlStep* step = nullptr;   ///< valid until the next call (deviations)
   const Eigen::VectorXd* u = nullptr;  ///< the absolute MVs to send (held ones on a rejection)
   const Eigen::VectorXd* setpoint = nullptr;  ///< the absolute set point the step used
+  Readback readback = Readback::kUnknown;     ///< what the sample's readback said
 };
 
 /// Counters every status reports.
@@ -30,6 +39,11 @@ struct NodeCounters {
   std::uint64_t rejected = 0;  ///< measurements (or clocked ticks) that were not, but for
                                ///< re-offers of the last used sample (answered again)
   std::uint64_t late = 0;      ///< clocked ticks held because an input was missing or stale
+  /// Readback: samples whose applied MVs were those in force before the last control (it
+  /// came late or was lost), and samples whose applied MVs differ from what was sent in any
+  /// other way (clipped, rate-limited, an operator's value).
+  std::uint64_t held = 0;
+  std::uint64_t overridden = 0;
 };
 
 /// One loop's controller without the transport: pairs each measurement with the disturbance
@@ -53,6 +67,14 @@ class ControllerNode {
                                           const Eigen::Ref<const Eigen::VectorXd>& values);
 
   /// Measurement k. Returns a step (or a rejection) unless it waits for disturbance k.
+  /// @p applied_u: the readback, the absolute MVs in force from sample k−1 to k; empty when
+  /// the plant does not send it (what was sent is then taken as applied). Before the DMC
+  /// computes, its record of past moves takes what was applied (Dmc::CorrectLastMove); a
+  /// sample whose readback differs from what was sent is not learned from.
+  std::optional<NodeOutput> OnMeasurement(std::uint64_t sequence_number, double sample_time,
+                                          const Eigen::Ref<const Eigen::VectorXd>& values,
+                                          const Eigen::Ref<const Eigen::VectorXd>& applied_u);
+  /// Measurement k without readback.
   std::optional<NodeOutput> OnMeasurement(std::uint64_t sequence_number, double sample_time,
                                           const Eigen::Ref<const Eigen::VectorXd>& values);
 
@@ -70,7 +92,9 @@ class ControllerNode {
 
   void set_learning(bool learning) { learning_ = learning; }
   bool learning() const { return learning_; }
-  /// In manual the MVs are held and the DMC does not run.
+  /// In manual the controller sends the MVs it holds and the DMC does not move. With readback
+  /// the DMC's record follows the MVs the plant applied (an operator's), and the return to
+  /// auto starts from them (bumpless); without, the MVs are held as they were.
   void set_auto(bool automatic) { auto_ = automatic; }
   bool automatic() const { return auto_; }
 
@@ -78,6 +102,8 @@ class ControllerNode {
   const NeuralDmc& controller() const { return controller_; }
   NeuralDmc& mutable_controller() { return controller_; }
   const ControlStep& last_step() const { return step_; }
+  /// What the readback of the last stepped sample said.
+  Readback last_readback() const { return last_readback_; }
   /// The absolute MVs last sent (the operating point's before the first step).
   const Eigen::VectorXd& u() const { return u_; }
   /// The operating point, with what was captured so far.
@@ -85,6 +111,10 @@ class ControllerNode {
 
  private:
   NodeOutput Step(std::uint64_t sequence_number, double sample_time);
+  // Keeps @p applied_u (or notes that there is none) for the step of this measurement.
+  bool KeepReadback(const Eigen::Ref<const Eigen::VectorXd>& applied_u);
+  // Compares the kept readback with what was sent and corrects the DMC's record.
+  Readback ApplyReadback();
   // @p counted: whether it counts in counters().rejected (a re-offer does not).
   NodeOutput Reject(std::uint64_t sequence_number, double sample_time, Rejection why,
                     bool publish_control, bool counted = true);
@@ -107,6 +137,13 @@ class ControllerNode {
   std::optional<std::pair<std::uint64_t, Rejection>> bad_disturbance_;
   double pending_sample_time_ = 0.0;
   std::optional<std::uint64_t> last_used_;
+  Eigen::VectorXd applied_;         // the readback kept for the step (absolute)
+  Eigen::VectorXd correction_;      // applied − sent (preallocated: the step allocates nothing)
+  bool applied_known_ = false;      // the measurement being stepped carried readback
+  Eigen::VectorXd in_force_;        // absolute MVs in force over the interval before the last
+  bool first_step_ = true;          // nothing was sent yet: the readback is where the plant is
+  bool last_move_trusted_ = false;  // the last sample was an auto step applied as sent
+  Readback last_readback_ = Readback::kUnknown;
   ControlStep step_;
   NodeCounters counters_;
 };

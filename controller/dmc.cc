@@ -71,6 +71,7 @@ Dmc::Dmc(StepResponseModel model, DmcTuning tuning)
   error_model_ = Eigen::VectorXd::Zero(p * ny_);
   error_disturbance_ = Eigen::VectorXd::Zero(p * ny_);
   delta_d_ = Eigen::VectorXd::Zero(nd_);
+  zero_move_ = Eigen::VectorXd::Zero(nu_);
 }
 
 DmcMoves Dmc::MakeMoves() const {
@@ -94,12 +95,7 @@ DmcStatus Dmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
   if (!y.allFinite() || !d.allFinite() || !r.allFinite()) return DmcStatus::kNonFiniteInput;
   const int p = tuning_.prediction_horizon;
 
-  if (tuning_.feedforward && nd_ > 0) {
-    // The measured change Δd(k) moves the outputs from k+1 on: Ŷ*(k+i) += S^d_i Δd(k).
-    delta_d_ = d - last_disturbance_;
-    free_response_.segment(ny_, horizon_ * ny_).noalias() += model_.disturbance_steps * delta_d_;
-  }
-  last_disturbance_ = d;
+  AddMeasuredDisturbance(d);
 
   moves->disturbance_estimate = y - free_response_.head(ny_);  // Eq. 9
   // Eq. 10: e_m(i) = R − Ŷ*(k+i), e_d(i) = −d(k), i = 1..P.
@@ -116,11 +112,45 @@ DmcStatus Dmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
   return DmcStatus::kOk;
 }
 
+bool Dmc::CorrectLastMove(const Eigen::Ref<const Eigen::VectorXd>& correction) {
+  if (correction.size() != nu_ || !correction.allFinite()) return false;
+  u_dmc_ += correction;
+  AddToLastMove(correction);
+  return true;
+}
+
+bool Dmc::StartFrom(const Eigen::Ref<const Eigen::VectorXd>& u_dmc) {
+  if (u_dmc.size() != nu_ || !u_dmc.allFinite()) return false;
+  u_dmc_ = u_dmc;
+  return true;
+}
+
+DmcStatus Dmc::Idle(const Eigen::Ref<const Eigen::VectorXd>& d) {
+  if (d.size() != nd_) return DmcStatus::kBadInputSize;
+  if (!d.allFinite()) return DmcStatus::kNonFiniteInput;
+  AddMeasuredDisturbance(d);
+  ApplyMove(zero_move_);
+  return DmcStatus::kOk;
+}
+
+void Dmc::AddMeasuredDisturbance(const Eigen::Ref<const Eigen::VectorXd>& d) {
+  if (tuning_.feedforward && nd_ > 0) {
+    // The measured change Δd(k) moves the outputs from k+1 on: Ŷ*(k+i) += S^d_i Δd(k).
+    delta_d_ = d - last_disturbance_;
+    free_response_.segment(ny_, horizon_ * ny_).noalias() += model_.disturbance_steps * delta_d_;
+  }
+  last_disturbance_ = d;
+}
+
 void Dmc::ApplyMove(const Eigen::VectorXd& delta_u) {
   // Shift one sample: Ŷ*(k+1+i | k+1) = Ŷ*(k+1+i | k) + S_{i+1} ΔU(k); past the horizon
   // the response is settled, so the last entry repeats and takes S_horizon.
   double* data = free_response_.data();
   std::memmove(data, data + ny_, sizeof(double) * static_cast<std::size_t>(horizon_ * ny_));
+  AddToLastMove(delta_u);
+}
+
+void Dmc::AddToLastMove(const Eigen::Ref<const Eigen::VectorXd>& delta_u) {
   free_response_.head(horizon_ * ny_).noalias() += model_.input_steps * delta_u;
   free_response_.tail(ny_).noalias() += model_.input_step(horizon_) * delta_u;
 }

@@ -47,6 +47,25 @@ class Dmc {
                                const Eigen::Ref<const Eigen::VectorXd>& d,
                                const Eigen::Ref<const Eigen::VectorXd>& r, DmcMoves* moves);
 
+  /// Applied-MV readback: the move of the last Step (or Idle) was not applied as computed;
+  /// what was applied differs from it by @p correction (applied − computed). U_c and the
+  /// record of past moves (the free response) take what was applied, wholly as a DMC move:
+  /// the network's U_n is outside the model (NOTES.md), so whatever the final element did
+  /// differently is the DMC's input. Call it before the next Step. Real-time safe.
+  /// @return false (nothing changes) on a wrong size or a non-finite value.
+  bool CorrectLastMove(const Eigen::Ref<const Eigen::VectorXd>& correction);
+
+  /// The MVs in force before the first sample, as a deviation U_c: taken as settled (the
+  /// outputs already show them), so the record of past moves does not change. Real-time safe.
+  /// @return false (nothing changes) on a wrong size or a non-finite value.
+  bool StartFrom(const Eigen::Ref<const Eigen::VectorXd>& u_dmc);
+
+  /// A sample on which the DMC does not move (manual mode): time passes (the free response
+  /// shifts with no move) and, in feedforward DMC, the measured disturbance enters the
+  /// prediction. With CorrectLastMove the record then follows the MVs the operator applied,
+  /// so that the return to auto starts from where the plant is (bumpless).
+  [[nodiscard]] DmcStatus Idle(const Eigen::Ref<const Eigen::VectorXd>& d);
+
   /// A DmcMoves with every vector sized for this controller.
   DmcMoves MakeMoves() const;
 
@@ -68,6 +87,9 @@ class Dmc {
 
  private:
   void ApplyMove(const Eigen::VectorXd& delta_u);
+  void AddMeasuredDisturbance(const Eigen::Ref<const Eigen::VectorXd>& d);
+  // Adds S_{i+1} · delta_u to Ŷ*(k+i) without a shift: a move made at the last sample.
+  void AddToLastMove(const Eigen::Ref<const Eigen::VectorXd>& delta_u);
 
   StepResponseModel model_;
   DmcTuning tuning_;
@@ -81,6 +103,7 @@ class Dmc {
   Eigen::VectorXd error_model_;        // e_m (Eq. 10), P · ny
   Eigen::VectorXd error_disturbance_;  // e_d (Eq. 10), P · ny
   Eigen::VectorXd delta_d_;
+  Eigen::VectorXd zero_move_;
 };
 
 }  // namespace neurodmc::controller

@@ -39,6 +39,8 @@ class NeuralDmc {
   void Reset();
 
   const Dmc& dmc() const { return dmc_; }
+  /// For readback and manual mode (Dmc::CorrectLastMove, Dmc::Idle, Dmc::StartFrom).
+  Dmc& mutable_dmc() { return dmc_; }
   bool has_learner() const { return learner_.has_value(); }
   const learner::DisturbanceErrorLearner& learner() const { return *learner_; }
   learner::DisturbanceErrorLearner& mutable_learner() { return *learner_; }

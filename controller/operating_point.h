@@ -15,11 +15,18 @@ struct OperatingPoint {
   /// start from wherever the plant is.
   bool capture_outputs = false;
   bool capture_disturbances = false;
+  /// Take `inputs` from the first applied-MV readback (idl/README.md): the controller starts
+  /// from the MVs the plant runs at. A measurement without readback is then refused.
+  bool capture_inputs = false;
 
   /// The all-zero point: the wire carries deviations (the in-process experiments).
   static OperatingPoint Zero(int num_outputs, int num_inputs, int num_disturbances) {
-    return {Eigen::VectorXd::Zero(num_outputs), Eigen::VectorXd::Zero(num_inputs),
-            Eigen::VectorXd::Zero(num_disturbances), false, false};
+    return {Eigen::VectorXd::Zero(num_outputs),
+            Eigen::VectorXd::Zero(num_inputs),
+            Eigen::VectorXd::Zero(num_disturbances),
+            false,
+            false,
+            false};
   }
 };
 

@@ -13,6 +13,7 @@ enum class Rejection {
   kSuperseded,   ///< a newer measurement came before this one's disturbance
   kMissing,      ///< clocked: no measurement (or disturbance) has come yet
   kStale,        ///< clocked: the newest measurement or disturbance is older than its limit
+  kNoReadback,   ///< the operating point's MVs are to be captured, and no readback came
 };
 
 /// The reason in words, for the log ("duplicate sequence number").

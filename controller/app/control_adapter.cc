@@ -27,6 +27,9 @@ void FillControllerStatus(const LoopReport& report, neurodmc::ControllerStatus* 
   wire->samples(report.counters.samples);
   wire->rejected(report.counters.rejected);
   wire->late(report.counters.late);
+  wire->held(report.counters.held);
+  wire->overridden(report.counters.overridden);
+  wire->readback(report.readback);
 }
 
 std::optional<LoopCommand> ToLoopCommand(const neurodmc::OperatorCommand& wire) {

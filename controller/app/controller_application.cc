@@ -154,7 +154,8 @@ void ControllerApplication::Answer(LoopInstance& loop, Decide&& decide) {
 
 void ControllerApplication::OnMeasurement(std::string_view loop_id, std::uint64_t sequence_number,
                                           double sample_time,
-                                          const Eigen::Ref<const Eigen::VectorXd>& values) {
+                                          const Eigen::Ref<const Eigen::VectorXd>& values,
+                                          const Eigen::Ref<const Eigen::VectorXd>& applied_u) {
   LoopInstance* loop = Find(loop_id);
   if (loop == nullptr) return;
   const Clock::time_point now = Clock::now();
@@ -164,7 +165,8 @@ void ControllerApplication::OnMeasurement(std::string_view loop_id, std::uint64_
     Raise(nullptr);
   }
   Answer(*loop, [&](LoopReport* report) {
-    return loop->OnMeasurement(sequence_number, sample_time, values, SteadySeconds(now), report);
+    return loop->OnMeasurement(sequence_number, sample_time, values, applied_u, SteadySeconds(now),
+                               report);
   });
 }
 

@@ -61,7 +61,8 @@ class ControllerApplication : private ControllerPort::Receiver {
 
   // ControllerPort::Receiver: the transport's threads.
   void OnMeasurement(std::string_view loop_id, std::uint64_t sequence_number, double sample_time,
-                     const Eigen::Ref<const Eigen::VectorXd>& values) override;
+                     const Eigen::Ref<const Eigen::VectorXd>& values,
+                     const Eigen::Ref<const Eigen::VectorXd>& applied_u) override;
   void OnDisturbance(std::string_view loop_id, std::uint64_t sequence_number,
                      const Eigen::Ref<const Eigen::VectorXd>& values) override;
   void OnSetPoint(std::string_view loop_id,

@@ -19,9 +19,10 @@ class ControllerPort {
   class Receiver {
    public:
     virtual ~Receiver() = default;
+    /// @p applied_u: the measurement's applied-MV readback; empty when it carries none.
     virtual void OnMeasurement(std::string_view loop_id, std::uint64_t sequence_number,
-                               double sample_time,
-                               const Eigen::Ref<const Eigen::VectorXd>& values) = 0;
+                               double sample_time, const Eigen::Ref<const Eigen::VectorXd>& values,
+                               const Eigen::Ref<const Eigen::VectorXd>& applied_u) = 0;
     virtual void OnDisturbance(std::string_view loop_id, std::uint64_t sequence_number,
                                const Eigen::Ref<const Eigen::VectorXd>& values) = 0;
     virtual void OnSetPoint(std::string_view loop_id,

@@ -31,7 +31,7 @@ void DdsControllerPort::Open(Receiver* receiver) {
   ReaderOptions<neurodmc::Measurement> on_measurement;
   on_measurement.on_sample = [receiver](const neurodmc::Measurement& m, const auto&) {
     receiver->OnMeasurement(View(m.loop_id()), m.sequence_number(), m.sample_time(),
-                            FromWire(m.values()));
+                            FromWire(m.values()), FromWire(m.applied_u()));
   };
   on_measurement.on_disposed = [receiver](const std::string& loop_id) {
     receiver->OnRunEnded(loop_id);

@@ -70,6 +70,7 @@ bool LoopInstance::Answer(const NodeOutput& out, double compute_us, LoopReport* 
   report->auto_mode = node_.automatic();
   report->training_error = out.stepped ? step.training_error : 0.0;
   report->compute_time_us = compute_us;
+  report->readback = out.readback != Readback::kUnknown;
   report->counters = node_.counters();
   report->checkpoint_due = false;
   if (out.stepped) {
@@ -81,7 +82,8 @@ bool LoopInstance::Answer(const NodeOutput& out, double compute_us, LoopReport* 
 }
 
 bool LoopInstance::OnMeasurement(std::uint64_t sequence_number, double sample_time,
-                                 const Eigen::Ref<const Eigen::VectorXd>& values, double now_s,
+                                 const Eigen::Ref<const Eigen::VectorXd>& values,
+                                 const Eigen::Ref<const Eigen::VectorXd>& applied_u, double now_s,
                                  LoopReport* report) {
   if (mailbox_) {  // clocked: the tick steps; the loop's lock is not taken
     const Rejection why = mailbox_->PutMeasurement(sequence_number, sample_time, values, now_s);
@@ -93,7 +95,8 @@ bool LoopInstance::OnMeasurement(std::uint64_t sequence_number, double sample_ti
   }
   std::lock_guard<std::mutex> lock(mutex_);
   const Clock::time_point start = Clock::now();
-  const std::optional<NodeOutput> out = node_.OnMeasurement(sequence_number, sample_time, values);
+  const std::optional<NodeOutput> out =
+      node_.OnMeasurement(sequence_number, sample_time, values, applied_u);
   return out && Answer(*out, MicrosecondsSince(start), report);
 }
 

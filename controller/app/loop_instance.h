@@ -44,8 +44,10 @@ class LoopInstance {
   /// A measurement / disturbance of this loop; @p now_s on the controller's clock. Triggered
   /// mode may step; clocked mode only hands it to the mailbox (a bad one is logged).
   /// Returns true when @p report holds an answer to publish. Allocates nothing once warmed up.
+  /// @p applied_u: the readback (empty: none); clocked loops do not use it.
   [[nodiscard]] bool OnMeasurement(std::uint64_t sequence_number, double sample_time,
-                                   const Eigen::Ref<const Eigen::VectorXd>& values, double now_s,
+                                   const Eigen::Ref<const Eigen::VectorXd>& values,
+                                   const Eigen::Ref<const Eigen::VectorXd>& applied_u, double now_s,
                                    LoopReport* report);
   [[nodiscard]] bool OnDisturbance(std::uint64_t sequence_number,
                                    const Eigen::Ref<const Eigen::VectorXd>& values, double now_s,

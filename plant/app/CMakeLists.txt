@@ -3,9 +3,11 @@
 # simulated source reads the plant's part of the scenario (never the controller's); the
 # Fast DDS ports are the one part that talks DDS. None of them links the controller or the
 # learner (tests/dependencies checks it).
-add_library(neurodmc_plant_runner control_hold.cc control_mailbox.cc plant_runner.cc run_clock.cc)
+add_library(neurodmc_plant_runner control_hold.cc control_mailbox.cc control_faults.cc
+            plant_runner.cc run_clock.cc)
 neurodmc_expose_headers(neurodmc_plant_runner FOLDER plant/app
-  HEADERS control_hold.h control_mailbox.h plant_runner.h plant_ports.h plant_sample.h
+  HEADERS control_hold.h control_mailbox.h control_faults.h plant_runner.h plant_ports.h
+          plant_sample.h
           sample_source.h run_clock.h)
 target_link_libraries(neurodmc_plant_runner PUBLIC neurodmc_plant neurodmc_metrics
                       neurodmc_process spdlog::spdlog)

@@ -90,6 +90,11 @@ int Run(const Options& options) {
       std::chrono::duration<double>(options.timeout));
   run_options.timeout_hint = fmt::format(" (is the controller running on domain {} for loop '{}'?)",
                                          options.common.domain, options.common.loop_id);
+  run_options.readback = !options.no_readback;
+  const neurodmc::plant::ControlFaultSpec fault_spec =
+      neurodmc::plant::FaultSpecOf(options, setup.plant->num_inputs());
+  neurodmc::plant::ControlFaults faults(fault_spec, setup.plant->num_inputs());
+  if (fault_spec.any()) run_options.faults = &faults;
   neurodmc::plant::PlantRunner runner(source, ports, clock, run_options);
   const neurodmc::plant::PlantRunResult& result = runner.Run();
   const bool stopped = result.status == neurodmc::plant::PlantRunStatus::kStopped;
@@ -104,11 +109,16 @@ int Run(const Options& options) {
   const long malformed = ports.mailbox().malformed();
   spdlog::info("done: {} samples, {} late controls, {} malformed controls", result.applied,
                result.late, malformed);
+  if (fault_spec.any()) {
+    spdlog::info("faults on purpose: {} controls held, {} clipped", faults.held(),
+                 faults.clipped());
+  }
   if (!options.summary.empty()) {
     const nlohmann::json summary = {
-        {"plant", setup.plant_file.name}, {"publications", total},
-        {"substeps", options.substeps},   {"late", result.late},
-        {"malformed", malformed},         {"ise_per_cycle", ToVectors(result.ise_per_cycle)}};
+        {"plant", setup.plant_file.name},   {"publications", total},
+        {"substeps", options.substeps},     {"late", result.late},
+        {"malformed", malformed},           {"ise_per_cycle", ToVectors(result.ise_per_cycle)},
+        {"held_on_purpose", faults.held()}, {"clipped_on_purpose", faults.clipped()}};
     std::ofstream out(options.summary);
     out << summary.dump(2) << '\n';
     if (!out) spdlog::error("cannot write the summary to {}", options.summary);

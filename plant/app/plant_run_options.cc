@@ -1,6 +1,8 @@
 #include "plant/app/plant_run_options.h"
 
 #include <CLI/CLI.hpp>
+#include <stdexcept>
+#include <string>
 
 namespace neurodmc::plant {
 
@@ -44,6 +46,35 @@ void AddPlantRunOptions(CLI::App& app, PlantRunOptions* options) {
                  "records from sample 0; 0: start at once)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_flag("--no-readback", options->no_readback,
+               "publish no applied MVs with the measurements (the controller then assumes that "
+               "what it sent was applied): for a comparison");
+  app.add_option("--hold-controls", options->hold_controls,
+                 "a fault on purpose: keep the previous control instead of the new one on this "
+                 "share of the samples (0 to 1, seeded by --fault-seed)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--clip-controls", options->clip_controls,
+                 "a fault on purpose: clip the applied MVs at these limits, all minima then all "
+                 "maxima (absolute, e.g. 1.5 1.5 2.0 2.0 for two MVs)");
+  app.add_option("--fault-seed", options->fault_seed, "seed of --hold-controls")
+      ->capture_default_str();
+}
+
+ControlFaultSpec FaultSpecOf(const PlantRunOptions& options, int num_inputs) {
+  ControlFaultSpec spec;
+  spec.hold_fraction = options.hold_controls;
+  spec.seed = options.fault_seed;
+  const auto& clip = options.clip_controls;
+  if (!clip.empty()) {
+    if (static_cast<int>(clip.size()) != 2 * num_inputs) {
+      throw std::invalid_argument("--clip-controls needs " + std::to_string(2 * num_inputs) +
+                                  " numbers (a minimum, then a maximum, per MV), not " +
+                                  std::to_string(clip.size()));
+    }
+    spec.clip_min = Eigen::Map<const Eigen::VectorXd>(clip.data(), num_inputs);
+    spec.clip_max = Eigen::Map<const Eigen::VectorXd>(clip.data() + num_inputs, num_inputs);
+  }
+  return spec;
 }
 
 }  // namespace neurodmc::plant

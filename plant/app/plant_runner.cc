@@ -58,7 +58,13 @@ PlantRunStatus PlantRunner::Step() {
   if (next_ >= shape_.samples) return Finish(PlantRunStatus::kDone);
   if (clock_.StopRequested()) return Finish(PlantRunStatus::kStopped);
   const long k = next_;
+  if (k == 0) ports_.TakeHeldControl(0, &result_.u);  // the MVs in force before the run
   source_.Fill(k, &sample_);
+  if (!options_.readback) {
+    sample_.applied_u.resize(0);
+  } else if (!source_.FillsAppliedU()) {
+    sample_.applied_u = result_.u;  // what was applied from sample k−1 to k
+  }
 
   if (sample_.setpoint.size() > 0 && !SameValues(sample_.setpoint, published_setpoint_)) {
     if (!ports_.PublishSetPoint(sample_)) {
@@ -88,8 +94,10 @@ PlantRunStatus PlantRunner::Step() {
     clock_.SleepUntil(tick);
     if (clock_.StopRequested()) return Finish(PlantRunStatus::kStopped);
   }
+  in_force_ = result_.u;
   const bool answered = ports_.TakeHeldControl(sample_.sequence_number, &result_.u);
   if (!answered && !options_.lockstep && sample_.control_due) ++result_.late;
+  if (options_.faults != nullptr) options_.faults->Apply(in_force_, &result_.u);
   AddToCost();
 
   const AdvanceStatus status = source_.Apply(k, result_.u);

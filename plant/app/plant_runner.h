@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "plant/app/control_faults.h"
 #include "plant/app/plant_ports.h"
 #include "plant/app/plant_sample.h"
 #include "plant/app/run_clock.h"
@@ -28,6 +29,12 @@ struct PlantRunnerOptions {
   std::string timeout_hint;
   /// Info lines at every tenth of the run and at every cycle's end.
   bool log_progress = true;
+  /// Publish the applied MVs with every measurement (idl/README.md, "Applied-MV readback");
+  /// false: none (the controller assumes its own), for a comparison.
+  bool readback = true;
+  /// What the plant does to the controls it gets (held, clipped); none when null. Must
+  /// outlive the runner.
+  ControlFaults* faults = nullptr;
 };
 
 /// How a run ended, or that it goes on.
@@ -65,7 +72,8 @@ struct PlantRunResult {
 /// 4. in real time, wait for the sample's tick (an absolute schedule from that start); a
 ///    due control that has not come by then is late, and the held one stays in force;
 /// 5. the ISE of the sample (noise-free y against r, as the in-process experiments sum it);
-/// 6. apply the held control (the simulator advances).
+/// 6. apply the held control (the simulator advances), after the faults when there are;
+///    what was applied goes out with the next sample as its readback.
 /// However the run ends (done, stopped, failed), the ports announce its end.
 /// The ports and the clock are all it sees of the world.
 class PlantRunner {
@@ -97,6 +105,7 @@ class PlantRunner {
   const Eigen::VectorXd no_move_;  // the plant sees no ΔU_d
   PlantSample sample_;
   Eigen::VectorXd published_setpoint_;
+  Eigen::VectorXd in_force_;  // the MVs applied until this sample
   RunTime start_{};
   long next_ = 0;
   PlantRunResult result_;

@@ -12,6 +12,9 @@ struct PlantSample {
   Eigen::VectorXd measurement;  ///< y(k) as published (absolute engineering values)
   Eigen::VectorXd disturbance;  ///< d(k) as published; empty: there is none to publish
   Eigen::VectorXd setpoint;     ///< r in force from sample k on, as published; empty: none
+  /// The readback: the absolute MVs in force from sample k−1 to k, as published; empty: not
+  /// known. A source that knows them (a recording) fills it; otherwise the runner does.
+  Eigen::VectorXd applied_u;
   /// The noise-free y(k) and r(k) as deviations from the operating point, which is what the
   /// in-process experiments' ISE sums; empty: the run has no ISE.
   Eigen::VectorXd output_deviation;

@@ -29,6 +29,9 @@ class SampleSource {
   /// Real time: seconds of wall clock from the answer to sample 0 to sample k's tick, when
   /// its control is applied and sample k + 1 is published. Non-decreasing in k.
   virtual double TickSeconds(long k) const = 0;
+  /// Whether Fill() gives the readback (PlantSample::applied_u) itself, as a recording does;
+  /// otherwise the runner publishes what it applied.
+  virtual bool FillsAppliedU() const { return false; }
 };
 
 }  // namespace neurodmc::plant

@@ -47,6 +47,7 @@ bool SampleWriters::PublishSample(const PlantSample& sample) {
   measurement_.sequence_number(sample.sequence_number);
   measurement_.sample_time(sample.sample_time);
   dds::ToWire(sample.measurement, &measurement_.values());
+  dds::ToWire(sample.applied_u, &measurement_.applied_u());
   if (!again) first_offer_time_ = std::chrono::steady_clock::now();
   return measurement_writer_.Write(measurement_);
 }

@@ -82,6 +82,11 @@ int Run(const Options& options) {
       std::chrono::duration<double>(options.timeout));
   run_options.timeout_hint = fmt::format(" (is the controller running on domain {} for loop '{}'?)",
                                          options.common.domain, loop_id);
+  run_options.readback = !options.no_readback;
+  const neurodmc::plant::ControlFaultSpec fault_spec =
+      neurodmc::plant::FaultSpecOf(options, setup.plant->num_inputs());
+  neurodmc::plant::ControlFaults faults(fault_spec, setup.plant->num_inputs());
+  if (fault_spec.any()) run_options.faults = &faults;
   neurodmc::plant::PlantRunner runner(source, ports, clock, run_options);
   const neurodmc::plant::PlantRunResult& result = runner.Run();
   const bool stopped = result.status == neurodmc::plant::PlantRunStatus::kStopped;

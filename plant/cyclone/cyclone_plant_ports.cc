@@ -34,13 +34,15 @@ CyclonePlantPorts::CyclonePlantPorts(const Participant& participant, std::string
       hold_(std::move(initial_u)),
       y_wire_(Eigen::VectorXd::Zero(num_outputs)),
       d_wire_(Eigen::VectorXd::Zero(num_disturbances)),
-      r_wire_(Eigen::VectorXd::Zero(num_outputs)) {
+      r_wire_(Eigen::VectorXd::Zero(num_outputs)),
+      u_wire_(hold_.u()) {
   CopyBoundedString(loop_id_, measurement_.loop_id);
   CopyBoundedString(loop_id_, disturbance_.loop_id);
   CopyBoundedString(loop_id_, setpoint_.loop_id);
   measurement_.values = LendSequence(y_wire_);
   disturbance_.values = LendSequence(d_wire_);
   setpoint_.values = LendSequence(r_wire_);
+  measurement_.applied_u = LendSequence(u_wire_);
 }
 
 bool CyclonePlantPorts::PublishSetPoint(const plant::PlantSample& sample) {
@@ -53,9 +55,13 @@ bool CyclonePlantPorts::PublishSetPoint(const plant::PlantSample& sample) {
 }
 
 bool CyclonePlantPorts::PublishSample(const plant::PlantSample& sample) {
-  if (sample.measurement.size() != y_wire_.size() || sample.disturbance.size() != d_wire_.size()) {
+  if (sample.measurement.size() != y_wire_.size() || sample.disturbance.size() != d_wire_.size() ||
+      (sample.applied_u.size() != 0 && sample.applied_u.size() != u_wire_.size())) {
     return false;
   }
+  if (sample.applied_u.size() != 0) u_wire_ = sample.applied_u;
+  // The readback's length: none (not known) or one per MV, in the lent buffer.
+  measurement_.applied_u._length = static_cast<uint32_t>(sample.applied_u.size());
   d_wire_ = sample.disturbance;
   disturbance_.sequence_number = sample.sequence_number;
   disturbance_.sample_time = sample.sample_time;

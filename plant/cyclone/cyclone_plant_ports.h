@@ -50,7 +50,7 @@ class CyclonePlantPorts final : public plant::PlantPorts {
   Reader<neurodmc_ControlAction> control_reader_;
   plant::ControlHold hold_;
   // The buffers the samples lend their sequences from; sized once, so the lent pointers stay.
-  Eigen::VectorXd y_wire_, d_wire_, r_wire_;
+  Eigen::VectorXd y_wire_, d_wire_, r_wire_, u_wire_;  // u_wire_: the readback
   neurodmc_Measurement measurement_{};
   neurodmc_Disturbance disturbance_{};
   neurodmc_SetPoint setpoint_{};

@@ -71,9 +71,10 @@ TEST(WireTypes, MeasurementIsEncodedAsXcdr1) {
   sample.sequence_number(3);
   sample.sample_time(1.5);
   sample.values({2.0});
+  sample.applied_u({0.5, -0.25});
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
   ASSERT_TRUE(type.serialize(&sample, &payload));
-  ASSERT_EQ(payload.length, 4u + 40u);
+  ASSERT_EQ(payload.length, 4u + 64u);
   const unsigned char* p = payload.data;
   EXPECT_EQ(p[0], 0x00);  // encapsulation CDR_LE = 0x0001
   EXPECT_EQ(p[1], 0x01);
@@ -100,6 +101,9 @@ TEST(WireTypes, MeasurementIsEncodedAsXcdr1) {
   EXPECT_EQ(f64(16), 1.5);  // sample_time
   EXPECT_EQ(u32(24), 1u);   // sequence length
   EXPECT_EQ(f64(32), 2.0);  // values[0], aligned to 8 (XCDR1)
+  EXPECT_EQ(u32(40), 2u);   // applied_u's length
+  EXPECT_EQ(f64(48), 0.5);  // applied_u[0], aligned to 8
+  EXPECT_EQ(f64(56), -0.25);
 }
 
 TEST(WireTypes, LoopIdIsBoundedTo64Characters) {

@@ -131,7 +131,11 @@ TEST(ConfigTest, TheOperatingPointIsThePlantsSteadyStateUnlessTheScenarioSaysOth
   EXPECT_FALSE(given.operating_point.capture_disturbances);
   EXPECT_EQ(given.operating_point.inputs, Eigen::Vector2d(2.0, 1.5));
   EXPECT_EQ(given.operating_point.disturbances, Eigen::VectorXd::Constant(1, 2.5));
-  EXPECT_THROW(WoodBerryWith("operating_point:\n  inputs: capture\n"), ConfigError);  // MVs: never
+  // The MVs come from the first applied-MV readback.
+  EXPECT_TRUE(
+      WoodBerryWith("operating_point:\n  inputs: capture\n").operating_point.capture_inputs);
+  EXPECT_FALSE(given.operating_point.capture_inputs);
+  EXPECT_THROW(WoodBerryWith("operating_point:\n  inputs: [1]\n"), ConfigError);
   EXPECT_THROW(WoodBerryWith("operating_point:\n  outputs: [1, 2, 3]\n"), ConfigError);
   EXPECT_THROW(WoodBerryWith("operating_point: 3\n"), ConfigError);
 }

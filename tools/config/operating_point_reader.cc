@@ -3,14 +3,11 @@
 namespace neurodmc::config {
 namespace {
 
-// A list of values, or the word `capture` (when allowed). Returns whether it was `capture`.
-bool ReadValuesOrCapture(const ConfigNode& node, int size, bool capture_allowed,
-                         Eigen::VectorXd* values) {
+// A list of values, or the word `capture`. Returns whether it was `capture`.
+bool ReadValuesOrCapture(const ConfigNode& node, int size, Eigen::VectorXd* values) {
   if (!node.IsSequence()) {
-    if (capture_allowed && node.AsString() == "capture") return true;
-    node.Fail(capture_allowed
-                  ? "expected a list of " + std::to_string(size) + " numbers or 'capture'"
-                  : "expected a list of " + std::to_string(size) + " numbers");
+    if (node.AsString() == "capture") return true;
+    node.Fail("expected a list of " + std::to_string(size) + " numbers or 'capture'");
   }
   *values = node.AsVector(size);
   return false;
@@ -28,14 +25,14 @@ controller::OperatingPoint ReadOperatingPoint(const ConfigNode& node, const Plan
   if (!node.IsMap()) node.Fail("expected a map with outputs, inputs and/or disturbances");
   if (node.Has("outputs")) {
     point.capture_outputs =
-        ReadValuesOrCapture(node["outputs"], plant.num_outputs(), true, &point.outputs);
+        ReadValuesOrCapture(node["outputs"], plant.num_outputs(), &point.outputs);
   }
   if (node.Has("inputs")) {
-    ReadValuesOrCapture(node["inputs"], plant.num_inputs(), false, &point.inputs);
+    point.capture_inputs = ReadValuesOrCapture(node["inputs"], plant.num_inputs(), &point.inputs);
   }
   if (node.Has("disturbances")) {
-    point.capture_disturbances = ReadValuesOrCapture(node["disturbances"], plant.num_disturbances(),
-                                                     true, &point.disturbances);
+    point.capture_disturbances =
+        ReadValuesOrCapture(node["disturbances"], plant.num_disturbances(), &point.disturbances);
   }
   return point;
 }

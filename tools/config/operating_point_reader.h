@@ -11,7 +11,7 @@ controller::OperatingPoint SteadyStateOperatingPoint(const PlantFile& plant);
 
 /// A scenario's `operating_point:` section, over the plant file's steady state:
 ///   outputs: [96.25, 0.5] | capture      (capture: the first measurement, bumpless)
-///   inputs: [1.95, 1.71]
+///   inputs: [1.95, 1.71] | capture       (capture: the first applied-MV readback)
 ///   disturbances: [2.45] | capture
 /// Each key is optional. @throws ConfigError for a wrong length or a non-number.
 controller::OperatingPoint ReadOperatingPoint(const ConfigNode& node, const PlantFile& plant);

@@ -51,7 +51,8 @@ LogMeta LogMeta::FromRows(const std::map<std::string, std::string>& rows) {
       throw std::runtime_error("meta key '" + key + "' is not a list of names: '" + get(key) + "'");
     }
   };
-  // Version 1 differs only in having no run table (log_runs.h reads it as one run).
+  // Version 1 differs only in having no run table (log_runs.h reads it as one run), version 2
+  // in having no readback columns (log_readback_columns.h).
   const int version = get_int("schema_version");
   if (version < 1 || version > kSampleLogSchemaVersion) {
     throw std::runtime_error("schema version " + get("schema_version") +

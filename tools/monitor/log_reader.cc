@@ -6,6 +6,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "tools/monitor/log_readback_columns.h"
 #include "tools/monitor/log_runs.h"
 #include "tools/monitor/sqlite_db.h"
 #include "tools/monitor/vector_text.h"
@@ -117,13 +118,14 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
   RxRange range{contents.run.first_rx,
                 index + 1 < contents.runs.size() ? contents.runs[index + 1].first_rx : 0};
   auto& out = contents.records;
-  ReadTable(*db, "loop_id, seq, t, y", "measurement", loop_id, range, &out,
-            [](const SqliteStatement& q) {
+  ReadTable(*db, "loop_id, seq, t, y, " + ColumnOr(*db, "measurement", "applied_u", "'[]'"),
+            "measurement", loop_id, range, &out, [](const SqliteStatement& q) {
               neurodmc::Measurement m;
               m.loop_id(q.ColumnText(2));
               m.sequence_number(AsUint64(q.ColumnInt(3)));
               m.sample_time(RealOrNan(q, 4));
               m.values(DecodeVector(q.ColumnText(5)));
+              m.applied_u(DecodeVector(q.ColumnText(6)));
               return LogItem{std::move(m)};
             });
   ReadTable(*db, "loop_id, seq, t, d", "disturbance", loop_id, range, &out,
@@ -156,7 +158,10 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
   ReadTable(*db,
             "loop_id, seq, t, delta_u_model, delta_u_disturbance, disturbance_estimate, setpoint, "
             "accepted, learning, auto_mode, training_error, compute_time_us, samples, rejected, "
-            "late",
+            "late, " +
+                ColumnOr(*db, "controller_status", "held", "0") + ", " +
+                ColumnOr(*db, "controller_status", "overridden", "0") + ", " +
+                ColumnOr(*db, "controller_status", "readback", "0"),
             "controller_status", loop_id, range, &out, [](const SqliteStatement& q) {
               neurodmc::ControllerStatus s;
               s.loop_id(q.ColumnText(2));
@@ -174,6 +179,9 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
               s.samples(AsUint64(q.ColumnInt(14)));
               s.rejected(AsUint64(q.ColumnInt(15)));
               s.late(AsUint64(q.ColumnInt(16)));
+              s.held(AsUint64(q.ColumnInt(17)));
+              s.overridden(AsUint64(q.ColumnInt(18)));
+              s.readback(q.ColumnInt(19) != 0);
               return LogItem{std::move(s)};
             });
   ReadTable(*db, "loop_id, cycle, first_seq, samples, ise, dud_rms", "cycle_ise", loop_id, range,

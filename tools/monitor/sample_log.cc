@@ -11,6 +11,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "tools/monitor/log_readback_columns.h"
 #include "tools/monitor/sqlite_db.h"
 #include "tools/monitor/vector_text.h"
 
@@ -21,7 +22,8 @@ namespace {
 constexpr char kSchema[] = R"sql(
 CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE measurement(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
-  loop_id TEXT NOT NULL, seq INTEGER NOT NULL, t REAL, y TEXT NOT NULL);
+  loop_id TEXT NOT NULL, seq INTEGER NOT NULL, t REAL, y TEXT NOT NULL,
+  applied_u TEXT NOT NULL DEFAULT '[]');
 CREATE TABLE disturbance(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
   loop_id TEXT NOT NULL, seq INTEGER NOT NULL, t REAL, d TEXT NOT NULL);
 CREATE TABLE set_point(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
@@ -35,7 +37,9 @@ CREATE TABLE controller_status(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL
   disturbance_estimate TEXT NOT NULL, setpoint TEXT NOT NULL,
   accepted INTEGER NOT NULL, learning INTEGER NOT NULL, auto_mode INTEGER NOT NULL,
   training_error REAL, compute_time_us REAL,
-  samples INTEGER NOT NULL, rejected INTEGER NOT NULL, late INTEGER NOT NULL);
+  samples INTEGER NOT NULL, rejected INTEGER NOT NULL, late INTEGER NOT NULL,
+  held INTEGER NOT NULL DEFAULT 0, overridden INTEGER NOT NULL DEFAULT 0,
+  readback INTEGER NOT NULL DEFAULT 0);
 CREATE TABLE cycle_ise(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
   loop_id TEXT NOT NULL, cycle INTEGER NOT NULL, first_seq INTEGER NOT NULL,
   samples INTEGER NOT NULL, ise TEXT NOT NULL, ise_total REAL, dud_rms TEXT NOT NULL);
@@ -63,13 +67,13 @@ struct SampleLog::Statements {
       : begin(db, "BEGIN"),
         commit(db, "COMMIT"),
         meta(db, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)"),
-        measurement(db, "INSERT INTO measurement VALUES (?, ?, ?, ?, ?, ?)"),
+        measurement(db, "INSERT INTO measurement VALUES (?, ?, ?, ?, ?, ?, ?)"),
         disturbance(db, "INSERT INTO disturbance VALUES (?, ?, ?, ?, ?, ?)"),
         set_point(db, "INSERT INTO set_point VALUES (?, ?, ?, ?, ?)"),
         control_action(db, "INSERT INTO control_action VALUES (?, ?, ?, ?, ?, ?, ?, ?)"),
         controller_status(db,
                           "INSERT INTO controller_status VALUES "
-                          "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+                          "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
         cycle_ise(db, "INSERT INTO cycle_ise VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)") {}
   SqliteStatement begin, commit, meta, measurement, disturbance, set_point, control_action,
       controller_status, cycle_ise;
@@ -106,6 +110,7 @@ SampleLog::SampleLog(const std::string& path, const LogMeta& meta, const Recordi
     db_->Exec("BEGIN");
     if (!append) db_->Exec(kSchema);
     EnsureRunTable(*db_);
+    AddReadbackColumns(*db_);  // an older log appended to becomes version 3
     statements_ = std::make_unique<Statements>(*db_);
     for (const auto& [key, value] : meta.ToRows()) {
       statements_->meta.Bind(1, key);
@@ -140,9 +145,9 @@ void SampleLog::CheckAppendable(SqliteDb& db, const LogMeta& meta) const {
                              e.what() + ")" + advice);
   }
   const std::string version = rows["schema_version"];
-  if (version != "1" && version != std::to_string(kSampleLogSchemaVersion)) {
+  if (version != "1" && version != "2" && version != std::to_string(kSampleLogSchemaVersion)) {
     throw std::runtime_error(path_ + " is a sample log of schema version " + version +
-                             ", this build appends to versions 1 and " +
+                             ", this build appends to versions 1 to " +
                              std::to_string(kSampleLogSchemaVersion) + advice);
   }
   // What makes the rows of two runs the same kind of record.
@@ -288,6 +293,7 @@ void SampleLog::WriteBatch(const std::vector<LogRecord>& batch) {
             q.Bind(4, AsInt64(item.sequence_number()));
             q.Bind(5, item.sample_time());
             q.Bind(6, EncodeVector(item.values()));
+            q.Bind(7, EncodeVector(item.applied_u()));
             run(q);
           } else if constexpr (std::is_same_v<T, neurodmc::Disturbance>) {
             SqliteStatement& q = s.disturbance;
@@ -336,6 +342,9 @@ void SampleLog::WriteBatch(const std::vector<LogRecord>& batch) {
             q.Bind(15, AsInt64(item.samples()));
             q.Bind(16, AsInt64(item.rejected()));
             q.Bind(17, AsInt64(item.late()));
+            q.Bind(18, AsInt64(item.held()));
+            q.Bind(19, AsInt64(item.overridden()));
+            q.Bind(20, static_cast<std::int64_t>(item.readback() ? 1 : 0));
             run(q);
           } else if constexpr (std::is_same_v<T, CycleRecord>) {
             SqliteStatement& q = s.cycle_ise;

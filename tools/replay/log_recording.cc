@@ -69,6 +69,7 @@ Recording ReadLogRecording(const std::string& path, const std::string& loop_id) 
       sample.sequence_number = m->sequence_number();
       sample.sample_time = m->sample_time();
       sample.measurement = m->values();
+      sample.applied_u = m->applied_u();
       measurement_rx[m->sequence_number()] = record.rx;
     } else if (const auto* d = std::get_if<neurodmc::Disturbance>(&record.item)) {
       if (d->loop_id() == loop) disturbances.emplace(d->sequence_number(), d->values());

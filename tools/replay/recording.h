@@ -21,6 +21,7 @@ struct ReplaySample {
   std::uint64_t sequence_number = 0;
   double sample_time = 0.0;         ///< plant time, in the recording's time unit (NaN if unknown)
   std::vector<double> measurement;  ///< Measurement.values (the CVs)
+  std::vector<double> applied_u;    ///< Measurement.applied_u (the readback); empty: none
   std::optional<std::vector<double>> disturbance;  ///< Disturbance.values, when recorded
   /// The SetPoint to publish before this sample's measurement, when it changed here.
   std::optional<std::vector<double>> set_point;

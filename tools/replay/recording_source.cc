@@ -36,6 +36,7 @@ void RecordingSource::Fill(long k, plant::PlantSample* sample) {
   sample->sequence_number = recorded.sequence_number;
   sample->sample_time = recorded.sample_time;
   sample->measurement = View(recorded.measurement);
+  sample->applied_u = View(recorded.applied_u);  // the readback as recorded (or none)
   if (recorded.disturbance) {
     sample->disturbance = View(*recorded.disturbance);
   } else {

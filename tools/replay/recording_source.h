@@ -25,6 +25,8 @@ class RecordingSource final : public plant::SampleSource {
   }
   /// Sample k's tick is when sample k + 1 is due (the last one's: its own time).
   double TickSeconds(long k) const override;
+  /// The readback is the recording's, not what the replay "applies" (nothing).
+  bool FillsAppliedU() const override { return true; }
 
  private:
   const Recording& recording_;

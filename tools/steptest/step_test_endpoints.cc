@@ -36,8 +36,8 @@ StepTestEndpoints::StepTestEndpoints(const dds::Participant& participant, StepTe
 
 void StepTestEndpoints::Answer(const neurodmc::Measurement& m, double source_time) {
   thread_local neurodmc::ControlAction control;  // reused: no allocation after the first
-  const auto answer =
-      session_.OnMeasurement(m.sequence_number(), dds::FromWire(m.values()), source_time);
+  const auto answer = session_.OnMeasurement(m.sequence_number(), dds::FromWire(m.values()),
+                                             source_time, dds::FromWire(m.applied_u()));
   if (!answer) return;
   FillControlAction(loop_id_, m, answer->u, operating_inputs_, &control);
   // Discovery is not symmetric: the plant may see our reader before we see its, and then

@@ -23,6 +23,8 @@ StepTestRecorder::StepTestRecorder(const controller::StepTestPlan& plan, int num
   outputs_.resize(samples, num_outputs);
   disturbances_values_.resize(samples, num_disturbances);
   have_output_.assign(static_cast<std::size_t>(samples), false);
+  have_applied_.assign(static_cast<std::size_t>(samples), false);
+  applied_ = Eigen::MatrixXd::Zero(samples, plan_.inputs().cols());
   have_disturbance_.assign(static_cast<std::size_t>(samples), num_disturbances == 0);
   written_.assign(static_cast<std::size_t>(samples), std::nan(""));
   stamped_.assign(static_cast<std::size_t>(samples), std::nan(""));
@@ -55,6 +57,18 @@ std::optional<StepTestRecorder::Answer> StepTestRecorder::OnMeasurement(
     ++measurements_;
   }
   return Answer{index, plan_.InputAt(index)};
+}
+
+bool StepTestRecorder::OnReadback(std::uint64_t sequence,
+                                  const Eigen::Ref<const Eigen::VectorXd>& applied_u) {
+  if (applied_u.size() != applied_.cols() || !applied_u.allFinite()) return false;
+  if (!first_ || sequence <= *first_) return true;  // before the test's first interval
+  const long row = static_cast<long>(sequence - *first_) - 1;
+  if (row < plan_.total_samples() && !have_applied_[static_cast<std::size_t>(row)]) {
+    applied_.row(row) = applied_u.transpose();
+    have_applied_[static_cast<std::size_t>(row)] = true;
+  }
+  return true;
 }
 
 void StepTestRecorder::OnControlWritten(long index, double time) {
@@ -102,6 +116,14 @@ controller::StepTestRecord StepTestRecorder::Record(long* late) const {
   long late_controls = 0;
   // Over [k, k+1) the plant applied the newest control written before it wrote y(k+1).
   for (long k = 0; k + 1 < plan_.total_samples(); ++k) {
+    if (have_applied_[static_cast<std::size_t>(k)]) {  // the plant said what it applied
+      const bool as_planned = applied_.row(k) == plan_.inputs().row(k);
+      if (!as_planned) {
+        ++late_controls;
+        record.inputs.row(k) = applied_.row(k);
+      }
+      continue;
+    }
     const double deadline = stamped_[static_cast<std::size_t>(k + 1)];
     if (std::isnan(deadline)) continue;
     long applied = k;

@@ -37,6 +37,11 @@ class StepTestRecorder {
                                       const Eigen::Ref<const Eigen::VectorXd>& values,
                                       Refusal* refusal = nullptr,
                                       double source_time = std::nan(""));
+  /// The readback of sequence @p sequence (Measurement.applied_u): the absolute MVs the plant
+  /// applied from the sample before it to this one. Where it came, the record holds it
+  /// instead of what the timing says (see Record()). One of the wrong size or not finite is
+  /// ignored (returns false).
+  bool OnReadback(std::uint64_t sequence, const Eigen::Ref<const Eigen::VectorXd>& applied_u);
   /// The control answering plan sample @p index left at @p time (seconds).
   void OnControlWritten(long index, double time);
   /// Records d(k); a disturbance may come before or after its measurement. Returns false
@@ -50,10 +55,12 @@ class StepTestRecorder {
   std::optional<std::uint64_t> first_sequence() const { return first_; }
   int total_samples() const { return plan_.total_samples(); }
 
-  /// The record for the identification. A real-time plant that has no control for sample
-  /// k when it advances holds the last one it has: a control written after the plant wrote
-  /// measurement k+1 (it writes it just after advancing) was late, and the record holds the
-  /// MVs the plant really applied, counted in @p late. In lockstep none can be late.
+  /// The record for the identification: over [k, k+1) the MVs the plant applied, from the
+  /// readback of sample k+1 where it came. Without one: a real-time plant that has no control
+  /// for sample k when it advances holds the last one it has, so a control written after the
+  /// plant wrote measurement k+1 (it writes it just after advancing) was late, and the record
+  /// holds the MVs the plant really applied. Either way a sample whose applied MVs are not the
+  /// plan's counts in @p late. In lockstep none can be late.
   /// @throws std::logic_error when not complete().
   controller::StepTestRecord Record(long* late = nullptr) const;
 
@@ -64,7 +71,8 @@ class StepTestRecorder {
   double sample_time_;
   std::optional<std::uint64_t> first_;
   Eigen::MatrixXd outputs_, disturbances_values_;
-  std::vector<bool> have_output_, have_disturbance_;
+  Eigen::MatrixXd applied_;  // row k: the readback of [k, k+1)
+  std::vector<bool> have_output_, have_disturbance_, have_applied_;
   std::vector<double> written_, stamped_;  // control write time, measurement source time
   long measurements_ = 0;
   long disturbances_ = 0;

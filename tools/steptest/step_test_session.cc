@@ -18,12 +18,17 @@ StepTestSession::StepTestSession(const controller::StepTestPlan& plan,
       last_sample_(Clock::now()) {}
 
 std::optional<StepTestRecorder::Answer> StepTestSession::OnMeasurement(
-    std::uint64_t sequence, const Eigen::Ref<const Eigen::VectorXd>& values, double source_time) {
+    std::uint64_t sequence, const Eigen::Ref<const Eigen::VectorXd>& values, double source_time,
+    const Eigen::Ref<const Eigen::VectorXd>& applied_u) {
   std::optional<StepTestRecorder::Answer> answer;
   StepTestRecorder::Refusal refusal = StepTestRecorder::Refusal::kNone;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     answer = recorder_.OnMeasurement(sequence, values, &refusal, source_time);
+    if (answer && applied_u.size() > 0 && !recorder_.OnReadback(sequence, applied_u)) {
+      spdlog::warn("measurement {}: a readback of {} values ignored (need {} finite ones)",
+                   sequence, applied_u.size(), plant_.num_inputs());
+    }
     last_sample_ = Clock::now();
     if (!first_sample_) first_sample_ = last_sample_;
   }

@@ -43,8 +43,10 @@ class StepTestSession {
   /// From a listener: records y(k) and returns the control to send; nothing for an old,
   /// re-offered sample (before the start) or for a malformed one, which fails the test.
   /// @p source_time: when the plant wrote it, in seconds (the clock of OnControlWritten).
+  /// @p applied_u: its readback (empty: none), which the record keeps.
   std::optional<StepTestRecorder::Answer> OnMeasurement(
-      std::uint64_t sequence, const Eigen::Ref<const Eigen::VectorXd>& values, double source_time);
+      std::uint64_t sequence, const Eigen::Ref<const Eigen::VectorXd>& values, double source_time,
+      const Eigen::Ref<const Eigen::VectorXd>& applied_u = Eigen::VectorXd());
   /// From a listener: the control answering plan sample @p index left at @p time (seconds);
   /// logs the progress when a new segment of the plan begins.
   void OnControlWritten(long index, double time);

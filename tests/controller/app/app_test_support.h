@@ -29,6 +29,8 @@ namespace neurodmc::testing {
 
 inline const Eigen::VectorXd kFixedDisturbance = Eigen::VectorXd::Constant(1, 0.3);
 inline const Eigen::VectorXd kFixedMeasurement = Eigen::Vector2d(0.1, -0.2);
+// A measurement without applied-MV readback.
+inline const Eigen::VectorXd kNoReadback;
 
 struct TestLoopOptions {
   std::string checkpoint;  // empty: none
@@ -147,7 +149,7 @@ class FakePort : public controller::ControllerPort {
 inline void SendPair(controller::ControllerPort::Receiver& receiver, const std::string& loop_id,
                      std::uint64_t k) {
   receiver.OnDisturbance(loop_id, k, kFixedDisturbance);
-  receiver.OnMeasurement(loop_id, k, 3.0 * static_cast<double>(k), kFixedMeasurement);
+  receiver.OnMeasurement(loop_id, k, 3.0 * static_cast<double>(k), kFixedMeasurement, kNoReadback);
 }
 
 }  // namespace neurodmc::testing

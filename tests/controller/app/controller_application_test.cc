@@ -210,7 +210,7 @@ TEST(ControllerApplicationTest, ClockedLoopTicksOnTheNewestSampleOfItsMailbox) {
   EXPECT_FALSE(held->report.accepted);
   EXPECT_EQ(held->report.counters.late, held->report.handled);
   receiver.OnDisturbance("c", 3, testing::kFixedDisturbance);
-  receiver.OnMeasurement("c", 7, 21.0, testing::kFixedMeasurement);
+  receiver.OnMeasurement("c", 7, 21.0, testing::kFixedMeasurement, testing::kNoReadback);
   const auto stepped = running.port().WaitFor(
       [](const Published& p) { return p.report.accepted && p.report.sequence_number == 7; });
   ASSERT_TRUE(stepped.has_value());

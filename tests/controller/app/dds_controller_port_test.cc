@@ -26,26 +26,28 @@ struct Received {
   double sample_time = 0.0;
   std::vector<double> values;
   std::optional<LoopCommand> command;
+  std::vector<double> applied_u;
 };
 
 class Recorder : public ControllerPort::Receiver {
  public:
   void OnMeasurement(std::string_view loop_id, std::uint64_t k, double t,
-                     const Eigen::Ref<const Eigen::VectorXd>& v) override {
-    inbox.Push({"measurement", std::string(loop_id), k, t, Copy(v), std::nullopt});
+                     const Eigen::Ref<const Eigen::VectorXd>& v,
+                     const Eigen::Ref<const Eigen::VectorXd>& applied) override {
+    inbox.Push({"measurement", std::string(loop_id), k, t, Copy(v), std::nullopt, Copy(applied)});
   }
   void OnDisturbance(std::string_view loop_id, std::uint64_t k,
                      const Eigen::Ref<const Eigen::VectorXd>& v) override {
-    inbox.Push({"disturbance", std::string(loop_id), k, 0.0, Copy(v), std::nullopt});
+    inbox.Push({"disturbance", std::string(loop_id), k, 0.0, Copy(v), std::nullopt, {}});
   }
   void OnSetPoint(std::string_view loop_id, const Eigen::Ref<const Eigen::VectorXd>& v) override {
-    inbox.Push({"setpoint", std::string(loop_id), 0, 0.0, Copy(v), std::nullopt});
+    inbox.Push({"setpoint", std::string(loop_id), 0, 0.0, Copy(v), std::nullopt, {}});
   }
   void OnCommand(std::string_view loop_id, const LoopCommand& command) override {
-    inbox.Push({"command", std::string(loop_id), 0, 0.0, {}, command});
+    inbox.Push({"command", std::string(loop_id), 0, 0.0, {}, command, {}});
   }
   void OnRunEnded(std::string_view loop_id) override {
-    inbox.Push({"run ended", std::string(loop_id), 0, 0.0, {}, std::nullopt});
+    inbox.Push({"run ended", std::string(loop_id), 0, 0.0, {}, std::nullopt, {}});
   }
   void OnOtherController(std::string_view loop_id, const std::string& other,
                          std::uint64_t other_samples, const std::string& own) override {
@@ -54,7 +56,8 @@ class Recorder : public ControllerPort::Receiver {
                 other_samples,
                 0.0,
                 {},
-                std::nullopt});
+                std::nullopt,
+                {}});
   }
   Inbox<Received> inbox;
 

@@ -18,13 +18,15 @@ std::string Scenario(const std::string& name) {
   return std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/" + name + ".yaml";
 }
 
+using neurodmc::testing::kNoReadback;
 using neurodmc::testing::ToVector;
 
 // Sample 0 at the scenario's operating point, answered by @p loop.
 LoopReport AnswerAtTheOperatingPoint(LoopInstance& loop, const OperatingPoint& point) {
   LoopReport report;
   (void)loop.OnDisturbance(0, point.disturbances, 0.0, &report);
-  EXPECT_TRUE(loop.OnMeasurement(0, 0.0, point.outputs + Eigen::Vector2d(0.1, -0.1), 0.0, &report));
+  EXPECT_TRUE(loop.OnMeasurement(0, 0.0, point.outputs + Eigen::Vector2d(0.1, -0.1), kNoReadback,
+                                 0.0, &report));
   return report;
 }
 
@@ -68,7 +70,7 @@ TEST(LoopBuilderTest, TheClockedPeriodIsThePlantsSampleTimeOverTheTimeScale) {
   auto loop = builder.Build({"a", Scenario("wood_berry")});
   EXPECT_DOUBLE_EQ(builder.period_s(), 3.0);
   LoopReport report;
-  EXPECT_FALSE(loop->OnMeasurement(0, 0.0, Eigen::Vector2d(96.0, 0.5), 0.0, &report))
+  EXPECT_FALSE(loop->OnMeasurement(0, 0.0, Eigen::Vector2d(96.0, 0.5), kNoReadback, 0.0, &report))
       << "a clocked loop only keeps the sample";
   EXPECT_TRUE(loop->Tick(0.1, &report));
   EXPECT_NO_THROW(builder.Build({"b", Scenario("wood_berry")}));  // the same period

@@ -18,6 +18,7 @@ namespace {
 
 using testing::kFixedDisturbance;
 using testing::kFixedMeasurement;
+using testing::kNoReadback;
 using testing::MakeTestLoop;
 using testing::TestLoopOptions;
 
@@ -36,8 +37,8 @@ TEST(LoopInstanceTest, TriggeredAnswersEachPairAsTheNodeDoes) {
   twin.OnSetPoint(Eigen::Vector2d(0.5, -0.5));
   for (std::uint64_t k = 0; k < 3; ++k) {
     EXPECT_FALSE(loop->OnDisturbance(k, kFixedDisturbance, 0.0, &report));  // waits for k
-    ASSERT_TRUE(
-        loop->OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement, 0.0, &report));
+    ASSERT_TRUE(loop->OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement, kNoReadback,
+                                    0.0, &report));
     twin.OnDisturbance(k, kFixedDisturbance);
     const auto expected = twin.OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement);
     EXPECT_EQ(report.loop_id, "loop-a");
@@ -63,17 +64,17 @@ TEST(LoopInstanceTest, TriggeredRejectionIsAnsweredWithTheHeldMvs) {
   auto loop = MakeTestLoop("loop-a");
   LoopReport report;
   (void)loop->OnDisturbance(0, kFixedDisturbance, 0.0, &report);
-  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, kFixedMeasurement, 0.0, &report));
+  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, kFixedMeasurement, kNoReadback, 0.0, &report));
   const std::vector<double> held = report.u;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  ASSERT_TRUE(loop->OnMeasurement(1, 3.0, Eigen::Vector2d(nan, 0.0), 0.0, &report));
+  ASSERT_TRUE(loop->OnMeasurement(1, 3.0, Eigen::Vector2d(nan, 0.0), kNoReadback, 0.0, &report));
   EXPECT_FALSE(report.accepted);
   EXPECT_TRUE(report.publish_control);
   EXPECT_EQ(report.u, held);
   EXPECT_EQ(report.counters.rejected, 1u);
   EXPECT_EQ(report.training_error, 0.0);
   // Sample 0 again: the last one used, so a duplicate, answered again with the same MVs.
-  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, kFixedMeasurement, 0.0, &report));
+  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, kFixedMeasurement, kNoReadback, 0.0, &report));
   EXPECT_FALSE(report.accepted);
   EXPECT_EQ(report.u, held);
   EXPECT_TRUE(report.publish_control);
@@ -89,7 +90,8 @@ TEST(LoopInstanceTest, ClockedKeepsSamplesInItsMailboxAndTheTickSteps) {
   EXPECT_EQ(report.counters.late, 1u);
   EXPECT_EQ(report.sequence_number, 0u);
 
-  EXPECT_FALSE(loop->OnMeasurement(7, 21.0, kFixedMeasurement, 10.1, &report)) << "only kept";
+  EXPECT_FALSE(loop->OnMeasurement(7, 21.0, kFixedMeasurement, kNoReadback, 10.1, &report))
+      << "only kept";
   EXPECT_FALSE(loop->OnDisturbance(3, kFixedDisturbance, 10.1, &report));
   ASSERT_TRUE(loop->Tick(10.2, &report));
   EXPECT_TRUE(report.accepted);
@@ -112,9 +114,9 @@ TEST(LoopInstanceTest, ClockedKeepsSamplesInItsMailboxAndTheTickSteps) {
 TEST(LoopInstanceTest, ClockedRefusesABadSampleAndKeepsTheGoodOne) {
   auto loop = MakeTestLoop("loop-c", testing::Clocked(0.5));
   LoopReport report;
-  EXPECT_FALSE(loop->OnMeasurement(5, 15.0, kFixedMeasurement, 1.0, &report));
+  EXPECT_FALSE(loop->OnMeasurement(5, 15.0, kFixedMeasurement, kNoReadback, 1.0, &report));
   EXPECT_FALSE(loop->OnDisturbance(5, kFixedDisturbance, 1.0, &report));
-  EXPECT_FALSE(loop->OnMeasurement(6, 18.0, Eigen::Vector3d(1, 2, 3), 1.1, &report));
+  EXPECT_FALSE(loop->OnMeasurement(6, 18.0, Eigen::Vector3d(1, 2, 3), kNoReadback, 1.1, &report));
   ASSERT_TRUE(loop->Tick(1.2, &report));
   EXPECT_TRUE(report.accepted);
   EXPECT_EQ(report.sequence_number, 5u);
@@ -125,25 +127,25 @@ TEST(LoopInstanceTest, CommandsSwitchLearningAndModeOnceEach) {
   LoopReport report;
   loop->OnCommand({1, LoopCommand::Kind::kLearningOff, ""});
   (void)loop->OnDisturbance(0, kFixedDisturbance, 0.0, &report);
-  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, kFixedMeasurement, 0.0, &report));
+  ASSERT_TRUE(loop->OnMeasurement(0, 0.0, kFixedMeasurement, kNoReadback, 0.0, &report));
   EXPECT_FALSE(report.learning);
 
   loop->OnCommand({2, LoopCommand::Kind::kManual, ""});
   const std::vector<double> held = report.u;
   (void)loop->OnDisturbance(1, kFixedDisturbance, 0.0, &report);
-  ASSERT_TRUE(loop->OnMeasurement(1, 3.0, Eigen::Vector2d(1.0, 1.0), 0.0, &report));
+  ASSERT_TRUE(loop->OnMeasurement(1, 3.0, Eigen::Vector2d(1.0, 1.0), kNoReadback, 0.0, &report));
   EXPECT_FALSE(report.auto_mode);
   EXPECT_EQ(report.u, held) << "manual holds the MVs";
 
   loop->OnCommand({2, LoopCommand::Kind::kAuto, ""});  // a repeat of id 2: ignored
   (void)loop->OnDisturbance(2, kFixedDisturbance, 0.0, &report);
-  ASSERT_TRUE(loop->OnMeasurement(2, 6.0, Eigen::Vector2d(1.0, 1.0), 0.0, &report));
+  ASSERT_TRUE(loop->OnMeasurement(2, 6.0, Eigen::Vector2d(1.0, 1.0), kNoReadback, 0.0, &report));
   EXPECT_FALSE(report.auto_mode);
 
   loop->OnCommand({3, LoopCommand::Kind::kAuto, ""});
   loop->OnCommand({4, LoopCommand::Kind::kLearningOn, ""});
   (void)loop->OnDisturbance(3, kFixedDisturbance, 0.0, &report);
-  ASSERT_TRUE(loop->OnMeasurement(3, 9.0, Eigen::Vector2d(1.0, 1.0), 0.0, &report));
+  ASSERT_TRUE(loop->OnMeasurement(3, 9.0, Eigen::Vector2d(1.0, 1.0), kNoReadback, 0.0, &report));
   EXPECT_TRUE(report.auto_mode);
   EXPECT_TRUE(report.learning);
   EXPECT_NE(report.u, held);
@@ -172,8 +174,8 @@ TEST(LoopInstanceTest, CheckpointsAreQueuedOnTheControlPathAndWrittenLater) {
   std::vector<std::vector<Eigen::MatrixXd>> due;  // the twin's weights at each due checkpoint
   for (std::uint64_t k = 0; k < 4; ++k) {
     (void)loop->OnDisturbance(k, kFixedDisturbance, 0.0, &report);
-    ASSERT_TRUE(
-        loop->OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement, 0.0, &report));
+    ASSERT_TRUE(loop->OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement, kNoReadback,
+                                    0.0, &report));
     twin.OnDisturbance(k, kFixedDisturbance);
     (void)twin.OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement);
     EXPECT_EQ(report.checkpoint_due, k % 2 == 1) << "sample " << k;
@@ -191,7 +193,7 @@ TEST(LoopInstanceTest, CheckpointsAreQueuedOnTheControlPathAndWrittenLater) {
   EXPECT_NE(due[0], due[1]) << "learning moved the weights between checkpoints";
 
   (void)loop->OnDisturbance(4, kFixedDisturbance, 0.0, &report);
-  ASSERT_TRUE(loop->OnMeasurement(4, 12.0, kFixedMeasurement, 0.0, &report));
+  ASSERT_TRUE(loop->OnMeasurement(4, 12.0, kFixedMeasurement, kNoReadback, 0.0, &report));
   twin.OnDisturbance(4, kFixedDisturbance);
   (void)twin.OnMeasurement(4, 12.0, kFixedMeasurement);
   loop->SaveAtExit();
@@ -235,9 +237,9 @@ TEST(LoopInstanceTest, PerSampleHandlingDoesNotAllocate) {
     {
       testing::MallocCounter counter;
       (void)triggered->OnDisturbance(k, kFixedDisturbance, t, &report);
-      ASSERT_TRUE(triggered->OnMeasurement(k, t, kFixedMeasurement, t, &report));
+      ASSERT_TRUE(triggered->OnMeasurement(k, t, kFixedMeasurement, kNoReadback, t, &report));
       if (report.checkpoint_due) triggered->QueueCheckpoint();
-      (void)clocked->OnMeasurement(k, t, kFixedMeasurement, t, &report);
+      (void)clocked->OnMeasurement(k, t, kFixedMeasurement, kNoReadback, t, &report);
       (void)clocked->OnDisturbance(k, kFixedDisturbance, t, &report);
       ASSERT_TRUE(clocked->Tick(t + 0.5, &report));
       ASSERT_TRUE(report.accepted);

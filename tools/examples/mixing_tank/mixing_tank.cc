@@ -14,7 +14,10 @@ constexpr double kMinLevelM = 1e-3;
 
 MixingTank::MixingTank(const TankParameters& parameters, const OperatingPoint& start,
                        double sample_time_min)
-    : parameters_(parameters), sample_time_(sample_time_min), state_(start.state) {
+    : parameters_(parameters),
+      sample_time_(sample_time_min),
+      state_(start.state),
+      applied_flows_{start.hot_flow, start.cold_flow} {
   const double delay_samples = parameters.sensor_delay_min / sample_time_min;
   if (sample_time_min <= 0.0 || std::abs(delay_samples - std::round(delay_samples)) > 1e-9) {
     throw std::invalid_argument("the sensor delay must be a whole number of sample times");
@@ -39,6 +42,7 @@ bool MixingTank::Advance(double hot_flow, double cold_flow, double cold_supply_c
   const double hot = std::clamp(hot_flow, 0.0, parameters_.max_flow_l_per_min);
   const double cold = std::clamp(cold_flow, 0.0, parameters_.max_flow_l_per_min);
   const bool clamped = hot != hot_flow || cold != cold_flow;
+  applied_flows_ = {hot, cold};
   // The outlet temperature at the start of the period enters the sensor's pipe.
   pipe_.push_back(state_.temperature_c);
   const int steps =

@@ -51,6 +51,9 @@ class MixingTank {
 
   // The CVs as the sensors read them now: {level, delayed temperature}.
   std::array<double, 2> Measured() const;
+  // The flows the valves let through over the last period {hot, cold}: the readback the
+  // controller gets with the next measurement (the operating point's before any Advance).
+  const std::array<double, 2>& applied_flows() const { return applied_flows_; }
   const TankState& state() const { return state_; }
   double sample_time() const { return sample_time_; }
 
@@ -62,6 +65,7 @@ class MixingTank {
   double sample_time_;
   TankState state_;
   std::deque<double> pipe_;  // outlet temperatures on their way to the sensor, oldest first
+  std::array<double, 2> applied_flows_;
 };
 
 }  // namespace mixing_tank

@@ -106,6 +106,8 @@ int RunTank(const TankOptions& options, const std::atomic<bool>& stop) {
     measurement.sequence_number(k);
     measurement.sample_time(t);
     measurement.values({measured[0], measured[1]});
+    // The readback: the flows the valves let through since the last sample (clamped ones).
+    measurement.applied_u({tank.applied_flows()[0], tank.applied_flows()[1]});
     // The disturbance first: the controller pairs the two by sequence number either way.
     if (!endpoints.Write(disturbance) || !endpoints.Write(measurement)) {
       std::fprintf(stderr, "mixing-tank-plant: a write failed at sample %llu\n",

@@ -1,0 +1,29 @@
+#include "tools/monitor/log_readback_columns.h"
+
+namespace neurodmc::monitor {
+
+bool HasColumn(SqliteDb& db, const std::string& table, const std::string& column) {
+  SqliteStatement q(db, "SELECT 1 FROM pragma_table_info(?) WHERE name = ?");
+  q.Bind(1, table);
+  q.Bind(2, column);
+  return q.Step();
+}
+
+void AddReadbackColumns(SqliteDb& db) {
+  if (!HasColumn(db, "measurement", "applied_u")) {
+    db.Exec("ALTER TABLE measurement ADD COLUMN applied_u TEXT NOT NULL DEFAULT '[]'");
+  }
+  for (const char* column : {"held", "overridden", "readback"}) {
+    if (!HasColumn(db, "controller_status", column)) {
+      db.Exec(std::string("ALTER TABLE controller_status ADD COLUMN ") + column +
+              " INTEGER NOT NULL DEFAULT 0");
+    }
+  }
+}
+
+std::string ColumnOr(SqliteDb& db, const std::string& table, const std::string& column,
+                     const std::string& absent) {
+  return HasColumn(db, table, column) ? column : absent;
+}
+
+}  // namespace neurodmc::monitor
