@@ -246,6 +246,67 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   return out;
 }
 
+NodeMemory ControllerNode::memory() const {
+  NodeMemory memory;
+  memory.dmc = controller_.dmc().memory();
+  if (controller_.has_learner()) memory.learner = controller_.learner().memory();
+  memory.u = u_;
+  memory.in_force = in_force_;
+  memory.u_network = step_.u_network;
+  memory.point = point_;
+  memory.point.capture_outputs = !outputs_known_;
+  memory.point.capture_disturbances = !disturbances_known_;
+  memory.point.capture_inputs = point_.capture_inputs && first_step_;
+  memory.setpoint = setpoint_absolute_;
+  memory.last_used = last_used_;
+  memory.first_step = first_step_;
+  memory.last_move_trusted = last_move_trusted_;
+  memory.automatic = auto_;
+  memory.learning = learning_;
+  memory.counters = counters_;
+  return memory;
+}
+
+void ControllerNode::Restore(const NodeMemory& memory) {
+  const OperatingPoint& p = memory.point;
+  if (memory.u.size() != nu_ || memory.in_force.size() != nu_ || memory.u_network.size() != nu_ ||
+      p.outputs.size() != ny_ || p.inputs.size() != nu_ || p.disturbances.size() != nd_ ||
+      (memory.setpoint && memory.setpoint->size() != ny_) ||
+      memory.learner.has_value() != controller_.has_learner()) {
+    throw std::invalid_argument("the checkpoint's state does not fit this controller's sizes");
+  }
+  // The parts that check themselves first, so that a misfit changes nothing.
+  Dmc& dmc = controller_.mutable_dmc();
+  const DmcMemory before = dmc.memory();
+  dmc.Restore(memory.dmc);
+  if (memory.learner) {
+    try {
+      controller_.mutable_learner().Restore(*memory.learner);
+    } catch (...) {
+      dmc.Restore(before);
+      throw;
+    }
+  }
+  u_ = memory.u;
+  in_force_ = memory.in_force;
+  step_.u_network = memory.u_network;
+  step_.dmc.u_dmc = memory.dmc.u_dmc;
+  step_.u = u_ - p.inputs;
+  point_ = p;
+  outputs_known_ = !p.capture_outputs;
+  disturbances_known_ = !p.capture_disturbances;
+  setpoint_absolute_ = memory.setpoint;
+  last_used_ = memory.last_used;
+  first_step_ = memory.first_step;
+  last_move_trusted_ = memory.last_move_trusted;
+  auto_ = memory.automatic;
+  learning_ = memory.learning;
+  counters_ = memory.counters;
+  pending_measurement_.reset();
+  disturbance_sequence_.reset();
+  bad_disturbance_.reset();
+}
+
 NodeOutput ControllerNode::Reject(std::uint64_t sequence_number, double sample_time, Rejection why,
                                   bool publish_control, bool counted) {
   if (counted) ++counters_.rejected;

@@ -9,6 +9,7 @@
 #include "controller/neural_dmc.h"
 #include "controller/operating_point.h"
 #include "controller/rejection.h"
+#include "learner/disturbance_error_learner.h"
 
 namespace neurodmc::controller {
 
@@ -35,7 +36,7 @@ struct NodeOutput {
 
 /// Counters every status reports.
 struct NodeCounters {
-  std::uint64_t samples = 0;   ///< measurements that were stepped
+  std::uint64_t samples = 0;   ///< measurements used: stepped in auto, held in manual
   std::uint64_t rejected = 0;  ///< measurements (or clocked ticks) that were not, but for
                                ///< re-offers of the last used sample (answered again)
   std::uint64_t late = 0;      ///< clocked ticks held because an input was missing or stale
@@ -44,6 +45,31 @@ struct NodeCounters {
   /// other way (clipped, rate-limited, an operator's value).
   std::uint64_t held = 0;
   std::uint64_t overridden = 0;
+  std::uint64_t rollbacks = 0;    ///< the learning supervisor rolled the weights back
+  std::uint64_t constrained = 0;  ///< samples whose move a limit shaped
+  std::uint64_t qp_failures = 0;  ///< samples whose constrained problem was not solved
+  std::uint64_t guarded = 0;      ///< controls the last guard held (non-finite, outside limits)
+};
+
+/// What a ControllerNode remembers between samples, for a checkpoint from which a restarted
+/// controller goes on exactly where this one was (bumpless restart): the DMC's record, the
+/// learner's history (the weights are saved apart, as a weight file), the MVs sent and in
+/// force, the operating point with what was captured, the set point, the last sample used,
+/// the mode and the counters.
+struct NodeMemory {
+  DmcMemory dmc;
+  std::optional<learner::LearnerMemory> learner;  ///< none without a network
+  Eigen::VectorXd u;                              ///< absolute MVs last sent
+  Eigen::VectorXd in_force;                       ///< absolute MVs in force before them
+  Eigen::VectorXd u_network;                ///< U_n of the last step (what a re-answer sends again)
+  OperatingPoint point;                     ///< capture flags cleared for what was captured
+  std::optional<Eigen::VectorXd> setpoint;  ///< the absolute set point received, if any
+  std::optional<std::uint64_t> last_used;   ///< the last sequence number used
+  bool first_step = true;
+  bool last_move_trusted = false;
+  bool automatic = true;
+  bool learning = false;
+  NodeCounters counters;
 };
 
 /// One loop's controller without the transport: pairs each measurement with the disturbance
@@ -108,6 +134,13 @@ class ControllerNode {
   const Eigen::VectorXd& u() const { return u_; }
   /// The operating point, with what was captured so far.
   const OperatingPoint& operating_point() const { return point_; }
+
+  /// Everything to go on from here after a restart (see NodeMemory); allocates.
+  NodeMemory memory() const;
+  /// Goes on from @p memory (a checkpoint of a node of the same sizes). Pairing state (a
+  /// measurement waiting for its disturbance) is not restored: the plant re-offers.
+  /// @throws std::invalid_argument when it does not fit; then nothing changed.
+  void Restore(const NodeMemory& memory);
 
  private:
   NodeOutput Step(std::uint64_t sequence_number, double sample_time);

@@ -79,6 +79,18 @@ DmcMoves Dmc::MakeMoves() const {
           Eigen::VectorXd::Zero(nu_), Eigen::VectorXd::Zero(ny_)};
 }
 
+void Dmc::Restore(const DmcMemory& memory) {
+  Require(memory.free_response.size() == free_response_.size() && memory.u_dmc.size() == nu_ &&
+              memory.last_disturbance.size() == nd_,
+          "the memory to restore is not of this controller's sizes");
+  Require(memory.free_response.allFinite() && memory.u_dmc.allFinite() &&
+              memory.last_disturbance.allFinite(),
+          "the memory to restore is not finite");
+  free_response_ = memory.free_response;
+  u_dmc_ = memory.u_dmc;
+  last_disturbance_ = memory.last_disturbance;
+}
+
 void Dmc::Reset() {
   free_response_.setZero();
   u_dmc_.setZero();

@@ -27,6 +27,14 @@ struct DmcMoves {
 
 enum class DmcStatus { kOk, kBadInputSize, kNonFiniteInput };
 
+/// What a Dmc remembers between samples (for a checkpoint): the record of past moves as the
+/// free response, U_c, and the last measured disturbance (feedforward's Δd).
+struct DmcMemory {
+  Eigen::VectorXd free_response;
+  Eigen::VectorXd u_dmc;
+  Eigen::VectorXd last_disturbance;
+};
+
 /// Multivariable dynamic matrix control (Cutler & Ramaker) with the split of Eq. 11.
 ///
 /// The model predicts from the DMC's own past moves ΔU_c only (NOTES.md): the network's
@@ -71,6 +79,11 @@ class Dmc {
 
   /// Back to rest: no past moves, U_c = 0.
   void Reset();
+
+  DmcMemory memory() const { return {free_response_, u_dmc_, last_disturbance_}; }
+  /// @throws std::invalid_argument when @p memory is not of this controller's sizes or not
+  /// finite.
+  void Restore(const DmcMemory& memory);
 
   const StepResponseModel& model() const { return model_; }
   const DmcTuning& tuning() const { return tuning_; }

@@ -53,6 +53,18 @@ void Bpp::Push(const Eigen::Ref<const Eigen::VectorXd>& disturbance) {
   }
 }
 
+void Bpp::Restore(const BppMemory& memory) {
+  if (memory.history.rows() != history_.rows() || memory.history.cols() != history_.cols() ||
+      memory.input.size() != input_.size() || memory.newest < 0 ||
+      memory.newest >= history_.cols() || !memory.history.allFinite() ||
+      !memory.input.allFinite()) {
+    throw std::invalid_argument("Bpp: the memory to restore does not fit this BPP");
+  }
+  history_ = memory.history;
+  newest_ = memory.newest;
+  input_ = memory.input;
+}
+
 void Bpp::Reset() {
   history_.setZero();
   newest_ = 0;

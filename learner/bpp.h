@@ -12,6 +12,14 @@ struct BppSpec {
   Eigen::VectorXd disturbance_scale;  ///< one per disturbance, > 0: input = D / scale.
 };
 
+/// What a Bpp remembers between samples (for a checkpoint): the ring of past disturbances,
+/// where its newest entry is, and the input made from them.
+struct BppMemory {
+  Eigen::MatrixXd history;
+  int newest = 0;
+  Eigen::VectorXd input;
+};
+
 class Bpp {
  public:
   /// @throws std::invalid_argument on empty or non-rising delays or a scale ≤ 0.
@@ -29,6 +37,10 @@ class Bpp {
   int input_size() const { return static_cast<int>(input_.size()); }
   const BppSpec& spec() const { return spec_; }
   void Reset();
+
+  BppMemory memory() const { return {history_, newest_, input_}; }
+  /// @throws std::invalid_argument when @p memory is not of this BPP's sizes or not finite.
+  void Restore(const BppMemory& memory);
 
  private:
   BppSpec spec_;

@@ -64,6 +64,27 @@ double DisturbanceErrorLearner::Step(const Eigen::Ref<const Eigen::VectorXd>& di
   return squared_error;
 }
 
+LearnerMemory DisturbanceErrorLearner::memory() const {
+  return {bpp_.memory(), has_previous_, passes_[previous_].layer_outputs};
+}
+
+void DisturbanceErrorLearner::Restore(const LearnerMemory& memory) {
+  const std::vector<Eigen::VectorXd>& layers = passes_[0].layer_outputs;
+  bool fits = memory.previous_pass.size() == layers.size();
+  for (std::size_t l = 0; fits && l < layers.size(); ++l) {
+    fits =
+        memory.previous_pass[l].size() == layers[l].size() && memory.previous_pass[l].allFinite();
+  }
+  if (!fits) {
+    throw std::invalid_argument(
+        "DisturbanceErrorLearner: the forward pass to restore does not fit the network");
+  }
+  bpp_.Restore(memory.bpp);
+  previous_ = 0;
+  passes_[0].layer_outputs = memory.previous_pass;
+  has_previous_ = memory.has_previous;
+}
+
 void DisturbanceErrorLearner::Reset() {
   bpp_.Reset();
   has_previous_ = false;

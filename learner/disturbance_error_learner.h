@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "learner/bpp.h"
 #include "learner/mlp.h"
@@ -19,6 +20,15 @@ struct LearnerSpec {
 /// T(k) = U_n(k-1) + ΔU_d(k), so the output error in network units is
 /// ΔU_d(k) / output_scale, back-propagated through the forward pass that produced
 /// U_n(k-1). Then it pushes D(k) into the BPP and computes U_n(k).
+/// What the learner remembers between samples (for a checkpoint), besides the weights: the
+/// BPP's history and the forward pass that produced U_n(k−1), which the next sample learns
+/// through.
+struct LearnerMemory {
+  BppMemory bpp;
+  bool has_previous = false;
+  std::vector<Eigen::VectorXd> previous_pass;  ///< ForwardPass::layer_outputs
+};
+
 class DisturbanceErrorLearner {
  public:
   /// @throws std::invalid_argument when the sizes of the network, BPP and scales
@@ -34,6 +44,10 @@ class DisturbanceErrorLearner {
 
   /// Forgets the previous pass and the BPP history (the weights stay).
   void Reset();
+
+  LearnerMemory memory() const;
+  /// @throws std::invalid_argument when @p memory does not fit this network and BPP.
+  void Restore(const LearnerMemory& memory);
 
   const Mlp& network() const { return network_; }
   Mlp& mutable_network() { return network_; }

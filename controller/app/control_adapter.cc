@@ -30,6 +30,11 @@ void FillControllerStatus(const LoopReport& report, neurodmc::ControllerStatus* 
   wire->held(report.counters.held);
   wire->overridden(report.counters.overridden);
   wire->readback(report.readback);
+  wire->learning_paused(report.learning_paused);
+  wire->rollbacks(report.counters.rollbacks);
+  wire->constrained(report.counters.constrained);
+  wire->qp_failures(report.counters.qp_failures);
+  wire->guarded(report.counters.guarded);
 }
 
 std::optional<LoopCommand> ToLoopCommand(const neurodmc::OperatorCommand& wire) {

@@ -28,7 +28,8 @@ struct LoopReport {
   bool auto_mode = true;
   double training_error = 0.0;
   double compute_time_us = 0.0;
-  bool readback = false;  ///< the sample carried the applied MVs
+  bool readback = false;         ///< the sample carried the applied MVs
+  bool learning_paused = false;  ///< the learning supervisor paused learning
   NodeCounters counters;
 };
 

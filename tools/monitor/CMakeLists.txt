@@ -10,7 +10,7 @@ add_library(neurodmc_monitor
   sqlite_db.cc
   log_meta.cc
   log_runs.cc
-  log_readback_columns.cc
+  log_added_columns.cc
   sample_log.cc
   log_reader.cc
   loop_view.cc

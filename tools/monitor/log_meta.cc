@@ -52,7 +52,7 @@ LogMeta LogMeta::FromRows(const std::map<std::string, std::string>& rows) {
     }
   };
   // Version 1 differs only in having no run table (log_runs.h reads it as one run), version 2
-  // in having no readback columns (log_readback_columns.h).
+  // in having no readback columns (log_added_columns.h).
   const int version = get_int("schema_version");
   if (version < 1 || version > kSampleLogSchemaVersion) {
     throw std::runtime_error("schema version " + get("schema_version") +

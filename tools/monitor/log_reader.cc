@@ -6,7 +6,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "tools/monitor/log_readback_columns.h"
+#include "tools/monitor/log_added_columns.h"
 #include "tools/monitor/log_runs.h"
 #include "tools/monitor/sqlite_db.h"
 #include "tools/monitor/vector_text.h"
@@ -158,10 +158,8 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
   ReadTable(*db,
             "loop_id, seq, t, delta_u_model, delta_u_disturbance, disturbance_estimate, setpoint, "
             "accepted, learning, auto_mode, training_error, compute_time_us, samples, rejected, "
-            "late, " +
-                ColumnOr(*db, "controller_status", "held", "0") + ", " +
-                ColumnOr(*db, "controller_status", "overridden", "0") + ", " +
-                ColumnOr(*db, "controller_status", "readback", "0"),
+            "late" +
+                VersionThreeStatusColumns(*db),
             "controller_status", loop_id, range, &out, [](const SqliteStatement& q) {
               neurodmc::ControllerStatus s;
               s.loop_id(q.ColumnText(2));
@@ -182,6 +180,11 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
               s.held(AsUint64(q.ColumnInt(17)));
               s.overridden(AsUint64(q.ColumnInt(18)));
               s.readback(q.ColumnInt(19) != 0);
+              s.learning_paused(q.ColumnInt(20) != 0);
+              s.rollbacks(AsUint64(q.ColumnInt(21)));
+              s.constrained(AsUint64(q.ColumnInt(22)));
+              s.qp_failures(AsUint64(q.ColumnInt(23)));
+              s.guarded(AsUint64(q.ColumnInt(24)));
               return LogItem{std::move(s)};
             });
   ReadTable(*db, "loop_id, cycle, first_seq, samples, ise, dud_rms", "cycle_ise", loop_id, range,

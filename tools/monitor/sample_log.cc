@@ -11,7 +11,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "tools/monitor/log_readback_columns.h"
+#include "tools/monitor/log_added_columns.h"
 #include "tools/monitor/sqlite_db.h"
 #include "tools/monitor/vector_text.h"
 
@@ -39,7 +39,9 @@ CREATE TABLE controller_status(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL
   training_error REAL, compute_time_us REAL,
   samples INTEGER NOT NULL, rejected INTEGER NOT NULL, late INTEGER NOT NULL,
   held INTEGER NOT NULL DEFAULT 0, overridden INTEGER NOT NULL DEFAULT 0,
-  readback INTEGER NOT NULL DEFAULT 0);
+  readback INTEGER NOT NULL DEFAULT 0, learning_paused INTEGER NOT NULL DEFAULT 0,
+  rollbacks INTEGER NOT NULL DEFAULT 0, constrained INTEGER NOT NULL DEFAULT 0,
+  qp_failures INTEGER NOT NULL DEFAULT 0, guarded INTEGER NOT NULL DEFAULT 0);
 CREATE TABLE cycle_ise(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
   loop_id TEXT NOT NULL, cycle INTEGER NOT NULL, first_seq INTEGER NOT NULL,
   samples INTEGER NOT NULL, ise TEXT NOT NULL, ise_total REAL, dud_rms TEXT NOT NULL);
@@ -71,9 +73,10 @@ struct SampleLog::Statements {
         disturbance(db, "INSERT INTO disturbance VALUES (?, ?, ?, ?, ?, ?)"),
         set_point(db, "INSERT INTO set_point VALUES (?, ?, ?, ?, ?)"),
         control_action(db, "INSERT INTO control_action VALUES (?, ?, ?, ?, ?, ?, ?, ?)"),
-        controller_status(db,
-                          "INSERT INTO controller_status VALUES "
-                          "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+        controller_status(
+            db,
+            "INSERT INTO controller_status VALUES "
+            "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
         cycle_ise(db, "INSERT INTO cycle_ise VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)") {}
   SqliteStatement begin, commit, meta, measurement, disturbance, set_point, control_action,
       controller_status, cycle_ise;
@@ -110,7 +113,7 @@ SampleLog::SampleLog(const std::string& path, const LogMeta& meta, const Recordi
     db_->Exec("BEGIN");
     if (!append) db_->Exec(kSchema);
     EnsureRunTable(*db_);
-    AddReadbackColumns(*db_);  // an older log appended to becomes version 3
+    AddVersionThreeColumns(*db_);  // an older log appended to becomes version 3
     statements_ = std::make_unique<Statements>(*db_);
     for (const auto& [key, value] : meta.ToRows()) {
       statements_->meta.Bind(1, key);
@@ -345,6 +348,11 @@ void SampleLog::WriteBatch(const std::vector<LogRecord>& batch) {
             q.Bind(18, AsInt64(item.held()));
             q.Bind(19, AsInt64(item.overridden()));
             q.Bind(20, static_cast<std::int64_t>(item.readback() ? 1 : 0));
+            q.Bind(21, static_cast<std::int64_t>(item.learning_paused() ? 1 : 0));
+            q.Bind(22, AsInt64(item.rollbacks()));
+            q.Bind(23, AsInt64(item.constrained()));
+            q.Bind(24, AsInt64(item.qp_failures()));
+            q.Bind(25, AsInt64(item.guarded()));
             run(q);
           } else if constexpr (std::is_same_v<T, CycleRecord>) {
             SqliteStatement& q = s.cycle_ise;

@@ -1,4 +1,4 @@
-#include "tools/monitor/log_readback_columns.h"
+#include "tools/monitor/log_added_columns.h"
 
 namespace neurodmc::monitor {
 
@@ -9,11 +9,11 @@ bool HasColumn(SqliteDb& db, const std::string& table, const std::string& column
   return q.Step();
 }
 
-void AddReadbackColumns(SqliteDb& db) {
+void AddVersionThreeColumns(SqliteDb& db) {
   if (!HasColumn(db, "measurement", "applied_u")) {
     db.Exec("ALTER TABLE measurement ADD COLUMN applied_u TEXT NOT NULL DEFAULT '[]'");
   }
-  for (const char* column : {"held", "overridden", "readback"}) {
+  for (const char* column : kVersionThreeStatusColumns) {
     if (!HasColumn(db, "controller_status", column)) {
       db.Exec(std::string("ALTER TABLE controller_status ADD COLUMN ") + column +
               " INTEGER NOT NULL DEFAULT 0");
@@ -24,6 +24,14 @@ void AddReadbackColumns(SqliteDb& db) {
 std::string ColumnOr(SqliteDb& db, const std::string& table, const std::string& column,
                      const std::string& absent) {
   return HasColumn(db, table, column) ? column : absent;
+}
+
+std::string VersionThreeStatusColumns(SqliteDb& db) {
+  std::string columns;
+  for (const char* column : kVersionThreeStatusColumns) {
+    columns += ", " + ColumnOr(db, "controller_status", column, "0");
+  }
+  return columns;
 }
 
 }  // namespace neurodmc::monitor
