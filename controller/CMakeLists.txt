@@ -9,6 +9,7 @@ add_library(neurodmc_controller
   clocked_inputs.cc
   step_test_plan.cc
   step_response_identification.cc
+  dense_qp_solver.cc
 )
 neurodmc_expose_headers(neurodmc_controller FOLDER controller)
 target_link_libraries(neurodmc_controller PUBLIC Eigen3::Eigen neurodmc_learner neurodmc_common)

@@ -7,4 +7,7 @@ neurodmc_add_test(neurodmc_controller_test
 neurodmc_add_test(neurodmc_step_test_core_test
   SOURCES step_test_plan_test.cc step_response_identification_test.cc
   LIBS neurodmc_controller neurodmc_modeling neurodmc_plant)
+neurodmc_add_test(neurodmc_dense_qp_solver_test
+  SOURCES dense_qp_solver_test.cc
+  LIBS neurodmc_controller neurodmc_test_support)
 add_subdirectory(app)
