@@ -4,6 +4,8 @@ add_library(neurodmc_controller
   step_response_model.cc
   dmc.cc
   neural_dmc.cc
+  move_limits.cc
+  constrained_moves.cc
   rejection.cc
   controller_node.cc
   clocked_inputs.cc

@@ -23,6 +23,8 @@ ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoi
       disturbance_(Eigen::VectorXd::Zero(nd_)),
       applied_(Eigen::VectorXd::Zero(nu_)),
       correction_(Eigen::VectorXd::Zero(nu_)),
+      candidate_(Eigen::VectorXd::Zero(nu_)),
+      limits_(controller_.dmc().tuning().limits),
       in_force_(point_.inputs),
       step_(controller_.MakeControlStep()) {
   if (point_.outputs.size() != ny_ || point_.inputs.size() != nu_ ||
@@ -235,15 +237,37 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   // held or overridden control, or a sample in manual, this one is not learned from.
   const bool trusted = last_readback_ == Readback::kUnknown || last_readback_ == Readback::kAsSent;
   const bool learn = learning_ && trusted && (last_move_trusted_ || counters_.samples == 0);
+  controller_.mutable_dmc().SetLimitOrigin(point_.inputs, point_.outputs);  // once captured
   if (controller_.Step(measurement_, disturbance_, setpoint_deviation_, learn, &step_) !=
       DmcStatus::kOk) {
     return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
   }
-  u_ = point_.inputs + step_.u;
+  if (step_.dmc.constrained) ++counters_.constrained;
+  if (step_.dmc.qp_failed) ++counters_.qp_failures;
+  candidate_ = point_.inputs + step_.u;
+  if (candidate_.allFinite() && limits_.Admits(candidate_)) {
+    u_ = candidate_;
+  } else {
+    Guard();
+  }
+  if (step_.rollback) ++counters_.rollbacks;
   last_move_trusted_ = true;
   out.stepped = true;
   ++counters_.samples;
   return out;
+}
+
+void ControllerNode::Guard() {
+  // The last guard: a control that is not finite or outside the MV limits is never sent; the
+  // MVs stay as they were, and the DMC's record is told so (the move it made was not).
+  ++counters_.guarded;
+  if (!step_.u_network.allFinite()) step_.u_network.setZero();  // the network's part is lost
+  correction_ = u_ - point_.inputs - step_.dmc.u_dmc - step_.u_network;
+  if (!controller_.mutable_dmc().CorrectLastMove(correction_)) {
+    controller_.mutable_dmc().StartFrom(u_ - point_.inputs - step_.u_network);
+  }
+  step_.dmc.u_dmc = controller_.dmc().u_dmc();
+  step_.u = u_ - point_.inputs;
 }
 
 NodeMemory ControllerNode::memory() const {

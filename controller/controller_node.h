@@ -148,6 +148,8 @@ class ControllerNode {
   bool KeepReadback(const Eigen::Ref<const Eigen::VectorXd>& applied_u);
   // Compares the kept readback with what was sent and corrects the DMC's record.
   Readback ApplyReadback();
+  // Holds the MVs instead of a control that is not finite or outside the limits.
+  void Guard();
   // @p counted: whether it counts in counters().rejected (a re-offer does not).
   NodeOutput Reject(std::uint64_t sequence_number, double sample_time, Rejection why,
                     bool publish_control, bool counted = true);
@@ -172,6 +174,8 @@ class ControllerNode {
   std::optional<std::uint64_t> last_used_;
   Eigen::VectorXd applied_;         // the readback kept for the step (absolute)
   Eigen::VectorXd correction_;      // applied − sent (preallocated: the step allocates nothing)
+  Eigen::VectorXd candidate_;       // the absolute MVs a step computed, before the guard
+  MoveLimits limits_;               // the DMC's, completed: what the guard admits
   bool applied_known_ = false;      // the measurement being stepped carried readback
   Eigen::VectorXd in_force_;        // absolute MVs in force over the interval before the last
   bool first_step_ = true;          // nothing was sent yet: the readback is where the plant is

@@ -1,6 +1,7 @@
 #include "controller/dmc.h"
 
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -72,11 +73,34 @@ Dmc::Dmc(StepResponseModel model, DmcTuning tuning)
   error_disturbance_ = Eigen::VectorXd::Zero(p * ny_);
   delta_d_ = Eigen::VectorXd::Zero(nd_);
   zero_move_ = Eigen::VectorXd::Zero(nu_);
+  error_total_ = Eigen::VectorXd::Zero(p * ny_);
+  setpoint_ = Eigen::VectorXd::Zero(ny_);
+  unconstrained_first_ = Eigen::VectorXd::Zero(nu_);
+  if (!tuning_.limits.empty()) {
+    try {
+      tuning_.limits = tuning_.limits.Completed(nu_, ny_);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("Dmc: ") + e.what());
+    }
+    constrained_.emplace(dynamic_matrix_, tuning_.output_weights, tuning_.move_suppression,
+                         tuning_.limits, ny_, nu_);
+  }
 }
 
 DmcMoves Dmc::MakeMoves() const {
-  return {Eigen::VectorXd::Zero(nu_), Eigen::VectorXd::Zero(nu_), Eigen::VectorXd::Zero(nu_),
-          Eigen::VectorXd::Zero(nu_), Eigen::VectorXd::Zero(ny_)};
+  DmcMoves moves;
+  moves.delta_u_model = Eigen::VectorXd::Zero(nu_);
+  moves.delta_u_disturbance = Eigen::VectorXd::Zero(nu_);
+  moves.delta_u_total = Eigen::VectorXd::Zero(nu_);
+  moves.u_dmc = Eigen::VectorXd::Zero(nu_);
+  moves.disturbance_estimate = Eigen::VectorXd::Zero(ny_);
+  moves.pinned = Eigen::VectorXd::Zero(nu_);
+  return moves;
+}
+
+void Dmc::SetLimitOrigin(const Eigen::Ref<const Eigen::VectorXd>& u_origin,
+                         const Eigen::Ref<const Eigen::VectorXd>& y_origin) {
+  if (constrained_) constrained_->SetOrigin(u_origin, y_origin);
 }
 
 void Dmc::Restore(const DmcMemory& memory) {
@@ -100,8 +124,16 @@ void Dmc::Reset() {
 DmcStatus Dmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
                     const Eigen::Ref<const Eigen::VectorXd>& d,
                     const Eigen::Ref<const Eigen::VectorXd>& r, DmcMoves* moves) {
+  const DmcStatus status = Plan(y, d, r, moves);
+  if (status == DmcStatus::kOk) Commit(zero_move_, zero_move_, moves);
+  return status;
+}
+
+DmcStatus Dmc::Plan(const Eigen::Ref<const Eigen::VectorXd>& y,
+                    const Eigen::Ref<const Eigen::VectorXd>& d,
+                    const Eigen::Ref<const Eigen::VectorXd>& r, DmcMoves* moves) {
   if (y.size() != ny_ || d.size() != nd_ || r.size() != ny_ || moves->delta_u_total.size() != nu_ ||
-      moves->disturbance_estimate.size() != ny_) {
+      moves->disturbance_estimate.size() != ny_ || moves->pinned.size() != nu_) {
     return DmcStatus::kBadInputSize;
   }
   if (!y.allFinite() || !d.allFinite() || !r.allFinite()) return DmcStatus::kNonFiniteInput;
@@ -117,11 +149,38 @@ DmcStatus Dmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
   }
   moves->delta_u_model.noalias() = first_move_gain_ * error_model_;              // Eq. 11
   moves->delta_u_disturbance.noalias() = first_move_gain_ * error_disturbance_;  // Eq. 11
-  moves->delta_u_total = moves->delta_u_model + moves->delta_u_disturbance;
+  setpoint_ = r;
+  return DmcStatus::kOk;
+}
+
+void Dmc::Commit(const Eigen::Ref<const Eigen::VectorXd>& u_network,
+                 const Eigen::Ref<const Eigen::VectorXd>& u_network_before, DmcMoves* moves) {
+  unconstrained_first_ = moves->delta_u_model + moves->delta_u_disturbance;
+  moves->constrained = false;
+  moves->qp_failed = false;
+  moves->pinned.setZero();
+  if (constrained_) {
+    error_total_ = error_model_ + error_disturbance_;
+    const ConstrainedMove solved =
+        constrained_->Solve(error_total_, setpoint_, u_dmc_, u_network, u_network_before,
+                            unconstrained_first_, moves->delta_u_total);
+    moves->constrained = solved.constrained;
+    moves->qp_failed = solved.fallback;
+    // No limit active: K e itself (the problem's solution equals it to round-off).
+    if (!solved.constrained) moves->delta_u_total = unconstrained_first_;
+    if (solved.constrained) {
+      for (int i = 0; i < nu_; ++i) {
+        const double free = unconstrained_first_[i];
+        const double scale = std::max(1.0, std::abs(free));
+        moves->pinned[i] = std::abs(moves->delta_u_total[i] - free) > 1e-9 * scale ? 1.0 : 0.0;
+      }
+    }
+  } else {
+    moves->delta_u_total = unconstrained_first_;
+  }
   u_dmc_ += moves->delta_u_total;
   moves->u_dmc = u_dmc_;
   ApplyMove(moves->delta_u_total);
-  return DmcStatus::kOk;
 }
 
 bool Dmc::CorrectLastMove(const Eigen::Ref<const Eigen::VectorXd>& correction) {

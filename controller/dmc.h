@@ -1,7 +1,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 
+#include "controller/constrained_moves.h"
+#include "controller/move_limits.h"
 #include "controller/step_response_model.h"
 
 namespace neurodmc::controller {
@@ -14,6 +17,9 @@ struct DmcTuning {
   Eigen::VectorXd move_suppression;  ///< diagonal of Λ, one per MV (≥ 0)
   /// Feedforward DMC: the measured disturbances' step responses enter the prediction.
   bool feedforward = false;
+  /// MV and CV limits (absolute): with any, the moves come from the constrained problem
+  /// (QDMC, ConstrainedMoves); without, from the gain K (Eq. 8).
+  MoveLimits limits{};
 };
 
 /// What one DMC step decided: only the first move of each vector (the one applied).
@@ -23,6 +29,12 @@ struct DmcMoves {
   Eigen::VectorXd delta_u_total;         ///< ΔU_c(k) = ΔU_m + ΔU_d
   Eigen::VectorXd u_dmc;                 ///< U_c(k) = U_c(k−1) + ΔU_c(k)
   Eigen::VectorXd disturbance_estimate;  ///< d(k) = Y(k) − Ŷ*(k) (Eq. 9)
+  /// With limits: ΔU_m and ΔU_d stay the unconstrained split (K e_m, K e_d: what the model
+  /// and the disturbance ask for), and ΔU_c is the constrained problem's first move.
+  bool constrained = false;  ///< a limit shaped ΔU_c (it differs from ΔU_m + ΔU_d)
+  bool qp_failed = false;    ///< the problem was not solved: ΔU_c is K e's first move, clipped
+  /// Per MV, 1 where the limits changed its move (pinned at a range or a rate), else 0.
+  Eigen::VectorXd pinned;
 };
 
 enum class DmcStatus { kOk, kBadInputSize, kNonFiniteInput };
@@ -49,11 +61,29 @@ class Dmc {
 
   /// One sample: measured Y(k), measured disturbances D(k) and set points R(k) (kept
   /// constant over the horizon). Computes the moves, applies ΔU_c to U_c and to the
-  /// free response. On a bad input it changes nothing and returns the reason.
-  /// Real-time safe: no allocation, no exceptions.
+  /// free response. On a bad input it changes nothing and returns the reason. Plan, then
+  /// Commit with no network. Real-time safe: no allocation, no exceptions.
   [[nodiscard]] DmcStatus Step(const Eigen::Ref<const Eigen::VectorXd>& y,
                                const Eigen::Ref<const Eigen::VectorXd>& d,
                                const Eigen::Ref<const Eigen::VectorXd>& r, DmcMoves* moves);
+
+  /// The first half of a step: d̂ (Eq. 9), the errors (Eq. 10) and the unconstrained split
+  /// ΔU_m, ΔU_d (Eq. 11), with the measured disturbance in the prediction (feedforward).
+  /// Nothing is moved yet: Commit must follow before the next Plan.
+  [[nodiscard]] DmcStatus Plan(const Eigen::Ref<const Eigen::VectorXd>& y,
+                               const Eigen::Ref<const Eigen::VectorXd>& d,
+                               const Eigen::Ref<const Eigen::VectorXd>& r, DmcMoves* moves);
+  /// The second half: ΔU_c (K e, or the constrained problem's first move, which bounds
+  /// U = U_c + U_n: hence @p u_network = U_n(k) and @p u_network_before = U_n(k−1)),
+  /// applied to U_c and the free response.
+  void Commit(const Eigen::Ref<const Eigen::VectorXd>& u_network,
+              const Eigen::Ref<const Eigen::VectorXd>& u_network_before, DmcMoves* moves);
+
+  /// Where the absolute limits are measured from: the operating point (u_op, y_op), set
+  /// again when it is captured.
+  void SetLimitOrigin(const Eigen::Ref<const Eigen::VectorXd>& u_origin,
+                      const Eigen::Ref<const Eigen::VectorXd>& y_origin);
+  bool has_limits() const { return constrained_.has_value(); }
 
   /// Applied-MV readback: the move of the last Step (or Idle) was not applied as computed;
   /// what was applied differs from it by @p correction (applied − computed). U_c and the
@@ -117,6 +147,10 @@ class Dmc {
   Eigen::VectorXd error_disturbance_;  // e_d (Eq. 10), P · ny
   Eigen::VectorXd delta_d_;
   Eigen::VectorXd zero_move_;
+  std::optional<ConstrainedMoves> constrained_;  // with limits
+  Eigen::VectorXd error_total_;                  // e = e_m + e_d, for the constrained problem
+  Eigen::VectorXd setpoint_;                     // R of the planned step
+  Eigen::VectorXd unconstrained_first_;          // ΔU_m + ΔU_d
 };
 
 }  // namespace neurodmc::controller

@@ -5,8 +5,12 @@
 
 namespace neurodmc::controller {
 
-NeuralDmc::NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> learner)
+NeuralDmc::NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> learner,
+                     learner::SupervisorSettings supervisor)
     : dmc_(std::move(dmc)), learner_(std::move(learner)) {
+  u_network_before_ = Eigen::VectorXd::Zero(dmc_.num_inputs());
+  pinned_before_ = Eigen::VectorXd::Zero(dmc_.num_inputs());
+  target_ = Eigen::VectorXd::Zero(dmc_.num_inputs());
   if (!learner_) return;
   if (learner_->num_outputs() != dmc_.num_inputs()) {
     throw std::invalid_argument("NeuralDmc: the network has " +
@@ -18,6 +22,32 @@ NeuralDmc::NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> le
         "NeuralDmc: the BPP takes " + std::to_string(learner_->bpp().num_disturbances()) +
         " disturbances but the model has " + std::to_string(dmc_.num_disturbances()));
   }
+  if (supervisor.enabled) {
+    supervisor_.emplace(learner_->network(), dmc_.num_outputs(), std::move(supervisor));
+  }
+  training_error_ = Eigen::VectorXd::Zero(dmc_.num_inputs());
+  tracking_error_ = Eigen::VectorXd::Zero(dmc_.num_outputs());
+}
+
+void NeuralDmc::ResumeSupervisor() {
+  if (supervisor_) supervisor_->Resume(learner_->network());
+}
+
+void NeuralDmc::Supervise(const Eigen::Ref<const Eigen::VectorXd>& y,
+                          const Eigen::Ref<const Eigen::VectorXd>& r, ControlStep* step) {
+  step->rollback = false;
+  step->verdict = {};
+  if (!supervisor_) return;
+  // Into preallocated vectors: a Ref of an expression would evaluate into a temporary.
+  training_error_ = step->dmc.delta_u_disturbance.cwiseQuotient(learner_->spec().output_scale);
+  tracking_error_ = r - y;
+  step->verdict =
+      supervisor_->Observe({training_error_, tracking_error_, step->learning}, learner_->network());
+  if (!step->verdict.rollback) return;
+  // U_n(k) came from the weights that tripped: make it again with the last good ones.
+  supervisor_->RestoreLastGood(&learner_->mutable_network());
+  learner_->RecomputeOutput(step->u_network);
+  step->rollback = true;
 }
 
 ControlStep NeuralDmc::MakeControlStep() const {
@@ -40,13 +70,22 @@ DmcStatus NeuralDmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
   if (step->u.size() != dmc_.num_inputs() || step->u_network.size() != dmc_.num_inputs()) {
     return DmcStatus::kBadInputSize;
   }
-  const DmcStatus status = dmc_.Step(y, d, r, &step->dmc);
+  // U_n(k−1), and the MVs the limits pinned at k−1: the constrained move bounds U_c + U_n.
+  u_network_before_ = step->u_network;
+  pinned_before_ = step->dmc.pinned;
+  const DmcStatus status = dmc_.Plan(y, d, r, &step->dmc);
   if (status != DmcStatus::kOk) return status;
   if (learner_) {
-    // Learn from ΔU_d(k) against the pass that produced U_n(k−1), then make U_n(k).
-    step->training_error = learner_->Step(d, step->dmc.delta_u_disturbance, learn, step->u_network);
-    step->learning = learn;
+    // Learn from ΔU_d(k) against the pass that produced U_n(k−1), then make U_n(k). An MV
+    // whose move a limit pinned at k−1 is not learned for (controller/LIMITS.md): the DMC
+    // could not answer there, so its ΔU_d says nothing about U_n(k−1).
+    const bool learning = learn && !learning_paused();
+    target_ = step->dmc.delta_u_disturbance.cwiseProduct((1.0 - pinned_before_.array()).matrix());
+    step->training_error = learner_->Step(d, target_, learning, step->u_network);
+    step->learning = learning;
+    Supervise(y, r, step);
   }
+  dmc_.Commit(step->u_network, u_network_before_, &step->dmc);
   step->u = step->dmc.u_dmc + step->u_network;
   return DmcStatus::kOk;
 }

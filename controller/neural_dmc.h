@@ -5,6 +5,7 @@
 
 #include "controller/dmc.h"
 #include "learner/disturbance_error_learner.h"
+#include "learner/learning_supervisor.h"
 
 namespace neurodmc::controller {
 
@@ -16,19 +17,32 @@ struct ControlStep {
   DmcMoves dmc;                 ///< U_c(k), ΔU_m, ΔU_d, d̂
   double training_error = 0.0;  ///< ‖ΔU_d / output_scale‖² of the learning step, 0 if none
   bool learning = false;        ///< whether learning was on for this step
+  /// The learning supervisor rolled the weights back at this step: U_n above was made again
+  /// with the restored weights, and learning is paused from now on. `verdict` says why.
+  bool rollback = false;
+  learner::SupervisorVerdict verdict;  ///< this step's (kNone unless rollback)
 };
 
 /// Fig. 2: DMC with a neural network in parallel, learning online by disturbance error
 /// learning. Without a learner it is plain DMC (or feedforward DMC, by the tuning).
+///
+/// With a learner, a learning supervisor (learner/SUPERVISOR.md) watches each step unless
+/// its settings say `enabled = false`. When learning makes control worse it rolls the weights
+/// back to the last good ones, makes U_n(k) again with them (so no U_n of the bad weights
+/// reaches the plant), and pauses learning; the network goes on contributing U_n.
+/// ResumeSupervisor() (the operator's LEARNING_ON, new weights) lets it learn again.
 class NeuralDmc {
  public:
   /// @throws std::invalid_argument when the learner's outputs are not one per MV or its
-  /// BPP does not take one input per measured disturbance.
-  NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> learner);
+  /// BPP does not take one input per measured disturbance, or on supervisor settings out
+  /// of range (LearningSupervisor's message).
+  NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> learner,
+            learner::SupervisorSettings supervisor = {});
 
   /// One sample: DMC step (Eqs. 9-11), then the learner's step with ΔU_d(k) (Eqs. 12-13,
-  /// only when `learn`), then U = U_c + U_n. On a bad input nothing changes and @p step
-  /// is left as it was. Real-time safe.
+  /// only when `learn` and the supervisor has not paused learning), the supervisor's check
+  /// (a rollback makes U_n(k) again), then U = U_c + U_n. On a bad input nothing changes
+  /// and @p step is left as it was. Real-time safe.
   [[nodiscard]] DmcStatus Step(const Eigen::Ref<const Eigen::VectorXd>& y,
                                const Eigen::Ref<const Eigen::VectorXd>& d,
                                const Eigen::Ref<const Eigen::VectorXd>& r, bool learn,
@@ -43,11 +57,36 @@ class NeuralDmc {
   Dmc& mutable_dmc() { return dmc_; }
   bool has_learner() const { return learner_.has_value(); }
   const learner::DisturbanceErrorLearner& learner() const { return *learner_; }
+  /// Call ResumeSupervisor() after replacing the weights through it.
   learner::DisturbanceErrorLearner& mutable_learner() { return *learner_; }
 
+  /// The learning supervisor; null without a learner or when disabled.
+  const learner::LearningSupervisor* supervisor() const {
+    return supervisor_ ? &*supervisor_ : nullptr;
+  }
+  /// Whether the supervisor paused learning (after a rollback, until ResumeSupervisor()).
+  bool learning_paused() const { return supervisor_ && supervisor_->paused(); }
+  /// Clears a pause and restarts the supervisor's windows from the current weights, which
+  /// become the last good ones (LearningSupervisor::Resume). Call it on the operator's
+  /// LEARNING_ON and after the weights were loaded or reset. Real-time safe; without a
+  /// supervisor it does nothing.
+  void ResumeSupervisor();
+
  private:
+  // After the learner's step: the supervisor's check and, on a rollback, the last good
+  // weights and U_n(k) made again with them.
+  void Supervise(const Eigen::Ref<const Eigen::VectorXd>& y,
+                 const Eigen::Ref<const Eigen::VectorXd>& r, ControlStep* step);
+
   Dmc dmc_;
   std::optional<learner::DisturbanceErrorLearner> learner_;
+  std::optional<learner::LearningSupervisor> supervisor_;
+  // Preallocated, so that Step allocates nothing.
+  Eigen::VectorXd training_error_;    // ΔU_d / output_scale
+  Eigen::VectorXd tracking_error_;    // r − y
+  Eigen::VectorXd u_network_before_;  // U_n(k−1), for the constrained move
+  Eigen::VectorXd pinned_before_;     // DmcMoves::pinned of the step before
+  Eigen::VectorXd target_;            // ΔU_d(k) without the pinned MVs: what is learned
 };
 
 }  // namespace neurodmc::controller

@@ -64,6 +64,13 @@ double DisturbanceErrorLearner::Step(const Eigen::Ref<const Eigen::VectorXd>& di
   return squared_error;
 }
 
+void DisturbanceErrorLearner::RecomputeOutput(Eigen::Ref<Eigen::VectorXd> u_network) {
+  Demand(has_previous_, "RecomputeOutput() after a Step()");
+  Demand(u_network.size() == network_.num_outputs(), "u_network.size() == num_outputs()");
+  network_.Forward(bpp_.input(), &passes_[previous_]);
+  u_network = spec_.output_scale.cwiseProduct(passes_[previous_].layer_outputs.back());
+}
+
 LearnerMemory DisturbanceErrorLearner::memory() const {
   return {bpp_.memory(), has_previous_, passes_[previous_].layer_outputs};
 }

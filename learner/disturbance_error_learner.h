@@ -42,6 +42,12 @@ class DisturbanceErrorLearner {
               const Eigen::Ref<const Eigen::VectorXd>& delta_u_disturbance, bool learn,
               Eigen::Ref<Eigen::VectorXd> u_network);
 
+  /// Makes U_n(k) again from the BPP's current input with the current weights, replacing the
+  /// pass of the last Step() (the next Step() learns through this one). For weights that
+  /// were replaced after that Step(), e.g. rolled back by the learning supervisor. Real-time
+  /// safe; aborts if no Step() has run since the last Reset().
+  void RecomputeOutput(Eigen::Ref<Eigen::VectorXd> u_network);
+
   /// Forgets the previous pass and the BPP history (the weights stay).
   void Reset();
 

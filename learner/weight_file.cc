@@ -24,7 +24,9 @@
 //   matrix 1 2 10
 //   ...
 //   end
-// The closing "end" makes a file cut short at any byte fail to load.
+// The closing "end" makes a file cut short at any byte fail to load. Version 2 is the same
+// with lines of another layer between the last matrix and "end" (a controller checkpoint's
+// memory, controller/app/controller_checkpoint.cc), handed back to it unread.
 
 namespace neurodmc::learner {
 namespace {
@@ -38,8 +40,9 @@ std::string ErrnoText() { return std::strerror(errno); }
 }
 
 // Writes everything into an already opened temporary file; false on an I/O error.
-bool WriteContents(const Mlp& network, std::FILE* file) {
-  bool ok = std::fprintf(file, "%s %d\n", kMagic, kWeightFileVersion) > 0;
+bool WriteContents(const Mlp& network, const std::string& trailer, std::FILE* file) {
+  const int version = trailer.empty() ? kWeightFileVersion : kWeightFileVersionWithTrailer;
+  bool ok = std::fprintf(file, "%s %d\n", kMagic, version) > 0;
   ok = ok && std::fputs("layer_sizes", file) >= 0;
   for (int size : network.layer_sizes()) ok = ok && std::fprintf(file, " %d", size) > 0;
   ok = ok && std::fprintf(file, "\nbias %d\n", network.has_bias() ? 1 : 0) > 0;
@@ -56,6 +59,7 @@ bool WriteContents(const Mlp& network, std::FILE* file) {
       ok = ok && std::fputc('\n', file) != EOF;
     }
   }
+  ok = ok && std::fwrite(trailer.data(), 1, trailer.size(), file) == trailer.size();
   ok = ok && std::fputs("end\n", file) >= 0;
   return ok && std::fflush(file) == 0 && std::ferror(file) == 0;
 }
@@ -74,6 +78,7 @@ void SyncFolder(const std::string& path) {
 struct Line {
   int number = 0;
   std::vector<std::string> tokens;
+  std::string text;  // the whole line, without its line end (for a version-2 trailer)
 };
 
 class Parser {
@@ -87,6 +92,8 @@ class Parser {
       if (!has_newline) end = text.size();
       Line line;
       line.number = ++number;
+      line.text.assign(text, start, end > start && text[end - 1] == '\r' ? end - start - 1
+                                                                          : end - start);
       std::size_t i = start;
       while (i < end) {
         while (i < end && IsSpace(text[i])) ++i;
@@ -150,6 +157,11 @@ class Parser {
   }
 
   bool AtEnd() const { return next_ >= lines_.size(); }
+  // Whether the next line is `keyword` alone; false at the end of the file.
+  bool NextIs(const std::string& keyword) const {
+    return next_ < lines_.size() && lines_[next_].tokens.size() == 1 &&
+           lines_[next_].tokens.front() == keyword;
+  }
 
  private:
   static bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r'; }
@@ -161,7 +173,8 @@ class Parser {
 
 }  // namespace
 
-void SaveWeights(const Mlp& network, const std::string& path) {
+void SaveWeights(const Mlp& network, const std::string& path, const std::string& trailer,
+                 Durability durability) {
   for (const Eigen::MatrixXd& w : network.weights()) {
     // A NaN or Inf would write a file that LoadWeights rejects, so refuse it here.
     if (!w.allFinite()) FailSave(path, "the network has a non-finite weight");
@@ -183,10 +196,12 @@ void SaveWeights(const Mlp& network, const std::string& path) {
     ::unlink(temporary.c_str());
     FailSave(path, "fdopen failed: " + reason);
   }
-  const bool written = WriteContents(network, file);
+  const bool written = WriteContents(network, trailer, file);
   std::string reason = written ? std::string() : "write failed: " + ErrnoText();
   // fsync before rename, so the new name never points at data still in the page cache.
-  if (written && ::fsync(fd) != 0) reason = "fsync failed: " + ErrnoText();
+  if (written && durability == Durability::kSynced && ::fsync(fd) != 0) {
+    reason = "fsync failed: " + ErrnoText();
+  }
   if (std::fclose(file) != 0 && reason.empty()) reason = "close failed: " + ErrnoText();
   if (reason.empty() && ::rename(temporary.c_str(), path.c_str()) != 0) {
     reason = "rename from '" + temporary + "' failed: " + ErrnoText();
@@ -195,10 +210,10 @@ void SaveWeights(const Mlp& network, const std::string& path) {
     ::unlink(temporary.c_str());
     FailSave(path, reason);
   }
-  SyncFolder(path);
+  if (durability == Durability::kSynced) SyncFolder(path);
 }
 
-Mlp LoadWeights(const std::string& path) {
+Mlp LoadWeights(const std::string& path, WeightFileTrailer* trailer) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) {
     throw std::runtime_error("LoadWeights: cannot open weight file '" + path + "': " + ErrnoText());
@@ -219,9 +234,10 @@ Mlp LoadWeights(const std::string& path) {
                               std::string(kMagic) + " " + std::to_string(kWeightFileVersion) + "'");
   }
   const long version = parser.ParseInteger(header, header.tokens[1]);
-  if (version != kWeightFileVersion) {
+  if (version != kWeightFileVersion && version != kWeightFileVersionWithTrailer) {
     parser.FailAt(header, "unsupported version " + std::to_string(version) + " (this build reads " +
-                              std::to_string(kWeightFileVersion) + ")");
+                              std::to_string(kWeightFileVersion) + " and " +
+                              std::to_string(kWeightFileVersionWithTrailer) + ")");
   }
 
   const Line& sizes_line = parser.Expect("layer_sizes", -1);
@@ -274,7 +290,17 @@ Mlp LoadWeights(const std::string& path) {
       for (Eigen::Index c = 0; c < w.cols(); ++c) w(r, c) = parser.ParseWeight(row, row.tokens[c]);
     }
   }
+  WeightFileTrailer kept;
+  kept.version = static_cast<int>(version);
+  if (version == kWeightFileVersionWithTrailer) {
+    while (!parser.NextIs("end")) {
+      const Line& line = parser.Next("'end'");  // throws (truncated?) at the end of the file
+      if (kept.lines.empty()) kept.first_line = line.number;
+      kept.lines.push_back(line.text);
+    }
+  }
   parser.Expect("end", 0);
+  if (trailer != nullptr) *trailer = std::move(kept);
   while (!parser.AtEnd()) {
     const Line& extra = parser.Next("nothing");
     if (!extra.tokens.empty()) parser.FailAt(extra, "malformed: content after 'end'");

@@ -52,7 +52,7 @@ void ControllerApplication::Run() {
   std::thread clock;
   if (settings_.period_s > 0.0) clock = std::thread([this] { RunClock(); });
   Serve();
-  // A callback waiting for room in a full checkpoint queue must not hold up the exit.
+  // No periodic checkpoint from here on: the exit checkpoint follows.
   for (auto& loop : loops_) loop->StopCheckpoints();
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -140,7 +140,7 @@ template <class Decide>
 void ControllerApplication::Answer(LoopInstance& loop, Decide&& decide) {
   if (!loop.drives()) return;  // a standby, or another controller drives this loop
   // Still listening for another controller of the loop (a plant re-offers its sample 0).
-  if (Clock::now().time_since_epoch().count() < listen_until_.load()) return;
+  if (Listening()) return;
   LoopReport& report = ThreadReport();
   if (!decide(&report)) return;
   port_.Publish(report);
@@ -163,6 +163,10 @@ void ControllerApplication::OnMeasurement(std::string_view loop_id, std::uint64_
   if (last_measurement_.exchange(now.time_since_epoch().count()) == 0 &&
       settings_.idle_exit_s > 0.0) {
     Raise(nullptr);
+  }
+  if (loop->drives() && Listening()) {
+    loop->NoteListening(sequence_number);  // the newest offered now: older ones are stale
+    return;
   }
   Answer(*loop, [&](LoopReport* report) {
     return loop->OnMeasurement(sequence_number, sample_time, values, applied_u, SteadySeconds(now),

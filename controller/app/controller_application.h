@@ -32,8 +32,9 @@ struct ApplicationSettings {
 /// The controller process without its transport: many loops (LoopInstance), each sample
 /// routed to its loop by id, answered and handed to the port. Triggered loops step inside
 /// the transport's call (the fastest path); clocked loops are stepped by a clock thread on
-/// the newest samples of their mailboxes. Checkpoints are copied on the control path and
-/// written by the thread that called Run() (their fsyncs would stall the control path).
+/// the newest samples of their mailboxes. Periodic checkpoints are asked for on the control
+/// path, and copied and written by the thread that called Run() (their fsyncs would stall
+/// the control path); with --checkpoint-every 1 each is written before its answer goes out.
 ///
 /// Life cycle: the constructor configures (nothing runs), Run() activates the port and
 /// serves until Stop(), --samples or --idle-exit, then closes the port and saves.
@@ -75,6 +76,10 @@ class ControllerApplication : private ControllerPort::Receiver {
   void OnOtherController(std::string_view loop_id, const std::string& other,
                          std::uint64_t other_samples, const std::string& own) override;
 
+  // Whether it still listens for another controller before it answers (--listen).
+  bool Listening() const {
+    return Clock::now().time_since_epoch().count() < listen_until_.load();
+  }
   // The loop a sample is for; nullptr for another loop's (a binary search, no allocation).
   LoopInstance* Find(std::string_view loop_id) const;
   // Publishes what `decide` answered, then queues the checkpoint it asks for.

@@ -12,8 +12,10 @@
 // fastest path on Fast DDS), once its disturbance of the same sequence number is in.
 // Clocked mode (--clocked): the listeners only fill each loop's one-slot mailbox; a clock
 // thread steps every loop once per period on the newest measurement and disturbance, each
-// within its age limit. Checkpoints are copied on the control path and written by the main
-// thread, which sleeps on one event (a queued checkpoint, --samples reached, a signal).
+// within its age limit. Periodic checkpoints (weights + the node's memory) are asked for on
+// the control path and copied and written by the main thread, which sleeps on one event (a
+// checkpoint asked for, --samples reached, a signal); --checkpoint-every 1 writes each one
+// on the control path before its answer goes out (an exact restart after kill -9).
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <string>
@@ -52,12 +54,16 @@ void AddOptions(CLI::App& app, Options* options) {
                  "serve this loop, ID or ID=SCENARIO (default scenario: --config); repeat for "
                  "several loops (replaces --loop-id)");
   app.add_option("--weights", loop.weights,
-                 "load the network's weights from this file at start ({loop}: the loop id)");
+                 "start from the network's weights in this file (a weight file or a "
+                 "checkpoint; it must exist; the DMC starts fresh; {loop}: the loop id)");
   app.add_option("--checkpoint", loop.checkpoint,
-                 "save the weights here periodically and at exit (atomic; default: --weights; "
+                 "the checkpoint file (the weights and the controller's memory): without "
+                 "--weights it resumes from it if it exists (else starts fresh), and it is "
+                 "saved there at start, periodically and at exit (atomic; default: --weights; "
                  "{loop}: the loop id)");
   app.add_option("--checkpoint-every", loop.checkpoint_every,
-                 "samples between checkpoints (0: only at exit)")
+                 "samples between checkpoints (0: only at exit; 1: every sample, before its "
+                 "answer is sent, for an exact restart after a crash)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--kind", loop.kind, "neural (DMC + network), dmc, or ffdmc (feedforward DMC)")

@@ -3,10 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <filesystem>
 #include <optional>
 #include <utility>
 
-#include "learner/weight_file.h"
+#include "controller/app/controller_checkpoint.h"
 #include "tools/config/config_node.h"
 #include "tools/config/scenario.h"
 #include "tools/process/process_support.h"
@@ -24,16 +25,43 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
                                                : config::ControllerKind::kNeuralDmc;
   NeuralDmc controller = config::BuildController(scenario, model, kind);
   const std::string weights = ForLoop(options_.weights, loop_id);
-  if (!weights.empty() && controller.has_learner()) {
-    learner::Mlp loaded = learner::LoadWeights(weights);
-    const auto& expected = controller.learner().network();
-    if (loaded.layer_sizes() != expected.layer_sizes() ||
-        loaded.has_bias() != expected.has_bias()) {
-      throw config::ConfigError(weights, "layer_sizes",
-                                "the weights do not fit the scenario's network");
+  const std::string checkpoint_file = ForLoop(options_.checkpoint, loop_id);
+  // --weights: start from those weights (the file must exist), the DMC fresh. Otherwise
+  // --checkpoint: resume from it, or start fresh while there is none yet (a controller
+  // killed before its first checkpoint comes back on the same command line).
+  std::optional<NodeMemory> memory;
+  std::string resumed_from;
+  if (controller.has_learner()) {
+    std::error_code error;
+    const bool resume = weights.empty() && !checkpoint_file.empty();
+    const bool absent =
+        resume && std::filesystem::status(checkpoint_file, error).type() ==
+                      std::filesystem::file_type::not_found;
+    if (absent) {
+      spdlog::info("loop '{}': no checkpoint {} yet: starting fresh", loop_id, checkpoint_file);
+    } else if (!weights.empty() || resume) {
+      const std::string& file = resume ? checkpoint_file : weights;
+      Checkpoint loaded = LoadCheckpoint(file);
+      const auto& expected = controller.learner().network();
+      if (loaded.network.layer_sizes() != expected.layer_sizes() ||
+          loaded.network.has_bias() != expected.has_bias()) {
+        throw config::ConfigError(file, "layer_sizes",
+                                  "the weights do not fit the scenario's network");
+      }
+      if (resume && loaded.memory && loaded.loop_id != loop_id) {
+        throw config::ConfigError(file, "loop",
+                                  "the checkpoint is of loop '" + loaded.loop_id + "', not '" +
+                                      loop_id + "' (give each loop its own, with {loop})");
+      }
+      controller.mutable_learner().mutable_network() = std::move(loaded.network);
+      controller.ResumeSupervisor();  // the loaded weights are the supervisor's last good ones
+      if (resume) {
+        memory = std::move(loaded.memory);
+        resumed_from = file;
+      } else {
+        spdlog::info("loop '{}': weights loaded from {}", loop_id, weights);
+      }
     }
-    controller.mutable_learner().mutable_network() = std::move(loaded);
-    spdlog::info("loop '{}': weights loaded from {}", loop_id, weights);
   }
   std::optional<ClockedInputs> clocked;
   if (options_.clocked) {
@@ -59,16 +87,36 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
                         scenario.learner.seed,
                         scenario.learner.initial_weight_scale,
                         options_.standby};
-  if (!settings.checkpoint.empty() && controller.has_learner()) {
+  ControllerNode node(std::move(controller), !options_.no_learning, scenario.operating_point);
+  if (memory) {
+    if (const std::string misfit = MemoryMisfit(*memory, node); !misfit.empty()) {
+      throw config::ConfigError(resumed_from, "", "the checkpoint does not fit the scenario: " +
+                                                      misfit);
+    }
+    node.Restore(*memory);
+    if (options_.no_learning) node.set_learning(false);  // this start's command line wins
+    spdlog::info(
+        "loop '{}': resumed from {} after sample {} ({} samples used; {}, learning {}): the "
+        "weights, the DMC's record, the learner's history, the MVs and the counters",
+        loop_id, resumed_from,
+        memory->last_used ? std::to_string(*memory->last_used) : std::string("none"),
+        memory->counters.samples, node.automatic() ? "auto" : "manual",
+        node.learning() ? "on" : "off");
+  } else if (!resumed_from.empty()) {
+    spdlog::info("loop '{}': weights loaded from {} (a version-1 weight file: the DMC starts "
+                 "fresh)",
+                 loop_id, resumed_from);
+  }
+  if (!settings.checkpoint.empty() && node.controller().has_learner()) {
     // The first checkpoint, now: a path that cannot be written stops the controller here,
     // before it joins the domain, not after a run whose weights are then lost.
     try {
-      learner::SaveWeights(controller.learner().network(), settings.checkpoint);
+      SaveCheckpoint(settings.checkpoint, node.controller().learner().network(), node.memory(),
+                     loop_id);
     } catch (const std::runtime_error& e) {
       throw config::ConfigError(settings.checkpoint, "", std::string("--checkpoint: ") + e.what());
     }
   }
-  ControllerNode node(std::move(controller), !options_.no_learning, scenario.operating_point);
   const OperatingPoint& point = node.operating_point();
   spdlog::info("loop '{}': {} mode, operating point CVs {}, MVs {}, disturbances {}", loop_id,
                options_.clocked ? "clocked" : "triggered",

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <utility>
 
+#include "controller/app/controller_checkpoint.h"
 #include "learner/weight_file.h"
 
 namespace neurodmc::controller {
@@ -34,14 +35,11 @@ LoopInstance::LoopInstance(LoopSettings settings, ControllerNode node,
     mailbox_.emplace(std::move(*clocked));
     tick_ = mailbox_->MakeTickInputs();
   }
-  // The periodic checkpoints' copies of the network, made now so that the control path's
-  // copy allocates nothing (same shapes).
-  if (!settings_.checkpoint.empty() && settings_.checkpoint_every > 0 &&
-      node_.controller().has_learner()) {
-    snapshots_.assign(kQueuedCheckpoints, node_.controller().learner().network());
-    snapshot_samples_.assign(kQueuedCheckpoints, 0);
+  // The main thread's copy of the network for periodic checkpoints, of the same shapes.
+  if (checkpoints() && settings_.checkpoint_every > 1) {
     saving_.emplace(node_.controller().learner().network());
   }
+  floor_ = node_.memory().last_used;  // restored from a checkpoint: go on after it
 }
 
 // Called with mutex_ held.
@@ -71,14 +69,58 @@ bool LoopInstance::Answer(const NodeOutput& out, double compute_us, LoopReport* 
   report->training_error = out.stepped ? step.training_error : 0.0;
   report->compute_time_us = compute_us;
   report->readback = out.readback != Readback::kUnknown;
+  report->learning_paused = node_.controller().learning_paused();
+  if (out.stepped && step.rollback) {  // once: the supervisor says it once, then pauses
+    spdlog::warn(
+        "loop '{}': learning paused at sample {}, weights rolled back to the last good ones: {} "
+        "(value {:.6g}, limit {:.6g}); LEARNING_ON resumes",
+        settings_.loop_id, out.sequence_number, learner::ToString(step.verdict.criterion),
+        step.verdict.value, step.verdict.limit);
+  }
   report->counters = node_.counters();
   report->checkpoint_due = false;
   if (out.stepped) {
     ++since_checkpoint_;
     report->checkpoint_due =
-        settings_.checkpoint_every > 0 && since_checkpoint_ >= settings_.checkpoint_every;
+        settings_.checkpoint_every > 1 && since_checkpoint_ >= settings_.checkpoint_every;
+  }
+  if (out.rejection == Rejection::kNone) {  // used: stepped, or held in manual
+    used_a_sample_ = true;
+    // Before the caller publishes the answer: a restart then never misses an answered
+    // sample. Not fsynced (about 10 ms here): a kill -9 loses nothing the kernel holds.
+    if (settings_.checkpoint_every == 1 && checkpoints()) {
+      Save(settings_.checkpoint, nullptr, learner::Durability::kAtomicOnly);
+    }
   }
   return true;
+}
+
+// Called with mutex_ held.
+bool LoopInstance::Stale(std::uint64_t sequence_number, bool measurement) {
+  if (used_a_sample_ || !floor_ || sequence_number >= *floor_) return false;
+  int& zero_offers = measurement ? zero_measurements_ : zero_disturbances_;
+  if (sequence_number == 0 && ++zero_offers >= 2) {
+    spdlog::info(
+        "loop '{}': sample 0 offered again: a new run of the plant; the samples up to {} are "
+        "forgotten (the network and the DMC's record stay)",
+        settings_.loop_id, *floor_);
+    node_.EndRun();
+    floor_.reset();
+    return false;
+  }
+  if (stale_++ == 0) {
+    spdlog::info(
+        "loop '{}': sample {} dropped: older than sample {}, where this controller goes on (a "
+        "writer's history); such samples are dropped until one is used",
+        settings_.loop_id, sequence_number, *floor_);
+  }
+  return true;
+}
+
+void LoopInstance::NoteListening(std::uint64_t sequence_number) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (sequence_number == 0 && floor_ && *floor_ > 0) ++zero_measurements_;
+  if (!used_a_sample_ && (!floor_ || sequence_number > *floor_)) floor_ = sequence_number;
 }
 
 bool LoopInstance::OnMeasurement(std::uint64_t sequence_number, double sample_time,
@@ -94,6 +136,7 @@ bool LoopInstance::OnMeasurement(std::uint64_t sequence_number, double sample_ti
     return false;
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  if (Stale(sequence_number, true)) return false;
   const Clock::time_point start = Clock::now();
   const std::optional<NodeOutput> out =
       node_.OnMeasurement(sequence_number, sample_time, values, applied_u);
@@ -112,6 +155,7 @@ bool LoopInstance::OnDisturbance(std::uint64_t sequence_number,
     return false;
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  if (Stale(sequence_number, false)) return false;
   const Clock::time_point start = Clock::now();
   const std::optional<NodeOutput> out = node_.OnDisturbance(sequence_number, values);
   return out && Answer(*out, MicrosecondsSince(start), report);
@@ -178,6 +222,8 @@ bool LoopInstance::OnOtherController(const std::string& other, std::uint64_t oth
 void LoopInstance::OnRunEnded() {
   std::lock_guard<std::mutex> lock(mutex_);
   node_.EndRun();
+  floor_.reset();  // the next run starts at sample 0
+  zero_measurements_ = zero_disturbances_ = 0;
 }
 
 void LoopInstance::OnCommand(const LoopCommand& command) {
@@ -188,7 +234,13 @@ void LoopInstance::OnCommand(const LoopCommand& command) {
   switch (command.kind) {
     case LoopCommand::Kind::kLearningOn:
       node_.set_learning(true);
-      spdlog::info("loop '{}': learning on", loop);
+      if (node_.controller().learning_paused()) {
+        // After a rollback: the supervisor starts again from the weights now in the network.
+        node_.mutable_controller().ResumeSupervisor();
+        spdlog::info("loop '{}': learning on, resumed after the supervisor's pause", loop);
+      } else {
+        spdlog::info("loop '{}': learning on", loop);
+      }
       break;
     case LoopCommand::Kind::kLearningOff:
       node_.set_learning(false);
@@ -206,6 +258,7 @@ void LoopInstance::OnCommand(const LoopCommand& command) {
       if (node_.controller().has_learner()) {
         node_.mutable_controller().mutable_learner().mutable_network().InitializeRandom(
             settings_.reset_seed, settings_.reset_scale);
+        node_.mutable_controller().ResumeSupervisor();  // new weights: a fresh start
         spdlog::info("loop '{}': weights reset (seed {})", loop, settings_.reset_seed);
       }
       break;
@@ -216,66 +269,63 @@ void LoopInstance::OnCommand(const LoopCommand& command) {
 }
 
 void LoopInstance::QueueCheckpoint() {
-  std::unique_lock<std::mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   since_checkpoint_ = 0;
-  if (snapshots_.empty()) return;
-  checkpoint_room_.wait(lock, [&] { return queued_snapshots_ < snapshots_.size() || stopping_; });
-  if (stopping_) return;  // the exit checkpoint follows
-  const std::size_t slot = (first_snapshot_ + queued_snapshots_) % snapshots_.size();
-  snapshots_[slot] = node_.controller().learner().network();
-  snapshot_samples_[slot] = node_.counters().samples;
-  ++queued_snapshots_;
+  if (saving_ && !stopping_) checkpoint_asked_ = true;
 }
 
 bool LoopInstance::SavePendingCheckpoint() {
   std::uint64_t samples = 0;
   {
+    // The copy: the network into a network of its shapes (no allocation), the memory by
+    // value (about 15 small vectors), both of the newest state, so that they belong together.
     std::lock_guard<std::mutex> lock(mutex_);
-    if (queued_snapshots_ == 0) return false;
-    std::swap(snapshots_[first_snapshot_], *saving_);  // moves: no copy, no allocation
-    samples = snapshot_samples_[first_snapshot_];
-    first_snapshot_ = (first_snapshot_ + 1) % snapshots_.size();
-    --queued_snapshots_;
+    if (!checkpoint_asked_) return false;
+    checkpoint_asked_ = false;
+    *saving_ = node_.controller().learner().network();
+    saving_memory_ = node_.memory();
+    samples = node_.counters().samples;
   }
-  checkpoint_room_.notify_one();
   try {  // without the lock: the control path goes on meanwhile
-    learner::SaveWeights(*saving_, settings_.checkpoint);
+    SaveCheckpoint(settings_.checkpoint, *saving_, saving_memory_, settings_.loop_id);
     // Debug: a periodic save every N samples is routine, and at info it filled the log.
-    spdlog::debug("weights saved to {} at sample {} (periodic)", settings_.checkpoint, samples);
+    spdlog::debug("checkpoint saved to {} at sample {} (periodic)", settings_.checkpoint,
+                  samples);
   } catch (const std::exception& e) {
-    spdlog::error("cannot save weights: {}", e.what());
+    spdlog::error("cannot save the checkpoint: {}", e.what());
   }
   return true;
 }
 
 void LoopInstance::StopCheckpoints() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
-  }
-  checkpoint_room_.notify_all();
+  std::lock_guard<std::mutex> lock(mutex_);
+  stopping_ = true;
+  checkpoint_asked_ = false;  // the exit checkpoint follows, newer
 }
 
 void LoopInstance::SaveAtExit() {
   StopCheckpoints();
-  while (SavePendingCheckpoint()) {  // the queued ones are older
-  }
   std::lock_guard<std::mutex> lock(mutex_);
   since_checkpoint_ = 0;
-  if (!settings_.checkpoint.empty()) Save(settings_.checkpoint, "exit");
+  if (checkpoints()) Save(settings_.checkpoint, "exit");
   const NodeCounters& counters = node_.counters();
   spdlog::info("loop '{}': stopped after {} samples ({} rejected, {} held by the clock)",
                settings_.loop_id, counters.samples, counters.rejected, counters.late);
 }
 
 // Called with mutex_ held.
-void LoopInstance::Save(const std::string& path, const char* why) {
+void LoopInstance::Save(const std::string& path, const char* why,
+                        learner::Durability durability) {
   if (path.empty() || !node_.controller().has_learner()) return;
   try {
-    learner::SaveWeights(node_.controller().learner().network(), path);
-    spdlog::info("weights saved to {} at sample {} ({})", path, node_.counters().samples, why);
+    SaveCheckpoint(path, node_.controller().learner().network(), node_.memory(),
+                   settings_.loop_id, durability);
+    if (why != nullptr) {
+      spdlog::info("checkpoint saved to {} at sample {} ({})", path, node_.counters().samples,
+                   why);
+    }
   } catch (const std::exception& e) {
-    spdlog::error("cannot save weights: {}", e.what());
+    spdlog::error("cannot save the checkpoint: {}", e.what());
   }
 }
 

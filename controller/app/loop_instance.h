@@ -2,7 +2,6 @@
 
 #include <Eigen/Core>
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <mutex>
 #include <optional>
@@ -16,14 +15,20 @@
 #include "controller/clocked_inputs.h"
 #include "controller/controller_node.h"
 #include "learner/mlp.h"
+#include "learner/weight_file.h"
 
 namespace neurodmc::controller {
 
 /// What one loop of a controller process is set up with.
 struct LoopSettings {
   std::string loop_id;
-  std::string checkpoint;        ///< weight file written periodically and at exit; empty: none
-  int checkpoint_every = 100;    ///< samples between checkpoints (0: only at exit)
+  /// The checkpoint file (the weights and the node's memory, controller_checkpoint.h),
+  /// written periodically, on SAVE_WEIGHTS and at exit; empty: none.
+  std::string checkpoint;
+  /// Samples stepped between periodic checkpoints (0: only at exit). 1: every sample used,
+  /// written on the control path before its answer is published, so that a restart after
+  /// kill -9 goes on exactly where the killed controller was (see LoopInstance).
+  int checkpoint_every = 100;
   std::uint64_t reset_seed = 1;  ///< RESET_WEIGHTS re-initialises from this seed and scale
   double reset_scale = 0.01;
   /// Runs beside the controller that drives the loop and never drives it (--standby).
@@ -34,6 +39,22 @@ struct LoopSettings {
 /// clocked mode, its operator commands and its checkpoints. Thread-safe: the transport's
 /// threads, the clock and the main thread call it. Its answers are copied into a LoopReport
 /// under its lock, so that the caller publishes them with no lock held.
+///
+/// A checkpoint is of the node as it is between two samples, under the lock: the state after
+/// its last used sample k was answered (answer computed; published or not). A controller
+/// restarted from it answers a re-offer of k with the same control and steps k+1 as this one
+/// would. What it cannot know are the samples answered after the checkpoint was taken: the
+/// plant has moved past them. Hence --checkpoint-every 1, which writes every sample's
+/// checkpoint before its answer goes out: a lockstep plant then either re-offers k (killed
+/// before the answer) or sends k+1 (after), and the restart is exact.
+///
+/// Stale samples (triggered mode): until it has used a sample, a loop drops every sample
+/// below its floor: the last sample of the checkpoint it was restored from, raised to the
+/// newest measurement offered while the application listened (NoteListening). A writer that
+/// keeps history re-sends old samples to a new reader; the plant's live one is the newest.
+/// Sample 0 offered twice below the floor (a measurement or a disturbance) is a new run (a
+/// plant re-offers it until answered, a history holds it once): the loop then forgets the
+/// old sequence (ControllerNode::EndRun) and keeps its memory.
 class LoopInstance {
  public:
   /// @p clocked: the inputs of clocked mode; none: triggered (one step per measurement).
@@ -71,15 +92,19 @@ class LoopInstance {
   bool drives() const { return drives_.load(); }
   bool standby() const { return settings_.standby; }
 
-  /// Copies the weights for the main thread to write (no allocation, no I/O). If the writes
-  /// are so far behind that the queue is full, it waits for room: no checkpoint is skipped.
+  /// A measurement offered while the application listens before it drives the loop (the
+  /// sample is not used): raises the floor below which samples are stale (see above).
+  void NoteListening(std::uint64_t sequence_number);
+
+  /// Asks the main thread for a periodic checkpoint: a flag, no copy, no allocation, no I/O.
   void QueueCheckpoint();
-  /// Main thread: writes the oldest queued checkpoint. Returns false when none was queued.
+  /// Main thread: if one was asked for, copies the weights and the node's memory under the
+  /// loop's lock (the newest state: later requests coalesce) and writes them without it.
+  /// Returns false when none was asked for.
   bool SavePendingCheckpoint();
-  /// Stops queueing: a QueueCheckpoint() waiting for room returns, later ones do nothing
-  /// (the exit checkpoint follows).
+  /// Stops periodic checkpoints (the exit checkpoint follows).
   void StopCheckpoints();
-  /// Stops queueing, writes what is queued, then the exit checkpoint.
+  /// Stops periodic checkpoints, then writes the exit checkpoint.
   void SaveAtExit();
 
   /// Samples (and clocked ticks) answered so far.
@@ -87,7 +112,14 @@ class LoopInstance {
 
  private:
   bool Answer(const NodeOutput& out, double compute_us, LoopReport* report);
-  void Save(const std::string& path, const char* why);
+  // Writes a checkpoint of the node now (mutex_ held); @p why for the log (null: no line).
+  void Save(const std::string& path, const char* why,
+            learner::Durability durability = learner::Durability::kSynced);
+  // Whether sample @p sequence_number is below the floor (mutex_ held; see the class).
+  bool Stale(std::uint64_t sequence_number, bool measurement);
+  bool checkpoints() const {
+    return !settings_.checkpoint.empty() && node_.controller().has_learner();
+  }
 
   const LoopSettings settings_;
   mutable std::mutex mutex_;
@@ -101,15 +133,17 @@ class LoopInstance {
   std::set<std::string> other_controllers_;  // the writers already reported, under mutex_
   std::uint64_t handled_ = 0;
   int since_checkpoint_ = 0;
-  // A ring of snapshots not yet written, guarded by mutex_; saving_ is the main thread's.
-  static constexpr std::size_t kQueuedCheckpoints = 2;
-  std::vector<learner::Mlp> snapshots_;
-  std::vector<std::uint64_t> snapshot_samples_;
-  std::size_t first_snapshot_ = 0;
-  std::size_t queued_snapshots_ = 0;
+  bool checkpoint_asked_ = false;  // a periodic checkpoint is due, under mutex_
   bool stopping_ = false;
+  // The main thread's copies for a periodic checkpoint (the network's shapes: no allocation).
   std::optional<learner::Mlp> saving_;
-  std::condition_variable checkpoint_room_;
+  NodeMemory saving_memory_;
+  // Stale samples, under mutex_ (see the class).
+  std::optional<std::uint64_t> floor_;
+  bool used_a_sample_ = false;
+  std::uint64_t stale_ = 0;
+  int zero_measurements_ = 0;  // offers of sample 0 below the floor
+  int zero_disturbances_ = 0;
 };
 
 }  // namespace neurodmc::controller

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "tests/controller/wood_berry_fixture.h"
@@ -98,6 +100,109 @@ TEST(NeuralDmcTest, ControlStepDoesNotAllocate) {
   testing::MallocCounter counter;
   for (int k = 0; k < 20; ++k) ASSERT_EQ(neural.Step(y, d, r, true, &step), DmcStatus::kOk);
   EXPECT_EQ(counter.count(), 0u);
+}
+
+// Whether two sets of weights are the same bytes (bit for bit, NaN and -0 included).
+bool SameBytes(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t l = 0; l < a.size(); ++l) {
+    if (a[l].rows() != b[l].rows() || a[l].cols() != b[l].cols()) return false;
+    if (std::memcmp(a[l].data(), b[l].data(), sizeof(double) * a[l].size()) != 0) return false;
+  }
+  return true;
+}
+
+// Sample k of a varying input, so that ΔU_d and the learning move.
+struct Inputs {
+  Eigen::VectorXd y, d, r;
+};
+Inputs InputsAt(int k) {
+  return {Eigen::Vector2d(0.2 * std::sin(0.3 * k), -0.1 * std::cos(0.2 * k)),
+          Eigen::VectorXd::Constant(1, 0.4 * std::sin(0.1 * k)), Eigen::Vector2d::Zero()};
+}
+void StepAt(NeuralDmc* neural, int k, bool learn, ControlStep* step) {
+  const Inputs in = InputsAt(k);
+  ASSERT_EQ(neural->Step(in.y, in.d, in.r, learn, step), DmcStatus::kOk);
+}
+
+// A NaN put into the weights mid-run: the next step rolls back to the last good weights (bit
+// for bit), makes U_n again with them (so U stays finite), allocates nothing, and pauses
+// learning; the network still contributes U_n. ResumeSupervisor() lets it learn again.
+TEST(NeuralDmcTest, SupervisorRollsBackNonFiniteWeightsBeforeTheyReachThePlant) {
+  learner::SupervisorSettings settings;
+  settings.window = 10;
+  NeuralDmc neural(PaperDmc(), PaperLearner(), settings);
+  ASSERT_NE(neural.supervisor(), nullptr);
+  const std::vector<Eigen::MatrixXd> initial = neural.learner().network().weights();
+  ControlStep step = neural.MakeControlStep();
+  int k = 0;
+  for (; k < 25; ++k) {  // two windows pass: the last good weights are learned ones
+    StepAt(&neural, k, true, &step);
+    ASSERT_FALSE(step.rollback) << "sample " << k;
+    ASSERT_TRUE(step.learning);
+  }
+  const learner::LearningSupervisor& supervisor = *neural.supervisor();
+  ASSERT_EQ(supervisor.windows(), 2);
+  ASSERT_GE(supervisor.last_good_window(), 1);
+  const std::vector<Eigen::MatrixXd> good = supervisor.last_good_weights();
+  EXPECT_FALSE(SameBytes(good, initial));
+  EXPECT_FALSE(SameBytes(good, neural.learner().network().weights())) << "5 samples learned since";
+
+  neural.mutable_learner().mutable_network().mutable_weights()[0](3, 2) =
+      std::numeric_limits<double>::quiet_NaN();
+  {
+    const Inputs in = InputsAt(k++);
+    testing::MallocCounter counter;
+    ASSERT_EQ(neural.Step(in.y, in.d, in.r, true, &step), DmcStatus::kOk);
+    if (testing::MallocCounter::supported()) {
+      EXPECT_EQ(counter.count(), 0u) << "a rollback allocates nothing";
+    }
+  }
+  EXPECT_TRUE(step.rollback);
+  EXPECT_EQ(step.verdict.criterion, learner::SupervisorCriterion::kNonFiniteWeights);
+  EXPECT_TRUE(step.u.allFinite());
+  EXPECT_TRUE(step.u_network.allFinite());
+  EXPECT_EQ(step.u, step.dmc.u_dmc + step.u_network);
+  EXPECT_TRUE(SameBytes(neural.learner().network().weights(), good));
+  // U_n(k) is the restored network's answer to this sample's BPP input.
+  const learner::Mlp& network = neural.learner().network();
+  learner::ForwardPass pass = network.MakeForwardPass();
+  network.Forward(neural.learner().bpp().input(), &pass);
+  EXPECT_EQ(step.u_network,
+            neural.learner().spec().output_scale.cwiseProduct(pass.layer_outputs.back()));
+  EXPECT_TRUE(neural.learning_paused());
+  EXPECT_EQ(supervisor.triggers(), 1);
+
+  // Paused: U_n still acts, with the restored weights, and nothing is learned.
+  for (int i = 0; i < 5; ++i, ++k) {
+    StepAt(&neural, k, true, &step);
+    EXPECT_FALSE(step.rollback);
+    EXPECT_FALSE(step.learning);
+    EXPECT_EQ(step.training_error, 0.0);
+    EXPECT_FALSE(step.u_network.isZero(1e-6));
+    EXPECT_EQ(step.u, step.dmc.u_dmc + step.u_network);
+  }
+  EXPECT_TRUE(SameBytes(neural.learner().network().weights(), good));
+
+  neural.ResumeSupervisor();  // the operator's LEARNING_ON
+  EXPECT_FALSE(neural.learning_paused());
+  StepAt(&neural, k++, true, &step);
+  StepAt(&neural, k++, true, &step);
+  EXPECT_TRUE(step.learning);
+  EXPECT_GT(step.training_error, 0.0);
+  EXPECT_FALSE(SameBytes(neural.learner().network().weights(), good));
+  EXPECT_EQ(supervisor.triggers(), 1);
+}
+
+TEST(NeuralDmcTest, SupervisorCanBeDisabledAndNeedsALearner) {
+  learner::SupervisorSettings off;
+  off.enabled = false;
+  EXPECT_EQ(NeuralDmc(PaperDmc(), PaperLearner(), off).supervisor(), nullptr);
+  EXPECT_EQ(NeuralDmc(PaperDmc(), std::nullopt).supervisor(), nullptr);
+  EXPECT_NE(NeuralDmc(PaperDmc(), PaperLearner()).supervisor(), nullptr) << "on by default";
+  learner::SupervisorSettings bad;
+  bad.window = 1;
+  EXPECT_THROW(NeuralDmc(PaperDmc(), PaperLearner(), bad), std::invalid_argument);
 }
 
 }  // namespace

@@ -112,7 +112,9 @@ class BadInputTest : public ::testing::Test {
     return rejected;
   }
 
-  // Asks the controller to save its weights to `path` and waits until the file is there.
+  // Asks the controller to save its weights to `path`, waits until the file is there, and
+  // returns its network's part (a checkpoint also holds the node's memory, which every
+  // sample changes).
   std::string SaveWeights(const std::string& name, std::uint64_t id) {
     const std::string path = folder_ + "/" + name;
     neurodmc::OperatorCommand command;
@@ -122,7 +124,8 @@ class BadInputTest : public ::testing::Test {
     command.argument(path);
     EXPECT_TRUE(commands_->Write(command));
     EXPECT_TRUE(WaitUntil([&] { return std::filesystem::exists(path); }, 10s));
-    return ReadFile(path);
+    const std::string text = ReadFile(path);
+    return text.substr(0, text.find("\nnode_memory "));
   }
 
   std::string folder_, loop_;

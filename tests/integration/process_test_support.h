@@ -120,14 +120,17 @@ inline std::vector<double> CycleTotals(const nlohmann::json& summary) {
   return totals;
 }
 
-// Every number of a text file after its first line (a weight file's header).
+// Every number of a text file after its first line (a weight file's header), up to a
+// controller checkpoint's node memory (controller/app/controller_checkpoint.cc): the network's.
 inline std::vector<double> NumbersAfterHeader(const std::string& path) {
-  std::istringstream text(ReadFile(path));
+  std::string text = ReadFile(path);
+  text = text.substr(0, text.find("\nnode_memory "));
+  std::istringstream lines(text);
   std::string line;
-  std::getline(text, line);
+  std::getline(lines, line);
   std::vector<double> values;
   std::string token;
-  while (text >> token) {
+  while (lines >> token) {
     char* end = nullptr;
     const double v = std::strtod(token.c_str(), &end);
     if (end != token.c_str() && *end == '\0') values.push_back(v);

@@ -201,12 +201,41 @@ TEST_F(WeightFileTest, LoadWrongMagicOrVersionThrows) {
   const std::string body = full.substr(full.find('\n'));
 
   const std::string version = PathOf("version.weights");
-  WriteText(version, "neurodmc-weights 2" + body);
-  ExpectLoadError(version, "unsupported version 2");
+  WriteText(version, "neurodmc-weights 3" + body);
+  ExpectLoadError(version, "unsupported version 3");
 
   const std::string magic = PathOf("magic.weights");
   WriteText(magic, "someone-elses-weights 1" + body);
   ExpectLoadError(magic, "not a neurodmc weight file");
+}
+
+// Version 2 carries another layer's lines after the network (a controller checkpoint): they
+// come back as written, with their line numbers; a reader that does not ask skips them.
+TEST_F(WeightFileTest, ATrailerComesBackUnreadAndAFileCutInItFails) {
+  const std::string path = PathOf("net.weights");
+  const Mlp net = MakeNet({2, 3, 1}, true, 7);
+  SaveWeights(net, path, "memory 1\nloop a b\r\n\nvalues 2 0.5 -1\n");
+  WeightFileTrailer trailer;
+  ExpectBitIdentical(LoadWeights(path, &trailer), net);
+  EXPECT_EQ(trailer.version, 2);
+  EXPECT_EQ(trailer.lines, (std::vector<std::string>{"memory 1", "loop a b", "", "values 2 0.5 -1"}));
+  const std::string full = ReadText(path);
+  EXPECT_EQ(full.substr(0, full.find('\n')), "neurodmc-weights 2");
+  // After the header, layer_sizes, bias, matrix 0 and its 3 rows, matrix 1 and its row.
+  EXPECT_EQ(trailer.first_line, 10);
+  ExpectBitIdentical(LoadWeights(path), net);
+
+  SaveWeights(net, path);
+  EXPECT_EQ(ReadText(path).substr(0, 18), "neurodmc-weights 1") << "no trailer: version 1";
+  LoadWeights(path, &trailer);
+  EXPECT_EQ(trailer.version, 1);
+  EXPECT_TRUE(trailer.lines.empty());
+
+  SaveWeights(net, path, "memory 1\nvalues 1 2\n");
+  const std::string with_trailer = ReadText(path);
+  const std::string cut = PathOf("cut.weights");
+  WriteText(cut, with_trailer.substr(0, with_trailer.size() - 4));
+  ExpectLoadError(cut, "ends where 'end' was expected");
 }
 
 TEST_F(WeightFileTest, LoadNonFiniteWeightThrows) {

@@ -11,6 +11,10 @@ neurodmc_add_test(neurodmc_config_test
 neurodmc_add_test(neurodmc_experiment_test
   SOURCES paper_claims_test.cc
   LIBS neurodmc_experiment)
+# The learning supervisor in the in-process loop (Wood-Berry at η = 1 and at the default η).
+neurodmc_add_test(neurodmc_supervised_learning_test
+  SOURCES supervised_learning_test.cc
+  LIBS neurodmc_experiment)
 neurodmc_add_test(neurodmc_experiment_cli_test
   SOURCES experiment_cli_test.cc
   LIBS nlohmann_json::nlohmann_json)

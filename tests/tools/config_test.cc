@@ -163,5 +163,46 @@ transfer_functions:
   EXPECT_THROW(LoadPlantFile(path), ConfigError);
 }
 
+// learner.supervisor: on by default with the window of one training cycle; its keys are read
+// and checked, naming the key.
+TEST(ConfigTest, TheSupervisorComesFromTheLearnerSection) {
+  const Scenario wb = LoadScenario(kScenarios + "wood_berry.yaml");
+  EXPECT_TRUE(wb.learner.supervisor.enabled);
+  EXPECT_EQ(wb.learner.supervisor.window, 300);  // 900 min / 3 min
+  EXPECT_EQ(wb.learner.supervisor.tracking_factor, learner::SupervisorSettings().tracking_factor);
+  EXPECT_EQ(LoadScenario(kScenarios + "williams_otto.yaml").learner.supervisor.window, 500);
+  const auto model = BuildModel(wb);
+  const controller::NeuralDmc built = BuildController(wb, model, ControllerKind::kNeuralDmc);
+  ASSERT_NE(built.supervisor(), nullptr);
+  EXPECT_EQ(built.supervisor()->settings().window, 300);
+
+  const std::string line = "  disturbance_scale: [0.5]";
+  const std::string path = ::testing::TempDir() + "supervisor_scenario.yaml";
+  std::ofstream(path) << ReplaceAll(WoodBerryScenarioText(), line,
+                                    line +
+                                        "\n  supervisor:\n    enabled: false\n    window: 120\n"
+                                        "    tracking_factor: 3\n    tracking_reference: 0.2\n"
+                                        "    weight_rms_limit: 5\n    cv_scale: [1, 2]\n   ");
+  const Scenario given = LoadScenario(path);
+  const learner::SupervisorSettings& s = given.learner.supervisor;
+  EXPECT_FALSE(s.enabled);
+  EXPECT_EQ(s.window, 120);
+  EXPECT_EQ(s.tracking_factor, 3.0);
+  EXPECT_EQ(s.tracking_reference, 0.2);
+  EXPECT_EQ(s.weight_rms_limit, 5.0);
+  EXPECT_EQ(s.cv_scale, Eigen::Vector2d(1, 2));
+  EXPECT_EQ(s.training_rise_factor, 4.0) << "an absent key keeps its default";
+  EXPECT_EQ(BuildController(given, model, ControllerKind::kNeuralDmc).supervisor(), nullptr);
+
+  ExpectConfigError(line, line + "\n  supervisor:\n    tracking_factor: 1\n   ",
+                    "learner.supervisor.tracking_factor", "> 1");
+  ExpectConfigError(line, line + "\n  supervisor:\n    window: 1\n   ", "learner.supervisor.window",
+                    "at least 2");
+  ExpectConfigError(line, line + "\n  supervisor:\n    cv_scale: [1]\n   ",
+                    "learner.supervisor.cv_scale", "expected 2 entries");
+  ExpectConfigError(line, line + "\n  supervisor:\n    windw: 100\n   ", "learner.supervisor.windw",
+                    "window");
+}
+
 }  // namespace
 }  // namespace neurodmc::config

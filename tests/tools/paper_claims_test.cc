@@ -2,6 +2,7 @@
 // shipped default scenarios. They run the same code as `neurodmc-experiment`.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <numeric>
 #include <string>
 
@@ -99,6 +100,26 @@ TEST_F(PaperClaimsTest, WilliamsOttoNetworkBeatsBothDmcs) {
   const nlohmann::json s = RunWilliamsOtto(Context(williams_otto_, "wo")).summary;
   EXPECT_LT(Total(s["nn_ise"]), Total(s["ffdmc_ise"]));
   EXPECT_LT(Total(s["nn_ise"]), Total(s["dmc_alone_ise"]));
+}
+
+// Claim 7 at the paper's range (F_b within ±5 kg/s), which needs F_a ≥ 0 (the limits of
+// williams_otto_paper_range.yaml): the run goes to the end, F_a never below 0, and learning
+// still beats DMC alone, as feedforward DMC does. The network does not beat feedforward
+// DMC there (measured: ISE 1.03e-3 against 0.85e-3): most of the ISE is made while F_a is
+// pinned at 0 and no controller can hold the CVs (controller/LIMITS.md); the closing note of
+// issue 10 says so.
+TEST_F(PaperClaimsTest, WilliamsOttoAtThePapersRangeKeepsTheFeedNonNegative) {
+  const config::Scenario scenario =
+      config::LoadScenario(kScenarios + "williams_otto_paper_range.yaml");
+  ExperimentContext context = Context(&scenario, "wo_paper_range");
+  context.name = "wo_paper_range";
+  const nlohmann::json s = RunWilliamsOtto(context).summary;
+  EXPECT_GE(s["lowest_inputs"][0].get<double>(), 0.0);
+  EXPECT_LT(s["lowest_inputs"][0].get<double>(), 1e-6) << "F_a never reached its limit";
+  EXPECT_LT(Total(s["nn_ise"]), Total(s["dmc_alone_ise"]));
+  EXPECT_LT(Total(s["ffdmc_ise"]), Total(s["dmc_alone_ise"]));
+  std::printf("±5 kg/s: ISE DMC %.4g, feedforward DMC %.4g, DMC + NN %.4g\n",
+              Total(s["dmc_alone_ise"]), Total(s["ffdmc_ise"]), Total(s["nn_ise"]));
 }
 
 // A fixed seed gives a bit-identical run; another weight seed gives another run.

@@ -1,8 +1,10 @@
 #include "tools/config/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "tools/config/config_node.h"
+#include "tools/config/limits_reader.h"
 #include "tools/config/operating_point_reader.h"
 #include "tools/modeling/plant_step_response.h"
 
@@ -47,7 +49,50 @@ controller::DmcTuning ReadDmc(const ConfigNode& node, const PlantFile& plant) {
   return tuning;
 }
 
-LearnerConfig ReadLearner(const ConfigNode& node, const PlantFile& plant) {
+// A factor that must be finite and > 1 (a bound that is a multiple of a reference).
+double ReadFactor(const ConfigNode& node, const std::string& name, double fallback) {
+  if (!node.Has(name)) return fallback;
+  const double value = node[name].AsDouble();
+  if (!(value > 1.0)) node[name].Fail("must be > 1");
+  return value;
+}
+
+double ReadPositive(const ConfigNode& node, const std::string& name, double fallback) {
+  return node.Has(name) ? node[name].AsPositiveDouble() : fallback;
+}
+
+double ReadNonNegative(const ConfigNode& node, const std::string& name, double fallback) {
+  return node.Has(name) ? node[name].AsNonNegativeDouble() : fallback;
+}
+
+// learner.supervisor (learner/SUPERVISOR.md); absent keys keep SupervisorSettings' defaults,
+// but for the window: @p default_window.
+learner::SupervisorSettings ReadSupervisor(const ConfigNode& node, const PlantFile& plant,
+                                           int default_window) {
+  learner::SupervisorSettings s;
+  s.window = default_window;
+  if (!node.IsMap()) node.Fail("must be a map");
+  s.enabled = node.GetBool("enabled", s.enabled);
+  if (node.Has("window")) {
+    s.window = node["window"].AsPositiveInt();
+    if (s.window < 2) node["window"].Fail("must be at least 2 samples");
+  }
+  s.weight_growth_limit = ReadFactor(node, "weight_growth_limit", s.weight_growth_limit);
+  s.weight_rms_floor = ReadPositive(node, "weight_rms_floor", s.weight_rms_floor);
+  s.weight_rms_limit = ReadPositive(node, "weight_rms_limit", s.weight_rms_limit);
+  s.training_rise_factor = ReadFactor(node, "training_rise_factor", s.training_rise_factor);
+  s.training_rms_floor = ReadNonNegative(node, "training_rms_floor", s.training_rms_floor);
+  s.tracking_factor = ReadFactor(node, "tracking_factor", s.tracking_factor);
+  s.tracking_reference = ReadNonNegative(node, "tracking_reference", s.tracking_reference);
+  s.tracking_rms_floor = ReadNonNegative(node, "tracking_rms_floor", s.tracking_rms_floor);
+  if (node.Has("cv_scale")) {
+    s.cv_scale = node["cv_scale"].AsVector(plant.num_outputs());
+    if (!(s.cv_scale.array() > 0.0).all()) node["cv_scale"].Fail("must be > 0");
+  }
+  return s;
+}
+
+LearnerConfig ReadLearner(const ConfigNode& node, const PlantFile& plant, int default_window) {
   LearnerConfig config;
   const ConfigNode hidden = node["hidden_layers"];
   config.hidden_layers = hidden.AsIntVector();
@@ -71,6 +116,10 @@ LearnerConfig ReadLearner(const ConfigNode& node, const PlantFile& plant) {
   config.disturbance_scale = node["disturbance_scale"].AsVector(plant.num_disturbances());
   if ((config.disturbance_scale.array() <= 0.0).any())
     node["disturbance_scale"].Fail("must be > 0");
+  config.supervisor.window = default_window;
+  if (node.Has("supervisor")) {
+    config.supervisor = ReadSupervisor(node["supervisor"], plant, default_window);
+  }
   return config;
 }
 
@@ -93,7 +142,15 @@ Scenario LoadScenario(const std::string& path) {
   scenario.model = ReadModel(root["model"]);
   scenario.dmc = ReadDmc(root["dmc"], scenario.plant);
   scenario.dmc.feedforward = false;
-  if (root.Has("learner")) scenario.learner = ReadLearner(root["learner"], scenario.plant);
+  if (root.Has("limits")) scenario.dmc.limits = ReadLimits(root["limits"], scenario.plant);
+  // The supervisor's windows compare with each other, so one holds a whole training cycle
+  // (learner/SUPERVISOR.md); without one, SupervisorSettings' default.
+  const int window = scenario.training.cycle_duration > 0.0
+                         ? std::max(2, scenario.SamplesIn(scenario.training.cycle_duration))
+                         : learner::SupervisorSettings().window;
+  if (root.Has("learner")) {
+    scenario.learner = ReadLearner(root["learner"], scenario.plant, window);
+  }
 
   if (root.Has("experiments")) {
     const ConfigNode experiments = root["experiments"];
@@ -192,11 +249,14 @@ controller::NeuralDmc BuildController(const Scenario& scenario,
   // The core's constructors check their arguments; say which part of the file was wrong.
   try {
     controller::Dmc dmc(model, tuning);
+    // The limits are absolute; the in-process loops run in deviations from this point.
+    dmc.SetLimitOrigin(scenario.operating_point.inputs, scenario.operating_point.outputs);
     if (kind != ControllerKind::kNeuralDmc) {
       return controller::NeuralDmc(std::move(dmc), std::nullopt);
     }
     try {
-      return controller::NeuralDmc(std::move(dmc), BuildLearner(scenario));
+      return controller::NeuralDmc(std::move(dmc), BuildLearner(scenario),
+                                   scenario.learner.supervisor);
     } catch (const std::invalid_argument& e) {
       throw ConfigError(scenario.path, "learner", e.what());
     }

@@ -11,6 +11,7 @@
 #include "controller/operating_point.h"
 #include "controller/step_response_model.h"
 #include "learner/disturbance_error_learner.h"
+#include "learner/learning_supervisor.h"
 #include "tools/config/plant_scenario.h"
 
 namespace neurodmc::config {
@@ -33,6 +34,9 @@ struct LearnerConfig {
   Eigen::VectorXd output_scale;
   std::vector<int> delays;
   Eigen::VectorXd disturbance_scale;
+  /// `learner.supervisor`; its window defaults to the training cycle's samples when the
+  /// scenario has one.
+  learner::SupervisorSettings supervisor;
 };
 
 /// One YAML scenario: the plant's part (PlantScenario), the controller's model and tuning,

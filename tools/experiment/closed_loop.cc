@@ -1,6 +1,7 @@
 #include "tools/experiment/closed_loop.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -9,6 +10,8 @@ namespace neurodmc::experiment {
 ClosedLoop::ClosedLoop(std::unique_ptr<plant::Plant> plant, controller::NeuralDmc controller)
     : plant_(std::move(plant)), controller_(std::move(controller)) {
   action_ = controller_.MakeControlStep();
+  lowest_u_ =
+      Eigen::VectorXd::Constant(plant_->num_inputs(), std::numeric_limits<double>::infinity());
 }
 
 metrics::CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, bool learn,
@@ -39,6 +42,7 @@ metrics::CycleStats ClosedLoop::RunCycle(const plant::SignalSchedule& schedule, 
       trace->delta_u_model.row(k) = action_.dmc.delta_u_model.transpose();
       trace->delta_u_disturbance.row(k) = action_.dmc.delta_u_disturbance.transpose();
     }
+    lowest_u_ = lowest_u_.cwiseMin(action_.u);
     if (plant_->Advance(action_.u, d) != plant::AdvanceStatus::kOk) {
       throw std::runtime_error("the plant failed to advance at sample " + std::to_string(k) +
                                " (u = " + std::to_string(action_.u(0)) + ", …)");

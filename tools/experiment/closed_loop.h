@@ -25,12 +25,15 @@ class ClosedLoop {
 
   controller::NeuralDmc& controller() { return controller_; }
   plant::Plant& plant() { return *plant_; }
+  /// The lowest MV sent so far, per MV (deviations; +∞ before the first sample).
+  const Eigen::VectorXd& lowest_u() const { return lowest_u_; }
   double time() const { return time_; }
 
  private:
   std::unique_ptr<plant::Plant> plant_;
   controller::NeuralDmc controller_;
   controller::ControlStep action_;
+  Eigen::VectorXd lowest_u_;
   double time_ = 0.0;
 };
 

@@ -6,6 +6,7 @@
 #include "learner/fault_injection.h"
 #include "learner/weight_file.h"
 #include "tools/config/config_node.h"
+#include "tools/config/operating_point_reader.h"
 #include "tools/experiment/closed_loop.h"
 #include "tools/metrics/atomic_file.h"
 #include "tools/metrics/csv_file.h"
@@ -190,6 +191,7 @@ std::vector<Eigen::VectorXd> IseOf(const std::vector<metrics::CycleStats>& cycle
 struct TrainedAgainstBaselines {
   metrics::CycleStats dmc_alone, feedforward;
   TrainingRun run;
+  Eigen::VectorXd lowest_u;  ///< the lowest MVs any of the three loops sent (deviations)
 };
 
 TrainedAgainstBaselines TrainAgainstBaselines(const ExperimentContext& c, const std::string& label,
@@ -207,6 +209,7 @@ TrainedAgainstBaselines TrainAgainstBaselines(const ExperimentContext& c, const 
   result.feedforward = SteadyCycle(ffdmc, pattern, &ff_trace);
   ClosedLoop neural = MakeLoop(s, s.plant, model, ControllerKind::kNeuralDmc);
   result.run = Train(c, neural, pattern, label);
+  result.lowest_u = dmc.lowest_u().cwiseMin(ffdmc.lowest_u()).cwiseMin(neural.lowest_u());
 
   const std::string folder = Folder(c);
   learner::SaveWeights(neural.controller().learner().network(), folder + "/final_weights.txt");
@@ -523,6 +526,7 @@ ExperimentResult RunRandom(const ExperimentContext& c) {
 
 ExperimentResult RunWilliamsOtto(const ExperimentContext& c) {
   const Scenario& s = *c.scenario;
+  const std::string result_name = c.name.empty() ? "wo" : c.name;
   const metrics::SignalNames names = NamesOf(s.plant);
   const TrainedAgainstBaselines trained =  // the model is a step test on the plant
       TrainAgainstBaselines(c, "williams-otto: training", "ise_per_cycle.png",
@@ -545,15 +549,21 @@ ExperimentResult RunWilliamsOtto(const ExperimentContext& c) {
   summary["nn_ise"] = ToJson(run.cycles.back().ise);
   summary["ise_per_cycle"] = IsePerCycleJson(run.cycles);
   summary["settings"] = SettingsOf(s);
+  // Absolute: a feed can never be negative, whatever the disturbance asks.
+  summary["lowest_inputs"] =
+      ToJson(config::SteadyStateOperatingPoint(s.plant).inputs + trained.lowest_u);
   std::ostringstream report;
-  report << "## wo: Williams-Otto reactor (Fig. 10)\n\n"
+  report << "## " << result_name << ": Williams-Otto reactor (Fig. 10), F_b within ±"
+         << s.training.disturbance_amplitude.maxCoeff() << " kg/s\n\n"
          << "Model from a unit-step test of the nonlinear plant; NN ISE is the last of "
          << run.cycles.size()
          << " training cycles.\n\n- DMC alone ISE: " << FormatIse(dmc_alone.ise)
          << "\n- feedforward DMC ISE: " << FormatIse(feedforward.ise)
          << "\n- trained DMC + NN ISE: " << FormatIse(run.cycles.back().ise) << "\n\n"
-         << "![Fig. 10](wo/fig10_williams_otto.png)\n![ISE](wo/ise_per_cycle.png)\n\n";
-  return {"wo", summary, report.str()};
+         << "- lowest F_a sent: " << summary["lowest_inputs"][0].get<double>() << " kg/s\n\n"
+         << "![Fig. 10](" << result_name << "/fig10_williams_otto.png)\n![ISE](" << result_name
+         << "/ise_per_cycle.png)\n\n";
+  return {result_name, summary, report.str()};
 }
 
 }  // namespace neurodmc::experiment

@@ -19,6 +19,8 @@ struct ExperimentContext {
   /// Replaces the random training pattern (e.g. from --disturbance-csv).
   std::optional<plant::SignalSchedule> training_pattern;
   bool plots = true;
+  /// The key of the result in summary.json (empty: the experiment's own, e.g. "wo").
+  std::string name;
 };
 
 /// One experiment's result: its summary.json object and its report.md section.

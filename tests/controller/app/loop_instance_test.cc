@@ -8,9 +8,11 @@
 #include <future>
 #include <limits>
 
+#include "controller/app/controller_checkpoint.h"
 #include "learner/weight_file.h"
 #include "tests/controller/app/app_test_support.h"
 #include "tests/support/eigen_vectors.h"
+#include "tests/support/log_capture.h"
 #include "tests/support/malloc_counter.h"
 
 namespace neurodmc::controller {
@@ -151,6 +153,69 @@ TEST(LoopInstanceTest, CommandsSwitchLearningAndModeOnceEach) {
   EXPECT_NE(report.u, held);
 }
 
+std::size_t Occurrences(const std::string& text, const std::string& part) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
+  return n;
+}
+
+// Weights gone bad (a NaN): the supervisor rolls back at the next step, which the report
+// shows (learning_paused, rollbacks) and the log says once; LEARNING_ON resumes, and so does
+// RESET_WEIGHTS.
+TEST(LoopInstanceTest, ARollbackIsReportedOnceAndLearningOnResumes) {
+  ControllerNode node(testing::WoodBerryNeuralDmc(true), true);
+  node.mutable_controller().mutable_learner().mutable_network().mutable_weights()[1](0, 3) =
+      std::numeric_limits<double>::quiet_NaN();
+  LoopSettings settings;
+  settings.loop_id = "loop-s";
+  LoopInstance loop(std::move(settings), std::move(node), std::nullopt);
+  testing::LogCapture log;
+  LoopReport report;
+  std::uint64_t k = 0;
+  const auto step = [&] {
+    (void)loop.OnDisturbance(k, kFixedDisturbance, 0.0, &report);
+    const bool answered = loop.OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement,
+                                             kNoReadback, 0.0, &report);
+    ++k;
+    return answered;
+  };
+  ASSERT_TRUE(step());
+  EXPECT_TRUE(report.accepted);
+  EXPECT_TRUE(report.learning_paused);
+  EXPECT_TRUE(report.learning) << "the operator's switch stays on";
+  EXPECT_EQ(report.counters.rollbacks, 1u);
+  for (double u : report.u) EXPECT_TRUE(std::isfinite(u));
+  for (double u : report.u_network) EXPECT_TRUE(std::isfinite(u));
+  ASSERT_TRUE(step());
+  ASSERT_TRUE(step());
+  EXPECT_TRUE(report.learning_paused);
+  EXPECT_EQ(report.counters.rollbacks, 1u);
+  EXPECT_EQ(Occurrences(log.text(), "rolled back"), 1u) << log.text();
+  EXPECT_TRUE(log.Contains("non_finite_weights")) << log.text();
+
+  loop.OnCommand({1, LoopCommand::Kind::kLearningOn, ""});
+  ASSERT_TRUE(step());
+  EXPECT_FALSE(report.learning_paused);
+  EXPECT_GT(report.training_error, 0.0) << "it learns again";
+  EXPECT_EQ(report.counters.rollbacks, 1u);
+
+  // A reset gives the supervisor a fresh start too (here: from a pause it is in).
+  ControllerNode other(testing::WoodBerryNeuralDmc(true), true);
+  other.mutable_controller().mutable_learner().mutable_network().mutable_weights()[0](0, 0) =
+      std::numeric_limits<double>::infinity();
+  LoopSettings other_settings;
+  other_settings.loop_id = "loop-t";
+  LoopInstance reset(std::move(other_settings), std::move(other), std::nullopt);
+  (void)reset.OnDisturbance(0, kFixedDisturbance, 0.0, &report);
+  ASSERT_TRUE(reset.OnMeasurement(0, 0.0, kFixedMeasurement, kNoReadback, 0.0, &report));
+  EXPECT_TRUE(report.learning_paused);
+  reset.OnCommand({1, LoopCommand::Kind::kResetWeights, ""});
+  (void)reset.OnDisturbance(1, kFixedDisturbance, 0.0, &report);
+  ASSERT_TRUE(reset.OnMeasurement(1, 3.0, kFixedMeasurement, kNoReadback, 0.0, &report));
+  EXPECT_FALSE(report.learning_paused);
+  EXPECT_EQ(report.counters.rollbacks, 1u);
+}
+
 TEST(LoopInstanceTest, SaveAndResetWeightsOnCommand) {
   const std::string folder = testing::TestFolder("loop-instance-commands");
   auto loop = MakeTestLoop("loop-a");
@@ -165,62 +230,151 @@ TEST(LoopInstanceTest, SaveAndResetWeightsOnCommand) {
   EXPECT_EQ(learner::LoadWeights(folder + "/reset.txt").weights(), expected.weights());
 }
 
-TEST(LoopInstanceTest, CheckpointsAreQueuedOnTheControlPathAndWrittenLater) {
+// One sample k of the fixed inputs, disturbance first; whether the loop answered.
+bool Offer(LoopInstance& loop, std::uint64_t k, LoopReport* report) {
+  (void)loop.OnDisturbance(k, kFixedDisturbance, 0.0, report);
+  return loop.OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement, kNoReadback, 0.0,
+                            report);
+}
+void Offer(ControllerNode& node, std::uint64_t k) {
+  node.OnDisturbance(k, kFixedDisturbance);
+  (void)node.OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement);
+}
+
+// The checkpoint in @p file is of @p node as it is now: its weights and its memory.
+void ExpectCheckpointOf(const std::string& file, const ControllerNode& node) {
+  const Checkpoint checkpoint = LoadCheckpoint(file);
+  ASSERT_TRUE(checkpoint.memory.has_value());
+  EXPECT_EQ(checkpoint.network.weights(), node.controller().learner().network().weights());
+  EXPECT_EQ(checkpoint.memory->last_used, node.memory().last_used);
+  EXPECT_EQ(checkpoint.memory->u, node.u());
+  EXPECT_EQ(checkpoint.memory->dmc.free_response, node.controller().dmc().free_response());
+  EXPECT_EQ(checkpoint.memory->counters.samples, node.counters().samples);
+}
+
+TEST(LoopInstanceTest, PeriodicCheckpointsAreAskedForOnTheControlPathAndWrittenLater) {
   const std::string folder = testing::TestFolder("loop-instance-checkpoints");
-  const std::string file = folder + "/weights.txt";
+  const std::string file = folder + "/checkpoint.txt";
   auto loop = MakeTestLoop("loop-a", testing::Checkpointed(file, 2));
   ControllerNode twin = Twin();
   LoopReport report;
-  std::vector<std::vector<Eigen::MatrixXd>> due;  // the twin's weights at each due checkpoint
   for (std::uint64_t k = 0; k < 4; ++k) {
-    (void)loop->OnDisturbance(k, kFixedDisturbance, 0.0, &report);
-    ASSERT_TRUE(loop->OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement, kNoReadback,
-                                    0.0, &report));
-    twin.OnDisturbance(k, kFixedDisturbance);
-    (void)twin.OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement);
+    ASSERT_TRUE(Offer(*loop, k, &report));
+    Offer(twin, k);
     EXPECT_EQ(report.checkpoint_due, k % 2 == 1) << "sample " << k;
-    if (report.checkpoint_due) {
-      loop->QueueCheckpoint();
-      due.push_back(twin.controller().learner().network().weights());
-    }
+    if (report.checkpoint_due) loop->QueueCheckpoint();
   }
   EXPECT_FALSE(std::filesystem::exists(file)) << "nothing is written on the control path";
+  // Two requests, one write: of the newest state, copied by the main thread.
   ASSERT_TRUE(loop->SavePendingCheckpoint());
-  EXPECT_EQ(learner::LoadWeights(file).weights(), due[0]);  // the oldest first
-  ASSERT_TRUE(loop->SavePendingCheckpoint());
-  EXPECT_EQ(learner::LoadWeights(file).weights(), due[1]);
-  EXPECT_FALSE(loop->SavePendingCheckpoint()) << "the queue is empty";
-  EXPECT_NE(due[0], due[1]) << "learning moved the weights between checkpoints";
+  ExpectCheckpointOf(file, twin);
+  EXPECT_EQ(LoadCheckpoint(file).loop_id, "loop-a");
+  EXPECT_FALSE(loop->SavePendingCheckpoint()) << "nothing asked for";
 
-  (void)loop->OnDisturbance(4, kFixedDisturbance, 0.0, &report);
-  ASSERT_TRUE(loop->OnMeasurement(4, 12.0, kFixedMeasurement, kNoReadback, 0.0, &report));
-  twin.OnDisturbance(4, kFixedDisturbance);
-  (void)twin.OnMeasurement(4, 12.0, kFixedMeasurement);
+  ASSERT_TRUE(Offer(*loop, 4, &report));
+  Offer(twin, 4);
+  loop->StopCheckpoints();
+  loop->QueueCheckpoint();
+  EXPECT_FALSE(loop->SavePendingCheckpoint()) << "stopped: the exit checkpoint follows";
   loop->SaveAtExit();
-  EXPECT_EQ(learner::LoadWeights(file).weights(), twin.controller().learner().network().weights());
+  ExpectCheckpointOf(file, twin);
 }
 
-TEST(LoopInstanceTest, AFullQueueWaitsForRoomUntilStopped) {
-  const std::string folder = testing::TestFolder("loop-instance-queue");
-  auto loop = MakeTestLoop("loop-a", testing::Checkpointed(folder + "/w.txt", 1));
-  loop->QueueCheckpoint();
-  loop->QueueCheckpoint();  // the queue holds two
-  auto third = std::async(std::launch::async, [&] { loop->QueueCheckpoint(); });
-  EXPECT_EQ(third.wait_for(std::chrono::milliseconds(50)), std::future_status::timeout)
-      << "a full queue must wait, not drop a checkpoint";
-  ASSERT_TRUE(loop->SavePendingCheckpoint());
-  ASSERT_EQ(third.wait_for(std::chrono::seconds(10)), std::future_status::ready);
-  EXPECT_TRUE(loop->SavePendingCheckpoint());
-  EXPECT_TRUE(loop->SavePendingCheckpoint()) << "the third was queued once there was room";
-  EXPECT_FALSE(loop->SavePendingCheckpoint());
+// --checkpoint-every 1: each used sample's checkpoint is in the file when the loop hands its
+// answer back (before the caller publishes it); a re-offer or a rejection writes none.
+TEST(LoopInstanceTest, EveryOneWritesEachSampleBeforeItsAnswerGoesOut) {
+  const std::string folder = testing::TestFolder("loop-instance-every-one");
+  const std::string file = folder + "/checkpoint.txt";
+  auto loop = MakeTestLoop("loop-a", testing::Checkpointed(file, 1));
+  ControllerNode twin = Twin();
+  LoopReport report;
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    ASSERT_TRUE(Offer(*loop, k, &report));
+    Offer(twin, k);
+    EXPECT_FALSE(report.checkpoint_due) << "nothing for the main thread";
+    ExpectCheckpointOf(file, twin);
+    EXPECT_EQ(LoadCheckpoint(file).memory->u, Eigen::Map<const Eigen::VectorXd>(
+                                                  report.u.data(), report.u.size()));
+  }
+  std::filesystem::remove(file);
+  ASSERT_TRUE(Offer(*loop, 4, &report));  // a re-offer: answered again
+  EXPECT_FALSE(report.accepted);
+  EXPECT_FALSE(std::filesystem::exists(file));
+}
 
-  loop->QueueCheckpoint();
-  loop->QueueCheckpoint();
-  auto blocked = std::async(std::launch::async, [&] { loop->QueueCheckpoint(); });
-  loop->StopCheckpoints();  // the exit: a waiting callback returns
-  ASSERT_EQ(blocked.wait_for(std::chrono::seconds(10)), std::future_status::ready);
-  loop->SaveAtExit();
-  EXPECT_FALSE(loop->SavePendingCheckpoint());
+// A restored loop goes on after its checkpoint's last sample L: a writer's history (older
+// samples, sent to a new reader) is dropped without an answer and counts nowhere, a
+// re-offer of L is answered with the same control, and L+1 steps as the original does.
+TEST(LoopInstanceTest, ARestoredLoopDropsAWritersHistoryAndGoesOnExactly) {
+  ControllerNode original = Twin();
+  for (std::uint64_t k = 0; k <= 20; ++k) Offer(original, k);
+  ControllerNode node = Twin();
+  node.mutable_controller().mutable_learner().mutable_network() =
+      original.controller().learner().network();
+  node.Restore(original.memory());
+  LoopSettings settings;
+  settings.loop_id = "loop-r";
+  LoopInstance loop(std::move(settings), std::move(node), std::nullopt);
+  testing::LogCapture log;
+  LoopReport report;
+  for (std::uint64_t k = 5; k < 20; ++k) {
+    EXPECT_FALSE(Offer(loop, k, &report)) << "stale sample " << k << " answered";
+  }
+  EXPECT_EQ(Occurrences(log.text(), "older than sample 20"), 1u) << log.text();
+  ASSERT_TRUE(Offer(loop, 20, &report));  // the last one used, re-offered
+  EXPECT_TRUE(report.publish_control);
+  EXPECT_FALSE(report.accepted);
+  EXPECT_EQ(report.u, ToVector(original.u()));
+  EXPECT_EQ(report.counters.rejected, 0u);
+  for (std::uint64_t k = 21; k < 25; ++k) {
+    ASSERT_TRUE(Offer(loop, k, &report));
+    Offer(original, k);
+    EXPECT_TRUE(report.accepted);
+    EXPECT_EQ(report.u, ToVector(original.u())) << "sample " << k;
+  }
+  EXPECT_EQ(report.counters.samples, original.counters().samples);
+  EXPECT_EQ(report.counters.rejected, 0u);
+  // Once it has used a sample, an old one is the node's: out of order, counted.
+  ASSERT_TRUE(loop.OnMeasurement(3, 9.0, kFixedMeasurement, kNoReadback, 0.0, &report));
+  EXPECT_FALSE(report.publish_control);
+  EXPECT_EQ(report.counters.rejected, 1u);
+}
+
+// A fresh loop whose application listened while a burst came (a writer's history, then the
+// plant's live sample) takes the newest: the older ones are stale, whatever their order.
+TEST(LoopInstanceTest, AFreshLoopTakesTheNewestSampleOfaBurstHeardWhileListening) {
+  auto loop = MakeTestLoop("loop-f");
+  for (std::uint64_t k : {30, 3, 4, 5, 29, 12}) loop->NoteListening(k);
+  LoopReport report;
+  for (std::uint64_t k = 10; k < 30; ++k) EXPECT_FALSE(Offer(*loop, k, &report)) << k;
+  ControllerNode twin = Twin();
+  ASSERT_TRUE(Offer(*loop, 30, &report));
+  Offer(twin, 30);
+  EXPECT_TRUE(report.accepted);
+  EXPECT_EQ(report.u, ToVector(twin.u()));
+  EXPECT_EQ(report.counters.samples, 1u);
+  EXPECT_EQ(report.counters.rejected, 0u);
+}
+
+// Below the floor, sample 0 offered a second time is a plant's new run (it re-offers sample 0
+// until answered; a history holds it once): the loop takes it, with its memory.
+TEST(LoopInstanceTest, SampleZeroOfferedTwiceBelowTheFloorIsANewRun) {
+  ControllerNode original = Twin();
+  for (std::uint64_t k = 0; k <= 20; ++k) Offer(original, k);
+  ControllerNode node = Twin();
+  node.Restore(original.memory());
+  LoopSettings settings;
+  settings.loop_id = "loop-n";
+  LoopInstance loop(std::move(settings), std::move(node), std::nullopt);
+  testing::LogCapture log;
+  LoopReport report;
+  EXPECT_FALSE(Offer(loop, 0, &report)) << "once: it may be a writer's history";
+  ASSERT_TRUE(Offer(loop, 0, &report)) << "twice: a new run" << log.text();
+  EXPECT_TRUE(report.accepted);
+  EXPECT_EQ(report.counters.samples, original.counters().samples + 1);
+  EXPECT_TRUE(log.Contains("a new run of the plant")) << log.text();
+  ASSERT_TRUE(Offer(loop, 1, &report));
+  EXPECT_TRUE(report.accepted);
 }
 
 // The loop's per-sample handling allocates nothing once warmed up, in both modes; queueing a

@@ -43,6 +43,9 @@ const std::vector<ExperimentEntry>& Experiments() {
       {"wb-mismatch", "wb_mismatch", "wood_berry.yaml", e::RunMismatch, e::MismatchUnits},
       {"wb-random", "wb_random", "wood_berry.yaml", e::RunRandom, e::RandomUnits},
       {"wo", "wo", "williams_otto.yaml", e::RunWilliamsOtto, e::TrainingUnits},
+      // The paper's ±5 kg/s of F_b, with F_a ≥ 0 and a rate limit (controller/LIMITS.md).
+      {"wo-paper-range", "wo_paper_range", "williams_otto_paper_range.yaml", e::RunWilliamsOtto,
+       e::TrainingUnits},
   };
   return kEntries;
 }
@@ -149,8 +152,9 @@ int main(int argc, char** argv) {
     for (const ExperimentEntry* entry : chosen) {
       const std::string path =
           scenario_path.empty() ? ScenarioFolder() + "/" + entry->scenario : scenario_path;
-      ExperimentContext context{&scenarios.at(path), out + "/" + entry->key, &progress,
-                                patterns[path], !no_plots};
+      ExperimentContext context{&scenarios.at(path), out + "/" + entry->key,
+                                &progress,           patterns[path],
+                                !no_plots,           entry->key};
       results.push_back(entry->run(context));
     }
     WriteSummaries(out, results);

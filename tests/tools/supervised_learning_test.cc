@@ -1,0 +1,178 @@
+// The learning supervisor in the loop (learner/SUPERVISOR.md), in-process with the experiment
+// machinery on the shipped Wood-Berry scenario and its training pattern (Fig. 4a): at η = 1,
+// where learning alone diverges, it rolls back and keeps every cycle near DMC alone; at the
+// scenario's own η it never fires.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "plant/signal_pattern.h"
+#include "tools/config/scenario.h"
+#include "tools/experiment/closed_loop.h"
+
+namespace neurodmc::experiment {
+namespace {
+
+using config::ControllerKind;
+
+const std::string kWoodBerry =
+    std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml";
+
+plant::SignalSchedule TrainingPattern(const config::Scenario& s) {
+  return plant::MakeTrainingPattern({s.SamplesIn(s.training.cycle_duration), s.training.steps,
+                                     s.training.disturbance_amplitude, s.training.seed},
+                                    s.plant.num_outputs());
+}
+
+ClosedLoop MakeLoop(const config::Scenario& s, ControllerKind kind) {
+  return ClosedLoop(config::MakePlant(s.plant), config::BuildController(s, BuildModel(s), kind));
+}
+
+// DMC alone in the periodic regime: the second pass of the pattern (as the experiments do).
+double DmcAloneIse(const config::Scenario& s, const plant::SignalSchedule& pattern) {
+  ClosedLoop dmc = MakeLoop(s, ControllerKind::kDmc);
+  dmc.RunCycle(pattern, false);
+  return dmc.RunCycle(pattern, false).Total();
+}
+
+struct TrainingRun {
+  std::vector<double> ise;  // total over the CVs, per cycle
+  int triggers = 0;
+  learner::SupervisorCriterion reason = learner::SupervisorCriterion::kNone;
+  bool paused = false;
+  // The largest statistic of the supervisor over its bound, at the ends of the cycles
+  // (windows here: the window is the cycle).
+  double weight_ratio = 0.0, training_ratio = 0.0, tracking_ratio = 0.0;
+  int windows = 0;
+};
+
+double WeightRms(const learner::Mlp& network) {
+  double sum = 0.0;
+  int count = 0;
+  for (const Eigen::MatrixXd& w : network.weights()) {
+    sum += w.squaredNorm();
+    count += static_cast<int>(w.size());
+  }
+  return std::sqrt(sum / count);
+}
+
+TrainingRun Train(const config::Scenario& s, const plant::SignalSchedule& pattern, int cycles) {
+  ClosedLoop loop = MakeLoop(s, ControllerKind::kNeuralDmc);
+  TrainingRun run;
+  for (int c = 0; c < cycles; ++c) {
+    run.ise.push_back(loop.RunCycle(pattern, true).Total());
+    const learner::LearningSupervisor* sup = loop.controller().supervisor();
+    if (!sup) continue;
+    const learner::SupervisorSettings& set = sup->settings();
+    const double weight_limit = std::min(
+        set.weight_growth_limit * std::max(sup->last_good_weight_rms(), set.weight_rms_floor),
+        set.weight_rms_limit);
+    run.weight_ratio =
+        std::max(run.weight_ratio, WeightRms(loop.controller().learner().network()) / weight_limit);
+    if (sup->windows() > 0 && !sup->paused()) {
+      run.training_ratio = std::max(
+          run.training_ratio, sup->last_training_rms() /
+                                  (set.training_rise_factor *
+                                   std::max(sup->lowest_training_rms(), set.training_rms_floor)));
+      run.tracking_ratio = std::max(
+          run.tracking_ratio,
+          sup->last_tracking_rms() /
+              (set.tracking_factor * std::max(sup->tracking_reference(), set.tracking_rms_floor)));
+    }
+  }
+  if (const learner::LearningSupervisor* sup = loop.controller().supervisor()) {
+    run.triggers = sup->triggers();
+    run.reason = sup->last_reason();
+    run.paused = sup->paused();
+    run.windows = sup->windows();
+  }
+  return run;
+}
+
+std::string Ratios(const std::vector<double>& ise, double dmc_alone) {
+  std::string text;
+  char buffer[32];
+  for (double v : ise) {
+    std::snprintf(buffer, sizeof buffer, "%s%.3g", text.empty() ? "" : " ", v / dmc_alone);
+    text += buffer;
+  }
+  return text;
+}
+
+class SupervisedLearningTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scenario_ = new config::Scenario(config::LoadScenario(kWoodBerry));
+    pattern_ = new plant::SignalSchedule(TrainingPattern(*scenario_));
+    dmc_alone_ = DmcAloneIse(*scenario_, *pattern_);
+  }
+  static void TearDownTestSuite() {
+    delete scenario_;
+    delete pattern_;
+  }
+  static config::Scenario AtLearningRate(double eta, bool supervised) {
+    config::Scenario s = *scenario_;
+    s.learner.learning_rate = eta;
+    s.learner.supervisor.enabled = supervised;
+    return s;
+  }
+  static config::Scenario* scenario_;
+  static plant::SignalSchedule* pattern_;
+  static double dmc_alone_;
+};
+config::Scenario* SupervisedLearningTest::scenario_ = nullptr;
+plant::SignalSchedule* SupervisedLearningTest::pattern_ = nullptr;
+double SupervisedLearningTest::dmc_alone_ = 0.0;
+
+constexpr int kDivergingCycles = 10;
+
+TEST_F(SupervisedLearningTest, WindowIsTheTrainingCycle) {
+  EXPECT_EQ(scenario_->learner.supervisor.window, 300);  // 900 min / 3 min
+  EXPECT_TRUE(scenario_->learner.supervisor.enabled);
+}
+
+// What the supervisor buys: η = 1 alone makes some cycle far worse than DMC alone.
+TEST_F(SupervisedLearningTest, EtaOneWithoutSupervisorIsWorseThanDmcAlone) {
+  const TrainingRun run = Train(AtLearningRate(1.0, false), *pattern_, kDivergingCycles);
+  const double worst = *std::max_element(run.ise.begin() + 2, run.ise.end());
+  std::printf("DMC alone ISE %.6g; eta = 1 without the supervisor, ISE / DMC alone per cycle: %s\n",
+              dmc_alone_, Ratios(run.ise, dmc_alone_).c_str());
+  EXPECT_GT(worst, 1.2 * dmc_alone_);
+}
+
+// With it, from the third cycle on no cycle is worse than 1.2 × DMC alone, and the rollback
+// shows.
+TEST_F(SupervisedLearningTest, EtaOneWithSupervisorStaysNearDmcAlone) {
+  const TrainingRun run = Train(AtLearningRate(1.0, true), *pattern_, kDivergingCycles);
+  std::printf("DMC alone ISE %.6g; eta = 1 with the supervisor, ISE / DMC alone per cycle: %s\n",
+              dmc_alone_, Ratios(run.ise, dmc_alone_).c_str());
+  std::printf("triggers %d (%s), paused %d\n", run.triggers, learner::ToString(run.reason),
+              run.paused);
+  EXPECT_GE(run.triggers, 1);
+  EXPECT_TRUE(run.paused);
+  for (std::size_t c = 2; c < run.ise.size(); ++c) {
+    EXPECT_LE(run.ise[c], 1.2 * dmc_alone_) << "cycle " << c + 1;
+  }
+}
+
+// The scenario's own settings (η = 0.01, the default supervisor) for 150 cycles: no trigger.
+TEST_F(SupervisedLearningTest, DefaultSettingsNeverTriggerIn150Cycles) {
+  const TrainingRun run = Train(*scenario_, *pattern_, 150);
+  std::printf(
+      "150 cycles: triggers %d, windows %d; largest statistic / bound: weight %.3f, "
+      "training %.3f, tracking %.3f; ISE / DMC alone, last cycle %.3g\n",
+      run.triggers, run.windows, run.weight_ratio, run.training_ratio, run.tracking_ratio,
+      run.ise.back() / dmc_alone_);
+  EXPECT_EQ(run.triggers, 0);
+  EXPECT_EQ(run.windows, 150);
+  EXPECT_LT(run.weight_ratio, 1.0);
+  EXPECT_LT(run.training_ratio, 1.0);
+  EXPECT_LT(run.tracking_ratio, 1.0);
+}
+
+}  // namespace
+}  // namespace neurodmc::experiment
