@@ -5,7 +5,8 @@
 
 namespace neurodmc::controller {
 
-ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoint point)
+ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoint point,
+                               ValidRanges ranges)
     : controller_(std::move(controller)),
       learning_(learning),
       ny_(controller_.dmc().num_outputs()),
@@ -14,6 +15,7 @@ ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoi
       point_(point.outputs.size() == 0 && point.inputs.size() == 0 && point.disturbances.size() == 0
                  ? OperatingPoint::Zero(ny_, nu_, nd_)
                  : std::move(point)),
+      ranges_(std::move(ranges)),
       outputs_known_(!point_.capture_outputs),
       disturbances_known_(!point_.capture_disturbances),
       setpoint_(point_.outputs),
@@ -41,9 +43,13 @@ bool ControllerNode::OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values)
 
 std::optional<NodeOutput> ControllerNode::OnDisturbance(
     std::uint64_t sequence_number, const Eigen::Ref<const Eigen::VectorXd>& values) {
-  if (values.size() != nd_ || !values.allFinite()) {
+  const bool in_range =
+      ValidRanges::Within(values, ranges_.disturbance_min, ranges_.disturbance_max);
+  if (values.size() != nd_ || !values.allFinite() || !in_range) {
     // A bad disturbance makes its measurement unusable too, whichever comes first.
-    const Rejection why = values.size() != nd_ ? Rejection::kWrongLength : Rejection::kNonFinite;
+    const Rejection why = values.size() != nd_  ? Rejection::kWrongLength
+                          : !values.allFinite() ? Rejection::kNonFinite
+                                                : Rejection::kOutOfRange;
     if (pending_measurement_ && *pending_measurement_ == sequence_number) {
       pending_measurement_.reset();
       return Reject(sequence_number, pending_sample_time_, why, true);
@@ -143,6 +149,9 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
     return Reject(sequence_number, sample_time, Rejection::kWrongLength, true);
   }
   if (!values.allFinite()) return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+  if (!ValidRanges::Within(values, ranges_.output_min, ranges_.output_max)) {
+    return Reject(sequence_number, sample_time, Rejection::kOutOfRange, true);
+  }
   if (applied_u.size() != 0 && applied_u.size() != nu_) {
     return Reject(sequence_number, sample_time, Rejection::kWrongLength, true);
   }
@@ -184,6 +193,10 @@ NodeOutput ControllerNode::StepOn(std::uint64_t sequence_number, double sample_t
   }
   if (!measurement.allFinite() || !disturbance.allFinite()) {
     return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+  }
+  if (!ValidRanges::Within(measurement, ranges_.output_min, ranges_.output_max) ||
+      !ValidRanges::Within(disturbance, ranges_.disturbance_min, ranges_.disturbance_max)) {
+    return Reject(sequence_number, sample_time, Rejection::kOutOfRange, true);
   }
   if (!outputs_known_) {
     point_.outputs = measurement;

@@ -9,6 +9,7 @@
 #include "controller/neural_dmc.h"
 #include "controller/operating_point.h"
 #include "controller/rejection.h"
+#include "controller/valid_ranges.h"
 #include "learner/disturbance_error_learner.h"
 
 namespace neurodmc::controller {
@@ -83,7 +84,9 @@ struct NodeMemory {
 class ControllerNode {
  public:
   /// @p point: the operating point; an empty one means all zeros (the wire carries deviations).
-  ControllerNode(NeuralDmc controller, bool learning, OperatingPoint point = {});
+  /// @p ranges: the readings accepted (empty: any finite one).
+  ControllerNode(NeuralDmc controller, bool learning, OperatingPoint point = {},
+                 ValidRanges ranges = {});
 
   /// The latest absolute set point; false (and ignored) on a wrong length or a non-finite value.
   bool OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values);
@@ -159,6 +162,7 @@ class ControllerNode {
   bool auto_ = true;
   int ny_, nu_, nd_;
   OperatingPoint point_;
+  ValidRanges ranges_;
   bool outputs_known_;  // not waiting for a capture
   bool disturbances_known_;
   std::optional<Eigen::VectorXd> setpoint_absolute_;  // none yet: hold the operating point

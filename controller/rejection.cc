@@ -20,6 +20,8 @@ const char* ToString(Rejection rejection) {
       return "no measurement or disturbance yet";
     case Rejection::kStale:
       return "measurement or disturbance older than its age limit";
+    case Rejection::kOutOfRange:
+      return "a reading outside its valid range";
     case Rejection::kNoReadback:
       return "no applied MVs to capture the operating point's inputs from";
   }

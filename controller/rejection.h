@@ -14,6 +14,7 @@ enum class Rejection {
   kMissing,      ///< clocked: no measurement (or disturbance) has come yet
   kStale,        ///< clocked: the newest measurement or disturbance is older than its limit
   kNoReadback,   ///< the operating point's MVs are to be captured, and no readback came
+  kOutOfRange,   ///< a reading outside its valid range (ValidRanges)
 };
 
 /// The reason in words, for the log ("duplicate sequence number").

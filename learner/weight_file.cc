@@ -92,8 +92,8 @@ class Parser {
       if (!has_newline) end = text.size();
       Line line;
       line.number = ++number;
-      line.text.assign(text, start, end > start && text[end - 1] == '\r' ? end - start - 1
-                                                                          : end - start);
+      line.text.assign(text, start,
+                       end > start && text[end - 1] == '\r' ? end - start - 1 : end - start);
       std::size_t i = start;
       while (i < end) {
         while (i < end && IsSpace(text[i])) ++i;

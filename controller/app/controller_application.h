@@ -77,9 +77,7 @@ class ControllerApplication : private ControllerPort::Receiver {
                          std::uint64_t other_samples, const std::string& own) override;
 
   // Whether it still listens for another controller before it answers (--listen).
-  bool Listening() const {
-    return Clock::now().time_since_epoch().count() < listen_until_.load();
-  }
+  bool Listening() const { return Clock::now().time_since_epoch().count() < listen_until_.load(); }
   // The loop a sample is for; nullptr for another loop's (a binary search, no allocation).
   LoopInstance* Find(std::string_view loop_id) const;
   // Publishes what `decide` answered, then queues the checkpoint it asks for.

@@ -9,6 +9,7 @@
 
 #include "controller/app/controller_checkpoint.h"
 #include "tools/config/config_node.h"
+#include "tools/config/operating_point_reader.h"
 #include "tools/config/scenario.h"
 #include "tools/process/process_support.h"
 
@@ -34,9 +35,8 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
   if (controller.has_learner()) {
     std::error_code error;
     const bool resume = weights.empty() && !checkpoint_file.empty();
-    const bool absent =
-        resume && std::filesystem::status(checkpoint_file, error).type() ==
-                      std::filesystem::file_type::not_found;
+    const bool absent = resume && std::filesystem::status(checkpoint_file, error).type() ==
+                                      std::filesystem::file_type::not_found;
     if (absent) {
       spdlog::info("loop '{}': no checkpoint {} yet: starting fresh", loop_id, checkpoint_file);
     } else if (!weights.empty() || resume) {
@@ -87,11 +87,12 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
                         scenario.learner.seed,
                         scenario.learner.initial_weight_scale,
                         options_.standby};
-  ControllerNode node(std::move(controller), !options_.no_learning, scenario.operating_point);
+  ControllerNode node(std::move(controller), !options_.no_learning, scenario.operating_point,
+                      config::ValidRangesOf(scenario.plant));
   if (memory) {
     if (const std::string misfit = MemoryMisfit(*memory, node); !misfit.empty()) {
-      throw config::ConfigError(resumed_from, "", "the checkpoint does not fit the scenario: " +
-                                                      misfit);
+      throw config::ConfigError(resumed_from, "",
+                                "the checkpoint does not fit the scenario: " + misfit);
     }
     node.Restore(*memory);
     if (options_.no_learning) node.set_learning(false);  // this start's command line wins
@@ -103,9 +104,10 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
         memory->counters.samples, node.automatic() ? "auto" : "manual",
         node.learning() ? "on" : "off");
   } else if (!resumed_from.empty()) {
-    spdlog::info("loop '{}': weights loaded from {} (a version-1 weight file: the DMC starts "
-                 "fresh)",
-                 loop_id, resumed_from);
+    spdlog::info(
+        "loop '{}': weights loaded from {} (a version-1 weight file: the DMC starts "
+        "fresh)",
+        loop_id, resumed_from);
   }
   if (!settings.checkpoint.empty() && node.controller().has_learner()) {
     // The first checkpoint, now: a path that cannot be written stops the controller here,

@@ -85,9 +85,14 @@ bool LoopInstance::Answer(const NodeOutput& out, double compute_us, LoopReport* 
         settings_.checkpoint_every > 1 && since_checkpoint_ >= settings_.checkpoint_every;
   }
   if (out.rejection == Rejection::kNone) {  // used: stepped, or held in manual
+    if (!used_a_sample_ && stale_ > 0) {
+      spdlog::info("loop '{}': goes on at sample {}, after {} stale samples", settings_.loop_id,
+                   out.sequence_number, stale_);
+    }
     used_a_sample_ = true;
     // Before the caller publishes the answer: a restart then never misses an answered
-    // sample. Not fsynced (about 10 ms here): a kill -9 loses nothing the kernel holds.
+    // sample. About 0.75 ms here (formatting 0.13 ms, the rest creating and renaming the
+    // file); not fsynced (10 ms more): a kill -9 loses nothing the kernel holds.
     if (settings_.checkpoint_every == 1 && checkpoints()) {
       Save(settings_.checkpoint, nullptr, learner::Durability::kAtomicOnly);
     }
@@ -289,8 +294,7 @@ bool LoopInstance::SavePendingCheckpoint() {
   try {  // without the lock: the control path goes on meanwhile
     SaveCheckpoint(settings_.checkpoint, *saving_, saving_memory_, settings_.loop_id);
     // Debug: a periodic save every N samples is routine, and at info it filled the log.
-    spdlog::debug("checkpoint saved to {} at sample {} (periodic)", settings_.checkpoint,
-                  samples);
+    spdlog::debug("checkpoint saved to {} at sample {} (periodic)", settings_.checkpoint, samples);
   } catch (const std::exception& e) {
     spdlog::error("cannot save the checkpoint: {}", e.what());
   }
@@ -314,15 +318,13 @@ void LoopInstance::SaveAtExit() {
 }
 
 // Called with mutex_ held.
-void LoopInstance::Save(const std::string& path, const char* why,
-                        learner::Durability durability) {
+void LoopInstance::Save(const std::string& path, const char* why, learner::Durability durability) {
   if (path.empty() || !node_.controller().has_learner()) return;
   try {
-    SaveCheckpoint(path, node_.controller().learner().network(), node_.memory(),
-                   settings_.loop_id, durability);
+    SaveCheckpoint(path, node_.controller().learner().network(), node_.memory(), settings_.loop_id,
+                   durability);
     if (why != nullptr) {
-      spdlog::info("checkpoint saved to {} at sample {} ({})", path, node_.counters().samples,
-                   why);
+      spdlog::info("checkpoint saved to {} at sample {} ({})", path, node_.counters().samples, why);
     }
   } catch (const std::exception& e) {
     spdlog::error("cannot save the checkpoint: {}", e.what());

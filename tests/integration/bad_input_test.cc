@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <condition_variable>
+#include <limits>
 #include <map>
 #include <mutex>
 
@@ -69,7 +70,7 @@ class BadInputTest : public ::testing::Test {
     ASSERT_NO_FATAL_FAILURE(Handshake());
   }
 
-  // Sample 0, y = 0, offered every second until its control comes: our endpoints matching
+  // Sample 0, y = y_op, offered every second until its control comes: our endpoints matching
   // the controller's does not mean that the controller's know ours yet, and a sample (or a
   // control) sent before they do is lost. Every plant does the same (idl/README.md). A
   // re-offer the controller had already used is answered as a duplicate: the tests count
@@ -88,7 +89,14 @@ class BadInputTest : public ::testing::Test {
     }
   }
 
+  // @p y and @p d are deviations from the scenario's operating point (the plant file's steady
+  // state), sent absolute as a plant does; an entry beyond the plant's sizes is sent as is.
+  // Values near 0 sent absolute would be deviations of -96 mol%: the DMC's disturbance moves
+  // would then be so large that the learning supervisor rightly rolls learning back.
   void Send(std::uint64_t k, std::vector<double> y, std::vector<double> d = {0.3}) {
+    const double y_op[] = {96.25, 0.5};  // x_D, x_B (mol%)
+    for (std::size_t i = 0; i < y.size() && i < 2; ++i) y[i] += y_op[i];
+    if (d.size() == 1) d[0] += 2.45;  // feed (lb/min)
     neurodmc::Disturbance disturbance;
     disturbance.loop_id(loop_);
     disturbance.sequence_number(k);
@@ -239,6 +247,52 @@ TEST_F(BadInputTest, ObeysOperatorCommands) {
   for (int i = 0; i < 5; ++i) step();
   EXPECT_EQ(received_.controls.rbegin()->second.u(), held.u()) << "manual did not hold the MVs";
   ASSERT_TRUE(command(neurodmc::AUTO, 10, [](const auto& s) { return s.auto_mode(); }));
+}
+
+}  // namespace
+}  // namespace neurodmc::testing
+
+namespace neurodmc::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+// A plant engineer's transmitter gone wild: magnitudes no reading can have, in y and in d.
+// Each is rejected like a NaN (outside the plant file's valid range, by default the steady
+// state ± 1000 spans), the MVs hold, every control stays finite, the weights do not move.
+// 1e-300 is a reading of 0 to every digit a plant has: it is accepted, and stays harmless.
+TEST_F(BadInputTest, WildMagnitudesAreRejectedAndNeverReachTheWeights) {
+  for (std::uint64_t k = 1; k < 20; ++k) {
+    Send(k, {0.05 * static_cast<double>(k), -0.02 * static_cast<double>(k)});
+    ASSERT_TRUE(received_.WaitFor([&] { return received_.controls.count(k) > 0; }, 10s)) << k;
+  }
+  const std::string before = SaveWeights("before.txt", 1);
+  const neurodmc::ControlAction last_good = received_.controls.at(19);
+  const double largest = std::numeric_limits<double>::max();
+  std::uint64_t k = 20;
+  for (double wild : {1e300, -1e300, largest}) Send(k++, {wild, 0.2});
+  for (double wild : {1e300, -1e300, largest}) Send(k++, {0.1, 0.2}, {wild});
+  ASSERT_TRUE(received_.WaitFor([&] { return RejectedAfterHandshake() == 6; }, 10s))
+      << ReadFile(folder_ + "/controller.log");
+  const std::string after = SaveWeights("after.txt", 2);
+  EXPECT_EQ(before, after) << "a wild sample changed the weights";
+  {
+    std::lock_guard<std::mutex> lock(received_.mutex);
+    for (std::uint64_t held = 20; held < 26; ++held) {
+      ASSERT_TRUE(received_.controls.count(held)) << "no held control for sample " << held;
+      EXPECT_EQ(received_.controls.at(held).u(), last_good.u()) << "sample " << held;
+    }
+  }
+  Send(26, {1e-300, 0.2});
+  Send(27, {0.1, 0.2}, {1e-300});
+  ASSERT_TRUE(received_.WaitFor([&] { return received_.controls.count(27) > 0; }, 10s));
+  std::lock_guard<std::mutex> lock(received_.mutex);
+  EXPECT_EQ(RejectedAfterHandshake(), 6) << "1e-300 is a reading";
+  for (const auto& [sample, control] : received_.controls) {
+    for (double u : control.u()) EXPECT_TRUE(std::isfinite(u)) << "sample " << sample;
+  }
+  const std::string log = ReadFile(folder_ + "/controller.log");
+  EXPECT_NE(log.find("outside its valid range"), std::string::npos);
 }
 
 }  // namespace

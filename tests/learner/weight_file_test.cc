@@ -218,7 +218,8 @@ TEST_F(WeightFileTest, ATrailerComesBackUnreadAndAFileCutInItFails) {
   WeightFileTrailer trailer;
   ExpectBitIdentical(LoadWeights(path, &trailer), net);
   EXPECT_EQ(trailer.version, 2);
-  EXPECT_EQ(trailer.lines, (std::vector<std::string>{"memory 1", "loop a b", "", "values 2 0.5 -1"}));
+  EXPECT_EQ(trailer.lines,
+            (std::vector<std::string>{"memory 1", "loop a b", "", "values 2 0.5 -1"}));
   const std::string full = ReadText(path);
   EXPECT_EQ(full.substr(0, full.find('\n')), "neurodmc-weights 2");
   // After the header, layer_sizes, bias, matrix 0 and its 3 rows, matrix 1 and its row.

@@ -30,7 +30,8 @@ LoopExport Loop(const std::string& id, int cycles) {
   loop.trace_csv = id + "/trace.csv";
   loop.ise_csv = id + "/ise_per_cycle.csv";
   loop.summary_json = id + "/summary.json";
-  loop.summary = {{"samples", 4 * cycles}, {"rejected", 1}, {"late", 2}, {"cycle_samples", 4}};
+  loop.summary = {{"samples", 4 * cycles}, {"rejected", 1},     {"late", 2}, {"held", 3},
+                  {"overridden", 0},       {"cycle_samples", 4}};
   for (int i = 1; i <= cycles; ++i) loop.cycles.push_back(Cycle(i, 0.5 * i, 0.25));
   return loop;
 }
@@ -48,7 +49,8 @@ TEST(ExportReportTest, ListsTheFilesTheCountsAndTheIseOfOneLoop) {
             "  plots:   a/cvs.png\n"
             "           a/mvs.png\n"
             "  summary: a/summary.json\n"
-            "  samples 8, rejected 1, late 2, 2 complete cycles of 4 samples\n"
+            "  samples 8, rejected 1, late 2, held 3, overridden 0, 2 complete cycles of 4 "
+            "samples\n"
             "    cycle 1: 0.5 0.25  (total 0.75)\n"
             "    cycle 2: 1 0.25  (total 1.25)\n");
 }

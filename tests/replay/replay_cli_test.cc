@@ -89,11 +89,17 @@ TEST(ReplayCliTest, LockstepReplayThroughAFreshControllerReproducesTheRecordedCo
   EXPECT_EQ(s["source_loop"], TestLoopId("recorded"));
   EXPECT_EQ(s["loop_id"], loop);
   EXPECT_TRUE(FileContains(folder + "/replay/comparison.csv", "\n599,1797,"));
-  // An independent witness: the network learned the same, so the fresh controller's weights
-  // at exit are the recorded run's, byte for byte.
+  // An independent witness: the network learned the same, so the fresh controller's
+  // checkpoint at exit (weights and memory) is the recorded run's, byte for byte but for the
+  // loop id in it.
+  const auto without_loop_id = [](std::string text) {
+    const std::size_t at = text.find("\nloop ");
+    if (at != std::string::npos) text.erase(at, text.find('\n', at + 1) - at);
+    return text;
+  };
   const std::string recorded_weights = ReadFile(folder + "/rec/weights.txt");
   ASSERT_FALSE(recorded_weights.empty());
-  EXPECT_EQ(ReadFile(weights), recorded_weights);
+  EXPECT_EQ(without_loop_id(ReadFile(weights)), without_loop_id(recorded_weights));
 }
 
 TEST(ReplayCliTest, AnotherControllerIsReportedAsAMismatchAndFailsExpectMatch) {

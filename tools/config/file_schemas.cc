@@ -361,6 +361,13 @@ KeySpec MakePlantFileSchema() {
        "0 (inputs and disturbances of williams_otto: required)",
        "its operating value; a williams_otto plant computes its outputs' own",
        {}},
+      {"valid",
+       "[min, max], numbers, min < max",
+       "its unit",
+       "steady state ± 1000 · max(1, |steady state|)",
+       "outputs and disturbances: the range a reading can have (the sensor's span); the "
+       "controller rejects one outside it like a NaN (never learns from it)",
+       {}},
   };
   return {
       "Plant file",

@@ -15,6 +15,23 @@ bool ReadValuesOrCapture(const ConfigNode& node, int size, Eigen::VectorXd* valu
 
 }  // namespace
 
+controller::ValidRanges ValidRangesOf(const PlantFile& plant) {
+  auto fill = [](const std::vector<SignalInfo>& signals, Eigen::VectorXd* min,
+                 Eigen::VectorXd* max) {
+    min->resize(static_cast<Eigen::Index>(signals.size()));
+    max->resize(static_cast<Eigen::Index>(signals.size()));
+    for (std::size_t i = 0; i < signals.size(); ++i) {
+      const auto [low, high] = ValidRangeOf(signals[i]);
+      (*min)[static_cast<Eigen::Index>(i)] = low;
+      (*max)[static_cast<Eigen::Index>(i)] = high;
+    }
+  };
+  controller::ValidRanges ranges;
+  fill(plant.outputs, &ranges.output_min, &ranges.output_max);
+  fill(plant.disturbances, &ranges.disturbance_min, &ranges.disturbance_max);
+  return ranges;
+}
+
 controller::OperatingPoint SteadyStateOperatingPoint(const PlantFile& plant) {
   const SteadyState steady = SteadyStateOf(plant);
   return {steady.outputs, steady.inputs, steady.disturbances, false, false};

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "controller/operating_point.h"
+#include "controller/valid_ranges.h"
 #include "tools/config/config_node.h"
 #include "tools/config/plant_file.h"
 
@@ -8,6 +9,10 @@ namespace neurodmc::config {
 
 /// The plant file's steady state (outputs, inputs, disturbances) as an operating point.
 controller::OperatingPoint SteadyStateOperatingPoint(const PlantFile& plant);
+
+/// The readings the controller accepts: each output's and disturbance's `valid` range, or
+/// the default around its steady state (ValidRangeOf).
+controller::ValidRanges ValidRangesOf(const PlantFile& plant);
 
 /// A scenario's `operating_point:` section, over the plant file's steady state:
 ///   outputs: [96.25, 0.5] | capture      (capture: the first measurement, bumpless)

@@ -1,10 +1,19 @@
 #include "tools/config/plant_file.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "plant/transfer_function_plant.h"
 #include "tools/config/config_node.h"
 #include "tools/config/file_schemas.h"
 
 namespace neurodmc::config {
+
+std::pair<double, double> ValidRangeOf(const SignalInfo& signal) {
+  if (signal.valid) return *signal.valid;
+  const double span = 1000.0 * std::max(1.0, std::abs(signal.steady_state));
+  return {signal.steady_state - span, signal.steady_state + span};
+}
 
 namespace {
 
@@ -17,6 +26,13 @@ std::vector<SignalInfo> ReadSignals(const ConfigNode& list, bool need_steady_sta
     info.unit = entry.Has("unit") ? entry["unit"].AsString() : "";
     if (need_steady_state || entry.Has("steady_state")) {
       info.steady_state = entry["steady_state"].AsDouble();
+    }
+    if (entry.Has("valid")) {
+      const Eigen::VectorXd range = entry["valid"].AsVector(2);
+      if (!(range[0] < range[1]) || !range.allFinite()) {
+        entry["valid"].Fail("expected [min, max] with min < max, both finite");
+      }
+      info.valid = std::make_pair(range[0], range[1]);
     }
     signals.push_back(info);
   }

@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plant/plant.h"
@@ -17,7 +18,14 @@ struct SignalInfo {
   std::string name;
   std::string unit;
   double steady_state = 0.0;
+  /// The range a reading can have (the plant file's `valid`); none: the default around the
+  /// steady state (ValidRangeOf).
+  std::optional<std::pair<double, double>> valid{};
 };
+
+/// The readings of @p signal the controller accepts: its `valid` range, or the steady state
+/// ± 1000 · max(1, |steady state|) (a sensor reading a thousand spans away is no reading).
+std::pair<double, double> ValidRangeOf(const SignalInfo& signal);
 
 /// A plant file (plant/models/*.yaml): what the plant is and how to build it.
 struct PlantFile {

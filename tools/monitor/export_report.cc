@@ -23,7 +23,8 @@ std::string ExportReport(const ExportResult& result, const std::string& db) {
     if (loop.plots.empty()) text << "  plots:   none\n";
     text << "  summary: " << loop.summary_json << "\n"
          << "  samples " << loop.summary["samples"] << ", rejected " << loop.summary["rejected"]
-         << ", late " << loop.summary["late"] << ", " << loop.cycles.size()
+         << ", late " << loop.summary["late"] << ", held " << loop.summary["held"]
+         << ", overridden " << loop.summary["overridden"] << ", " << loop.cycles.size()
          << " complete cycles of " << loop.summary["cycle_samples"] << " samples\n";
     const std::size_t shown = 10;
     const std::size_t first = loop.cycles.size() > shown ? loop.cycles.size() - shown : 0;

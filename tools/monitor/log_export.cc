@@ -194,6 +194,12 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
   s["measurements"] = n.measurements;
   s["rejected"] = n.rejected;
   s["late"] = n.late;
+  s["held"] = n.held;
+  s["overridden"] = n.overridden;
+  s["constrained"] = n.constrained;
+  s["qp_failures"] = n.qp_failures;
+  s["guarded"] = n.guarded;
+  s["rollbacks"] = n.rollbacks;
   s["not_accepted"] = n.not_accepted;
   s["invalid_measurements"] = n.invalid_measurements;
   s["stale"] = n.stale;

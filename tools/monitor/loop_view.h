@@ -46,9 +46,12 @@ struct LoopCounters {
   std::uint64_t joined = 0;                ///< samples handed on (JoinedSample)
   std::uint64_t in_ise = 0;                ///< joined samples that went into an ISE sum
   std::uint64_t not_accepted = 0;          ///< statuses with accepted = false
-  /// The controller's counters (ControllerStatus.rejected / .late), summed over controller
-  /// restarts (a counter that falls marks one).
+  /// The controller's counters (ControllerStatus.rejected / .late / ...), summed over
+  /// controller restarts (a counter that falls marks one): held and overridden from the
+  /// readback, the limits' constrained and guarded, the supervisor's rollbacks.
   std::uint64_t rejected = 0, late = 0;
+  std::uint64_t held = 0, overridden = 0, constrained = 0, qp_failures = 0, guarded = 0,
+                rollbacks = 0;
 };
 
 /// The latest value of each signal, for the live view (not joined: each as it came).
@@ -57,6 +60,8 @@ struct LatestValues {
   double sample_time = 0.0;
   Eigen::VectorXd y, r, u, u_dmc, u_network, delta_u_disturbance;
   bool have_status = false, learning = false, auto_mode = false;
+  bool learning_paused = false;  ///< the learning supervisor rolled back and paused learning
+  bool readback = false;         ///< the plant sends the applied MVs
 };
 
 /// Joins the topics of one loop by sequence number and sums the ISE of each cycle with
@@ -136,7 +141,8 @@ class LoopView {
   std::optional<std::uint64_t> accumulating_cycle_;  // 0-based index of the cycle being summed
   std::vector<CycleResult> cycles_;
   LoopCounters counters_;
-  RestartingCounter rejected_, late_;
+  RestartingCounter rejected_, late_, held_, overridden_, constrained_, qp_failures_, guarded_,
+      rollbacks_;
   LatestValues latest_;
 };
 

@@ -50,7 +50,8 @@ void RenderLoop(std::ostringstream& out, const LoopSnapshot& loop, const ViewCon
   }
   if (v.have_status) {
     out << "  " << (v.auto_mode ? "AUTO" : "MANUAL") << "  learning "
-        << (v.learning ? "on" : "off");
+        << (v.learning ? (v.learning_paused ? "PAUSED (rolled back)" : "on") : "off")
+        << "  readback " << (v.readback ? "yes" : "none");
   }
   if (loop.run_ended) out << "  the plant ended its run";
   if (loop.controllers > 1) out << "  " << loop.controllers << " CONTROLLERS ON THIS LOOP";
@@ -63,6 +64,10 @@ void RenderLoop(std::ostringstream& out, const LoopSnapshot& loop, const ViewCon
   if (n.invalid_measurements > 0) out << "   invalid " << n.invalid_measurements;
   if (n.stale > 0) out << "   stale " << n.stale;
   out << "   pending " << loop.pending << "\n";
+  // What the plant did to the controls, and what the limits and the supervisor did.
+  out << "  held " << n.held << "   overridden " << n.overridden << "   constrained "
+      << n.constrained << "   qp failures " << n.qp_failures << "   guarded " << n.guarded
+      << "   rollbacks " << n.rollbacks << "\n";
 
   out << "  " << Padded("CV", 14) << Padded("           y", 13) << Padded("           r", 13)
       << "       r - y\n";
@@ -127,7 +132,8 @@ std::string RenderProgressLine(const MonitorSnapshot& snapshot, const ViewContex
     if (!loop.recent_cycles.empty()) {
       out << ", last ISE " << Vector(loop.recent_cycles.back().stats.ise);
     }
-    out << ", rejected " << n.rejected << ", late " << n.late << "; ";
+    out << ", rejected " << n.rejected << ", late " << n.late << ", held " << n.held
+        << ", overridden " << n.overridden << "; ";
   }
   out << snapshot.written << " rows written";
   return out.str();

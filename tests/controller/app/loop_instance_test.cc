@@ -293,8 +293,8 @@ TEST(LoopInstanceTest, EveryOneWritesEachSampleBeforeItsAnswerGoesOut) {
     Offer(twin, k);
     EXPECT_FALSE(report.checkpoint_due) << "nothing for the main thread";
     ExpectCheckpointOf(file, twin);
-    EXPECT_EQ(LoadCheckpoint(file).memory->u, Eigen::Map<const Eigen::VectorXd>(
-                                                  report.u.data(), report.u.size()));
+    EXPECT_EQ(LoadCheckpoint(file).memory->u,
+              Eigen::Map<const Eigen::VectorXd>(report.u.data(), report.u.size()));
   }
   std::filesystem::remove(file);
   ASSERT_TRUE(Offer(*loop, 4, &report));  // a re-offer: answered again
