@@ -153,3 +153,41 @@ INSTANTIATE_TEST_SUITE_P(Signals, LauncherEndsTest, ::testing::Values(SIGKILL, S
 
 }  // namespace
 }  // namespace neurodmc::testing
+
+namespace neurodmc::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+// A plant that keeps the previous control on 10 % of the samples (seeded, in lockstep: the
+// same samples every run). With applied-MV readback the DMC's record and the learning signal
+// stay right and learning ends within 1.3 × the clean run's final-cycle ISE; without it
+// (the plant sends no readback) the DMC predicts from moves that were not made, and it ends
+// worse.
+TEST(ClosedLoopTest, ReadbackKeepsLearningRightWhenThePlantHoldsControls) {
+  const int cycles = 6;
+  auto run = [&](const std::string& name, const std::vector<std::string>& extra) {
+    const std::string folder = TestFolder(name);
+    std::vector<std::string> options{"--lockstep", "--cycles", std::to_string(cycles)};
+    options.insert(options.end(), extra.begin(), extra.end());
+    process::ChildProcess launch = StartLaunch(folder, TestDomain(), TestLoopId(name), options);
+    const LaunchResult result = Finish(launch, folder, 180s);
+    EXPECT_EQ(result.exit_code, 0) << Logs(folder);
+    return result.summary;
+  };
+  const nlohmann::json clean = run("clean", {});
+  const nlohmann::json held = run("held", {"--hold-controls", "0.1"});
+  const nlohmann::json blind = run("held_blind", {"--hold-controls", "0.1", "--no-readback"});
+  const double clean_last = CycleTotals(clean).back();
+  const double held_last = CycleTotals(held).back();
+  const double blind_last = CycleTotals(blind).back();
+  std::cout << "final-cycle ISE: clean " << clean_last << ", 10 % held with readback " << held_last
+            << ", without " << blind_last << "\n";
+  EXPECT_GT(held["held"].get<long>(), 0) << "the controller saw no held control";
+  EXPECT_EQ(blind["held"].get<long>(), 0) << "no readback: nothing to see";
+  EXPECT_LE(held_last, 1.3 * clean_last);
+  EXPECT_GT(blind_last, held_last);
+}
+
+}  // namespace
+}  // namespace neurodmc::testing

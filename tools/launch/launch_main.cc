@@ -50,6 +50,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--timeout", options.timeout,
                  "seconds the whole run may take (default: from its length)");
+  app.add_option("--hold-controls", options.hold_controls,
+                 "the plant keeps the previous control on this share of the samples (a fault on "
+                 "purpose, seeded; see neurodmc-plant --help)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--no-readback", options.no_readback,
+               "the plant sends no applied MVs (for a comparison)");
   if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   if (options.scenario.empty()) {
     std::cerr << "neurodmc-launch: a scenario is required: neurodmc-launch SCENARIO.yaml (or "

@@ -44,6 +44,10 @@ LaunchPlan MakeLaunchPlan(const LaunchOptions& options, const config::Scenario& 
   plan.controller = command("neurodmc-controller", controller);
   std::vector<std::string> plant{
       "--cycles", std::to_string(plan.cycles), "--pattern", options.pattern, "--wait-readers", "2"};
+  if (options.hold_controls > 0.0) {
+    plant.insert(plant.end(), {"--hold-controls", std::to_string(options.hold_controls)});
+  }
+  if (options.no_readback) plant.push_back("--no-readback");
   if (options.lockstep) {
     plant.push_back("--lockstep");
   } else {

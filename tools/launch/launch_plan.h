@@ -21,6 +21,9 @@ struct LaunchOptions {
   std::string weights;  ///< the network's starting weights (empty: the scenario's seed)
   std::string out = "out/launch";
   double timeout = 0.0;  ///< seconds for the whole run (0: from its length)
+  /// Passed on to the plant: faults on purpose, and no readback (neurodmc-plant --help).
+  double hold_controls = 0.0;
+  bool no_readback = false;
 };
 
 /// What one launch runs: a domain of its own, the run's length, the command line of each
