@@ -28,6 +28,7 @@
 #include "controller/app/loop_spec.h"
 #include "idl/participant.h"
 #include "tools/process/process_support.h"
+#include "tools/process/real_time.h"
 #include "tools/process/transport_options.h"
 
 namespace {
@@ -45,11 +46,13 @@ struct Options {
   neurodmc::controller::LoopOptions loop;
   neurodmc::controller::ApplicationSettings application = ListenFirst();
   neurodmc::process::TransportOptions transport;
+  neurodmc::process::RealTimeOptions real_time;
 };
 
 void AddOptions(CLI::App& app, Options* options) {
   neurodmc::controller::LoopOptions& loop = options->loop;
   neurodmc::process::AddCommonOptions(app, &options->common, false);
+  neurodmc::process::AddRealTimeOptions(app, &options->real_time);
   app.add_option("--loop", options->loops,
                  "serve this loop, ID or ID=SCENARIO (default scenario: --config); repeat for "
                  "several loops (replaces --loop-id)");
@@ -131,6 +134,8 @@ int Serve(Options& options) {
   options.application.period_s = builder.period_s();
   options.application.where = "on domain " + std::to_string(options.common.domain);
 
+  // Before the participant: its threads (the control path) inherit the scheduling.
+  neurodmc::process::EnterRealTime(options.real_time, "controller");
   // Enabled by the port once every reader exists (ToParticipantOptions: enable_later).
   neurodmc::dds::Participant participant(
       options.common.domain,

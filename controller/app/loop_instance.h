@@ -135,7 +135,8 @@ class LoopInstance {
   int since_checkpoint_ = 0;
   bool checkpoint_asked_ = false;  // a periodic checkpoint is due, under mutex_
   bool stopping_ = false;
-  // The main thread's copies for a periodic checkpoint (the network's shapes: no allocation).
+  // The main thread's copies for a periodic checkpoint, filled under mutex_ and written
+  // without it (the network of its shapes: no allocation).
   std::optional<learner::Mlp> saving_;
   NodeMemory saving_memory_;
   // Stale samples, under mutex_ (see the class).

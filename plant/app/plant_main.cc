@@ -57,6 +57,8 @@ int Run(const Options& options) {
                                                setup.run, &noise);
   const long total = source.shape().samples;
 
+  // Before the participant: its threads (the control path) inherit the scheduling.
+  neurodmc::process::EnterRealTime(options.real_time, "plant");
   neurodmc::dds::Participant participant(
       options.common.domain,
       neurodmc::process::ToParticipantOptions(options.transport, "neurodmc-plant"));
@@ -107,18 +109,22 @@ int Run(const Options& options) {
     spdlog::warn("not every measurement was acknowledged before exit");
   }
   const long malformed = ports.mailbox().malformed();
-  spdlog::info("done: {} samples, {} late controls, {} malformed controls", result.applied,
-               result.late, malformed);
+  spdlog::info("done: {} samples, {} late controls, {} malformed controls, {} slips",
+               result.applied, result.late, malformed, result.slips);
   if (fault_spec.any()) {
     spdlog::info("faults on purpose: {} controls held, {} clipped", faults.held(),
                  faults.clipped());
   }
   if (!options.summary.empty()) {
-    const nlohmann::json summary = {
-        {"plant", setup.plant_file.name},   {"publications", total},
-        {"substeps", options.substeps},     {"late", result.late},
-        {"malformed", malformed},           {"ise_per_cycle", ToVectors(result.ise_per_cycle)},
-        {"held_on_purpose", faults.held()}, {"clipped_on_purpose", faults.clipped()}};
+    const nlohmann::json summary = {{"plant", setup.plant_file.name},
+                                    {"publications", total},
+                                    {"substeps", options.substeps},
+                                    {"late", result.late},
+                                    {"malformed", malformed},
+                                    {"ise_per_cycle", ToVectors(result.ise_per_cycle)},
+                                    {"held_on_purpose", faults.held()},
+                                    {"clipped_on_purpose", faults.clipped()},
+                                    {"slips", result.slips}};
     std::ofstream out(options.summary);
     out << summary.dump(2) << '\n';
     if (!out) spdlog::error("cannot write the summary to {}", options.summary);

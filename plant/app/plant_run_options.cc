@@ -8,6 +8,7 @@ namespace neurodmc::plant {
 
 void AddPlantRunOptions(CLI::App& app, PlantRunOptions* options) {
   process::AddCommonOptions(app, &options->common);
+  process::AddRealTimeOptions(app, &options->real_time);
   app.add_flag("--lockstep", options->lockstep,
                "advance sample k+1 only once the control answering sample k has come");
   app.add_option("--time-scale", options->time_scale,

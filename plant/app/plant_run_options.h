@@ -8,6 +8,7 @@
 #include "plant/app/control_faults.h"
 #include "tools/process/cli_app_fwd.h"
 #include "tools/process/process_support.h"
+#include "tools/process/real_time.h"
 
 namespace neurodmc::plant {
 
@@ -34,6 +35,7 @@ struct PlantRunOptions {
   double hold_controls = 0.0;
   std::vector<double> clip_controls;
   std::uint64_t fault_seed = 1;
+  process::RealTimeOptions real_time;
 };
 
 /// The faults the options ask for; @p num_inputs: the plant's MVs.

@@ -77,6 +77,7 @@ PlantRunStatus PlantRunner::Step() {
     }
     published_setpoint_ = sample_.setpoint;
   }
+  const RunTime offered = clock_.Now();
   if (!ports_.PublishSample(sample_)) {
     spdlog::error("write failed at sample {}", k);
     return Finish(PlantRunStatus::kWriteFailed);
@@ -89,7 +90,20 @@ PlantRunStatus PlantRunner::Step() {
     if (k == 0) start_ = clock_.Now();
   }
   if (!options_.lockstep) {
-    const RunTime tick = start_ + FromSeconds(source_.TickSeconds(k));
+    RunTime tick = start_ + FromSeconds(source_.TickSeconds(k));
+    if (k > 0) {
+      // The controller has at least half a period from the measurement to the tick. A
+      // simulator that published later than that (its own process stalled: a busy machine)
+      // slips its schedule instead: otherwise one stall makes every sample behind it count a
+      // control as late that was never waited for (the clusters of late controls under load).
+      const double period = source_.TickSeconds(k) - source_.TickSeconds(k - 1);
+      const RunTime due = offered + FromSeconds(0.5 * period);
+      if (tick < due) {
+        start_ += due - tick;
+        tick = due;
+        ++result_.slips;
+      }
+    }
     AwaitAnswer(tick);
     clock_.SleepUntil(tick);
     if (clock_.StopRequested()) return Finish(PlantRunStatus::kStopped);

@@ -58,6 +58,9 @@ struct PlantRunResult {
   long reoffers = 0;   ///< publications of a sample that had gone unanswered
   long applied = 0;    ///< samples whose control was applied
   long late = 0;       ///< real time: samples whose control had not come by their tick
+  /// Real time: samples the simulator itself published late (its process stalled), so that
+  /// its schedule slipped to leave the controller its period (see Step()).
+  long slips = 0;
   std::vector<Eigen::VectorXd> ise_per_cycle;  ///< per CV: T · Σ (r − y)² over each cycle
   Eigen::VectorXd u;                           ///< the absolute u last applied
 };
@@ -69,8 +72,10 @@ struct PlantRunResult {
 ///    samples can reach a controller whose readers have not matched yet), the handshake:
 ///    wait for the answer, publish the sample again every reoffer_every, give up after
 ///    timeout; real time starts its clock at the answer to sample 0;
-/// 4. in real time, wait for the sample's tick (an absolute schedule from that start); a
-///    due control that has not come by then is late, and the held one stays in force;
+/// 4. in real time, wait for the sample's tick (an absolute schedule from that start, which
+///    slips when the simulator itself published late, so that the controller always has a
+///    whole period); a due control that has not come by then is late, and the held one
+///    stays in force;
 /// 5. the ISE of the sample (noise-free y against r, as the in-process experiments sum it);
 /// 6. apply the held control (the simulator advances), after the faults when there are;
 ///    what was applied goes out with the next sample as its readback.

@@ -55,6 +55,8 @@ int Run(const Options& options) {
 
   neurodmc::plant::SteadyRunClock clock;
   const neurodmc::plant::RunTime started = clock.Now();
+  // Before the participant: its threads (the control path) inherit the scheduling.
+  neurodmc::process::EnterRealTime(options.real_time, "cyclone-plant");
   neurodmc::cyclone::Participant participant(options.common.domain);
   neurodmc::cyclone::CyclonePlantPorts ports(participant, loop_id, setup.plant->num_outputs(),
                                              setup.plant->num_disturbances(), setup.steady.inputs);

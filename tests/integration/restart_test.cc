@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -135,6 +136,41 @@ TEST(RestartTest, ControllerKilledBeforeItsFirstCheckpointComesBackOnTheSameComm
                            "no checkpoint " + checkpoint + " yet: starting fresh"))
       << ReadFile(folder + "/controller_2.log");
   ExpectTheUninterruptedRun(folder, checkpoint, cycles);
+}
+
+// The same command line with another loop id, or a checkpoint that is not one: the
+// controller stops before it joins the domain, with exit 2 (a checkpoint of another loop)
+// or 1 (a malformed file, which it leaves as it is), and says why.
+TEST(RestartTest, ACheckpointOfAnotherLoopOrAMalformedOneStopsTheController) {
+  const std::string folder = TestFolder("restart_misfit");
+  const std::string checkpoint = folder + "/checkpoint.txt";
+  const int domain = TestDomain();
+  process::ChildProcess first(
+      LoopCommand(domain, TestLoopId("first"))("neurodmc-controller", {"--checkpoint", checkpoint}),
+      folder + "/first.log");
+  // Written at start, before the controller joins the domain.
+  ASSERT_TRUE(WaitUntil([&] { return std::filesystem::exists(checkpoint); }, 30s))
+      << ReadFile(folder + "/first.log");
+  EXPECT_EQ(first.Stop(), 0);
+
+  process::ChildProcess other(
+      LoopCommand(domain, TestLoopId("other"))("neurodmc-controller", {"--checkpoint", checkpoint}),
+      folder + "/other.log");
+  EXPECT_EQ(other.Wait(30s).value_or(-1), 2) << ReadFile(folder + "/other.log");
+  EXPECT_TRUE(FileContains(
+      folder + "/other.log",
+      "the checkpoint is of loop '" + TestLoopId("first") + "', not '" + TestLoopId("other") + "'"))
+      << ReadFile(folder + "/other.log");
+
+  const std::string garbled = ReadFile(checkpoint).substr(0, 200);
+  { std::ofstream(checkpoint, std::ios::trunc) << garbled; }
+  process::ChildProcess again(
+      LoopCommand(domain, TestLoopId("first"))("neurodmc-controller", {"--checkpoint", checkpoint}),
+      folder + "/again.log");
+  EXPECT_EQ(again.Wait(30s).value_or(-1), 1) << ReadFile(folder + "/again.log");
+  EXPECT_TRUE(FileContains(folder + "/again.log", "weight file '" + checkpoint + "'"))
+      << ReadFile(folder + "/again.log");
+  EXPECT_EQ(ReadFile(checkpoint), garbled) << "a malformed checkpoint was overwritten";
 }
 
 }  // namespace

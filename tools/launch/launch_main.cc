@@ -56,6 +56,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--no-readback", options.no_readback,
                "the plant sends no applied MVs (for a comparison)");
+  app.add_flag("--realtime", options.realtime,
+               "the plant and the controller run with real-time scheduling (SCHED_FIFO, memory "
+               "locked; a warning and normal scheduling where the system refuses)");
   if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   if (options.scenario.empty()) {
     std::cerr << "neurodmc-launch: a scenario is required: neurodmc-launch SCENARIO.yaml (or "

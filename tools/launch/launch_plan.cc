@@ -41,6 +41,7 @@ LaunchPlan MakeLaunchPlan(const LaunchOptions& options, const config::Scenario& 
                           std::to_string(plan.cycle_samples), "--ready-file", plan.ready_file});
   std::vector<std::string> controller{"--kind", options.kind, "--checkpoint", plan.weights};
   if (!options.weights.empty()) controller.insert(controller.end(), {"--weights", options.weights});
+  if (options.realtime) controller.push_back("--realtime");
   plan.controller = command("neurodmc-controller", controller);
   std::vector<std::string> plant{
       "--cycles", std::to_string(plan.cycles), "--pattern", options.pattern, "--wait-readers", "2"};
@@ -48,6 +49,7 @@ LaunchPlan MakeLaunchPlan(const LaunchOptions& options, const config::Scenario& 
     plant.insert(plant.end(), {"--hold-controls", std::to_string(options.hold_controls)});
   }
   if (options.no_readback) plant.push_back("--no-readback");
+  if (options.realtime) plant.push_back("--realtime");
   if (options.lockstep) {
     plant.push_back("--lockstep");
   } else {

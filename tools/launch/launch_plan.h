@@ -24,6 +24,8 @@ struct LaunchOptions {
   /// Passed on to the plant: faults on purpose, and no readback (neurodmc-plant --help).
   double hold_controls = 0.0;
   bool no_readback = false;
+  /// The plant and the controller run with --realtime (SCHED_FIFO, memory locked).
+  bool realtime = false;
 };
 
 /// What one launch runs: a domain of its own, the run's length, the command line of each
