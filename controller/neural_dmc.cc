@@ -39,7 +39,8 @@ void NeuralDmc::Supervise(const Eigen::Ref<const Eigen::VectorXd>& y,
   step->verdict = {};
   if (!supervisor_) return;
   // Into preallocated vectors: a Ref of an expression would evaluate into a temporary.
-  training_error_ = step->dmc.delta_u_disturbance.cwiseQuotient(learner_->spec().output_scale);
+  // What was learned from (ΔU_d without the MVs the limits pinned), in network units.
+  training_error_ = target_.cwiseQuotient(learner_->spec().output_scale);
   tracking_error_ = r - y;
   step->verdict =
       supervisor_->Observe({training_error_, tracking_error_, step->learning}, learner_->network());

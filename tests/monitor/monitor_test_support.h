@@ -58,8 +58,10 @@ inline double Awkward(std::uint64_t k, int i) {
 }
 
 inline neurodmc::Measurement MakeMeasurement(const std::string& loop, std::uint64_t k) {
-  return neurodmc::testing::WireMeasurement(loop, k, 3.0 * static_cast<double>(k),
-                                            {Awkward(k, 0), Awkward(k, 1)});
+  neurodmc::Measurement m = neurodmc::testing::WireMeasurement(
+      loop, k, 3.0 * static_cast<double>(k), {Awkward(k, 0), Awkward(k, 1)});
+  m.applied_u({1.95 + Awkward(k, 2), 1.71 + Awkward(k, 3)});  // the readback
+  return m;
 }
 
 inline neurodmc::Disturbance MakeDisturbance(const std::string& loop, std::uint64_t k) {

@@ -68,6 +68,7 @@ TEST(LogRecordingTest, OneSamplePerSequenceNumberWithItsDisturbanceAndRecordedCo
     EXPECT_EQ(s.sequence_number, k);
     EXPECT_EQ(s.sample_time, 3.0 * static_cast<double>(k));
     EXPECT_EQ(s.measurement, MakeMeasurement("a", k).values());  // bit for bit
+    EXPECT_EQ(s.applied_u, MakeMeasurement("a", k).applied_u()) << "the readback, recorded";
     ASSERT_TRUE(s.disturbance);
     EXPECT_EQ(*s.disturbance, MakeDisturbance("a", k).values());
     ASSERT_TRUE(s.recorded_u);

@@ -83,6 +83,7 @@ PlantSample Sample(std::uint64_t k) {
   s.measurement = Vec(96.25 + 0.1 * static_cast<double>(k), 1.0 / 3.0);
   s.disturbance = Eigen::VectorXd::Constant(1, 2.45);
   s.setpoint = Vec(96.25, 0.5);
+  s.applied_u = Vec(1.95, 1.0 / 7.0);  // the readback: bit for bit on the wire
   return s;
 }
 
@@ -120,6 +121,7 @@ TEST(FastDdsPlantPortsTest, PublishesTheSampleAndHoldsTheControlThatAnswersIt) {
   EXPECT_EQ(m.sequence_number(), 4u);
   EXPECT_EQ(m.sample_time(), 12.0);
   EXPECT_EQ(dds::FromWire(m.values()), s.measurement);
+  EXPECT_EQ(dds::FromWire(m.applied_u()), s.applied_u);
   EXPECT_EQ(dds::FromWire(controller.disturbances.items()[0].values()), s.disturbance);
   EXPECT_TRUE(ports.writers().WaitSamplesAcknowledged(10s));
 }

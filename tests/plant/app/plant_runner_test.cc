@@ -39,6 +39,7 @@ struct Publication {
   std::uint64_t sequence_number;
   RunTime at;
   Eigen::VectorXd values;
+  Eigen::VectorXd applied_u{};  ///< a sample's readback
 };
 
 // A controller on fake ports: `answer(sequence, offer)` gives the delay after which a
@@ -61,8 +62,8 @@ class FakePorts final : public PlantPorts {
   }
   bool PublishSample(const PlantSample& sample) override {
     if (fail_sample && *fail_sample == sample.sequence_number) return false;
-    published.push_back(
-        {Publication::kSample, sample.sequence_number, clock_.Now(), sample.measurement});
+    published.push_back({Publication::kSample, sample.sequence_number, clock_.Now(),
+                         sample.measurement, sample.applied_u});
     const int offer = offers_[sample.sequence_number]++;
     if (const std::optional<Duration> delay = answer_(sample.sequence_number, offer)) {
       const Eigen::VectorXd u =
@@ -440,6 +441,56 @@ TEST(PlantRunnerTest, StepRunsOneSampleAtATime) {
   EXPECT_EQ(runner.result().applied, 3);
   EXPECT_EQ(runner.Step(), PlantRunStatus::kDone);
   EXPECT_EQ(runner.result().applied, 3);
+}
+
+// Each sample carries, as its readback, what the source applied over the interval before it
+// (sample 0: the MVs held before the run), after the faults; none without readback.
+TEST(PlantRunnerTest, EachSampleCarriesTheMvsAppliedBeforeIt) {
+  for (const bool readback : {true, false}) {
+    FakeClock clock;
+    FakeSource source(40, 0, 0.01);
+    FakePorts ports(clock, 2, AnswerAfter(1ms));
+    ControlFaults faults({0.3, 7, {}, {}}, 2);
+    PlantRunnerOptions options = Lockstep();
+    options.readback = readback;
+    options.faults = &faults;
+    PlantRunner runner(source, ports, clock, options);
+    ASSERT_EQ(runner.Run().status, PlantRunStatus::kDone);
+    const std::vector<Publication> samples = ports.Only(Publication::kSample);
+    ASSERT_EQ(samples.size(), 40u);
+    ASSERT_EQ(source.applied.size(), 40u);
+    EXPECT_GT(faults.held(), 5);
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      if (!readback) {
+        EXPECT_EQ(samples[k].applied_u.size(), 0) << k;
+        continue;
+      }
+      const Eigen::VectorXd before = k == 0 ? Eigen::VectorXd::Zero(2) : source.applied[k - 1];
+      EXPECT_EQ(samples[k].applied_u, before) << "sample " << k;
+    }
+  }
+}
+
+// A simulator whose own process stalls (here for 5 ticks, after sample 3) does not count the
+// controls of the samples it then publishes at once as late: its schedule slips instead.
+TEST(PlantRunnerTest, ASimulatorThatFellBehindSlipsItsScheduleInsteadOfCountingLate) {
+  FakeClock clock;
+  FakeSource source(12, 0, 0.01);
+  source.on_apply = [&](long k) {
+    if (k == 3) clock.Set(clock.Now() + 50ms);
+  };
+  FakePorts ports(clock, 2, AnswerAfter(2ms));
+  PlantRunner runner(source, ports, clock, RealTime());
+  const PlantRunResult& result = runner.Run();
+  ASSERT_EQ(result.status, PlantRunStatus::kDone);
+  EXPECT_EQ(result.late, 0);
+  EXPECT_GE(result.slips, 1);
+  // Every sample after the stall had at least half a period before its tick.
+  const std::vector<Publication> samples = ports.Only(Publication::kSample);
+  for (std::size_t k = 1; k + 1 < samples.size(); ++k) {
+    EXPECT_GE(clock.seconds(samples[k + 1].at) - clock.seconds(samples[k].at), 0.005 - 1e-9)
+        << "sample " << k;
+  }
 }
 
 }  // namespace
