@@ -27,6 +27,7 @@ plant::PlantSample Sample(std::uint64_t k) {
   s.measurement = Vec(96.25, 0.5 + 0.01 * static_cast<double>(k));
   s.disturbance = Eigen::VectorXd::Constant(1, 2.45);
   s.setpoint = Vec(96.25, 0.5);
+  s.applied_u = Vec(1.95, 1.0 / 7.0);  // the readback
   return s;
 }
 
@@ -63,6 +64,7 @@ class CyclonePlantPortsTest : public ::testing::Test {
         s.sequence_number = m.sequence_number;
         s.sample_time = m.sample_time;
         s.measurement = ViewSequence(m.values);
+        s.applied_u = ViewSequence(m.applied_u);
         got.push_back(s);
       });
     }
@@ -89,6 +91,7 @@ TEST_F(CyclonePlantPortsTest, PublishesTheSampleAndHoldsTheControlThatAnswersIt)
   EXPECT_EQ(got[0].sequence_number, 3u);
   EXPECT_EQ(got[0].sample_time, 9.0);
   EXPECT_EQ(got[0].measurement, s.measurement);
+  EXPECT_EQ(got[0].applied_u, s.applied_u) << "the readback, bit for bit";
 
   Eigen::VectorXd u;
   EXPECT_FALSE(ports_.TakeHeldControl(3, &u));
