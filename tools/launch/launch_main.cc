@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
+#include <utility>
 
 #include "tools/config/scenario.h"
 #include "tools/launch/launch_plan.h"
@@ -70,9 +71,18 @@ int main(int argc, char** argv) {
     // Check the scenario before starting anything.
     const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(options.scenario);
     const std::string binaries = std::filesystem::read_symlink("/proc/self/exe").parent_path();
+    neurodmc::launch::LaunchPlan plan =
+        neurodmc::launch::MakeLaunchPlan(options, scenario, binaries, getpid());
+    // Each launch is a run of its own: the controller resumes from a checkpoint that exists,
+    // and a previous launch's (its weights and the DMC's memory of another plant run) is
+    // kept aside, not resumed (--weights starts from given weights).
+    if (std::filesystem::exists(plan.weights)) {
+      const std::string previous = plan.weights + ".previous";
+      std::filesystem::rename(plan.weights, previous);
+      std::cout << "the previous launch's checkpoint is now " << previous << "\n";
+    }
     neurodmc::launch::LaunchSupervisor supervisor(
-        neurodmc::launch::MakeLaunchPlan(options, scenario, binaries, getpid()),
-        neurodmc::process::ShutdownSignal::WaitFor, std::cout, std::cerr);
+        std::move(plan), neurodmc::process::ShutdownSignal::WaitFor, std::cout, std::cerr);
     return supervisor.Run();
   });
 }
