@@ -91,7 +91,7 @@ bool LoopInstance::Answer(const NodeOutput& out, double compute_us, LoopReport* 
     }
     used_a_sample_ = true;
     // Before the caller publishes the answer: a restart then never misses an answered
-    // sample. About 0.75 ms here (formatting 0.13 ms, the rest creating and renaming the
+    // sample. 0.3 to 0.75 ms here (formatting 0.13 ms, the rest creating and renaming the
     // file); not fsynced (10 ms more): a kill -9 loses nothing the kernel holds.
     if (settings_.checkpoint_every == 1 && checkpoints()) {
       Save(settings_.checkpoint, nullptr, learner::Durability::kAtomicOnly);
