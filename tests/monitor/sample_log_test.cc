@@ -10,6 +10,7 @@
 #include <iterator>
 
 #include "tests/monitor/monitor_test_support.h"
+#include "tools/monitor/log_added_columns.h"
 #include "tools/monitor/log_reader.h"
 #include "tools/monitor/sqlite_db.h"
 
@@ -262,6 +263,47 @@ TEST(SampleLogTest, AVersionOneLogReadsAsOneRunAndIsAppendedTo) {
   }
   EXPECT_EQ(MeasurementsIn(ReadSampleLog(path, "", 1)), 4u);
   EXPECT_EQ(MeasurementsIn(ReadSampleLog(path, "", 2)), 1u);
+}
+
+// A log of schema version 2 has no readback columns: read, its measurements carry none
+// (not known); appended to, it gains them, and the old rows still read as not known.
+TEST(SampleLogTest, AVersionTwoLogReadsWithoutReadbackAndIsAppendedTo) {
+  const std::string path = TestFolder("version_two") + "/log.sqlite";
+  {
+    SampleLog log(path, SmallMeta("loop-a"));
+    for (std::uint64_t k = 0; k < 3; ++k) log.Append(MakeMeasurement("loop-a", k));
+  }
+  {  // what a monitor of schema version 2 left: no version-3 columns
+    SqliteDb db(path, SqliteDb::Mode::kReadWrite);
+    db.Exec("ALTER TABLE measurement DROP COLUMN applied_u");
+    for (const char* column : kVersionThreeStatusColumns) {
+      db.Exec(std::string("ALTER TABLE controller_status DROP COLUMN ") + column);
+    }
+    db.Exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  }
+  const SampleLogContents old = ReadSampleLog(path);
+  ASSERT_EQ(MeasurementsIn(old), 3u);
+  for (const LogRecord& record : old.records) {
+    if (const auto* m = std::get_if<neurodmc::Measurement>(&record.item)) {
+      EXPECT_TRUE(m->applied_u().empty());
+    }
+  }
+  {
+    SampleLog log(path, SmallMeta("loop-a"));
+    log.Append(MakeMeasurement("loop-a", 3));
+  }
+  const SampleLogContents both = ReadSampleLog(path, "", 2);
+  ASSERT_EQ(MeasurementsIn(both), 1u);
+  for (const LogRecord& record : both.records) {
+    if (const auto* m = std::get_if<neurodmc::Measurement>(&record.item)) {
+      EXPECT_EQ(m->applied_u(), MakeMeasurement("loop-a", 3).applied_u());
+    }
+  }
+  for (const LogRecord& record : ReadSampleLog(path, "", 1).records) {
+    if (const auto* m = std::get_if<neurodmc::Measurement>(&record.item)) {
+      EXPECT_TRUE(m->applied_u().empty()) << "an old row gained a readback";
+    }
+  }
 }
 
 TEST(SampleLogTest, RecordsCyclesAndRefusesWhatIsNotALog) {
