@@ -26,7 +26,6 @@ ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoi
       applied_(Eigen::VectorXd::Zero(nu_)),
       correction_(Eigen::VectorXd::Zero(nu_)),
       candidate_(Eigen::VectorXd::Zero(nu_)),
-      limits_(controller_.dmc().tuning().limits),
       in_force_(point_.inputs),
       step_(controller_.MakeControlStep()) {
   if (point_.outputs.size() != ny_ || point_.inputs.size() != nu_ ||
@@ -100,10 +99,9 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
   return OnMeasurement(sequence_number, sample_time, values, Eigen::VectorXd());
 }
 
-bool ControllerNode::KeepReadback(const Eigen::Ref<const Eigen::VectorXd>& applied_u) {
+void ControllerNode::KeepReadback(const Eigen::Ref<const Eigen::VectorXd>& applied_u) {
   applied_known_ = applied_u.size() > 0;
   if (applied_known_) applied_ = applied_u;  // the same length: checked by the caller
-  return applied_known_;
 }
 
 Readback ControllerNode::ApplyReadback() {
@@ -250,7 +248,8 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   // held or overridden control, or a sample in manual, this one is not learned from.
   const bool trusted = last_readback_ == Readback::kUnknown || last_readback_ == Readback::kAsSent;
   const bool learn = learning_ && trusted && (last_move_trusted_ || counters_.samples == 0);
-  controller_.mutable_dmc().SetLimitOrigin(point_.inputs, point_.outputs);  // once captured
+  // The limits are absolute; the point may have been captured since the last step.
+  controller_.mutable_dmc().SetLimitOrigin(point_.inputs, point_.outputs);
   if (controller_.Step(measurement_, disturbance_, setpoint_deviation_, learn, &step_) !=
       DmcStatus::kOk) {
     return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
@@ -258,7 +257,7 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   if (step_.dmc.constrained) ++counters_.constrained;
   if (step_.dmc.qp_failed) ++counters_.qp_failures;
   candidate_ = point_.inputs + step_.u;
-  if (candidate_.allFinite() && limits_.Admits(candidate_)) {
+  if (candidate_.allFinite() && controller_.dmc().tuning().limits.Admits(candidate_)) {
     u_ = candidate_;
   } else {
     Guard();
@@ -277,7 +276,8 @@ void ControllerNode::Guard() {
   if (!step_.u_network.allFinite()) step_.u_network.setZero();  // the network's part is lost
   correction_ = u_ - point_.inputs - step_.dmc.u_dmc - step_.u_network;
   if (!controller_.mutable_dmc().CorrectLastMove(correction_)) {
-    controller_.mutable_dmc().StartFrom(u_ - point_.inputs - step_.u_network);
+    correction_ = u_ - point_.inputs - step_.u_network;  // a record gone non-finite: restart it
+    controller_.mutable_dmc().StartFrom(correction_);
   }
   step_.dmc.u_dmc = controller_.dmc().u_dmc();
   step_.u = u_ - point_.inputs;

@@ -148,7 +148,7 @@ class ControllerNode {
  private:
   NodeOutput Step(std::uint64_t sequence_number, double sample_time);
   // Keeps @p applied_u (or notes that there is none) for the step of this measurement.
-  bool KeepReadback(const Eigen::Ref<const Eigen::VectorXd>& applied_u);
+  void KeepReadback(const Eigen::Ref<const Eigen::VectorXd>& applied_u);
   // Compares the kept readback with what was sent and corrects the DMC's record.
   Readback ApplyReadback();
   // Holds the MVs instead of a control that is not finite or outside the limits.
@@ -179,7 +179,6 @@ class ControllerNode {
   Eigen::VectorXd applied_;         // the readback kept for the step (absolute)
   Eigen::VectorXd correction_;      // applied − sent (preallocated: the step allocates nothing)
   Eigen::VectorXd candidate_;       // the absolute MVs a step computed, before the guard
-  MoveLimits limits_;               // the DMC's, completed: what the guard admits
   bool applied_known_ = false;      // the measurement being stepped carried readback
   Eigen::VectorXd in_force_;        // absolute MVs in force over the interval before the last
   bool first_step_ = true;          // nothing was sent yet: the readback is where the plant is
