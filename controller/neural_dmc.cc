@@ -6,7 +6,7 @@
 namespace neurodmc::controller {
 
 NeuralDmc::NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> learner,
-                     learner::SupervisorSettings supervisor)
+                     learner::SupervisorSettings supervisor, learner::WatchSettings watch)
     : dmc_(std::move(dmc)), learner_(std::move(learner)) {
   u_network_before_ = Eigen::VectorXd::Zero(dmc_.num_inputs());
   pinned_before_ = Eigen::VectorXd::Zero(dmc_.num_inputs());
@@ -22,15 +22,36 @@ NeuralDmc::NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> le
         "NeuralDmc: the BPP takes " + std::to_string(learner_->bpp().num_disturbances()) +
         " disturbances but the model has " + std::to_string(dmc_.num_disturbances()));
   }
+  if (watch.enabled) {
+    watch_.emplace(dmc_.num_inputs(), dmc_.num_outputs(),
+                   learner::ResolveWatchSettings(std::move(watch), supervisor));
+  }
   if (supervisor.enabled) {
     supervisor_.emplace(learner_->network(), dmc_.num_outputs(), std::move(supervisor));
   }
+  network_output_ = Eigen::VectorXd::Zero(dmc_.num_inputs());
   training_error_ = Eigen::VectorXd::Zero(dmc_.num_inputs());
   tracking_error_ = Eigen::VectorXd::Zero(dmc_.num_outputs());
+  filtered_error_ = Eigen::VectorXd::Zero(dmc_.num_outputs());
 }
 
 void NeuralDmc::ResumeSupervisor() {
   if (supervisor_) supervisor_->Resume(learner_->network());
+  if (watch_) watch_->Restart();
+}
+
+void NeuralDmc::Watch(const Eigen::Ref<const Eigen::VectorXd>& y,
+                      const Eigen::Ref<const Eigen::VectorXd>& r, ControlStep* step) {
+  step->watch_events = {};
+  if (!watch_) return;
+  // Into preallocated vectors, as for the supervisor.
+  network_output_ = step->u_network.cwiseQuotient(learner_->spec().output_scale);
+  training_error_ = target_.cwiseQuotient(learner_->spec().output_scale);
+  tracking_error_ = r - y;
+  step->watch_events =
+      watch_->Observe({network_output_, training_error_, tracking_error_, step->learning});
+  step->warnings = watch_->warnings();
+  step->at_bound = watch_->at_bound();  // same size: no allocation
 }
 
 void NeuralDmc::Supervise(const Eigen::Ref<const Eigen::VectorXd>& y,
@@ -56,12 +77,14 @@ ControlStep NeuralDmc::MakeControlStep() const {
   step.u = Eigen::VectorXd::Zero(dmc_.num_inputs());
   step.u_network = Eigen::VectorXd::Zero(dmc_.num_inputs());
   step.dmc = dmc_.MakeMoves();
+  step.at_bound = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(dmc_.num_inputs(), false);
   return step;
 }
 
 void NeuralDmc::Reset() {
   dmc_.Reset();
   if (learner_) learner_->Reset();
+  if (watch_) watch_->Restart();
 }
 
 DmcStatus NeuralDmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
@@ -82,9 +105,12 @@ DmcStatus NeuralDmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
     // could not answer there, so its ΔU_d says nothing about U_n(k−1).
     const bool learning = learn && !learning_paused();
     target_ = step->dmc.delta_u_disturbance.cwiseProduct((1.0 - pinned_before_.array()).matrix());
-    step->training_error = learner_->Step(d, target_, learning, step->u_network);
+    // The filtered update's error: Γ d̂(k), the weighted unmodelled effect (learner/LEARNING.md).
+    filtered_error_ = step->dmc.disturbance_estimate.cwiseProduct(dmc_.tuning().output_weights);
+    step->training_error = learner_->Step(d, target_, learning, step->u_network, filtered_error_);
     step->learning = learning;
     Supervise(y, r, step);
+    Watch(y, r, step);
   }
   dmc_.Commit(step->u_network, u_network_before_, &step->dmc);
   step->u = step->dmc.u_dmc + step->u_network;

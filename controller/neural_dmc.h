@@ -6,6 +6,7 @@
 #include "controller/dmc.h"
 #include "learner/disturbance_error_learner.h"
 #include "learner/learning_supervisor.h"
+#include "learner/learning_watch.h"
 
 namespace neurodmc::controller {
 
@@ -21,6 +22,12 @@ struct ControlStep {
   /// with the restored weights, and learning is paused from now on. `verdict` says why.
   bool rollback = false;
   learner::SupervisorVerdict verdict;  ///< this step's (kNone unless rollback)
+  /// The learning watch's warnings in force after this step (0 without a watch), and the
+  /// ones this step raised and cleared (for a log line when one starts and when it clears).
+  learner::LearningWarnings warnings = 0;
+  learner::WatchEvents watch_events;
+  /// Per MV: its network output sat at its bound in the last window judged (kOutputAtBound).
+  Eigen::Array<bool, Eigen::Dynamic, 1> at_bound;
 };
 
 /// Fig. 2: DMC with a neural network in parallel, learning online by disturbance error
@@ -31,13 +38,19 @@ struct ControlStep {
 /// back to the last good ones, makes U_n(k) again with them (so no U_n of the bad weights
 /// reaches the plant), and pauses learning; the network goes on contributing U_n.
 /// ResumeSupervisor() (the operator's LEARNING_ON, new weights) lets it learn again.
+///
+/// With a learner, a learning watch (learner/SUPERVISOR.md, "The learning watch") also
+/// judges each step unless its settings say `enabled = false`: it warns, in
+/// ControlStep::warnings, when the network's output O = U_n / output_scale sits at its bound
+/// or learning makes control worse; it never acts.
 class NeuralDmc {
  public:
   /// @throws std::invalid_argument when the learner's outputs are not one per MV or its
   /// BPP does not take one input per measured disturbance, or on supervisor settings out
-  /// of range (LearningSupervisor's message).
+  /// of range (LearningSupervisor's or LearningWatch's message). What @p watch leaves to the
+  /// supervisor (its window, cv_scale, reference) comes from @p supervisor.
   NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> learner,
-            learner::SupervisorSettings supervisor = {});
+            learner::SupervisorSettings supervisor = {}, learner::WatchSettings watch = {});
 
   /// One sample: DMC step (Eqs. 9-11), then the learner's step with ΔU_d(k) (Eqs. 12-13,
   /// only when `learn` and the supervisor has not paused learning), the supervisor's check
@@ -67,26 +80,38 @@ class NeuralDmc {
   /// Whether the supervisor paused learning (after a rollback, until ResumeSupervisor()).
   bool learning_paused() const { return supervisor_ && supervisor_->paused(); }
   /// Clears a pause and restarts the supervisor's windows from the current weights, which
-  /// become the last good ones (LearningSupervisor::Resume). Call it on the operator's
-  /// LEARNING_ON and after the weights were loaded or reset. Real-time safe; without a
-  /// supervisor it does nothing.
+  /// become the last good ones (LearningSupervisor::Resume), and the watch's windows and
+  /// reference (LearningWatch::Restart). Call it on the operator's LEARNING_ON and after the
+  /// weights were loaded or reset. Real-time safe; without a supervisor or watch it does
+  /// nothing.
   void ResumeSupervisor();
+
+  /// The learning watch; null without a learner or when disabled.
+  const learner::LearningWatch* watch() const { return watch_ ? &*watch_ : nullptr; }
+  /// The watch's warnings in force (0 without a watch).
+  learner::LearningWarnings learning_warnings() const { return watch_ ? watch_->warnings() : 0; }
 
  private:
   // After the learner's step: the supervisor's check and, on a rollback, the last good
   // weights and U_n(k) made again with them.
   void Supervise(const Eigen::Ref<const Eigen::VectorXd>& y,
                  const Eigen::Ref<const Eigen::VectorXd>& r, ControlStep* step);
+  // Then the watch's judgement, on the U_n(k) that is applied.
+  void Watch(const Eigen::Ref<const Eigen::VectorXd>& y, const Eigen::Ref<const Eigen::VectorXd>& r,
+             ControlStep* step);
 
   Dmc dmc_;
   std::optional<learner::DisturbanceErrorLearner> learner_;
   std::optional<learner::LearningSupervisor> supervisor_;
+  std::optional<learner::LearningWatch> watch_;
   // Preallocated, so that Step allocates nothing.
   Eigen::VectorXd training_error_;    // ΔU_d / output_scale
   Eigen::VectorXd tracking_error_;    // r − y
+  Eigen::VectorXd filtered_error_;    // Γ d̂, what the filtered update descends
   Eigen::VectorXd u_network_before_;  // U_n(k−1), for the constrained move
   Eigen::VectorXd pinned_before_;     // DmcMoves::pinned of the step before
   Eigen::VectorXd target_;            // ΔU_d(k) without the pinned MVs: what is learned
+  Eigen::VectorXd network_output_;    // O(k) = U_n(k) / output_scale, for the watch
 };
 
 }  // namespace neurodmc::controller

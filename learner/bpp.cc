@@ -32,8 +32,12 @@ Bpp::Bpp(BppSpec spec) : spec_(std::move(spec)) {
                                   "] must be finite and > 0, got " + std::to_string(scale[i]));
     }
   }
-  // The ring keeps D(k) .. D(k - max delay).
-  history_ = Eigen::MatrixXd::Zero(scale.size(), delays.back() + 1);
+  if (spec_.lookback < 0) {
+    throw std::invalid_argument("Bpp: lookback must be >= 0, got " +
+                                std::to_string(spec_.lookback));
+  }
+  // The ring keeps D(k) .. D(k − max delay − lookback).
+  history_ = Eigen::MatrixXd::Zero(scale.size(), delays.back() + 1 + spec_.lookback);
   input_ = Eigen::VectorXd::Zero(scale.size() * static_cast<Eigen::Index>(delays.size()));
 }
 
@@ -42,13 +46,25 @@ void Bpp::Push(const Eigen::Ref<const Eigen::VectorXd>& disturbance) {
   const int ring = static_cast<int>(history_.cols());
   newest_ = (newest_ + 1) % ring;
   history_.col(newest_) = disturbance;
+  PastInput(0, input_);
+}
+
+void Bpp::PastInput(int samples_ago, Eigen::Ref<Eigen::VectorXd> input) const {
+  Demand(samples_ago >= 0 && samples_ago <= spec_.lookback, "0 <= samples_ago <= lookback");
+  Demand(input.size() == input_.size(), "input.size() == input_size()");
+  const int ring = static_cast<int>(history_.cols());
   const int num_delays = static_cast<int>(spec_.delays.size());
-  // Disturbance outer, delay inner: input[i·num_delays + n] = D_i(k − delays[n]) / scale_i.
+  // Disturbance outer, delay inner: input[i·num_delays + n] = D_i(k − j − delays[n]) / scale_i.
   for (Eigen::Index i = 0; i < history_.rows(); ++i) {
     const double scale = spec_.disturbance_scale[i];
     for (int n = 0; n < num_delays; ++n) {
-      const int column = (newest_ - spec_.delays[n] + ring) % ring;
-      input_[i * num_delays + n] = history_(i, column) / scale;
+      const int column = (newest_ - spec_.delays[n] - samples_ago + 2 * ring) % ring;
+      input[i * num_delays + n] = history_(i, column) / scale;
+    }
+    if (spec_.differences) {
+      for (int n = num_delays - 1; n > 0; --n) {
+        input[i * num_delays + n] = input[i * num_delays + n - 1] - input[i * num_delays + n];
+      }
     }
   }
 }

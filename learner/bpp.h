@@ -10,6 +10,13 @@ namespace neurodmc::learner {
 struct BppSpec {
   std::vector<int> delays;            ///< e.g. {0, 1, 2, 3}; each ≥ 0, strictly rising.
   Eigen::VectorXd disturbance_scale;  ///< one per disturbance, > 0: input = D / scale.
+  /// How many samples back PastInput() can rebuild the input (the filtered update learns
+  /// through the passes of U_n(k−1) … U_n(k−lookback)); ≥ 0.
+  int lookback = 0;
+  /// The input for each delay after the first is D(k−delays[n]) − D(k−delays[n−1]) instead
+  /// of D(k−delays[n]): the same information, but a step then excites one input at a time,
+  /// so gradient descent does not crawl along the steps' nearly equal delayed copies.
+  bool differences = false;
 };
 
 /// What a Bpp remembers between samples (for a checkpoint): the ring of past disturbances,
@@ -32,6 +39,10 @@ class Bpp {
   /// The network input: for each disturbance i (outer) and delay n (inner),
   /// D_i(k-n) / scale_i.
   const Eigen::VectorXd& input() const { return input_; }
+
+  /// The input as it was @p samples_ago samples ago (0: input()), 0 ≤ samples_ago ≤
+  /// lookback; entries older than the first Push() are zero. Real-time safe.
+  void PastInput(int samples_ago, Eigen::Ref<Eigen::VectorXd> input) const;
 
   int num_disturbances() const { return static_cast<int>(spec_.disturbance_scale.size()); }
   int input_size() const { return static_cast<int>(input_.size()); }

@@ -35,15 +35,76 @@ DisturbanceErrorLearner::DisturbanceErrorLearner(Mlp network, Bpp bpp, LearnerSp
         "DisturbanceErrorLearner: learning_rate must be finite and >= 0, got " +
         std::to_string(spec_.learning_rate));
   }
+  if (spec_.update == LearnerUpdate::kFiltered) {
+    const int m = static_cast<int>(spec_.network_effect.size());
+    if (m < 1) {
+      throw std::invalid_argument(
+          "DisturbanceErrorLearner: the filtered update needs the "
+          "network's effect on ΔU_d (at least one sample)");
+    }
+    if (bpp_.spec().lookback < m - 1) {
+      throw std::invalid_argument(
+          "DisturbanceErrorLearner: the BPP looks back " + std::to_string(bpp_.spec().lookback) +
+          " samples but the filtered update needs " + std::to_string(m - 1));
+    }
+    const int nu = network_.num_outputs();
+    error_size_ = static_cast<int>(spec_.network_effect.front().rows());
+    effect_norm_ = Eigen::VectorXd::Zero(m);
+    for (int j = 0; j < m; ++j) {
+      const Eigen::MatrixXd& a = spec_.network_effect[static_cast<std::size_t>(j)];
+      if (a.rows() != error_size_ || error_size_ < 1 || a.cols() != nu || !a.allFinite()) {
+        throw std::invalid_argument("DisturbanceErrorLearner: network_effect[" + std::to_string(j) +
+                                    "] must be finite and " + std::to_string(error_size_) + " x " +
+                                    std::to_string(nu));
+      }
+      effect_norm_[j] = a.norm();
+    }
+    if (!(effect_norm_.sum() > 0.0)) {
+      throw std::invalid_argument("DisturbanceErrorLearner: the network's effect is zero");
+    }
+    if (!(spec_.regularization > 0.0) || !std::isfinite(spec_.regularization)) {
+      throw std::invalid_argument("DisturbanceErrorLearner: regularization must be > 0");
+    }
+    past_input_ = Eigen::VectorXd::Zero(bpp_.input_size());
+    past_pass_ = network_.MakeForwardPass();
+    gradient_ = network_.MakeGradient();
+  }
   passes_[0] = network_.MakeForwardPass();
   passes_[1] = network_.MakeForwardPass();
   workspace_ = network_.MakeWorkspace();
   output_error_ = Eigen::VectorXd::Zero(network_.num_outputs());
+  filtered_error_ = Eigen::VectorXd::Zero(network_.num_outputs());
+}
+
+void DisturbanceErrorLearner::LearnFiltered(const Eigen::Ref<const Eigen::VectorXd>& error) {
+  Demand(error.size() == error_size_, "filtered_error has one entry per row of the A_j");
+  // e(k) holds the network's own past outputs: e(k) = (the disturbance's part) +
+  // Σ_j A_j O(k−j). Descend ½‖e(k)‖² along each O(k−j)'s path: its error is −A_jᵀ e(k). Each pass
+  // is made again from its sample's input with today's weights, the usual approximation of
+  // filtered-error learning while the weights change slowly.
+  for (Eigen::MatrixXd& g : gradient_) g.setZero();
+  double gradient_norm = 0.0;  // Σ_j ‖A_j‖ ‖∂O/∂W at k−j‖ ≥ ‖∂e/∂W‖
+  const int m = static_cast<int>(spec_.network_effect.size());
+  for (int j = 1; j <= m; ++j) {
+    // The BPP has not taken D(k) yet, so its input j − 1 samples ago made U_n(k−j).
+    bpp_.PastInput(j - 1, past_input_);
+    network_.Forward(past_input_, &past_pass_);
+    filtered_error_.noalias() =
+        -(spec_.network_effect[static_cast<std::size_t>(j - 1)].transpose() * error);
+    network_.AccumulateGradient(past_pass_, filtered_error_, &workspace_, &gradient_);
+    gradient_norm +=
+        effect_norm_[j - 1] * std::sqrt(network_.GradientEnergy(past_pass_, &workspace_));
+  }
+  // Normalised: the step removes about the fraction η of e(k) (learner/LEARNING.md).
+  const double total = effect_norm_.sum();
+  const double floor = spec_.regularization * total * total;
+  network_.AddToWeights(gradient_, spec_.learning_rate / (floor + gradient_norm * gradient_norm));
 }
 
 double DisturbanceErrorLearner::Step(const Eigen::Ref<const Eigen::VectorXd>& disturbance,
                                      const Eigen::Ref<const Eigen::VectorXd>& delta_u_disturbance,
-                                     bool learn, Eigen::Ref<Eigen::VectorXd> u_network) {
+                                     bool learn, Eigen::Ref<Eigen::VectorXd> u_network,
+                                     const Eigen::Ref<const Eigen::VectorXd>& filtered_error) {
   Demand(delta_u_disturbance.size() == network_.num_outputs(),
          "delta_u_disturbance.size() == num_outputs()");
   Demand(u_network.size() == network_.num_outputs(), "u_network.size() == num_outputs()");
@@ -52,8 +113,12 @@ double DisturbanceErrorLearner::Step(const Eigen::Ref<const Eigen::VectorXd>& di
     // Eqs. 12-13: T(k) − U_n(k−1) = ΔU_d(k), in network units.
     output_error_ = delta_u_disturbance.cwiseQuotient(spec_.output_scale);
     squared_error = output_error_.squaredNorm();
-    // Through the pass that produced U_n(k−1): its inputs and activations, not D(k)'s.
-    network_.Backpropagate(passes_[previous_], output_error_, spec_.learning_rate, &workspace_);
+    if (spec_.update == LearnerUpdate::kFiltered) {
+      LearnFiltered(filtered_error);
+    } else {
+      // Through the pass that produced U_n(k−1): its inputs and activations, not D(k)'s.
+      network_.Backpropagate(passes_[previous_], output_error_, spec_.learning_rate, &workspace_);
+    }
   }
   bpp_.Push(disturbance);
   const int current = 1 - previous_;

@@ -8,18 +8,32 @@
 
 namespace neurodmc::learner {
 
-/// The settings of disturbance error learning.
-struct LearnerSpec {
-  double learning_rate = 0.0;    ///< η of Eq. 2.
-  Eigen::VectorXd output_scale;  ///< U_n,j = output_scale_j · O^L_j; one per MV, > 0.
+/// How the weights learn from a sample (learner/LEARNING.md).
+enum class LearnerUpdate {
+  /// Eqs. 12-13: ΔU_d(k) is the error of U_n(k−1) alone, back-propagated with a fixed η.
+  kPaper,
+  /// The gradient of ½‖e(k)‖², e(k) = Γ d̂(k) the weighted disturbance estimate (Eq. 9),
+  /// which holds the network's own past outputs through the model: through the passes of
+  /// U_n(k−1) … U_n(k−M), each weighted by what its output did to e(k)
+  /// (LearnerSpec::network_effect), with a step normalised by that gradient's energy, so
+  /// that η is about the fraction of e(k) removed per sample.
+  kFiltered,
 };
 
-/// The neural feedforward half of Fig. 2: BPP + network + disturbance error learning.
-///
-/// Each sample, Step(D(k), ΔU_d(k)) first learns (Eqs. 12-13): the target is
-/// T(k) = U_n(k-1) + ΔU_d(k), so the output error in network units is
-/// ΔU_d(k) / output_scale, back-propagated through the forward pass that produced
-/// U_n(k-1). Then it pushes D(k) into the BPP and computes U_n(k).
+/// The settings of disturbance error learning.
+struct LearnerSpec {
+  double learning_rate = 0.0;    ///< η of Eq. 2 (kPaper), or the normalised step (kFiltered)
+  Eigen::VectorXd output_scale;  ///< U_n,j = output_scale_j · O^L_j; one per MV, > 0.
+  LearnerUpdate update = LearnerUpdate::kPaper;
+  /// kFiltered only: A_j = ∂e(k)/∂O^L(k−j), j = 1..M (ne × nu each): what a unit of the
+  /// network's output at k−j does to the error e(k) that Step() is given, through the
+  /// plant's model (controller::NetworkEffect). The BPP's lookback must be at least M − 1.
+  std::vector<Eigen::MatrixXd> network_effect{};
+  /// kFiltered only: the normalisation's floor, as a fraction of the energy the filtered
+  /// gradient has when ‖∂O/∂W‖ = 1 (it bounds the step while the weights are tiny).
+  double regularization = 0.01;
+};
+
 /// What the learner remembers between samples (for a checkpoint), besides the weights: the
 /// BPP's history and the forward pass that produced U_n(k−1), which the next sample learns
 /// through.
@@ -29,6 +43,14 @@ struct LearnerMemory {
   std::vector<Eigen::VectorXd> previous_pass;  ///< ForwardPass::layer_outputs
 };
 
+/// The neural feedforward half of Fig. 2: BPP + network + disturbance error learning.
+///
+/// Each sample, Step(D(k), ΔU_d(k)) first learns. With kPaper (Eqs. 12-13) the target is
+/// T(k) = U_n(k-1) + ΔU_d(k), so the output error in network units is
+/// ΔU_d(k) / output_scale, back-propagated through the forward pass that produced
+/// U_n(k-1). With kFiltered the error e(k) = Γ d̂(k) is back-propagated through the passes
+/// of U_n(k−1) … U_n(k−M), each through its effect on it (learner/LEARNING.md). Then it
+/// pushes D(k) into the BPP and computes U_n(k).
 class DisturbanceErrorLearner {
  public:
   /// @throws std::invalid_argument when the sizes of the network, BPP and scales
@@ -37,10 +59,12 @@ class DisturbanceErrorLearner {
 
   /// Real-time safe. With learn = false (or on the first sample, when there is no
   /// earlier pass) the weights are not touched. Writes U_n(k) into u_network.
-  /// Returns the squared norm of the scaled training error (0 when it did not learn).
+  /// @p filtered_error is e(k), one per row of the A_j (kFiltered only; empty for kPaper).
+  /// Returns ‖ΔU_d / output_scale‖² (0 when it did not learn).
   double Step(const Eigen::Ref<const Eigen::VectorXd>& disturbance,
               const Eigen::Ref<const Eigen::VectorXd>& delta_u_disturbance, bool learn,
-              Eigen::Ref<Eigen::VectorXd> u_network);
+              Eigen::Ref<Eigen::VectorXd> u_network,
+              const Eigen::Ref<const Eigen::VectorXd>& filtered_error = Eigen::VectorXd());
 
   /// Makes U_n(k) again from the BPP's current input with the current weights, replacing the
   /// pass of the last Step() (the next Step() learns through this one). For weights that
@@ -70,6 +94,14 @@ class DisturbanceErrorLearner {
   bool has_previous_ = false;
   BackpropWorkspace workspace_;
   Eigen::VectorXd output_error_;
+  Eigen::VectorXd filtered_error_;  // kFiltered: −A_jᵀ e(k), the error of one past pass
+  int error_size_ = 0;              // kFiltered: rows of A_j
+  // kFiltered: ‖A_j‖_F per j, and scratch for the passes of U_n(k−j).
+  void LearnFiltered(const Eigen::Ref<const Eigen::VectorXd>& error);
+  Eigen::VectorXd effect_norm_;
+  Eigen::VectorXd past_input_;
+  ForwardPass past_pass_;
+  std::vector<Eigen::MatrixXd> gradient_;
 };
 
 }  // namespace neurodmc::learner

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "learner/demand.h"
+#include "learner/window_rms.h"
 
 namespace neurodmc::learner {
 namespace {
@@ -28,12 +29,11 @@ double WeightRms(const std::vector<Eigen::MatrixXd>& weights) {
 }
 
 void Require(bool condition, const std::string& field, const std::string& rule, double value) {
-  if (condition) return;
-  throw std::invalid_argument("LearningSupervisor: " + field + " must be " + rule + ", got " +
-                              std::to_string(value));
+  RequireSetting(condition, "LearningSupervisor", field, rule, value);
 }
 
-void Validate(const SupervisorSettings& s, int num_cvs) {
+// The settings, once checked (cv_scale is checked where it is inverted).
+SupervisorSettings Validated(SupervisorSettings s, int num_cvs) {
   if (num_cvs < 1) {
     throw std::invalid_argument("LearningSupervisor: num_cvs must be at least 1, got " +
                                 std::to_string(num_cvs));
@@ -56,15 +56,10 @@ void Validate(const SupervisorSettings& s, int num_cvs) {
           "finite and >= 0 (0: from the first window)", s.tracking_reference);
   Require(std::isfinite(s.tracking_rms_floor) && s.tracking_rms_floor >= 0.0, "tracking_rms_floor",
           "finite and >= 0", s.tracking_rms_floor);
-  if (s.cv_scale.size() != 0 && s.cv_scale.size() != num_cvs) {
-    throw std::invalid_argument("LearningSupervisor: cv_scale has " +
-                                std::to_string(s.cv_scale.size()) + " entries but there are " +
-                                std::to_string(num_cvs) + " CVs (empty means 1 for each)");
-  }
-  for (Eigen::Index i = 0; i < s.cv_scale.size(); ++i) {
-    Require(std::isfinite(s.cv_scale[i]) && s.cv_scale[i] > 0.0,
-            "cv_scale[" + std::to_string(i) + "]", "finite and > 0", s.cv_scale[i]);
-  }
+  Require(s.tracking_best_factor == 0.0 ||
+              (std::isfinite(s.tracking_best_factor) && s.tracking_best_factor > 1.0),
+          "tracking_best_factor", "0 (off) or finite and > 1", s.tracking_best_factor);
+  return s;
 }
 
 }  // namespace
@@ -79,6 +74,8 @@ const char* ToString(SupervisorCriterion criterion) {
       return "weights_exploded";
     case SupervisorCriterion::kTrainingErrorRising:
       return "training_error_rising";
+    case SupervisorCriterion::kTrackingAboveBest:
+      return "tracking_above_best";
     case SupervisorCriterion::kTrackingErrorHigh:
       return "tracking_error_high";
   }
@@ -86,11 +83,11 @@ const char* ToString(SupervisorCriterion criterion) {
 }
 
 LearningSupervisor::LearningSupervisor(const Mlp& network, int num_cvs, SupervisorSettings settings)
-    : settings_(std::move(settings)), num_mvs_(network.num_outputs()), num_cvs_(num_cvs) {
-  Validate(settings_, num_cvs_);
-  inverse_cv_scale_ = settings_.cv_scale.size() == 0
-                          ? Eigen::VectorXd::Ones(num_cvs_)
-                          : Eigen::VectorXd(settings_.cv_scale.cwiseInverse());
+    : settings_(Validated(std::move(settings), num_cvs)),
+      num_mvs_(network.num_outputs()),
+      num_cvs_(num_cvs),
+      training_(num_mvs_),
+      tracking_(num_cvs_, InverseCvScale(settings_.cv_scale, num_cvs_, "LearningSupervisor")) {
   const double rms = WeightRms(network.weights());
   if (!std::isfinite(rms)) {
     throw std::invalid_argument("LearningSupervisor: the network's weights must be finite");
@@ -100,9 +97,8 @@ LearningSupervisor::LearningSupervisor(const Mlp& network, int num_cvs, Supervis
 }
 
 void LearningSupervisor::ClearWindow() {
-  window_samples_ = 0;
-  training_sum_ = 0.0;
-  tracking_sum_ = 0.0;
+  training_.Clear();
+  tracking_.Clear();
 }
 
 void LearningSupervisor::TakeSnapshot(const Mlp& network, double weight_rms) {
@@ -186,16 +182,15 @@ SupervisorVerdict LearningSupervisor::Observe(const SupervisorSample& sample, co
     ClearWindow();
     return {};
   }
-  training_sum_ += sample.training_error.squaredNorm();
-  tracking_sum_ += sample.tracking_error.cwiseProduct(inverse_cv_scale_).squaredNorm();
-  if (++window_samples_ < settings_.window) return {};
+  training_.Add(sample.training_error);
+  tracking_.Add(sample.tracking_error);  // divided by cv_scale
+  if (training_.samples() < settings_.window) return {};
   return EndWindow(weight_rms, network);
 }
 
 SupervisorVerdict LearningSupervisor::EndWindow(double weight_rms, const Mlp& network) {
-  const double n = static_cast<double>(settings_.window);
-  const double training_rms = std::sqrt(training_sum_ / (n * num_mvs_));
-  const double tracking_rms = std::sqrt(tracking_sum_ / (n * num_cvs_));
+  const double training_rms = training_.Rms();
+  const double tracking_rms = tracking_.Rms();
   ClearWindow();
   ++windows_;
   last_training_rms_ = training_rms;
@@ -221,6 +216,14 @@ SupervisorVerdict LearningSupervisor::EndWindow(double weight_rms, const Mlp& ne
     has_reference_ = true;
   }
   lowest_training_rms_ = std::min(lowest_training_rms_, training_rms);
+  // The last good weights are those of the best tracking window so far (below).
+  if (settings_.tracking_best_factor > 0.0 && std::isfinite(good_tracking_rms_)) {
+    const double best_limit =
+        settings_.tracking_best_factor * std::max(good_tracking_rms_, settings_.tracking_rms_floor);
+    if (!(tracking_rms <= best_limit)) {
+      return Trigger(SupervisorCriterion::kTrackingAboveBest, tracking_rms, best_limit);
+    }
+  }
 
   if (tracking_rms <= good_tracking_rms_) {
     TakeSnapshot(network, weight_rms);

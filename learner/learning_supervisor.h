@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "learner/mlp.h"
+#include "learner/window_rms.h"
 
 namespace neurodmc::learner {
 
@@ -14,6 +15,7 @@ enum class SupervisorCriterion {
   kWeightsExploded,      ///< the RMS weight is far above the last good one, or above the cap
   kTrainingErrorRising,  ///< a window's RMS ΔU_d / output_scale rose far above the lowest
   kTrackingErrorHigh,    ///< a window's RMS (r − y) / cv_scale rose far above the reference
+  kTrackingAboveBest,    ///< a window's RMS (r − y) / cv_scale rose above the best window's
 };
 
 /// A stable name for logs and status messages, e.g. "training_error_rising".
@@ -47,10 +49,19 @@ struct SupervisorSettings {
   double tracking_factor = 2.0;      ///< > 1
   double tracking_reference = 0.0;   ///< ≥ 0; 0 = take it from the first window.
   double tracking_rms_floor = 1e-3;  ///< ≥ 0, in cv_scale units; a quiet first window.
+  /// kTrackingAboveBest when a window's RMS of (r − y) / cv_scale exceeds
+  /// tracking_best_factor · max(the best window's since the (re)start, tracking_rms_floor):
+  /// learning that drifts away from its best (the rollback restores the best weights). An
+  /// RMS factor: 1.1 is 1.21 × the best window's ISE. 0, the default here, turns the check
+  /// off; a scenario turns it on at kScenarioTrackingBestFactor (learner/LEARNING.md).
+  double tracking_best_factor = 0.0;
   /// One per CV, > 0: the tracking error of CV i counts as (r_i − y_i) / cv_scale_i. Empty
   /// means 1 for every CV.
   Eigen::VectorXd cv_scale;
 };
+
+/// The tracking_best_factor a scenario's supervisor has unless it sets one.
+inline constexpr double kScenarioTrackingBestFactor = 1.1;
 
 /// What the caller hands the supervisor each sample. The vectors are viewed, not copied:
 /// pass vectors (or Maps, segments), not expressions such as `r - y`, which a Ref would
@@ -136,9 +147,11 @@ class LearningSupervisor {
   void ClearWindow();
 
   SupervisorSettings settings_;
-  Eigen::VectorXd inverse_cv_scale_;
   int num_mvs_;
   int num_cvs_;
+  // The window under way: ΔU_d / output_scale, and (r − y) / cv_scale.
+  WindowRms training_;
+  WindowRms tracking_;
   std::vector<Eigen::MatrixXd> good_weights_;
   double good_weight_rms_ = 0.0;
   double good_tracking_rms_ = 0.0;
@@ -148,9 +161,6 @@ class LearningSupervisor {
   int triggers_ = 0;
   SupervisorCriterion last_reason_ = SupervisorCriterion::kNone;
 
-  int window_samples_ = 0;
-  double training_sum_ = 0.0;  // Σ over the window of ‖ΔU_d / output_scale‖²
-  double tracking_sum_ = 0.0;  // Σ over the window of ‖(r − y) / cv_scale‖²
   int windows_ = 0;
   double lowest_training_rms_ = 0.0;
   double reference_ = 0.0;

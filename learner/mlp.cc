@@ -56,6 +56,7 @@ BackpropWorkspace Mlp::MakeWorkspace() const {
   for (std::size_t l = 1; l < layer_sizes_.size(); ++l) {
     workspace.deltas.push_back(Eigen::VectorXd::Zero(layer_sizes_[l]));
   }
+  workspace.unit_error = Eigen::VectorXd::Zero(layer_sizes_.back());
   return workspace;
 }
 
@@ -78,9 +79,9 @@ void Mlp::Forward(const Eigen::Ref<const Eigen::VectorXd>& input, ForwardPass* p
   }
 }
 
-void Mlp::Backpropagate(const ForwardPass& pass,
-                        const Eigen::Ref<const Eigen::VectorXd>& output_error, double learning_rate,
-                        BackpropWorkspace* workspace) {
+void Mlp::ComputeDeltas(const ForwardPass& pass,
+                        const Eigen::Ref<const Eigen::VectorXd>& output_error,
+                        BackpropWorkspace* workspace) const {
   Demand(workspace != nullptr, "workspace != nullptr");
   const std::vector<Eigen::VectorXd>& outputs = pass.layer_outputs;
   std::vector<Eigen::VectorXd>& deltas = workspace->deltas;
@@ -96,19 +97,88 @@ void Mlp::Backpropagate(const ForwardPass& pass,
   // tanh'(x) = 1 − tanh(x)², so F' comes from the stored outputs of the pass.
   // Eq. 3: δ^L = (T − O^L) F'.
   deltas.back() = output_error.cwiseProduct((1.0 - outputs.back().array().square()).matrix());
-  // Eq. 4, from the output backwards; every δ uses the weights from before this update.
+  // Eq. 4, from the output backwards; every δ uses the weights from before any update.
   for (std::size_t m = num_matrices - 1; m > 0; --m) {
     const Eigen::Index n_hidden = layer_sizes_[m];
     // The bias column feeds no neuron of layer m, so it carries no error back.
     deltas[m - 1].noalias() = weights_[m].leftCols(n_hidden).transpose() * deltas[m];
     deltas[m - 1].array() *= 1.0 - outputs[m].array().square();
   }
+}
+
+void Mlp::Backpropagate(const ForwardPass& pass,
+                        const Eigen::Ref<const Eigen::VectorXd>& output_error, double learning_rate,
+                        BackpropWorkspace* workspace) {
+  ComputeDeltas(pass, output_error, workspace);
+  const std::vector<Eigen::VectorXd>& outputs = pass.layer_outputs;
+  const std::vector<Eigen::VectorXd>& deltas = workspace->deltas;
   // Eqs. 2-4: W += η ΔW with ΔW = δ^l O^{l-1}ᵀ (and δ^l times 1 for the bias column).
-  for (std::size_t m = 0; m < num_matrices; ++m) {
+  for (std::size_t m = 0; m < weights_.size(); ++m) {
     const Eigen::Index n_in = layer_sizes_[m];
     weights_[m].leftCols(n_in).noalias() += (learning_rate * deltas[m]) * outputs[m].transpose();
     if (bias_) weights_[m].col(n_in) += learning_rate * deltas[m];
   }
+}
+
+void Mlp::AccumulateGradient(const ForwardPass& pass,
+                             const Eigen::Ref<const Eigen::VectorXd>& output_error,
+                             BackpropWorkspace* workspace,
+                             std::vector<Eigen::MatrixXd>* gradient) const {
+  Demand(gradient != nullptr && gradient->size() == weights_.size(),
+         "gradient came from MakeGradient()");
+  ComputeDeltas(pass, output_error, workspace);
+  const std::vector<Eigen::VectorXd>& outputs = pass.layer_outputs;
+  const std::vector<Eigen::VectorXd>& deltas = workspace->deltas;
+  for (std::size_t m = 0; m < weights_.size(); ++m) {
+    Eigen::MatrixXd& g = (*gradient)[m];
+    Demand(g.rows() == weights_[m].rows() && g.cols() == weights_[m].cols(),
+           "gradient came from MakeGradient()");
+    const Eigen::Index n_in = layer_sizes_[m];
+    g.leftCols(n_in).noalias() += deltas[m] * outputs[m].transpose();
+    if (bias_) g.col(n_in) += deltas[m];
+  }
+}
+
+double Mlp::GradientEnergy(const ForwardPass& pass, BackpropWorkspace* workspace) const {
+  const std::vector<Eigen::VectorXd>& outputs = pass.layer_outputs;
+  // ‖δ oᵀ‖² = ‖δ‖² ‖o‖²; the bias column adds ‖δ‖².
+  double input_energy[16];
+  const std::size_t num_matrices = weights_.size();
+  Demand(num_matrices <= 16, "at most 16 weight matrices");
+  for (std::size_t m = 0; m < num_matrices; ++m) {
+    input_energy[m] = outputs[m].squaredNorm() + (bias_ ? 1.0 : 0.0);
+  }
+  double energy = 0.0;
+  const int num_outputs = layer_sizes_.back();
+  Demand(workspace != nullptr && workspace->unit_error.size() == num_outputs,
+         "workspace came from MakeWorkspace()");
+  for (int j = 0; j < num_outputs; ++j) {
+    workspace->unit_error.setZero();
+    workspace->unit_error[j] = 1.0;
+    ComputeDeltas(pass, workspace->unit_error, workspace);
+    for (std::size_t m = 0; m < num_matrices; ++m) {
+      energy += workspace->deltas[m].squaredNorm() * input_energy[m];
+    }
+  }
+  return energy;
+}
+
+void Mlp::AddToWeights(const std::vector<Eigen::MatrixXd>& step, double step_size) {
+  Demand(step.size() == weights_.size(), "step came from MakeGradient()");
+  for (std::size_t m = 0; m < weights_.size(); ++m) {
+    Demand(step[m].rows() == weights_[m].rows() && step[m].cols() == weights_[m].cols(),
+           "step came from MakeGradient()");
+    weights_[m] += step_size * step[m];
+  }
+}
+
+std::vector<Eigen::MatrixXd> Mlp::MakeGradient() const {
+  std::vector<Eigen::MatrixXd> gradient;
+  gradient.reserve(weights_.size());
+  for (const Eigen::MatrixXd& w : weights_) {
+    gradient.push_back(Eigen::MatrixXd::Zero(w.rows(), w.cols()));
+  }
+  return gradient;
 }
 
 int Mlp::num_weights() const {

@@ -1,6 +1,14 @@
 #include "controller/app/control_adapter.h"
 
+#include "idl/learning_warnings.h"
+#include "learner/learning_watch.h"
+
 namespace neurodmc::controller {
+
+// The wire's bits are the watch's.
+static_assert(dds::kOutputAtBoundWarning == learner::kOutputAtBound &&
+                  dds::kLearningWorsensWarning == learner::kLearningWorsens,
+              "ControllerStatus.learning_warnings carries learner::LearningWarning bits");
 
 void FillControlAction(const LoopReport& report, neurodmc::ControlAction* wire) {
   wire->loop_id().assign(report.loop_id.data(), report.loop_id.size());
@@ -35,6 +43,10 @@ void FillControllerStatus(const LoopReport& report, neurodmc::ControllerStatus* 
   wire->constrained(report.counters.constrained);
   wire->qp_failures(report.counters.qp_failures);
   wire->guarded(report.counters.guarded);
+  wire->learning_warnings(report.learning_warnings);
+  wire->network_output_at_bound(report.network_output_at_bound);
+  wire->network_output_scale(report.network_output_scale);
+  wire->network_input_scale(report.network_input_scale);
 }
 
 std::optional<LoopCommand> ToLoopCommand(const neurodmc::OperatorCommand& wire) {

@@ -86,7 +86,9 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
                         options_.checkpoint_every,
                         scenario.learner.seed,
                         scenario.learner.initial_weight_scale,
-                        options_.standby};
+                        options_.standby,
+                        {}};
+  for (const config::SignalInfo& mv : scenario.plant.inputs) settings.mv_names.push_back(mv.name);
   ControllerNode node(std::move(controller), !options_.no_learning, scenario.operating_point,
                       config::ValidRangesOf(scenario.plant));
   if (memory) {
@@ -127,6 +129,17 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
                fmt::format("{}", fmt::join(point.inputs, ", ")),
                point.capture_disturbances ? "captured at start"
                                           : fmt::format("{}", fmt::join(point.disturbances, ", ")));
+  if (node.controller().has_learner()) {
+    // The scales the network works in, as the status and the monitor's summary carry them.
+    const learner::DisturbanceErrorLearner& learner = node.controller().learner();
+    const Eigen::VectorXd& out = learner.spec().output_scale;
+    const Eigen::VectorXd& in = learner.bpp().spec().disturbance_scale;
+    spdlog::info(
+        "loop '{}': network output_scale {} (MV units per unit of tanh output: |U_n| stays "
+        "below it), input scale {} (per disturbance)",
+        loop_id, fmt::format("{:.6g}", fmt::join(out.data(), out.data() + out.size(), ", ")),
+        fmt::format("{:.6g}", fmt::join(in.data(), in.data() + in.size(), ", ")));
+  }
   return std::make_unique<LoopInstance>(std::move(settings), std::move(node), std::move(clocked));
 }
 

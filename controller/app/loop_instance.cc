@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "controller/app/controller_checkpoint.h"
+#include "learner/learning_watch.h"
 #include "learner/weight_file.h"
 
 namespace neurodmc::controller {
@@ -71,12 +72,19 @@ bool LoopInstance::Answer(const NodeOutput& out, double compute_us, LoopReport* 
   report->readback = out.readback != Readback::kUnknown;
   report->learning_paused = node_.controller().learning_paused();
   if (out.stepped && step.rollback) {  // once: the supervisor says it once, then pauses
+    // What the watch saw in the window the rollback cut short: often the cause.
+    const learner::LearningWatch* watch = node_.controller().watch();
+    const std::string seen =
+        watch ? watch->DescribeWindowSoFar(settings_.mv_names,
+                                           node_.controller().learner().spec().output_scale)
+              : std::string();
     spdlog::warn(
         "loop '{}': learning paused at sample {}, weights rolled back to the last good ones: {} "
-        "(value {:.6g}, limit {:.6g}); LEARNING_ON resumes",
+        "(value {:.6g}, limit {:.6g}); LEARNING_ON resumes{}{}",
         settings_.loop_id, out.sequence_number, learner::ToString(step.verdict.criterion),
-        step.verdict.value, step.verdict.limit);
+        step.verdict.value, step.verdict.limit, seen.empty() ? "" : "; ", seen);
   }
+  ReportWatch(out, report);
   report->counters = node_.counters();
   report->checkpoint_due = false;
   if (out.stepped) {
@@ -98,6 +106,41 @@ bool LoopInstance::Answer(const NodeOutput& out, double compute_us, LoopReport* 
     }
   }
   return true;
+}
+
+// Called with mutex_ held.
+void LoopInstance::ReportWatch(const NodeOutput& out, LoopReport* report) {
+  const NeuralDmc& controller = node_.controller();
+  report->learning_warnings = controller.learning_warnings();
+  if (!controller.has_learner()) {
+    report->network_output_at_bound.clear();
+    report->network_output_scale.clear();
+    report->network_input_scale.clear();
+    return;
+  }
+  const learner::DisturbanceErrorLearner& learner = controller.learner();
+  Assign(learner.spec().output_scale, &report->network_output_scale);
+  Assign(learner.bpp().spec().disturbance_scale, &report->network_input_scale);
+  const learner::LearningWatch* watch = controller.watch();
+  const int nu = learner.num_outputs();
+  report->network_output_at_bound.resize(static_cast<std::size_t>(nu));  // kept: no allocation
+  for (int j = 0; j < nu; ++j) {
+    report->network_output_at_bound[static_cast<std::size_t>(j)] = watch && watch->at_bound()[j];
+  }
+  if (!out.stepped || watch == nullptr || !out.step->watch_events.any()) return;
+  // Once when a warning starts and once when it clears: the watch judges whole windows.
+  const learner::WatchEvents& events = out.step->watch_events;
+  for (learner::LearningWarning w : learner::kAllLearningWarnings) {
+    if ((events.raised & w) != 0) {
+      spdlog::warn("loop '{}': WARNING {} at sample {}: {}", settings_.loop_id,
+                   learner::ToString(w), out.sequence_number,
+                   watch->Describe(w, settings_.mv_names, learner.spec().output_scale));
+    }
+    if ((events.cleared & w) != 0) {
+      spdlog::info("loop '{}': at sample {}, {}", settings_.loop_id, out.sequence_number,
+                   watch->DescribeClear(w));
+    }
+  }
 }
 
 // Called with mutex_ held.
@@ -315,6 +358,39 @@ void LoopInstance::SaveAtExit() {
   const NodeCounters& counters = node_.counters();
   spdlog::info("loop '{}': stopped after {} samples ({} rejected, {} held by the clock)",
                settings_.loop_id, counters.samples, counters.rejected, counters.late);
+  // Not in silence: what the learning watch and the supervisor saw over the whole run.
+  const NeuralDmc& controller = node_.controller();
+  if (counters.rollbacks > 0) {
+    spdlog::warn(
+        "loop '{}': the learning supervisor rolled the weights back {} time(s) (last: {}){}",
+        settings_.loop_id, counters.rollbacks,
+        controller.supervisor() ? learner::ToString(controller.supervisor()->last_reason())
+                                : "unknown",
+        controller.learning_paused() ? "; learning is paused" : "");
+  }
+  const learner::LearningWatch* watch = controller.watch();
+  if (watch == nullptr) return;
+  bool any = false;
+  for (learner::LearningWarning w : learner::kAllLearningWarnings) {
+    const std::uint64_t samples = watch->active_samples(w);
+    if (samples == 0) continue;
+    any = true;
+    std::string mvs;
+    if (w == learner::kOutputAtBound) {
+      for (int j = 0; j < watch->num_mvs(); ++j) {
+        if (!watch->ever_at_bound()[j]) continue;
+        const auto index = static_cast<std::size_t>(j);
+        mvs +=
+            (mvs.empty() ? " (MVs " : ", ") +
+            (index < settings_.mv_names.size() ? settings_.mv_names[index] : std::to_string(j + 1));
+      }
+      if (!mvs.empty()) mvs += ")";
+    }
+    spdlog::warn("loop '{}': WARNING {} was in force for {} of {} samples{}{}", settings_.loop_id,
+                 learner::ToString(w), samples, counters.samples, mvs,
+                 watch->active(w) ? ", and still is" : "");
+  }
+  if (!any) spdlog::info("loop '{}': no learning warnings", settings_.loop_id);
 }
 
 // Called with mutex_ held.

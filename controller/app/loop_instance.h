@@ -33,6 +33,8 @@ struct LoopSettings {
   double reset_scale = 0.01;
   /// Runs beside the controller that drives the loop and never drives it (--standby).
   bool standby = false;
+  /// The MVs' names, for the learning watch's log lines (empty: numbered from 1).
+  std::vector<std::string> mv_names;
 };
 
 /// One loop of a controller process: its ControllerNode (DMC + network), in triggered or
@@ -112,6 +114,9 @@ class LoopInstance {
 
  private:
   bool Answer(const NodeOutput& out, double compute_us, LoopReport* report);
+  // The learning watch's part of an answer: its warnings and the scales into @p report, and
+  // a log line for each warning that started or cleared at this step (mutex_ held).
+  void ReportWatch(const NodeOutput& out, LoopReport* report);
   // Writes a checkpoint of the node now (mutex_ held); @p why for the log (null: no line).
   void Save(const std::string& path, const char* why,
             learner::Durability durability = learner::Durability::kSynced);

@@ -28,8 +28,13 @@ struct LoopReport {
   bool auto_mode = true;
   double training_error = 0.0;
   double compute_time_us = 0.0;
-  bool readback = false;         ///< the sample carried the applied MVs
-  bool learning_paused = false;  ///< the learning supervisor paused learning
+  bool readback = false;                ///< the sample carried the applied MVs
+  bool learning_paused = false;         ///< the learning supervisor paused learning
+  std::uint32_t learning_warnings = 0;  ///< the learning watch's (learner::LearningWarning bits)
+  /// Per MV: its network output sat at its bound in the last window the watch judged; and
+  /// the learner's output (per MV) and input (per disturbance) scales. Empty without a network.
+  std::vector<bool> network_output_at_bound;
+  std::vector<double> network_output_scale, network_input_scale;
   NodeCounters counters;
 };
 

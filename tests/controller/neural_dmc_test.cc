@@ -205,5 +205,56 @@ TEST(NeuralDmcTest, SupervisorCanBeDisabledAndNeedsALearner) {
   EXPECT_THROW(NeuralDmc(PaperDmc(), PaperLearner(), bad), std::invalid_argument);
 }
 
+// The learning watch judges the U_n the step applies, O = U_n / output_scale, over windows
+// of learning steps: a network held at ±1 (large weights, η = 0) raises kOutputAtBound at
+// the first window's end, once, with the MVs at their bound, in the step and in NeuralDmc.
+TEST(NeuralDmcTest, TheWatchReportsAnOutputAtItsBoundInTheStep) {
+  learner::Mlp network({4, 10, 2});
+  network.InitializeRandom(1, 5.0);
+  learner::LearnerSpec spec;
+  spec.learning_rate = 0.0;
+  spec.output_scale = Eigen::Vector2d(0.3, 0.3);
+  learner::SupervisorSettings supervisor;
+  supervisor.window = 4;  // the watch takes the supervisor's window
+  NeuralDmc neural(PaperDmc(),
+                   learner::DisturbanceErrorLearner(
+                       std::move(network),
+                       learner::Bpp({{0, 1, 2, 3}, Eigen::VectorXd::Constant(1, 0.5)}), spec),
+                   supervisor);
+  ASSERT_NE(neural.watch(), nullptr);
+  EXPECT_EQ(neural.watch()->settings().window, 4);
+  ControlStep step = neural.MakeControlStep();
+  const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 2.0);
+  int raised = 0;
+  for (int k = 0; k < 12; ++k) {
+    ASSERT_EQ(neural.Step(Eigen::Vector2d::Zero(), d, Eigen::Vector2d::Zero(), true, &step),
+              DmcStatus::kOk);
+    if (k < 3) {
+      EXPECT_EQ(step.warnings, 0u) << "judged at the window's end";
+    }
+    raised += (step.watch_events.raised & learner::kOutputAtBound) != 0;
+  }
+  EXPECT_EQ(raised, 1) << "raised once, then in force";
+  EXPECT_EQ(step.warnings, learner::kOutputAtBound);
+  EXPECT_EQ(neural.learning_warnings(), learner::kOutputAtBound);
+  EXPECT_TRUE(step.at_bound.any());
+  EXPECT_TRUE((step.at_bound == neural.watch()->at_bound()).all());
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_EQ(step.at_bound[j], std::abs(step.u_network[j]) / 0.3 >= 0.95) << j;
+  }
+}
+
+TEST(NeuralDmcTest, TheWatchCanBeDisabledAndNeedsALearner) {
+  learner::WatchSettings off;
+  off.enabled = false;
+  EXPECT_EQ(NeuralDmc(PaperDmc(), PaperLearner(), {}, off).watch(), nullptr);
+  EXPECT_EQ(NeuralDmc(PaperDmc(), std::nullopt).watch(), nullptr);
+  EXPECT_EQ(NeuralDmc(PaperDmc(), std::nullopt).learning_warnings(), 0u);
+  EXPECT_NE(NeuralDmc(PaperDmc(), PaperLearner()).watch(), nullptr) << "on by default";
+  learner::WatchSettings bad;
+  bad.bound = 1.5;
+  EXPECT_THROW(NeuralDmc(PaperDmc(), PaperLearner(), {}, bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace neurodmc::controller

@@ -306,6 +306,34 @@ TEST(LearningSupervisorTest, TrackingWindowThreeTimesTheReferenceTriggersAndTenP
   EXPECT_DOUBLE_EQ(drive.verdict.limit, 2.0 * sup.tracking_reference());
 }
 
+// Drift (learner/LEARNING.md): windows that improve and then creep back up. The best
+// window's weights are the last good ones; a window 1.1 × its RMS (1.21 × its ISE) trips
+// tracking_above_best, far below tracking_error_high's 2 × the first window.
+TEST(LearningSupervisorTest, TrackingAboveTheBestWindowTriggersOnlyWhenSet) {
+  const int window = 100;
+  const Mlp net = MakeNet();
+  SupervisorSettings settings = Window(window);
+  for (double factor : {0.0, 1.1}) {
+    settings.tracking_best_factor = factor;
+    LearningSupervisor sup(net, 2, settings);
+    Driver drive(37);
+    ASSERT_EQ(drive.Feed(&sup, net, window, 0.02, 0.2), -1);         // the reference
+    ASSERT_EQ(drive.Feed(&sup, net, window, 0.02, 0.1), -1);         // the best
+    ASSERT_EQ(drive.Feed(&sup, net, window, 0.02, 0.105), -1);       // 1.05 × the best
+    const int rollback = drive.Feed(&sup, net, window, 0.02, 0.13);  // 1.3 ×
+    if (factor == 0.0) {
+      EXPECT_EQ(rollback, -1) << "off by default";
+      continue;
+    }
+    EXPECT_EQ(rollback, window - 1);
+    EXPECT_EQ(drive.verdict.criterion, SupervisorCriterion::kTrackingAboveBest);
+    EXPECT_EQ(sup.last_good_window(), 2) << "the best window's weights are restored";
+    EXPECT_NEAR(drive.verdict.limit, 1.1 * 0.1, 0.01);
+  }
+  settings.tracking_best_factor = 0.5;
+  EXPECT_THROW(LearningSupervisor(net, 2, settings), std::invalid_argument);
+}
+
 TEST(LearningSupervisorTest, GivenTrackingReferenceAppliesFromTheFirstWindow) {
   SupervisorSettings settings = Window(50);
   settings.tracking_reference = 0.1;

@@ -55,6 +55,31 @@ TEST(ExportReportTest, ListsTheFilesTheCountsAndTheIseOfOneLoop) {
             "    cycle 2: 1 0.25  (total 1.25)\n");
 }
 
+// Never in silence: the warnings seen, with the MVs at their bound, and the learner's
+// scales; a network without warnings says so.
+TEST(ExportReportTest, SaysWhichLearningWarningsWereSeenAndTheScales) {
+  ExportResult result;
+  result.loops.push_back(Loop("a", 1));
+  nlohmann::ordered_json& summary = result.loops[0].summary;
+  summary["learning_warnings"] = {{"output_at_bound", 870}, {"learning_worsens", 0}};
+  summary["output_at_bound_mvs"] = {"reflux"};
+  summary["network_output_scale"] = {0.5, 0.3};
+  summary["network_input_scale"] = {0.25};
+  const std::string report = ExportReport(result, "log.sqlite");
+  EXPECT_NE(report.find("  learning warnings: WARNING output_at_bound in 870 samples (MVs "
+                        "reflux)\n  network scales: output [0.5,0.3], input [0.25]\n"),
+            std::string::npos)
+      << report;
+  summary["learning_warnings"]["output_at_bound"] = 0;
+  EXPECT_NE(ExportReport(result, "log.sqlite").find("  learning warnings: none\n"),
+            std::string::npos);
+  summary["rollbacks"] = 1;
+  EXPECT_NE(ExportReport(result, "log.sqlite")
+                .find("  learning warnings: none; the learning supervisor rolled the weights back "
+                      "1 time(s)\n"),
+            std::string::npos);
+}
+
 TEST(ExportReportTest, ShowsTheLastTenCyclesAndTheSummaryOfSeveralLoops) {
   ExportResult result;
   result.loops.push_back(Loop("a", 12));

@@ -56,6 +56,11 @@ std::vector<CycleResult> Record(const std::string& path, const std::vector<std::
       if (k != 3) monitor.Receive(MakeControlAction(loop, k));
       neurodmc::ControllerStatus s = MakeStatus(loop, k);
       s.rejected(k / 4);
+      // The learning watch: S at its bound in samples 4 to 7, learning worse in sample 9.
+      s.network_output_scale({0.3, 1.0 / 3.0});
+      s.network_input_scale({0.5});
+      s.network_output_at_bound({false, k >= 4 && k < 8});
+      s.learning_warnings((k >= 4 && k < 8 ? 1u : 0u) | (k == 9 ? 2u : 0u));
       monitor.Receive(s);
     }
   }
@@ -117,6 +122,14 @@ TEST(LogExportTest, WritesTheJoinedSeriesTheIsePerCycleAndTheSummary) {
   EXPECT_EQ(summary["cycle_samples"], 4);
   EXPECT_EQ(summary["cycles"], nlohmann::json::array({1, 2}));
   EXPECT_EQ(summary["finished"], true);
+  // The learning warnings seen (joined samples each), the MVs at their bound, the scales,
+  // through the log and back (the last read exactly).
+  EXPECT_EQ(summary["learning_warnings"],
+            nlohmann::json({{"output_at_bound", 4}, {"learning_worsens", 1}}));
+  EXPECT_EQ(summary["output_at_bound_mvs"], nlohmann::json::array({"S"}));
+  ASSERT_EQ(summary["network_output_scale"].size(), 2u);
+  EXPECT_EQ(summary["network_output_scale"][1].get<double>(), 1.0 / 3.0);
+  EXPECT_EQ(summary["network_input_scale"], nlohmann::json::array({0.5}));
   ASSERT_EQ(summary["ise_per_cycle"].size(), 2u);
   for (std::size_t c = 0; c < 2; ++c) {
     ASSERT_EQ(summary["ise_per_cycle"][c].size(), 2u);

@@ -5,6 +5,7 @@
 #include <deque>
 #include <random>
 
+#include "idl/learning_warnings.h"
 #include "idl/wire_vector.h"
 #include "tests/monitor/monitor_test_support.h"
 #include "tools/metrics/cycle_accumulator.h"
@@ -242,6 +243,34 @@ TEST(LoopViewTest, LatestValuesFollowEachTopic) {
   EXPECT_EQ(v.u_dmc(0), 0.1);
   EXPECT_EQ(v.delta_u_disturbance, dds::FromWire(testing::DeltaUdAt(1)));
   EXPECT_TRUE(v.learning);
+}
+
+// The learning watch's warnings: counted once per joined sample (a repeated status is not a
+// new sample), the MVs at their bound remembered, the latest shown as it came.
+TEST(LoopViewTest, CountsTheLearningWarningsOncePerJoinedSample) {
+  LoopView view(SmallShape(4));
+  for (std::uint64_t k = 0; k < 8; ++k) {
+    view.Add(MakeDisturbance(kLoop, k));
+    view.Add(MakeMeasurement(kLoop, k));
+    view.Add(MakeControlAction(kLoop, k));
+    neurodmc::ControllerStatus s = MakeStatus(kLoop, k);
+    s.network_output_scale({0.5, 0.3});
+    s.network_input_scale({0.25});
+    s.network_output_at_bound({false, k >= 2 && k < 6});
+    s.learning_warnings((k >= 2 && k < 6 ? dds::kOutputAtBoundWarning : 0u) |
+                        (k == 7 ? dds::kLearningWorsensWarning : 0u));
+    view.Add(s);
+    if (k == 3) view.Add(s);  // a repeat
+  }
+  view.Finish();
+  EXPECT_EQ(view.counters().warning_samples[0], 4u);  // output_at_bound: samples 2 to 5
+  EXPECT_EQ(view.counters().warning_samples[1], 1u);  // learning_worsens: sample 7
+  EXPECT_EQ(view.counters().output_at_bound_mvs, (std::vector<bool>{false, true}));
+  const LatestValues& v = view.latest();
+  EXPECT_EQ(v.learning_warnings, dds::kLearningWorsensWarning);
+  EXPECT_EQ(v.network_output_at_bound, (std::vector<bool>{false, false}));
+  EXPECT_EQ(v.network_output_scale, Eigen::Vector2d(0.5, 0.3));
+  EXPECT_EQ(v.network_input_scale, Eigen::VectorXd::Constant(1, 0.25));
 }
 
 TEST(LoopViewTest, RepeatsAndStragglersAreNotNewSamples) {

@@ -306,6 +306,59 @@ TEST(SampleLogTest, AVersionTwoLogReadsWithoutReadbackAndIsAppendedTo) {
   }
 }
 
+// A log of schema version 3 has no learning-watch columns: its statuses read as no warning
+// and no scales; appended to, it gains them.
+TEST(SampleLogTest, AVersionThreeLogReadsWithoutLearningWarningsAndIsAppendedTo) {
+  const std::string path = TestFolder("version_three") + "/log.sqlite";
+  auto watched = [](std::uint64_t k) {
+    neurodmc::ControllerStatus s = MakeStatus("loop-a", k);
+    s.learning_warnings(3);
+    s.network_output_at_bound({true, false});
+    s.network_output_scale({0.5, 0.3});
+    s.network_input_scale({0.25});
+    return s;
+  };
+  {
+    SampleLog log(path, SmallMeta("loop-a"));
+    for (std::uint64_t k = 0; k < 3; ++k) log.Append(watched(k));
+  }
+  {  // what a monitor of schema version 3 left: no version-4 columns
+    SqliteDb db(path, SqliteDb::Mode::kReadWrite);
+    for (const AddedColumn& column : kVersionFourStatusColumns) {
+      db.Exec(std::string("ALTER TABLE controller_status DROP COLUMN ") + column.name);
+    }
+    db.Exec("UPDATE meta SET value = '3' WHERE key = 'schema_version'");
+  }
+  const auto statuses_of = [](const SampleLogContents& contents) {
+    std::vector<neurodmc::ControllerStatus> statuses;
+    for (const LogRecord& record : contents.records) {
+      if (const auto* s = std::get_if<neurodmc::ControllerStatus>(&record.item)) {
+        statuses.push_back(*s);
+      }
+    }
+    return statuses;
+  };
+  const auto old = statuses_of(ReadSampleLog(path));
+  ASSERT_EQ(old.size(), 3u);
+  for (const auto& s : old) {
+    EXPECT_EQ(s.learning_warnings(), 0u);
+    EXPECT_TRUE(s.network_output_at_bound().empty());
+    EXPECT_TRUE(s.network_output_scale().empty());
+    EXPECT_TRUE(s.network_input_scale().empty());
+  }
+  {
+    SampleLog log(path, SmallMeta("loop-a"));
+    log.Append(watched(3));
+  }
+  const auto both = statuses_of(ReadSampleLog(path, "", 2));
+  ASSERT_EQ(both.size(), 1u);
+  EXPECT_EQ(both[0].learning_warnings(), 3u);
+  EXPECT_EQ(both[0].network_output_at_bound(), (std::vector<bool>{true, false}));
+  EXPECT_EQ(both[0].network_output_scale(), (std::vector<double>{0.5, 0.3}));
+  EXPECT_EQ(both[0].network_input_scale(), (std::vector<double>{0.25}));
+  EXPECT_EQ(statuses_of(ReadSampleLog(path, "", 1))[0].learning_warnings(), 0u);
+}
+
 TEST(SampleLogTest, RecordsCyclesAndRefusesWhatIsNotALog) {
   const std::string folder = TestFolder("cycles");
   {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "idl/learning_warnings.h"
 #include "tests/monitor/monitor_test_support.h"
 
 namespace neurodmc::monitor {
@@ -59,6 +60,33 @@ TEST(TerminalViewTest, ProgressLineIsOnePlainLine) {
   EXPECT_FALSE(Contains(line, "\x1b"));
   EXPECT_TRUE(Contains(line, "loop-a: 9/20 (45%) samples, 2 cycles")) << line;
   EXPECT_TRUE(Contains(line, "rejected 3")) << line;
+}
+
+// A warning in force shows plainly, naming the MVs at their bound; none shows nothing.
+TEST(TerminalViewTest, ShowsTheLearningWarningsInForceAndTheScales) {
+  Monitor monitor({"loop-a", false, SmallShape(4)}, nullptr);
+  const auto feed = [&](std::uint64_t k, std::uint32_t warnings) {
+    monitor.Receive(MakeDisturbance("loop-a", k));
+    monitor.Receive(MakeMeasurement("loop-a", k));
+    monitor.Receive(MakeControlAction("loop-a", k));
+    neurodmc::ControllerStatus s = MakeStatus("loop-a", k);
+    s.learning_warnings(warnings);
+    s.network_output_at_bound({false, (warnings & dds::kOutputAtBoundWarning) != 0});
+    s.network_output_scale({0.5, 0.002});
+    s.network_input_scale({0.5});
+    monitor.Receive(s);
+  };
+  feed(0, 0);
+  std::string screen = RenderScreen(monitor.Snapshot(), Context());
+  EXPECT_FALSE(Contains(screen, "WARN")) << screen;
+  EXPECT_TRUE(Contains(screen, "network scales: output [0.5, 0.002] per unit of tanh, input [0.5]"))
+      << screen;
+  feed(1, dds::kOutputAtBoundWarning | dds::kLearningWorsensWarning);
+  screen = RenderScreen(monitor.Snapshot(), Context());
+  EXPECT_TRUE(Contains(screen, "WARN output at bound: S (")) << screen;
+  EXPECT_TRUE(Contains(screen, "WARN learning worsens")) << screen;
+  const std::string line = RenderProgressLine(monitor.Snapshot(), Context());
+  EXPECT_TRUE(Contains(line, "WARN output at bound, WARN learning worsens")) << line;
 }
 
 TEST(TerminalViewTest, InPlaceRedrawsFromTheTopAndClearsWhatIsLeft) {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "controller/step_response_model.h"
 #include "tests/integration/process_test_support.h"
@@ -227,6 +228,10 @@ std::string ScenarioWithCsvModel(const std::string& csv, const std::string& path
   model["source"] = "csv";
   model["file"] = csv;
   root["model"] = model;
+  // The step test moves the MVs only, so the identified model has no disturbance response
+  // to make the learner's scales from (learner/LEARNING.md): give those the exact model makes.
+  root["learner"]["output_scale"] = std::vector<double>{0.135, 0.292};
+  root["learner"]["disturbance_scale"] = std::vector<double>{0.5};
   std::ofstream(path) << YAML::Dump(root) << "\n";
   return path;
 }

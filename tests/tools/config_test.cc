@@ -98,10 +98,13 @@ TEST(ConfigTest, BadValuesNameFileKeyAndReason) {
   ExpectConfigError("  control_horizon: 5       # N", "", "dmc.control_horizon", "missing");
   ExpectConfigError("output_weights: [1, 1]", "output_weights: [1, 1, 1]", "dmc.output_weights",
                     "expected 2 entries");
-  ExpectConfigError("learning_rate: 0.01", "learning_rate: .nan", "learner.learning_rate",
-                    "finite");
-  ExpectConfigError("disturbance_scale: [0.5]", "disturbance_scale: [0]",
-                    "learner.disturbance_scale", "> 0");
+  const std::string delays = "  delays: [0, 1, 2, 3]";
+  ExpectConfigError(delays, delays + "\n  learning_rate: .nan", "learner.learning_rate", "finite");
+  ExpectConfigError(delays, delays + "\n  disturbance_scale: [0]", "learner.disturbance_scale",
+                    "> 0");
+  ExpectConfigError(delays, delays + "\n  update: fast", "learner.update", "unknown update");
+  ExpectConfigError(delays, delays + "\n  disturbance_range: [-1]", "learner.disturbance_range",
+                    "> 0");
   ExpectConfigError("  horizon: 200", "  horizon: 20", "model", "shorter than the prediction");
   ExpectConfigError("seed: 11", "seed: eleven", "experiments.training.seed", "seed");
   ExpectConfigError("source: transfer_functions", "source: magic", "model.source", "unknown");
@@ -176,7 +179,7 @@ TEST(ConfigTest, TheSupervisorComesFromTheLearnerSection) {
   ASSERT_NE(built.supervisor(), nullptr);
   EXPECT_EQ(built.supervisor()->settings().window, 300);
 
-  const std::string line = "  disturbance_scale: [0.5]";
+  const std::string line = "  delays: [0, 1, 2, 3]";
   const std::string path = ::testing::TempDir() + "supervisor_scenario.yaml";
   std::ofstream(path) << ReplaceAll(WoodBerryScenarioText(), line,
                                     line +

@@ -79,7 +79,7 @@ TEST(FileSchemasTest, TheMisspellingsUsersMadeAreRefusedByEveryLoaderWithASugges
   const Case cases[] = {
       {"  move_suppression: [1, 1]", "  move_supression: [100, 100]",
        "key 'dmc.move_supression': unknown key (did you mean 'move_suppression'?)"},
-      {"  learning_rate: 0.01", "  learnig_rate: 0.01",
+      {"  delays: [0, 1, 2, 3]", "  delays: [0, 1, 2, 3]\n  learnig_rate: 0.01",
        "key 'learner.learnig_rate': unknown key (did you mean 'learning_rate'?)"},
       {"\nlearner:", "\noperating_piont: {inputs: [1.95, 1.71]}\nlearner:",
        "key 'operating_piont': unknown key (did you mean 'operating_point'?)"},

@@ -48,12 +48,18 @@ TEST_F(PaperClaimsTest, TrainingCutsIseAndDisturbanceMoves) {
   const auto& cycles = s["ise_per_cycle"];
   ASSERT_EQ(cycles.size(), static_cast<std::size_t>(wood_berry_->training.cycles));
   const double last = Total(cycles.back());
-  const double largest_early = std::max({Total(cycles[0]), Total(cycles[1]), Total(cycles[2])});
+  // Sharply, within a few cycles: by the third the ISE is below 0.3 × DMC alone (the
+  // normalised update does most of it within the first), and it stays there.
+  EXPECT_LE(Total(cycles[2]), 0.3 * Total(s["dmc_alone_ise"]));
   EXPECT_LE(last, 0.3 * Total(s["dmc_alone_ise"]));
-  EXPECT_LE(last, 0.3 * largest_early);
-  for (std::size_t j = 0; j < s["dud_rms_first_cycle"].size(); ++j) {
+  EXPECT_LE(last, Total(cycles[0]));
+  // ΔU_d against the DMC alone's on the same pattern: the normalised update learns much of
+  // the feedforward within the first cycle, so cycle 1 is no longer "before learning".
+  for (std::size_t j = 0; j < s["dud_rms_dmc_alone"].size(); ++j) {
     EXPECT_LE(s["dud_rms_last_cycle"][j].get<double>(),
-              0.3 * s["dud_rms_first_cycle"][j].get<double>())
+              0.3 * s["dud_rms_dmc_alone"][j].get<double>())
+        << "MV " << j;
+    EXPECT_LT(s["dud_rms_last_cycle"][j].get<double>(), s["dud_rms_first_cycle"][j].get<double>())
         << "MV " << j;
   }
 }

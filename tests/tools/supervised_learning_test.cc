@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "learner/learning_watch.h"
 #include "plant/signal_pattern.h"
 #include "tools/config/scenario.h"
 #include "tools/experiment/closed_loop.h"
@@ -114,8 +115,15 @@ class SupervisedLearningTest : public ::testing::Test {
     delete scenario_;
     delete pattern_;
   }
+  // The paper's update with its hand scales (the scenario before learner/LEARNING.md's
+  // defaults), at η: at η = 1 it diverges, which is what the supervisor is for. The
+  // normalised default update does not diverge at η = 1 (LearnerDefaultsTest).
   static config::Scenario AtLearningRate(double eta, bool supervised) {
     config::Scenario s = *scenario_;
+    s.learner.update = learner::LearnerUpdate::kPaper;
+    s.learner.output_scale = Eigen::Vector2d(0.3, 0.3);
+    s.learner.disturbance_scale = Eigen::VectorXd::Constant(1, 0.5);
+    s.learner.differences = false;
     s.learner.learning_rate = eta;
     s.learner.supervisor.enabled = supervised;
     return s;
@@ -159,9 +167,14 @@ TEST_F(SupervisedLearningTest, EtaOneWithSupervisorStaysNearDmcAlone) {
   }
 }
 
-// The scenario's own settings (η = 0.01, the default supervisor) for 150 cycles: no trigger.
+// The defaults (learner/LEARNING.md: the model's window, the filtered update, the default
+// supervisor) for 150 cycles: no trigger. With the paper's window of the shipped scenario
+// the ISE creeps up after cycle 14 and the drift check, tracking_above_best, rolls it back
+// once; no other criterion comes near its bound.
 TEST_F(SupervisedLearningTest, DefaultSettingsNeverTriggerIn150Cycles) {
-  const TrainingRun run = Train(*scenario_, *pattern_, 150);
+  config::Scenario defaults = *scenario_;
+  defaults.learner.delays.clear();
+  const TrainingRun run = Train(defaults, *pattern_, 150);
   std::printf(
       "150 cycles: triggers %d, windows %d; largest statistic / bound: weight %.3f, "
       "training %.3f, tracking %.3f; ISE / DMC alone, last cycle %.3g\n",
@@ -172,6 +185,94 @@ TEST_F(SupervisedLearningTest, DefaultSettingsNeverTriggerIn150Cycles) {
   EXPECT_LT(run.weight_ratio, 1.0);
   EXPECT_LT(run.training_ratio, 1.0);
   EXPECT_LT(run.tracking_ratio, 1.0);
+
+  const TrainingRun paper_window = Train(*scenario_, *pattern_, 150);
+  EXPECT_EQ(paper_window.triggers, 1);
+  EXPECT_EQ(paper_window.reason, learner::SupervisorCriterion::kTrackingAboveBest);
+}
+
+// The learning watch (learner/SUPERVISOR.md, "The learning watch") in the same loop: the
+// user's case of an output_scale far too small for the feedforward the plant needs (the
+// network sits at its bound while control stays poor) is said, per MV; the shipped scenario
+// says nothing.
+class LearningWatchLoopTest : public SupervisedLearningTest {
+ protected:
+  static config::Scenario WithOutputScale(double scale, bool supervised = true) {
+    config::Scenario s = *scenario_;
+    s.learner.output_scale = Eigen::Vector2d(scale, scale);
+    s.learner.supervisor.enabled = supervised;
+    return s;
+  }
+  // Training cycles until the watch first has kOutputAtBound in force (0: never in `cycles`).
+  static int CyclesToOutputAtBound(ClosedLoop* loop, int cycles, std::vector<double>* ise) {
+    for (int c = 1; c <= cycles; ++c) {
+      ise->push_back(loop->RunCycle(*pattern_, true).Total());
+      if (loop->controller().watch()->active(learner::kOutputAtBound)) return c;
+    }
+    return 0;
+  }
+  static const std::vector<std::string>& MvNames() {
+    static const std::vector<std::string> names{"reflux", "steam"};
+    return names;
+  }
+};
+
+// As the user ran it (nothing rolled back): 0.002 lb/min per unit of tanh, where the feed
+// steps need tenths of a lb/min. Both outputs sit at ±1 from the first window on.
+TEST_F(LearningWatchLoopTest, AFarTooSmallOutputScaleRaisesOutputAtBoundForBothMvs) {
+  ClosedLoop loop = MakeLoop(WithOutputScale(0.002, false), ControllerKind::kNeuralDmc);
+  std::vector<double> ise;
+  const int cycle = CyclesToOutputAtBound(&loop, 3, &ise);
+  const learner::LearningWatch& watch = *loop.controller().watch();
+  ASSERT_GT(cycle, 0) << "shares at the bound " << watch.bound_share().transpose();
+  EXPECT_EQ(cycle, 1);
+  EXPECT_TRUE(watch.at_bound().all()) << watch.bound_share().transpose();
+  EXPECT_GT(watch.bound_share().minCoeff(), 0.8);
+  const std::string message = watch.Describe(learner::kOutputAtBound, MvNames(),
+                                             loop.controller().learner().spec().output_scale);
+  std::printf("ISE per cycle %s (DMC alone %.4g); %s\n", Ratios(ise, 1.0).c_str(), dmc_alone_,
+              message.c_str());
+  for (const char* part : {"MV reflux sat at its bound", "MV steam sat at its bound",
+                           "output_scale (0.002) is too small", "raise learner.output_scale"}) {
+    EXPECT_NE(message.find(part), std::string::npos) << part << " in: " << message;
+  }
+}
+
+// With the supervisor (the default), a scale too small is never silent: within a few cycles
+// the watch raises output_at_bound (the network saturates and the supervisor sees nothing
+// to roll back), or the weights run away and the supervisor rolls back (its log line then
+// adds what the watch's window saw at the bound; LoopInstanceTest).
+TEST_F(LearningWatchLoopTest, ATooSmallOutputScaleIsNeverSilent) {
+  for (const double scale : {0.002, 0.03}) {
+    ClosedLoop loop = MakeLoop(WithOutputScale(scale), ControllerKind::kNeuralDmc);
+    std::vector<double> ise;
+    const int cycle = CyclesToOutputAtBound(&loop, 6, &ise);
+    const int rollbacks = loop.controller().supervisor()->triggers();
+    std::printf(
+        "output_scale %g: ISE per cycle %s; output_at_bound from cycle %d, %d rollback(s)\n", scale,
+        Ratios(ise, 1.0).c_str(), cycle, rollbacks);
+    EXPECT_TRUE(cycle > 0 || rollbacks > 0) << "output_scale " << scale << ": nothing said";
+  }
+}
+
+// The shipped scenario learns well: no warning over 10 training cycles (10 windows).
+TEST_F(LearningWatchLoopTest, TheShippedScenarioRaisesNothingOverTenCycles) {
+  ClosedLoop loop = MakeLoop(*scenario_, ControllerKind::kNeuralDmc);
+  std::vector<double> ise;
+  double worst_share = 0.0, worst_tracking = 0.0;
+  for (int c = 0; c < 10; ++c) {
+    ise.push_back(loop.RunCycle(*pattern_, true).Total());
+    const learner::LearningWatch& watch = *loop.controller().watch();
+    worst_share = std::max(worst_share, watch.bound_share().maxCoeff());
+    worst_tracking =
+        std::max(worst_tracking, watch.last_tracking_rms() / watch.tracking_reference());
+  }
+  const learner::LearningWatch& watch = *loop.controller().watch();
+  std::printf("ISE per cycle %s; largest share at the bound %.3g, tracking %.3g x the first\n",
+              Ratios(ise, 1.0).c_str(), worst_share, worst_tracking);
+  EXPECT_EQ(watch.windows(), 10);
+  EXPECT_EQ(watch.active_samples(learner::kOutputAtBound), 0u);
+  EXPECT_EQ(watch.active_samples(learner::kLearningWorsens), 0u);
 }
 
 }  // namespace

@@ -107,6 +107,11 @@ void EchoPeer::Fill(std::uint64_t sequence_number, double sample_time,
   status->disturbance_estimate().assign(n, 0.0);
   status->setpoint().assign(n, 0.0);
   status->accepted(true);
+  // The network's fields, of the controller's sizes (one disturbance), so that the status
+  // costs what the controller's does.
+  status->network_output_at_bound().assign(n, false);
+  status->network_output_scale().assign(n, 1.0);
+  status->network_input_scale().assign(1, 1.0);
   status->samples(++replies_);
 }
 

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
+#include "controller/network_effect.h"
+#include "learner/feedforward_scales.h"
+#include "learner/model_timing.h"
 #include "tools/config/config_node.h"
 #include "tools/config/limits_reader.h"
 #include "tools/config/operating_point_reader.h"
@@ -11,6 +15,9 @@
 namespace neurodmc::config {
 
 namespace {
+
+// The filtered update's default η (learner/LEARNING.md, "A learning rate that carries over").
+constexpr double kDefaultFilteredRate = 0.2;
 
 ModelSpec ReadModel(const ConfigNode& node) {
   ModelSpec spec;
@@ -71,6 +78,7 @@ learner::SupervisorSettings ReadSupervisor(const ConfigNode& node, const PlantFi
                                            int default_window) {
   learner::SupervisorSettings s;
   s.window = default_window;
+  s.tracking_best_factor = learner::kScenarioTrackingBestFactor;
   if (!node.IsMap()) node.Fail("must be a map");
   s.enabled = node.GetBool("enabled", s.enabled);
   if (node.Has("window")) {
@@ -85,6 +93,11 @@ learner::SupervisorSettings ReadSupervisor(const ConfigNode& node, const PlantFi
   s.tracking_factor = ReadFactor(node, "tracking_factor", s.tracking_factor);
   s.tracking_reference = ReadNonNegative(node, "tracking_reference", s.tracking_reference);
   s.tracking_rms_floor = ReadNonNegative(node, "tracking_rms_floor", s.tracking_rms_floor);
+  if (node.Has("tracking_best_factor")) {
+    s.tracking_best_factor = node["tracking_best_factor"].AsNonNegativeDouble();
+    if (s.tracking_best_factor != 0.0 && !(s.tracking_best_factor > 1.0))
+      node["tracking_best_factor"].Fail("must be 0 (off) or > 1");
+  }
   if (node.Has("cv_scale")) {
     s.cv_scale = node["cv_scale"].AsVector(plant.num_outputs());
     if (!(s.cv_scale.array() > 0.0).all()) node["cv_scale"].Fail("must be > 0");
@@ -94,29 +107,62 @@ learner::SupervisorSettings ReadSupervisor(const ConfigNode& node, const PlantFi
 
 LearnerConfig ReadLearner(const ConfigNode& node, const PlantFile& plant, int default_window) {
   LearnerConfig config;
-  const ConfigNode hidden = node["hidden_layers"];
-  config.hidden_layers = hidden.AsIntVector();
-  for (std::size_t i = 0; i < config.hidden_layers.size(); ++i) {
-    if (config.hidden_layers[i] < 1) hidden.At(i).Fail("a layer needs at least one neuron");
-  }
-  config.bias = node.GetBool("bias", false);
-  config.initial_weight_scale = node["initial_weight_scale"].AsNonNegativeDouble();
-  config.seed = node["seed"].AsSeed();
-  config.learning_rate = node["learning_rate"].AsNonNegativeDouble();
-  config.output_scale = node["output_scale"].AsVector(plant.num_inputs());
-  if ((config.output_scale.array() <= 0.0).any()) node["output_scale"].Fail("must be > 0");
-  const ConfigNode delays = node["delays"];
-  config.delays = delays.AsIntVector();
-  if (config.delays.empty()) delays.Fail("needs at least one delay");
-  for (std::size_t i = 0; i < config.delays.size(); ++i) {
-    if (config.delays[i] < 0 || (i > 0 && config.delays[i] <= config.delays[i - 1])) {
-      delays.At(i).Fail("delays must be ≥ 0 and strictly rising");
+  if (!node.IsMap()) node.Fail("must be a map (an empty one, {}, takes every default)");
+  if (node.Has("hidden_layers")) {
+    const ConfigNode hidden = node["hidden_layers"];
+    config.hidden_layers = hidden.AsIntVector();
+    for (std::size_t i = 0; i < config.hidden_layers.size(); ++i) {
+      if (config.hidden_layers[i] < 1) hidden.At(i).Fail("a layer needs at least one neuron");
     }
   }
-  config.disturbance_scale = node["disturbance_scale"].AsVector(plant.num_disturbances());
-  if ((config.disturbance_scale.array() <= 0.0).any())
-    node["disturbance_scale"].Fail("must be > 0");
+  config.bias = node.GetBool("bias", false);
+  if (node.Has("initial_weight_scale")) {
+    config.initial_weight_scale = node["initial_weight_scale"].AsNonNegativeDouble();
+  }
+  if (node.Has("seed")) config.seed = node["seed"].AsSeed();
+  if (node.Has("update")) {
+    const std::string update = node["update"].AsString();
+    if (update == "filtered") {
+      config.update = learner::LearnerUpdate::kFiltered;
+    } else if (update == "paper") {
+      config.update = learner::LearnerUpdate::kPaper;
+    } else {
+      node["update"].Fail("unknown update '" + update + "' (expected filtered or paper)");
+    }
+  }
+  if (node.Has("learning_rate")) {
+    config.learning_rate = node["learning_rate"].AsNonNegativeDouble();
+  }
+  config.differences = node.GetBool("differences", config.differences);
+  if (node.Has("regularization")) {
+    config.regularization = node["regularization"].AsPositiveDouble();
+  }
+  if (node.Has("output_scale")) {
+    config.output_scale = node["output_scale"].AsVector(plant.num_inputs());
+    if ((config.output_scale.array() <= 0.0).any()) node["output_scale"].Fail("must be > 0");
+  }
+  if (node.Has("delays")) {
+    const ConfigNode delays = node["delays"];
+    config.delays = delays.AsIntVector();
+    if (config.delays.empty()) delays.Fail("needs at least one delay");
+    for (std::size_t i = 0; i < config.delays.size(); ++i) {
+      if (config.delays[i] < 0 || (i > 0 && config.delays[i] <= config.delays[i - 1])) {
+        delays.At(i).Fail("delays must be ≥ 0 and strictly rising");
+      }
+    }
+  }
+  if (node.Has("disturbance_scale")) {
+    config.disturbance_scale = node["disturbance_scale"].AsVector(plant.num_disturbances());
+    if ((config.disturbance_scale.array() <= 0.0).any())
+      node["disturbance_scale"].Fail("must be > 0");
+  }
+  if (node.Has("disturbance_range")) {
+    config.disturbance_range = node["disturbance_range"].AsVector(plant.num_disturbances());
+    if ((config.disturbance_range.array() <= 0.0).any())
+      node["disturbance_range"].Fail("must be > 0");
+  }
   config.supervisor.window = default_window;
+  config.supervisor.tracking_best_factor = learner::kScenarioTrackingBestFactor;
   if (node.Has("supervisor")) {
     config.supervisor = ReadSupervisor(node["supervisor"], plant, default_window);
   }
@@ -228,17 +274,104 @@ controller::StepResponseModel BuildModel(const Scenario& scenario) {
   return model;
 }
 
-learner::DisturbanceErrorLearner BuildLearner(const Scenario& scenario) {
+double DefaultLearningRate(learner::LearnerUpdate update) {
+  // kFiltered: the fraction of Γ d̂ removed per sample; kPaper: the η that learns stably on
+  // Wood-Berry with its hand scales (tools/scenarios/wood_berry.yaml before the defaults).
+  return update == learner::LearnerUpdate::kFiltered ? kDefaultFilteredRate : 0.01;
+}
+
+ResolvedLearner ResolveLearner(const Scenario& scenario,
+                               const controller::StepResponseModel& model) {
   const LearnerConfig& c = scenario.learner;
+  const ConfigNode where(YAML::Node(), scenario.path, "learner");
+  ResolvedLearner r;
+  r.update = c.update;
+  r.learning_rate = c.learning_rate.value_or(DefaultLearningRate(c.update));
+  r.learning_rate_from = c.learning_rate ? "scenario" : "default";
+  r.disturbance_range = c.disturbance_range.size() > 0 ? c.disturbance_range
+                                                       : scenario.training.disturbance_amplitude;
+  const bool need_range = c.output_scale.size() == 0 || c.disturbance_scale.size() == 0;
+  if (need_range && r.disturbance_range.size() != scenario.plant.num_disturbances()) {
+    where.Fail(
+        "the scales come from the model and the disturbance range, but the scenario declares "
+        "no range: set learner.disturbance_range (or experiments.training's "
+        "disturbance_amplitude), or set learner.output_scale and learner.disturbance_scale");
+  }
+  if (need_range) {
+    const int horizon = model.horizon;
+    try {
+      const learner::FeedforwardScales scales = learner::ScalesFromSteadyState(
+          model.input_step(horizon), model.disturbance_step(horizon), r.disturbance_range);
+      r.output_scale = scales.output_scale;
+      r.disturbance_scale = scales.disturbance_scale;
+      r.largest_feedforward = scales.largest_feedforward;
+    } catch (const std::invalid_argument& e) {
+      where.Fail(e.what());
+    }
+  }
+  r.output_scale_from = c.output_scale.size() > 0 ? "scenario" : "model";
+  if (c.output_scale.size() > 0) r.output_scale = c.output_scale;
+  r.disturbance_scale_from = c.disturbance_scale.size() > 0 ? "scenario" : "range";
+  if (c.disturbance_scale.size() > 0) r.disturbance_scale = c.disturbance_scale;
+  r.delays_from = c.delays.empty() ? "model" : "scenario";
+  r.delays = c.delays.empty() ? learner::DelaysFromModel(model.input_steps, model.disturbance_steps,
+                                                         model.num_outputs())
+                              : c.delays;
+  if (r.update == learner::LearnerUpdate::kFiltered) {
+    r.effect_samples = static_cast<int>(
+        controller::NetworkEffect(model, scenario.dmc.output_weights, r.output_scale).size());
+  }
+  return r;
+}
+
+std::string DescribeLearner(const ResolvedLearner& r) {
+  std::ostringstream out;
+  out.precision(4);
+  const auto list = [&out](const Eigen::VectorXd& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) out << (i ? " " : "") << v(i);
+  };
+  out << "update " << (r.update == learner::LearnerUpdate::kFiltered ? "filtered" : "paper");
+  if (r.effect_samples > 0) out << " (through " << r.effect_samples << " samples of the model)";
+  out << ", learning_rate " << r.learning_rate << " (" << r.learning_rate_from << ")\n";
+  out << "output_scale ";
+  list(r.output_scale);
+  out << " (" << r.output_scale_from;
+  if (r.output_scale_from == "model") {
+    out << ": 2 x the largest steady-state feedforward ";
+    list(r.largest_feedforward);
+    out << " over the disturbance range +-";
+    list(r.disturbance_range);
+  }
+  out << ")\ndisturbance_scale ";
+  list(r.disturbance_scale);
+  out << " (" << r.disturbance_scale_from << ")\ndelays 0.." << r.delays.back() << " ("
+      << r.delays.size() << " per disturbance, " << r.delays_from << ")";
+  return out.str();
+}
+
+learner::DisturbanceErrorLearner BuildLearner(const Scenario& scenario,
+                                              const controller::StepResponseModel& model) {
+  const LearnerConfig& c = scenario.learner;
+  const ResolvedLearner r = ResolveLearner(scenario, model);
   const int nd = scenario.plant.num_disturbances();
-  std::vector<int> layers{static_cast<int>(c.delays.size()) * nd};
+  std::vector<int> layers{static_cast<int>(r.delays.size()) * nd};
   layers.insert(layers.end(), c.hidden_layers.begin(), c.hidden_layers.end());
   layers.push_back(scenario.plant.num_inputs());
   learner::Mlp network(layers, c.bias);
   network.InitializeRandom(c.seed, c.initial_weight_scale);
-  learner::Bpp bpp({c.delays, c.disturbance_scale});
-  return learner::DisturbanceErrorLearner(std::move(network), std::move(bpp),
-                                          {c.learning_rate, c.output_scale});
+  learner::LearnerSpec spec;
+  spec.learning_rate = r.learning_rate;
+  spec.output_scale = r.output_scale;
+  spec.update = r.update;
+  spec.regularization = c.regularization;
+  int lookback = 0;
+  if (r.update == learner::LearnerUpdate::kFiltered) {
+    spec.network_effect =
+        controller::NetworkEffect(model, scenario.dmc.output_weights, r.output_scale);
+    lookback = static_cast<int>(spec.network_effect.size()) - 1;
+  }
+  learner::Bpp bpp({r.delays, r.disturbance_scale, lookback, c.differences});
+  return learner::DisturbanceErrorLearner(std::move(network), std::move(bpp), std::move(spec));
 }
 
 controller::NeuralDmc BuildController(const Scenario& scenario,
@@ -255,7 +388,7 @@ controller::NeuralDmc BuildController(const Scenario& scenario,
       return controller::NeuralDmc(std::move(dmc), std::nullopt);
     }
     try {
-      return controller::NeuralDmc(std::move(dmc), BuildLearner(scenario),
+      return controller::NeuralDmc(std::move(dmc), BuildLearner(scenario, model),
                                    scenario.learner.supervisor);
     } catch (const std::invalid_argument& e) {
       throw ConfigError(scenario.path, "learner", e.what());

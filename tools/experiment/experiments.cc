@@ -43,14 +43,23 @@ json SettingsOf(const Scenario& s) {
                      {"control_horizon", s.dmc.control_horizon},
                      {"output_weights", ToJson(s.dmc.output_weights)},
                      {"move_suppression", ToJson(s.dmc.move_suppression)}};
-  settings["learner"] = {{"hidden_layers", l.hidden_layers},
-                         {"bias", l.bias},
-                         {"initial_weight_scale", l.initial_weight_scale},
-                         {"weight_seed", l.seed},
-                         {"learning_rate", l.learning_rate},
-                         {"output_scale", ToJson(l.output_scale)},
-                         {"delays", l.delays},
-                         {"disturbance_scale", ToJson(l.disturbance_scale)}};
+  const config::ResolvedLearner r = config::ResolveLearner(s, BuildModel(s));
+  settings["learner"] = {
+      {"hidden_layers", l.hidden_layers},
+      {"bias", l.bias},
+      {"initial_weight_scale", l.initial_weight_scale},
+      {"weight_seed", l.seed},
+      {"update", r.update == learner::LearnerUpdate::kFiltered ? "filtered" : "paper"},
+      {"learning_rate", r.learning_rate},
+      {"learning_rate_from", r.learning_rate_from},
+      {"output_scale", ToJson(r.output_scale)},
+      {"output_scale_from", r.output_scale_from},
+      {"largest_feedforward", ToJson(r.largest_feedforward)},
+      {"delays", r.delays},
+      {"delays_from", r.delays_from},
+      {"disturbance_scale", ToJson(r.disturbance_scale)},
+      {"disturbance_scale_from", r.disturbance_scale_from},
+      {"effect_samples", r.effect_samples}};
   settings["training"] = {{"cycle_duration", s.training.cycle_duration},
                           {"cycle_samples", s.SamplesIn(s.training.cycle_duration)},
                           {"steps", s.training.steps},
@@ -293,6 +302,8 @@ ExperimentResult RunTraining(const ExperimentContext& c) {
   summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
   summary["ffdmc_ise"] = ToJson(feedforward.ise);
   summary["dud_rms_first_cycle"] = ToJson(run.cycles.front().dud_rms);
+  // ΔU_d of the DMC alone, the disturbance moves the network is to take over (Fig. 6).
+  summary["dud_rms_dmc_alone"] = ToJson(dmc_alone.dud_rms);
   summary["dud_rms_last_cycle"] = ToJson(run.cycles.back().dud_rms);
   summary["cycles"] = s.training.cycles;
   summary["settings"] = SettingsOf(s);
@@ -335,9 +346,12 @@ ExperimentResult RunGeneralization(const ExperimentContext& c) {
 
   ClosedLoop neural = TrainedLoop(c, s.plant, model, "generalization: training");
   ClosedLoop dmc = MakeLoop(s, s.plant, model, ControllerKind::kDmc);
+  ClosedLoop feedforward = MakeLoop(s, s.plant, model, ControllerKind::kFeedforwardDmc);
   metrics::Trace dmc_trace, nn_trace;
   const metrics::CycleStats dmc_alone = RunFromRest(dmc, test, &dmc_trace);
   const metrics::CycleStats nn = RunFromRest(neural, test, &nn_trace);
+  // The yardstick of the network's feedforward: feedforward DMC on the same unseen pattern.
+  const metrics::CycleStats ffdmc = RunFromRest(feedforward, test, nullptr);
   metrics::WriteTraceCsv(dmc_trace, names, folder + "/fig8a_dmc_alone.csv");
   metrics::WriteTraceCsv(nn_trace, names, folder + "/fig8b_trained_nn.csv");
   MaybeRender(
@@ -349,6 +363,7 @@ ExperimentResult RunGeneralization(const ExperimentContext& c) {
   json summary;
   summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
   summary["nn_ise"] = ToJson(nn.ise);
+  summary["ffdmc_ise"] = ToJson(ffdmc.ise);
   summary["test_seed"] = s.generalization_seed;
   summary["learning_during_test"] = false;
   summary["settings"] = SettingsOf(s);
@@ -356,7 +371,8 @@ ExperimentResult RunGeneralization(const ExperimentContext& c) {
   report << "## wb-generalize: an unseen pattern (Figs. 8a-b)\n\n"
          << "Trained on seed " << s.training.seed << ", tested from rest with learning off on seed "
          << s.generalization_seed << ".\n\n- DMC alone ISE: " << FormatIse(dmc_alone.ise)
-         << "\n- trained DMC + NN ISE: " << FormatIse(nn.ise) << "\n\n"
+         << "\n- trained DMC + NN ISE: " << FormatIse(nn.ise)
+         << "\n- feedforward DMC ISE (the yardstick): " << FormatIse(ffdmc.ise) << "\n\n"
          << "![Figs. 8a-b](wb_generalize/fig8ab_generalization.png)\n\n";
   return {"wb_generalize", summary, report.str()};
 }

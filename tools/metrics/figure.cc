@@ -29,8 +29,15 @@ bool RenderFigure(const Figure& figure, const std::string& folder) {
          << "set multiplot layout " << panels << ",1 title " << Quote(figure.title) << "\n";
   for (int p = 0; p < panels; ++p) {
     const Panel& panel = figure.panels[static_cast<std::size_t>(p)];
-    script << (panel.log_y ? "set logscale y\n" : "unset logscale y\n") << "set ylabel "
-           << Quote(panel.ylabel) << "\n"
+    // On a log axis, 0.001 rather than gnuplot's fixed-width 0.0010000.
+    script << (panel.log_y ? "set logscale y\nset format y '%g'\n"
+                           : "unset logscale y\nset format y '% h'\n");
+    if (panel.y_min != 0.0 || panel.y_max != 0.0) {
+      script << "set yrange [" << panel.y_min << ":" << panel.y_max << "]\n";
+    } else {
+      script << "set autoscale y\n";
+    }
+    script << "set ylabel " << Quote(panel.ylabel) << "\n"
            << "set xlabel " << Quote(p + 1 == panels ? figure.xlabel : "") << "\n"
            << "plot ";
     for (std::size_t s = 0; s < panel.series.size(); ++s) {

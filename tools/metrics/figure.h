@@ -17,6 +17,9 @@ struct Panel {
   std::string ylabel;
   bool log_y = false;
   std::vector<Series> series;
+  /// The y axis' range; both 0: gnuplot's own.
+  double y_min = 0.0;
+  double y_max = 0.0;
 };
 
 /// A PNG of one or more panels stacked vertically, sharing the x axis.

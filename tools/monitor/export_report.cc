@@ -26,6 +26,36 @@ std::string ExportReport(const ExportResult& result, const std::string& db) {
          << ", late " << loop.summary["late"] << ", held " << loop.summary["held"]
          << ", overridden " << loop.summary["overridden"] << ", " << loop.cycles.size()
          << " complete cycles of " << loop.summary["cycle_samples"] << " samples\n";
+    // Never in silence: the learning warnings seen, and the scales the learner used.
+    using Json = nlohmann::ordered_json;
+    const Json warnings = loop.summary.value("learning_warnings", Json::object());
+    const Json output_scale = loop.summary.value("network_output_scale", Json::array());
+    const Json at_bound = loop.summary.value("output_at_bound_mvs", Json::array());
+    std::string seen;
+    for (const auto& [name, samples] : warnings.items()) {
+      if (samples.get<std::uint64_t>() == 0) continue;
+      seen += (seen.empty() ? "" : ", ") + name + " in " +
+              std::to_string(samples.get<std::uint64_t>()) + " samples";
+      if (name == "output_at_bound" && !at_bound.empty()) {
+        std::string mvs;
+        for (const Json& mv : at_bound) mvs += (mvs.empty() ? "" : ", ") + mv.get<std::string>();
+        seen += " (MVs " + mvs + ")";
+      }
+    }
+    const std::uint64_t rollbacks = loop.summary.value("rollbacks", std::uint64_t{0});
+    const std::string rolled_back = rollbacks == 0
+                                        ? std::string()
+                                        : "; the learning supervisor rolled the weights back " +
+                                              std::to_string(rollbacks) + " time(s)";
+    if (!seen.empty()) {
+      text << "  learning warnings: WARNING " << seen << rolled_back << "\n";
+    } else if (!output_scale.empty()) {  // a network
+      text << "  learning warnings: none" << rolled_back << "\n";
+    }
+    if (!output_scale.empty()) {
+      text << "  network scales: output " << output_scale.dump() << ", input "
+           << loop.summary.value("network_input_scale", Json::array()).dump() << "\n";
+    }
     const std::size_t shown = 10;
     const std::size_t first = loop.cycles.size() > shown ? loop.cycles.size() - shown : 0;
     if (first > 0) text << "  ISE per cycle (the last " << shown << "):\n";

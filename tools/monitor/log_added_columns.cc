@@ -21,6 +21,15 @@ void AddVersionThreeColumns(SqliteDb& db) {
   }
 }
 
+void AddVersionFourColumns(SqliteDb& db) {
+  for (const AddedColumn& column : kVersionFourStatusColumns) {
+    if (!HasColumn(db, "controller_status", column.name)) {
+      db.Exec(std::string("ALTER TABLE controller_status ADD COLUMN ") + column.name + " " +
+              column.type);
+    }
+  }
+}
+
 std::string ColumnOr(SqliteDb& db, const std::string& table, const std::string& column,
                      const std::string& absent) {
   return HasColumn(db, table, column) ? column : absent;
@@ -30,6 +39,14 @@ std::string VersionThreeStatusColumns(SqliteDb& db) {
   std::string columns;
   for (const char* column : kVersionThreeStatusColumns) {
     columns += ", " + ColumnOr(db, "controller_status", column, "0");
+  }
+  return columns;
+}
+
+std::string VersionFourStatusColumns(SqliteDb& db) {
+  std::string columns;
+  for (const AddedColumn& column : kVersionFourStatusColumns) {
+    columns += ", " + ColumnOr(db, "controller_status", column.name, column.absent);
   }
   return columns;
 }

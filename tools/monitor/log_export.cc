@@ -1,6 +1,7 @@
 #include "tools/monitor/log_export.h"
 
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -200,6 +201,22 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
   s["qp_failures"] = n.qp_failures;
   s["guarded"] = n.guarded;
   s["rollbacks"] = n.rollbacks;
+  // The learning watch: joined samples per warning in force, the MVs found at their bound,
+  // and the learner's scales as the last status gave them.
+  Json warnings = Json::object();
+  for (std::size_t i = 0; i < std::size(dds::kLearningWarningNames); ++i) {
+    warnings[dds::kLearningWarningNames[i].name] = n.warning_samples[i];
+  }
+  s["learning_warnings"] = warnings;
+  Json at_bound = Json::array();
+  for (std::size_t j = 0; j < n.output_at_bound_mvs.size(); ++j) {
+    if (n.output_at_bound_mvs[j]) {
+      at_bound.push_back(j < u.size() ? u[j] : "u" + std::to_string(j + 1));
+    }
+  }
+  s["output_at_bound_mvs"] = at_bound;
+  s["network_output_scale"] = ToJson(view.latest().network_output_scale);
+  s["network_input_scale"] = ToJson(view.latest().network_input_scale);
   s["not_accepted"] = n.not_accepted;
   s["invalid_measurements"] = n.invalid_measurements;
   s["stale"] = n.stale;

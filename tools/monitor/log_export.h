@@ -47,7 +47,13 @@ struct ExportResult {
 ///   cvs.png, mvs.png, ise_per_cycle.png   (gnuplot; skipped with a warning if it fails)
 ///   summary.json       {"loop_id", "domain", "samples" (LoopCounters::samples),
 ///                      "measurements" (all, repeats included), "rejected",
-///                      "late" (the controller's counters, summed over its restarts),
+///                      "late", "held", "overridden", "constrained", "qp_failures",
+///                      "guarded", "rollbacks" (the controller's counters, summed over its
+///                      restarts), "learning_warnings" ({name: joined samples with that
+///                      learning warning in force}, one entry per warning), "output_at_bound_mvs"
+///                      (the MVs marked at their bound), "network_output_scale",
+///                      "network_input_scale" (the learner's scales, from the last status;
+///                      empty without a network),
 ///                      "not_accepted", "invalid_measurements", "stale", "joined", "in_ise",
 ///                      "cycle_samples", "sample_time", "time_unit", "outputs", "cycles" (the
 ///                      1-based numbers of the complete cycles), "ise_per_cycle" ([per CV] for

@@ -159,7 +159,7 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
             "loop_id, seq, t, delta_u_model, delta_u_disturbance, disturbance_estimate, setpoint, "
             "accepted, learning, auto_mode, training_error, compute_time_us, samples, rejected, "
             "late" +
-                VersionThreeStatusColumns(*db),
+                VersionThreeStatusColumns(*db) + VersionFourStatusColumns(*db),
             "controller_status", loop_id, range, &out, [](const SqliteStatement& q) {
               neurodmc::ControllerStatus s;
               s.loop_id(q.ColumnText(2));
@@ -185,6 +185,14 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
               s.constrained(AsUint64(q.ColumnInt(22)));
               s.qp_failures(AsUint64(q.ColumnInt(23)));
               s.guarded(AsUint64(q.ColumnInt(24)));
+              s.learning_warnings(static_cast<std::uint32_t>(q.ColumnInt(25)));
+              const std::vector<double> at_bound = DecodeVector(q.ColumnText(26));
+              s.network_output_at_bound(std::vector<bool>(at_bound.size()));
+              for (std::size_t j = 0; j < at_bound.size(); ++j) {
+                s.network_output_at_bound()[j] = at_bound[j] != 0.0;
+              }
+              s.network_output_scale(DecodeVector(q.ColumnText(27)));
+              s.network_input_scale(DecodeVector(q.ColumnText(28)));
               return LogItem{std::move(s)};
             });
   ReadTable(*db, "loop_id, cycle, first_seq, samples, ise, dud_rms", "cycle_ise", loop_id, range,

@@ -122,6 +122,10 @@ void LoopView::Add(const neurodmc::ControllerStatus& s) {
   counters_.guarded = guarded_.total();
   counters_.rollbacks = rollbacks_.total();
   latest_.learning_paused = s.learning_paused();
+  latest_.learning_warnings = s.learning_warnings();
+  latest_.network_output_at_bound = s.network_output_at_bound();
+  latest_.network_output_scale = dds::FromWire(s.network_output_scale());
+  latest_.network_input_scale = dds::FromWire(s.network_input_scale());
   latest_.readback = s.readback();
   latest_.have_status = true;
   latest_.r = dds::FromWire(s.setpoint());
@@ -138,6 +142,18 @@ void LoopView::Add(const neurodmc::ControllerStatus& s) {
 }
 
 void LoopView::Finish() { Drain(true); }
+
+void LoopView::CountWarnings(const neurodmc::ControllerStatus& s) {
+  const std::uint32_t bits = s.learning_warnings();
+  for (std::size_t i = 0; i < std::size(dds::kLearningWarningNames); ++i) {
+    if ((bits & dds::kLearningWarningNames[i].bit) != 0) ++counters_.warning_samples[i];
+  }
+  if ((bits & dds::kOutputAtBoundWarning) == 0) return;
+  std::vector<bool>& mvs = counters_.output_at_bound_mvs;
+  const std::vector<bool>& at_bound = s.network_output_at_bound();
+  if (mvs.size() < at_bound.size()) mvs.resize(at_bound.size(), false);
+  for (std::size_t j = 0; j < at_bound.size(); ++j) mvs[j] = mvs[j] || at_bound[j];
+}
 
 bool LoopView::JoinedThrough(std::uint64_t sequence_number) const {
   return rows_.empty() || rows_.begin()->first > sequence_number;
@@ -182,6 +198,7 @@ void LoopView::Emit(std::uint64_t k, const Row& row) {
     ++counters_.in_ise;
   }
   ++counters_.joined;
+  if (row.status) CountWarnings(*row.status);
 
   if (on_joined_) {
     JoinedSample s;

@@ -1,13 +1,16 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "idl/learning_warnings.h"
 #include "idl/types.h"
 #include "tools/metrics/cycle_accumulator.h"
 #include "tools/monitor/loop_shape.h"
@@ -52,6 +55,11 @@ struct LoopCounters {
   std::uint64_t rejected = 0, late = 0;
   std::uint64_t held = 0, overridden = 0, constrained = 0, qp_failures = 0, guarded = 0,
                 rollbacks = 0;
+  /// Joined samples whose status had each learning warning in force, in the order of
+  /// dds::kLearningWarningNames (ControllerStatus.learning_warnings).
+  std::array<std::uint64_t, std::size(dds::kLearningWarningNames)> warning_samples{};
+  /// Per MV: marked at its bound in a joined status with the output-at-bound warning.
+  std::vector<bool> output_at_bound_mvs;
 };
 
 /// The latest value of each signal, for the live view (not joined: each as it came).
@@ -60,8 +68,12 @@ struct LatestValues {
   double sample_time = 0.0;
   Eigen::VectorXd y, r, u, u_dmc, u_network, delta_u_disturbance;
   bool have_status = false, learning = false, auto_mode = false;
-  bool learning_paused = false;  ///< the learning supervisor rolled back and paused learning
-  bool readback = false;         ///< the plant sends the applied MVs
+  bool learning_paused = false;         ///< the learning supervisor rolled back and paused learning
+  bool readback = false;                ///< the plant sends the applied MVs
+  std::uint32_t learning_warnings = 0;  ///< the learning watch's warnings in force
+  std::vector<bool> network_output_at_bound;  ///< per MV (empty without a network)
+  /// The learner's scales: per MV (output) and per disturbance (input); empty without one.
+  Eigen::VectorXd network_output_scale, network_input_scale;
 };
 
 /// Joins the topics of one loop by sequence number and sums the ISE of each cycle with
@@ -127,6 +139,8 @@ class LoopView {
   bool IsFinal(std::uint64_t k, const Row& row) const;
   void Drain(bool finishing);
   void Emit(std::uint64_t k, const Row& row);
+  // Counts the learning warnings of sample k's status (once per joined sample).
+  void CountWarnings(const neurodmc::ControllerStatus& s);
 
   LoopShape shape_;
   JoinedSink on_joined_;

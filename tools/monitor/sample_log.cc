@@ -41,7 +41,11 @@ CREATE TABLE controller_status(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL
   held INTEGER NOT NULL DEFAULT 0, overridden INTEGER NOT NULL DEFAULT 0,
   readback INTEGER NOT NULL DEFAULT 0, learning_paused INTEGER NOT NULL DEFAULT 0,
   rollbacks INTEGER NOT NULL DEFAULT 0, constrained INTEGER NOT NULL DEFAULT 0,
-  qp_failures INTEGER NOT NULL DEFAULT 0, guarded INTEGER NOT NULL DEFAULT 0);
+  qp_failures INTEGER NOT NULL DEFAULT 0, guarded INTEGER NOT NULL DEFAULT 0,
+  learning_warnings INTEGER NOT NULL DEFAULT 0,
+  network_output_at_bound TEXT NOT NULL DEFAULT '[]',
+  network_output_scale TEXT NOT NULL DEFAULT '[]',
+  network_input_scale TEXT NOT NULL DEFAULT '[]');
 CREATE TABLE cycle_ise(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
   loop_id TEXT NOT NULL, cycle INTEGER NOT NULL, first_seq INTEGER NOT NULL,
   samples INTEGER NOT NULL, ise TEXT NOT NULL, ise_total REAL, dud_rms TEXT NOT NULL);
@@ -57,6 +61,11 @@ CREATE INDEX cycle_ise_loop_cycle ON cycle_ise(loop_id, cycle);
 std::int64_t AsInt64(std::uint64_t value) { return static_cast<std::int64_t>(value); }
 
 std::vector<double> ToStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+// A wire sequence<boolean> as 0 and 1, for the JSON list text of a column.
+std::vector<double> ToDoubles(const std::vector<bool>& flags) {
+  return {flags.begin(), flags.end()};
+}
 
 double WallClockSeconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -76,7 +85,8 @@ struct SampleLog::Statements {
         controller_status(
             db,
             "INSERT INTO controller_status VALUES "
-            "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+            "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+            "?, ?, ?, ?)"),
         cycle_ise(db, "INSERT INTO cycle_ise VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)") {}
   SqliteStatement begin, commit, meta, measurement, disturbance, set_point, control_action,
       controller_status, cycle_ise;
@@ -113,7 +123,8 @@ SampleLog::SampleLog(const std::string& path, const LogMeta& meta, const Recordi
     db_->Exec("BEGIN");
     if (!append) db_->Exec(kSchema);
     EnsureRunTable(*db_);
-    AddVersionThreeColumns(*db_);  // an older log appended to becomes version 3
+    AddVersionThreeColumns(*db_);  // an older log appended to becomes version 4
+    AddVersionFourColumns(*db_);
     statements_ = std::make_unique<Statements>(*db_);
     for (const auto& [key, value] : meta.ToRows()) {
       statements_->meta.Bind(1, key);
@@ -148,7 +159,8 @@ void SampleLog::CheckAppendable(SqliteDb& db, const LogMeta& meta) const {
                              e.what() + ")" + advice);
   }
   const std::string version = rows["schema_version"];
-  if (version != "1" && version != "2" && version != std::to_string(kSampleLogSchemaVersion)) {
+  if (version != "1" && version != "2" && version != "3" &&
+      version != std::to_string(kSampleLogSchemaVersion)) {
     throw std::runtime_error(path_ + " is a sample log of schema version " + version +
                              ", this build appends to versions 1 to " +
                              std::to_string(kSampleLogSchemaVersion) + advice);
@@ -353,6 +365,10 @@ void SampleLog::WriteBatch(const std::vector<LogRecord>& batch) {
             q.Bind(23, AsInt64(item.constrained()));
             q.Bind(24, AsInt64(item.qp_failures()));
             q.Bind(25, AsInt64(item.guarded()));
+            q.Bind(26, static_cast<std::int64_t>(item.learning_warnings()));
+            q.Bind(27, EncodeVector(ToDoubles(item.network_output_at_bound())));
+            q.Bind(28, EncodeVector(item.network_output_scale()));
+            q.Bind(29, EncodeVector(item.network_input_scale()));
             run(q);
           } else if constexpr (std::is_same_v<T, CycleRecord>) {
             SqliteStatement& q = s.cycle_ise;

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "idl/learning_warnings.h"
+
 namespace neurodmc::monitor {
 
 namespace {
@@ -40,6 +42,27 @@ std::string Vector(const Eigen::VectorXd& v) {
   return out.str();
 }
 
+// One line per learning warning in force, e.g. "  WARN output at bound: reflux".
+void RenderWarnings(std::ostringstream& out, const LatestValues& v, const ViewContext& context) {
+  for (const dds::LearningWarningName& w : dds::kLearningWarningNames) {
+    if ((v.learning_warnings & w.bit) == 0) continue;
+    out << "  WARN " << w.label;
+    if (w.bit == dds::kOutputAtBoundWarning) {
+      std::string mvs;
+      for (std::size_t j = 0; j < v.network_output_at_bound.size(); ++j) {
+        if (!v.network_output_at_bound[j]) continue;
+        mvs += (mvs.empty() ? "" : ", ") +
+               NameOf(context.names.inputs, static_cast<Eigen::Index>(j), "u");
+      }
+      if (!mvs.empty()) out << ": " << mvs;
+      out << " (the network's output sits at its bound: output_scale too small)";
+    } else if (w.bit == dds::kLearningWorsensWarning) {
+      out << " (tracking worse than at the start of learning)";
+    }
+    out << "\n";
+  }
+}
+
 void RenderLoop(std::ostringstream& out, const LoopSnapshot& loop, const ViewContext& context) {
   const LoopCounters& n = loop.counters;
   const LatestValues& v = loop.latest;
@@ -68,6 +91,11 @@ void RenderLoop(std::ostringstream& out, const LoopSnapshot& loop, const ViewCon
   out << "  held " << n.held << "   overridden " << n.overridden << "   constrained "
       << n.constrained << "   qp failures " << n.qp_failures << "   guarded " << n.guarded
       << "   rollbacks " << n.rollbacks << "\n";
+  RenderWarnings(out, v, context);
+  if (v.network_output_scale.size() > 0) {
+    out << "  network scales: output " << Vector(v.network_output_scale)
+        << " per unit of tanh, input " << Vector(v.network_input_scale) << "\n";
+  }
 
   out << "  " << Padded("CV", 14) << Padded("           y", 13) << Padded("           r", 13)
       << "       r - y\n";
@@ -133,7 +161,11 @@ std::string RenderProgressLine(const MonitorSnapshot& snapshot, const ViewContex
       out << ", last ISE " << Vector(loop.recent_cycles.back().stats.ise);
     }
     out << ", rejected " << n.rejected << ", late " << n.late << ", held " << n.held
-        << ", overridden " << n.overridden << "; ";
+        << ", overridden " << n.overridden;
+    for (const dds::LearningWarningName& w : dds::kLearningWarningNames) {
+      if ((loop.latest.learning_warnings & w.bit) != 0) out << ", WARN " << w.label;
+    }
+    out << "; ";
   }
   out << snapshot.written << " rows written";
   return out.str();

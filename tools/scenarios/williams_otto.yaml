@@ -15,15 +15,9 @@ dmc:                            # the paper's tuning
   output_weights: [1, 1]        # Γ = I
   move_suppression: [0.001, 0.001]  # Λ = 0.001 I
 
-learner:                        # the same 4-10-2 network as for Wood-Berry
-  hidden_layers: [10]
-  bias: false
-  initial_weight_scale: 0.01
-  seed: 1
-  learning_rate: 0.1
-  output_scale: [2.0, 5.0]      # kg/s of F_a, °R of T_r per unit of tanh output
+# The same 4-10-2 network as for Wood-Berry (the paper's BPP); the rest is the default.
+learner:
   delays: [0, 1, 2, 3]
-  disturbance_scale: [5.0]      # kg/s: the inputs are ΔF_b / 5, within ±1
 
 experiments:
   # The paper draws F_b within ±5 kg/s. At −5 kg/s the F_a that holds x_c and x_g would

@@ -21,15 +21,9 @@ limits:
     min: [0.0, none]
     rate: [1.0, none]
 
+# The same 4-10-2 network as for Wood-Berry (the paper's BPP); the rest is the default.
 learner:
-  hidden_layers: [10]
-  bias: false
-  initial_weight_scale: 0.01
-  seed: 1
-  learning_rate: 0.1
-  output_scale: [2.0, 5.0]
   delays: [0, 1, 2, 3]
-  disturbance_scale: [5.0]
 
 experiments:
   training:                     # 500 min, 10 random steps of F_b within ±5 kg/s

@@ -15,17 +15,12 @@ dmc:                       # the paper's tuning
   output_weights: [1, 1]   # Γ = I
   move_suppression: [1, 1] # Λ = I
 
-# The 4-10-2 network of Fig. 3 on D(k-n), n = 0..3. The paper's η = 0.4 is tied to a
-# scaling it does not give (NOTES.md); these scales and η learn stably.
+# The 4-10-2 network of Fig. 3 on D(k-n), n = 0..3: the paper's BPP, kept for the
+# reproduction (without `delays` the model would choose 0..8). Everything else is the
+# default (learner/LEARNING.md): the filtered update, its learning rate, and the scales from
+# the model (2 x the steady-state feedforward over the disturbance range below, ±0.5 lb/min).
 learner:
-  hidden_layers: [10]
-  bias: false
-  initial_weight_scale: 0.01
-  seed: 1
-  learning_rate: 0.01
-  output_scale: [0.3, 0.3]      # lb/min per unit of tanh output
   delays: [0, 1, 2, 3]
-  disturbance_scale: [0.5]      # lb/min: the inputs are D / 0.5, about ±1
 
 experiments:
   training:                     # Fig. 4a: 900 min, 10 random steps of the feed rate

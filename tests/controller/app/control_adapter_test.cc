@@ -4,6 +4,8 @@
 
 #include <vector>
 
+#include "idl/learning_warnings.h"
+#include "learner/learning_watch.h"
 #include "tests/support/malloc_counter.h"
 
 namespace neurodmc::controller {
@@ -28,6 +30,10 @@ LoopReport MakeReport(std::uint64_t k) {
   report.training_error = 0.25;
   report.compute_time_us = 1.5;
   report.counters = {10, 2, 1};
+  report.learning_warnings = learner::kOutputAtBound | learner::kLearningWorsens;
+  report.network_output_at_bound = {true, false};
+  report.network_output_scale = {0.002, 0.3};
+  report.network_input_scale = {0.5};
   return report;
 }
 
@@ -60,6 +66,11 @@ TEST(ControlAdapterTest, FillsTheStatusFromTheReport) {
   EXPECT_EQ(status.samples(), 10u);
   EXPECT_EQ(status.rejected(), 2u);
   EXPECT_EQ(status.late(), 1u);
+  // The learning watch's bits as they are (idl/learning_warnings.h names them), and the scales.
+  EXPECT_EQ(status.learning_warnings(), dds::kOutputAtBoundWarning | dds::kLearningWorsensWarning);
+  EXPECT_EQ(status.network_output_at_bound(), (std::vector<bool>{true, false}));
+  EXPECT_EQ(status.network_output_scale(), (std::vector<double>{0.002, 0.3}));
+  EXPECT_EQ(status.network_input_scale(), (std::vector<double>{0.5}));
 }
 
 TEST(ControlAdapterTest, ConvertsEveryCommandKind) {

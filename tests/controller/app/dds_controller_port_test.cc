@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "idl/learning_warnings.h"
 #include "idl/writer_id.h"
+#include "learner/learning_watch.h"
 #include "tests/idl/test_support.h"
 #include "tests/support/test_domain.h"
 #include "tests/support/wait_until.h"
@@ -159,6 +161,13 @@ TEST(DdsControllerPortTest, HandsEverySampleToTheReceiverAndPublishesTheAnswers)
   report.setpoint = {96.25, 0.5};
   report.accepted = true;
   report.counters = {1, 0, 0};
+  report.counters.rollbacks = 1;
+  report.counters.qp_failures = 2;
+  report.learning_paused = true;
+  report.learning_warnings = learner::kOutputAtBound;
+  report.network_output_at_bound = {false, true};
+  report.network_output_scale = {0.5, 0.002};
+  report.network_input_scale = {0.25};
   port.Publish(report);
   report.publish_control = false;  // a status alone
   report.sequence_number = 4;
@@ -174,6 +183,15 @@ TEST(DdsControllerPortTest, HandsEverySampleToTheReceiverAndPublishesTheAnswers)
   const auto status = statuses.items();
   EXPECT_EQ(status[0].setpoint(), (std::vector<double>{96.25, 0.5}));
   EXPECT_TRUE(status[0].accepted());
+  // The supervisor's, the limits' and the learning watch's fields, and the learner's scales,
+  // across the wire.
+  EXPECT_TRUE(status[0].learning_paused());
+  EXPECT_EQ(status[0].rollbacks(), 1u);
+  EXPECT_EQ(status[0].qp_failures(), 2u);
+  EXPECT_EQ(status[0].learning_warnings(), dds::kOutputAtBoundWarning);
+  EXPECT_EQ(status[0].network_output_at_bound(), (std::vector<bool>{false, true}));
+  EXPECT_EQ(status[0].network_output_scale(), (std::vector<double>{0.5, 0.002}));
+  EXPECT_EQ(status[0].network_input_scale(), (std::vector<double>{0.25}));
   EXPECT_EQ(status[1].sequence_number(), 4u);
 
   // Its own statuses are no other controller; another writer's status of the loop is.

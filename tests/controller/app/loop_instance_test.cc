@@ -216,6 +216,101 @@ TEST(LoopInstanceTest, ARollbackIsReportedOnceAndLearningOnResumes) {
   EXPECT_EQ(report.counters.rollbacks, 1u);
 }
 
+// A network whose outputs sit at ±1 (large weights, no learning step: η = 0), watched over
+// windows of 5 samples, without the supervisor: the report carries the warning, the MVs at
+// their bound and the scales; the log says it once when it starts and once when it clears;
+// the exit line says for how long it was in force.
+TEST(LoopInstanceTest, TheLearningWatchIsReportedAndLoggedOnceAtItsStartAndItsEnd) {
+  learner::Mlp network({4, 10, 2});
+  network.InitializeRandom(1, 5.0);
+  learner::LearnerSpec spec;
+  spec.learning_rate = 0.0;
+  spec.output_scale = Eigen::Vector2d(0.002, 0.004);
+  learner::SupervisorSettings supervisor;
+  supervisor.enabled = false;
+  learner::WatchSettings watch;
+  watch.window = 5;
+  NeuralDmc saturated(testing::WoodBerryDmc(),
+                      learner::DisturbanceErrorLearner(
+                          std::move(network),
+                          learner::Bpp({{0, 1, 2, 3}, Eigen::VectorXd::Constant(1, 0.5)}), spec),
+                      supervisor, watch);
+  LoopSettings settings;
+  settings.loop_id = "loop-w";
+  settings.mv_names = {"reflux", "steam"};
+  LoopInstance loop(std::move(settings), ControllerNode(std::move(saturated), true), std::nullopt);
+  testing::LogCapture log;
+  LoopReport report;
+  std::uint64_t k = 0;
+  const auto step = [&] {
+    (void)loop.OnDisturbance(k, Eigen::VectorXd::Constant(1, 3.0), 0.0, &report);
+    ASSERT_TRUE(loop.OnMeasurement(k, 3.0 * static_cast<double>(k), kFixedMeasurement, kNoReadback,
+                                   0.0, &report));
+    ++k;
+  };
+  for (int i = 0; i < 4; ++i) step();
+  EXPECT_EQ(report.learning_warnings, 0u) << "judged at the end of a window";
+  EXPECT_EQ(report.network_output_scale, (std::vector<double>{0.002, 0.004}));
+  EXPECT_EQ(report.network_input_scale, (std::vector<double>{0.5}));
+  EXPECT_EQ(report.network_output_at_bound, (std::vector<bool>{false, false}));
+  for (int i = 0; i < 11; ++i) step();
+  // (ΔU_d rises too in this start-up, with the outputs at their bound: learning_worsens.)
+  EXPECT_NE(report.learning_warnings & learner::kOutputAtBound, 0u) << log.text();
+  ASSERT_EQ(report.network_output_at_bound.size(), 2u);
+  EXPECT_TRUE(report.network_output_at_bound[0] || report.network_output_at_bound[1]);
+  EXPECT_EQ(Occurrences(log.text(), "WARNING output_at_bound at sample 4"), 1u) << log.text();
+  EXPECT_EQ(Occurrences(log.text(), "WARNING output_at_bound"), 1u) << "not per sample";
+  EXPECT_TRUE(log.Contains("sat at its bound")) << log.text();
+  EXPECT_TRUE(log.Contains("raise learner.output_scale")) << log.text();
+
+  loop.OnCommand({1, LoopCommand::Kind::kLearningOff, ""});  // a window without learning
+  for (int i = 0; i < 5; ++i) step();
+  EXPECT_EQ(report.learning_warnings, 0u);
+  EXPECT_EQ(Occurrences(log.text(), "output_at_bound cleared"), 1u) << log.text();
+
+  loop.SaveAtExit();
+  EXPECT_TRUE(log.Contains("WARNING output_at_bound was in force for 15 of 20 samples (MVs"))
+      << log.text();
+}
+
+// A rollback inside the watch's first window: the rollback line adds what the window saw at
+// the bound (often the cause: a scale so small that the weights run away; on Wood-Berry at
+// 0.002 the supervisor rolls back within the first window, LearningWatchLoopTest).
+TEST(LoopInstanceTest, ARollbackLineSaysWhatTheWatchSawAtTheBound) {
+  learner::Mlp network({4, 10, 2});
+  network.InitializeRandom(1, 5.0);  // outputs at ±1
+  learner::LearnerSpec spec;
+  spec.learning_rate = 0.0;
+  spec.output_scale = Eigen::Vector2d(0.002, 0.004);
+  learner::SupervisorSettings supervisor;
+  supervisor.window = 50;
+  NeuralDmc neural(testing::WoodBerryDmc(),
+                   learner::DisturbanceErrorLearner(
+                       std::move(network),
+                       learner::Bpp({{0, 1, 2, 3}, Eigen::VectorXd::Constant(1, 0.5)}), spec),
+                   supervisor);
+  ControllerNode node(std::move(neural), true);
+  // Gone bad after the supervisor took its snapshot: it rolls back at the first step, and
+  // the watch sees the output the restored weights make.
+  node.mutable_controller().mutable_learner().mutable_network().mutable_weights()[1](0, 3) =
+      std::numeric_limits<double>::quiet_NaN();
+  LoopSettings settings;
+  settings.loop_id = "loop-r";
+  settings.mv_names = {"reflux", "steam"};
+  LoopInstance loop(std::move(settings), std::move(node), std::nullopt);
+  testing::LogCapture log;
+  LoopReport report;
+  (void)loop.OnDisturbance(0, Eigen::VectorXd::Constant(1, 3.0), 0.0, &report);
+  ASSERT_TRUE(loop.OnMeasurement(0, 0.0, kFixedMeasurement, kNoReadback, 0.0, &report));
+  EXPECT_EQ(report.counters.rollbacks, 1u);
+  EXPECT_EQ(report.learning_warnings, 0u) << "no window was judged";
+  EXPECT_TRUE(log.Contains("rolled back to the last good ones: non_finite_weights")) << log.text();
+  EXPECT_TRUE(log.Contains("LEARNING_ON resumes; the network's output for MV ")) << log.text();
+  EXPECT_TRUE(log.Contains("was at its bound (|tanh| ≥ 0.95) on 1 of the last 1 learning"))
+      << log.text();
+  EXPECT_TRUE(log.Contains("may be too small")) << log.text();
+}
+
 TEST(LoopInstanceTest, SaveAndResetWeightsOnCommand) {
   const std::string folder = testing::TestFolder("loop-instance-commands");
   auto loop = MakeTestLoop("loop-a");
