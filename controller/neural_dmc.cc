@@ -32,7 +32,8 @@ NeuralDmc::NeuralDmc(Dmc dmc, std::optional<learner::DisturbanceErrorLearner> le
   network_output_ = Eigen::VectorXd::Zero(dmc_.num_inputs());
   training_error_ = Eigen::VectorXd::Zero(dmc_.num_inputs());
   tracking_error_ = Eigen::VectorXd::Zero(dmc_.num_outputs());
-  filtered_error_ = Eigen::VectorXd::Zero(dmc_.num_outputs());
+  filtered_error_ = Eigen::VectorXd::Zero(learner_->spec().tracking_weight.size() +
+                                          learner_->spec().estimate_weight.size());
 }
 
 void NeuralDmc::ResumeSupervisor() {
@@ -105,8 +106,12 @@ DmcStatus NeuralDmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
     // could not answer there, so its ΔU_d says nothing about U_n(k−1).
     const bool learning = learn && !learning_paused();
     target_ = step->dmc.delta_u_disturbance.cwiseProduct((1.0 - pinned_before_.array()).matrix());
-    // The filtered update's error: Γ d̂(k), the weighted unmodelled effect (learner/LEARNING.md).
-    filtered_error_ = step->dmc.disturbance_estimate.cwiseProduct(dmc_.tuning().output_weights);
+    // The filtered update's error (learner/LEARNING.md): the weighted tracking error, then
+    // the weighted unmodelled effect d̂, as the learner's spec composes it.
+    const learner::LearnerSpec& spec = learner_->spec();
+    const Eigen::Index nt = spec.tracking_weight.size(), ne = spec.estimate_weight.size();
+    filtered_error_.head(nt) = spec.tracking_weight.cwiseProduct(y - r);
+    filtered_error_.tail(ne) = spec.estimate_weight.cwiseProduct(step->dmc.disturbance_estimate);
     step->training_error = learner_->Step(d, target_, learning, step->u_network, filtered_error_);
     step->learning = learning;
     Supervise(y, r, step);

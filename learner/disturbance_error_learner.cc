@@ -59,6 +59,12 @@ DisturbanceErrorLearner::DisturbanceErrorLearner(Mlp network, Bpp bpp, LearnerSp
       }
       effect_norm_[j] = a.norm();
     }
+    const Eigen::Index weighted = spec_.tracking_weight.size() + spec_.estimate_weight.size();
+    if (weighted > 0 && weighted != error_size_) {
+      throw std::invalid_argument("DisturbanceErrorLearner: the error's weights make " +
+                                  std::to_string(weighted) + " rows but the effect has " +
+                                  std::to_string(error_size_));
+    }
     if (!(effect_norm_.sum() > 0.0)) {
       throw std::invalid_argument("DisturbanceErrorLearner: the network's effect is zero");
     }
@@ -67,7 +73,15 @@ DisturbanceErrorLearner::DisturbanceErrorLearner(Mlp network, Bpp bpp, LearnerSp
     }
     past_input_ = Eigen::VectorXd::Zero(bpp_.input_size());
     past_pass_ = network_.MakeForwardPass();
-    gradient_ = network_.MakeGradient();
+    const int nw = network_.num_weights();
+    output_jacobian_ = Eigen::MatrixXd::Zero(nu, nw);
+    filtered_jacobian_ = Eigen::MatrixXd::Zero(error_size_, nw);
+    gram_ = Eigen::MatrixXd::Zero(error_size_, error_size_);
+    gram_solver_ = Eigen::LDLT<Eigen::MatrixXd>(error_size_);
+    projected_error_ = Eigen::VectorXd::Zero(error_size_);
+    weight_step_ = Eigen::VectorXd::Zero(nw);
+    const double total = effect_norm_.sum();
+    regularization_floor_ = spec_.regularization * total * total;
   }
   passes_[0] = network_.MakeForwardPass();
   passes_[1] = network_.MakeForwardPass();
@@ -79,26 +93,29 @@ DisturbanceErrorLearner::DisturbanceErrorLearner(Mlp network, Bpp bpp, LearnerSp
 void DisturbanceErrorLearner::LearnFiltered(const Eigen::Ref<const Eigen::VectorXd>& error) {
   Demand(error.size() == error_size_, "filtered_error has one entry per row of the A_j");
   // e(k) holds the network's own past outputs: e(k) = (the disturbance's part) +
-  // Σ_j A_j O(k−j). Descend ½‖e(k)‖² along each O(k−j)'s path: its error is −A_jᵀ e(k). Each pass
-  // is made again from its sample's input with today's weights, the usual approximation of
-  // filtered-error learning while the weights change slowly.
-  for (Eigen::MatrixXd& g : gradient_) g.setZero();
-  double gradient_norm = 0.0;  // Σ_j ‖A_j‖ ‖∂O/∂W at k−j‖ ≥ ‖∂e/∂W‖
+  // Σ_j A_j O(k−j), so ∂e/∂W = Φ = Σ_j A_j ∂O(k−j)/∂W. Each pass is made again from its
+  // sample's input with today's weights, the usual approximation of filtered-error learning
+  // while the weights change slowly.
+  filtered_jacobian_.setZero();
   const int m = static_cast<int>(spec_.network_effect.size());
   for (int j = 1; j <= m; ++j) {
     // The BPP has not taken D(k) yet, so its input j − 1 samples ago made U_n(k−j).
     bpp_.PastInput(j - 1, past_input_);
     network_.Forward(past_input_, &past_pass_);
-    filtered_error_.noalias() =
-        -(spec_.network_effect[static_cast<std::size_t>(j - 1)].transpose() * error);
-    network_.AccumulateGradient(past_pass_, filtered_error_, &workspace_, &gradient_);
-    gradient_norm +=
-        effect_norm_[j - 1] * std::sqrt(network_.GradientEnergy(past_pass_, &workspace_));
+    network_.OutputJacobian(past_pass_, &workspace_, output_jacobian_);
+    filtered_jacobian_.noalias() +=
+        spec_.network_effect[static_cast<std::size_t>(j - 1)] * output_jacobian_;
   }
-  // Normalised: the step removes about the fraction η of e(k) (learner/LEARNING.md).
-  const double total = effect_norm_.sum();
-  const double floor = spec_.regularization * total * total;
-  network_.AddToWeights(gradient_, spec_.learning_rate / (floor + gradient_norm * gradient_norm));
+  // The regularised Gauss-Newton (affine projection) step ΔW = −η Φᵀ (ΦΦᵀ + λI)⁻¹ e: to
+  // first order it removes the fraction η of e in every direction of e at once, whatever
+  // the plant's gains and their conditioning (learner/LEARNING.md). λ bounds the step
+  // where Φ is small (tiny weights, a direction no output reaches).
+  gram_.noalias() = filtered_jacobian_ * filtered_jacobian_.transpose();
+  gram_.diagonal().array() += regularization_floor_;
+  gram_solver_.compute(gram_);
+  projected_error_ = gram_solver_.solve(error);
+  weight_step_.noalias() = filtered_jacobian_.transpose() * projected_error_;
+  network_.AddToWeights(weight_step_, -spec_.learning_rate);
 }
 
 double DisturbanceErrorLearner::Step(const Eigen::Ref<const Eigen::VectorXd>& disturbance,

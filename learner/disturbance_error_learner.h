@@ -1,5 +1,6 @@
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
 
@@ -12,11 +13,11 @@ namespace neurodmc::learner {
 enum class LearnerUpdate {
   /// Eqs. 12-13: ΔU_d(k) is the error of U_n(k−1) alone, back-propagated with a fixed η.
   kPaper,
-  /// The gradient of ½‖e(k)‖², e(k) = Γ d̂(k) the weighted disturbance estimate (Eq. 9),
-  /// which holds the network's own past outputs through the model: through the passes of
-  /// U_n(k−1) … U_n(k−M), each weighted by what its output did to e(k)
-  /// (LearnerSpec::network_effect), with a step normalised by that gradient's energy, so
-  /// that η is about the fraction of e(k) removed per sample.
+  /// A regularised Gauss-Newton step on ½‖e(k)‖², where e(k) is the weighted CV error and
+  /// d̂(k) (LearnerSpec::tracking_weight, estimate_weight), which hold the network's own past
+  /// outputs through the closed loop and the model: through the passes of U_n(k−1) …
+  /// U_n(k−M), each weighted by what its output did to e(k) (LearnerSpec::network_effect).
+  /// η is about the fraction of e(k) removed per sample, whatever the plant's units.
   kFiltered,
 };
 
@@ -29,9 +30,14 @@ struct LearnerSpec {
   /// network's output at k−j does to the error e(k) that Step() is given, through the
   /// plant's model (controller::NetworkEffect). The BPP's lookback must be at least M − 1.
   std::vector<Eigen::MatrixXd> network_effect{};
-  /// kFiltered only: the normalisation's floor, as a fraction of the energy the filtered
-  /// gradient has when ‖∂O/∂W‖ = 1 (it bounds the step while the weights are tiny).
-  double regularization = 0.01;
+  /// kFiltered only: what e(k) is made of, composed by the caller (controller::NeuralDmc):
+  /// e(k) = [tracking_weight ⊙ (Y − R)(k); estimate_weight ⊙ d̂(k)], an empty weight leaving
+  /// its part out. network_effect's rows follow the same order.
+  Eigen::VectorXd tracking_weight{};
+  Eigen::VectorXd estimate_weight{};
+  /// kFiltered only: λ of the step, as a fraction of (Σ_j ‖A_j‖)² (it bounds the step while
+  /// the weights are tiny).
+  double regularization = 0.003;
 };
 
 /// What the learner remembers between samples (for a checkpoint), besides the weights: the
@@ -48,9 +54,9 @@ struct LearnerMemory {
 /// Each sample, Step(D(k), ΔU_d(k)) first learns. With kPaper (Eqs. 12-13) the target is
 /// T(k) = U_n(k-1) + ΔU_d(k), so the output error in network units is
 /// ΔU_d(k) / output_scale, back-propagated through the forward pass that produced
-/// U_n(k-1). With kFiltered the error e(k) = Γ d̂(k) is back-propagated through the passes
-/// of U_n(k−1) … U_n(k−M), each through its effect on it (learner/LEARNING.md). Then it
-/// pushes D(k) into the BPP and computes U_n(k).
+/// U_n(k-1). With kFiltered the error e(k) the caller gives goes back through the passes of
+/// U_n(k−1) … U_n(k−M), each through its effect on it (learner/LEARNING.md). Then it pushes
+/// D(k) into the BPP and computes U_n(k).
 class DisturbanceErrorLearner {
  public:
   /// @throws std::invalid_argument when the sizes of the network, BPP and scales
@@ -96,12 +102,17 @@ class DisturbanceErrorLearner {
   Eigen::VectorXd output_error_;
   Eigen::VectorXd filtered_error_;  // kFiltered: −A_jᵀ e(k), the error of one past pass
   int error_size_ = 0;              // kFiltered: rows of A_j
-  // kFiltered: ‖A_j‖_F per j, and scratch for the passes of U_n(k−j).
+  // kFiltered: ‖A_j‖_F per j, and scratch for the passes of U_n(k−j) and the step.
   void LearnFiltered(const Eigen::Ref<const Eigen::VectorXd>& error);
   Eigen::VectorXd effect_norm_;
   Eigen::VectorXd past_input_;
+  Eigen::MatrixXd output_jacobian_;    // ∂O(k−j)/∂W, nu × weights
+  Eigen::MatrixXd filtered_jacobian_;  // Φ = Σ_j A_j ∂O(k−j)/∂W
+  Eigen::MatrixXd gram_;               // ΦΦᵀ + λI
+  Eigen::LDLT<Eigen::MatrixXd> gram_solver_;
+  Eigen::VectorXd projected_error_, weight_step_;
+  double regularization_floor_ = 0.0;  // λ
   ForwardPass past_pass_;
-  std::vector<Eigen::MatrixXd> gradient_;
 };
 
 }  // namespace neurodmc::learner

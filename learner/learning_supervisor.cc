@@ -56,6 +56,8 @@ SupervisorSettings Validated(SupervisorSettings s, int num_cvs) {
           "finite and >= 0 (0: from the first window)", s.tracking_reference);
   Require(std::isfinite(s.tracking_rms_floor) && s.tracking_rms_floor >= 0.0, "tracking_rms_floor",
           "finite and >= 0", s.tracking_rms_floor);
+  Require(s.tracking_best_windows >= 1, "tracking_best_windows", "at least 1",
+          s.tracking_best_windows);
   Require(s.tracking_best_factor == 0.0 ||
               (std::isfinite(s.tracking_best_factor) && s.tracking_best_factor > 1.0),
           "tracking_best_factor", "0 (off) or finite and > 1", s.tracking_best_factor);
@@ -125,6 +127,7 @@ void LearningSupervisor::Restart(const Mlp& network) {
   // The start weights have no measured window: the first window that passes replaces them.
   good_tracking_rms_ = kInf;
   good_window_ = 0;
+  windows_above_best_ = 0;
   const double rms = WeightRms(network.weights());
   if (std::isfinite(rms) && rms <= settings_.weight_rms_limit) TakeSnapshot(network, rms);
 }
@@ -220,7 +223,8 @@ SupervisorVerdict LearningSupervisor::EndWindow(double weight_rms, const Mlp& ne
   if (settings_.tracking_best_factor > 0.0 && std::isfinite(good_tracking_rms_)) {
     const double best_limit =
         settings_.tracking_best_factor * std::max(good_tracking_rms_, settings_.tracking_rms_floor);
-    if (!(tracking_rms <= best_limit)) {
+    windows_above_best_ = tracking_rms <= best_limit ? 0 : windows_above_best_ + 1;
+    if (windows_above_best_ >= settings_.tracking_best_windows) {
       return Trigger(SupervisorCriterion::kTrackingAboveBest, tracking_rms, best_limit);
     }
   }

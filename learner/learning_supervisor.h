@@ -55,6 +55,9 @@ struct SupervisorSettings {
   /// RMS factor: 1.1 is 1.21 × the best window's ISE. 0, the default here, turns the check
   /// off; a scenario turns it on at kScenarioTrackingBestFactor (learner/LEARNING.md).
   double tracking_best_factor = 0.0;
+  /// kTrackingAboveBest needs this many windows in a row above the bound, ≥ 1: an early
+  /// window of learning may rise once and then fall below the best, a drift does not.
+  int tracking_best_windows = 3;
   /// One per CV, > 0: the tracking error of CV i counts as (r_i − y_i) / cv_scale_i. Empty
   /// means 1 for every CV.
   Eigen::VectorXd cv_scale;
@@ -147,6 +150,7 @@ class LearningSupervisor {
   void ClearWindow();
 
   SupervisorSettings settings_;
+  int windows_above_best_ = 0;  // consecutive windows above tracking_best_factor × the best
   int num_mvs_;
   int num_cvs_;
   // The window under way: ΔU_d / output_scale, and (r − y) / cv_scale.

@@ -120,65 +120,40 @@ void Mlp::Backpropagate(const ForwardPass& pass,
   }
 }
 
-void Mlp::AccumulateGradient(const ForwardPass& pass,
-                             const Eigen::Ref<const Eigen::VectorXd>& output_error,
-                             BackpropWorkspace* workspace,
-                             std::vector<Eigen::MatrixXd>* gradient) const {
-  Demand(gradient != nullptr && gradient->size() == weights_.size(),
-         "gradient came from MakeGradient()");
-  ComputeDeltas(pass, output_error, workspace);
-  const std::vector<Eigen::VectorXd>& outputs = pass.layer_outputs;
-  const std::vector<Eigen::VectorXd>& deltas = workspace->deltas;
-  for (std::size_t m = 0; m < weights_.size(); ++m) {
-    Eigen::MatrixXd& g = (*gradient)[m];
-    Demand(g.rows() == weights_[m].rows() && g.cols() == weights_[m].cols(),
-           "gradient came from MakeGradient()");
-    const Eigen::Index n_in = layer_sizes_[m];
-    g.leftCols(n_in).noalias() += deltas[m] * outputs[m].transpose();
-    if (bias_) g.col(n_in) += deltas[m];
-  }
-}
-
-double Mlp::GradientEnergy(const ForwardPass& pass, BackpropWorkspace* workspace) const {
-  const std::vector<Eigen::VectorXd>& outputs = pass.layer_outputs;
-  // ‖δ oᵀ‖² = ‖δ‖² ‖o‖²; the bias column adds ‖δ‖².
-  double input_energy[16];
-  const std::size_t num_matrices = weights_.size();
-  Demand(num_matrices <= 16, "at most 16 weight matrices");
-  for (std::size_t m = 0; m < num_matrices; ++m) {
-    input_energy[m] = outputs[m].squaredNorm() + (bias_ ? 1.0 : 0.0);
-  }
-  double energy = 0.0;
+void Mlp::OutputJacobian(const ForwardPass& pass, BackpropWorkspace* workspace,
+                         Eigen::Ref<Eigen::MatrixXd> jacobian) const {
   const int num_outputs = layer_sizes_.back();
   Demand(workspace != nullptr && workspace->unit_error.size() == num_outputs,
          "workspace came from MakeWorkspace()");
+  Demand(jacobian.rows() == num_outputs && jacobian.cols() == num_weights(),
+         "jacobian is num_outputs x num_weights");
+  const std::vector<Eigen::VectorXd>& outputs = pass.layer_outputs;
   for (int j = 0; j < num_outputs; ++j) {
     workspace->unit_error.setZero();
     workspace->unit_error[j] = 1.0;
     ComputeDeltas(pass, workspace->unit_error, workspace);
-    for (std::size_t m = 0; m < num_matrices; ++m) {
-      energy += workspace->deltas[m].squaredNorm() * input_energy[m];
+    Eigen::Index offset = 0;
+    for (std::size_t m = 0; m < weights_.size(); ++m) {
+      const Eigen::VectorXd& delta = workspace->deltas[m];
+      const Eigen::Index rows = weights_[m].rows();
+      const Eigen::Index n_in = layer_sizes_[m];
+      // Column c of matrix m holds ∂O_j/∂W(r, c) = δ_r · o_c (1 for the bias column).
+      for (Eigen::Index c = 0; c < n_in; ++c) {
+        jacobian.row(j).segment(offset + c * rows, rows) = (outputs[m][c] * delta).transpose();
+      }
+      if (bias_) jacobian.row(j).segment(offset + n_in * rows, rows) = delta.transpose();
+      offset += weights_[m].size();
     }
   }
-  return energy;
 }
 
-void Mlp::AddToWeights(const std::vector<Eigen::MatrixXd>& step, double step_size) {
-  Demand(step.size() == weights_.size(), "step came from MakeGradient()");
-  for (std::size_t m = 0; m < weights_.size(); ++m) {
-    Demand(step[m].rows() == weights_[m].rows() && step[m].cols() == weights_[m].cols(),
-           "step came from MakeGradient()");
-    weights_[m] += step_size * step[m];
+void Mlp::AddToWeights(const Eigen::Ref<const Eigen::VectorXd>& step, double step_size) {
+  Demand(step.size() == num_weights(), "step has one entry per weight");
+  Eigen::Index offset = 0;
+  for (Eigen::MatrixXd& w : weights_) {
+    Eigen::Map<Eigen::VectorXd>(w.data(), w.size()) += step_size * step.segment(offset, w.size());
+    offset += w.size();
   }
-}
-
-std::vector<Eigen::MatrixXd> Mlp::MakeGradient() const {
-  std::vector<Eigen::MatrixXd> gradient;
-  gradient.reserve(weights_.size());
-  for (const Eigen::MatrixXd& w : weights_) {
-    gradient.push_back(Eigen::MatrixXd::Zero(w.rows(), w.cols()));
-  }
-  return gradient;
 }
 
 int Mlp::num_weights() const {

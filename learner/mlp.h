@@ -17,7 +17,7 @@ struct ForwardPass {
 /// Scratch space for back-propagation, allocated once.
 struct BackpropWorkspace {
   std::vector<Eigen::VectorXd> deltas;  ///< δ^l of Eqs. 3-4, one per non-input layer.
-  Eigen::VectorXd unit_error;           ///< one per output, for GradientEnergy()
+  Eigen::VectorXd unit_error;           ///< one per output, for OutputJacobian()
 };
 
 /// A multilayer feedforward network with tanh activations on every non-input layer
@@ -44,23 +44,13 @@ class Mlp {
   void Backpropagate(const ForwardPass& pass, const Eigen::Ref<const Eigen::VectorXd>& output_error,
                      double learning_rate, BackpropWorkspace* workspace);
 
-  /// Adds (∂O^L/∂W)ᵀ · output_error, back-propagated through `pass`, to `gradient` (one
-  /// matrix per weight matrix, of the weights' shapes; see MakeGradient()). The weights do
-  /// not change. Real-time safe.
-  void AccumulateGradient(const ForwardPass& pass,
-                          const Eigen::Ref<const Eigen::VectorXd>& output_error,
-                          BackpropWorkspace* workspace,
-                          std::vector<Eigen::MatrixXd>* gradient) const;
+  /// ∂O^L/∂W at `pass`: one row per output, one column per weight, the weights in
+  /// storage order (matrix by matrix, each column-major). Real-time safe.
+  void OutputJacobian(const ForwardPass& pass, BackpropWorkspace* workspace,
+                      Eigen::Ref<Eigen::MatrixXd> jacobian) const;
 
-  /// Σ_j ‖∂O^L_j/∂W‖²: the squared Frobenius norm of the outputs' Jacobian with respect to
-  /// every weight, at `pass` (one back-propagation per output). Real-time safe.
-  double GradientEnergy(const ForwardPass& pass, BackpropWorkspace* workspace) const;
-
-  /// W += step_size · step, matrix by matrix. Real-time safe.
-  void AddToWeights(const std::vector<Eigen::MatrixXd>& step, double step_size);
-
-  /// Zero matrices of the weights' shapes, for AccumulateGradient().
-  std::vector<Eigen::MatrixXd> MakeGradient() const;
+  /// W += step_size · step, with step in OutputJacobian()'s order. Real-time safe.
+  void AddToWeights(const Eigen::Ref<const Eigen::VectorXd>& step, double step_size);
 
   const std::vector<int>& layer_sizes() const { return layer_sizes_; }
   bool has_bias() const { return bias_; }

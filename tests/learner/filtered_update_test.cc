@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 #include "learner/bpp.h"
@@ -18,61 +19,43 @@ Eigen::VectorXd Output(const Mlp& network, const Eigen::VectorXd& input) {
   return pass.layer_outputs.back();
 }
 
-// ∂(cᵀ O)/∂W by central differences, one weight at a time.
-std::vector<Eigen::MatrixXd> NumericGradient(Mlp network, const Eigen::VectorXd& input,
-                                             const Eigen::VectorXd& c) {
-  std::vector<Eigen::MatrixXd> gradient = network.MakeGradient();
+// ∂O/∂W by central differences, one weight at a time, in OutputJacobian()'s order.
+Eigen::MatrixXd NumericJacobian(Mlp network, const Eigen::VectorXd& input) {
+  Eigen::MatrixXd jacobian(network.num_outputs(), network.num_weights());
   const double h = 1e-6;
-  for (std::size_t m = 0; m < gradient.size(); ++m) {
-    for (Eigen::Index i = 0; i < gradient[m].size(); ++i) {
+  Eigen::Index column = 0;
+  for (std::size_t m = 0; m < network.weights().size(); ++m) {
+    for (Eigen::Index i = 0; i < network.weights()[m].size(); ++i, ++column) {
       double& w = network.mutable_weights()[m].data()[i];
       const double saved = w;
       w = saved + h;
-      const double up = c.dot(Output(network, input));
+      const Eigen::VectorXd up = Output(network, input);
       w = saved - h;
-      const double down = c.dot(Output(network, input));
+      const Eigen::VectorXd down = Output(network, input);
       w = saved;
-      gradient[m].data()[i] = (up - down) / (2 * h);
+      jacobian.col(column) = (up - down) / (2 * h);
     }
   }
-  return gradient;
+  return jacobian;
 }
 
-TEST(FilteredUpdateTest, AccumulatedGradientIsTheFiniteDifferenceOne) {
+TEST(FilteredUpdateTest, OutputJacobianIsTheFiniteDifferenceOne) {
   for (bool bias : {false, true}) {
     Mlp network({5, 7, 4, 3}, bias);
     network.InitializeRandom(3, 0.8);
     const Eigen::VectorXd input = Eigen::VectorXd::LinSpaced(5, -0.9, 0.7);
-    const Eigen::Vector3d c(0.3, -1.1, 0.6);
     ForwardPass pass = network.MakeForwardPass();
     network.Forward(input, &pass);
     BackpropWorkspace workspace = network.MakeWorkspace();
-    std::vector<Eigen::MatrixXd> gradient = network.MakeGradient();
-    network.AccumulateGradient(pass, c, &workspace, &gradient);
-    const std::vector<Eigen::MatrixXd> numeric = NumericGradient(network, input, c);
-    for (std::size_t m = 0; m < gradient.size(); ++m) {
-      EXPECT_LT((gradient[m] - numeric[m]).cwiseAbs().maxCoeff(), 1e-8) << "matrix " << m;
-    }
-    // Accumulating adds: a second call doubles it.
-    network.AccumulateGradient(pass, c, &workspace, &gradient);
-    EXPECT_LT((gradient[0] - 2 * numeric[0]).cwiseAbs().maxCoeff(), 1e-8);
+    Eigen::MatrixXd jacobian(3, network.num_weights());
+    network.OutputJacobian(pass, &workspace, jacobian);
+    EXPECT_LT((jacobian - NumericJacobian(network, input)).cwiseAbs().maxCoeff(), 1e-8);
+    // AddToWeights walks the same order: a step along row 0 moves output 0 to first order.
+    Mlp moved = network;
+    moved.AddToWeights(jacobian.row(0).transpose(), 1e-7);
+    const double change = Output(moved, input)[0] - pass.layer_outputs.back()[0];
+    EXPECT_NEAR(change, 1e-7 * jacobian.row(0).squaredNorm(), 1e-12);
   }
-}
-
-TEST(FilteredUpdateTest, GradientEnergyIsTheJacobiansSquaredNorm) {
-  Mlp network({4, 6, 2}, true);
-  network.InitializeRandom(5, 0.7);
-  const Eigen::VectorXd input = Eigen::Vector4d(0.5, -0.2, 0.9, -0.6);
-  double expected = 0.0;
-  for (int j = 0; j < 2; ++j) {
-    for (const Eigen::MatrixXd& g : NumericGradient(network, input, Eigen::Vector2d::Unit(j))) {
-      expected += g.squaredNorm();
-    }
-  }
-  ForwardPass pass = network.MakeForwardPass();
-  network.Forward(input, &pass);
-  BackpropWorkspace workspace = network.MakeWorkspace();
-  EXPECT_NEAR(network.GradientEnergy(pass, &workspace), expected, 1e-8 * expected);
 }
 
 TEST(FilteredUpdateTest, TheBppRebuildsThePastInputsAndTheirDifferences) {
@@ -102,20 +85,23 @@ TEST(FilteredUpdateTest, TheBppRebuildsThePastInputsAndTheirDifferences) {
   }
 }
 
-// One filtered step moves the weights against the gradient of ½‖e‖², where
-// e = c + Σ_j A_j O(k−j) and O(k−j) is the network's output on the input of sample k−j.
-TEST(FilteredUpdateTest, OneStepDescendsTheFilteredCriterion) {
+// One filtered step is the regularised Gauss-Newton step ΔW = −η Φᵀ(ΦΦᵀ + λI)⁻¹ e, with
+// e = c + Σ_j A_j O(k−j), O(k−j) the network's output on the input of sample k−j and
+// Φ = ∂e/∂W by finite differences; λ = regularization · (Σ_j ‖A_j‖)².
+TEST(FilteredUpdateTest, OneStepIsTheGaussNewtonStepOnTheFilteredError) {
   const int m = 3;
   Mlp network({2, 5, 2});
   network.InitializeRandom(9, 0.6);
   LearnerSpec spec;
-  spec.learning_rate = 1e-3;
+  spec.learning_rate = 0.05;
   spec.output_scale = Eigen::Vector2d(2.0, 0.5);
   spec.update = LearnerUpdate::kFiltered;
+  double effect_sum = 0.0;
   for (int j = 0; j < m; ++j) {
     Eigen::MatrixXd a(3, 2);
     a << 1.0 / (j + 1), 0.2, -0.4, 0.9 - 0.3 * j, 0.1 * j, -0.5;
     spec.network_effect.push_back(a);
+    effect_sum += a.norm();
   }
   DisturbanceErrorLearner learner(network, Bpp({{0, 1}, Eigen::VectorXd::Constant(1, 1.5), m - 1}),
                                   spec);
@@ -125,42 +111,38 @@ TEST(FilteredUpdateTest, OneStepDescendsTheFilteredCriterion) {
     learner.Step(Eigen::VectorXd::Constant(1, std::cos(1.3 * k)), no_move, false, u,
                  Eigen::Vector3d::Zero());
   }
-  // The inputs of samples k−1 … k−m, as the BPP holds them now.
-  std::vector<Eigen::VectorXd> inputs;
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(3, learner.network().num_weights());
+  Eigen::Vector3d e(0.4, -0.7, 0.2);
+  std::vector<Eigen::VectorXd> inputs;  // the input of sample k − 1 − j
   for (int j = 0; j < m; ++j) {
-    Eigen::VectorXd x(learner.bpp().input_size());
-    learner.bpp().PastInput(j, x);
-    inputs.push_back(x);
+    inputs.emplace_back(learner.bpp().input_size());
+    learner.bpp().PastInput(j, inputs.back());
+    phi += spec.network_effect[j] * NumericJacobian(learner.network(), inputs.back());
+    e += spec.network_effect[j] * Output(learner.network(), inputs.back());
   }
-  const Eigen::Vector3d c(0.4, -0.7, 0.2);
-  const auto criterion = [&](const Mlp& net) {
-    Eigen::VectorXd e = c;
-    for (int j = 0; j < m; ++j) e += spec.network_effect[j] * Output(net, inputs[j]);
-    return e;
-  };
-  const Eigen::VectorXd e = criterion(learner.network());
-  // −∇ ½‖e‖² = −Σ_j ∂(A_jᵀ e · O(k−j))/∂W, by finite differences.
-  std::vector<Eigen::MatrixXd> descent = learner.network().MakeGradient();
-  for (int j = 0; j < m; ++j) {
-    const std::vector<Eigen::MatrixXd> g =
-        NumericGradient(learner.network(), inputs[j], spec.network_effect[j].transpose() * e);
-    for (std::size_t l = 0; l < g.size(); ++l) descent[l] -= g[l];
-  }
-  const std::vector<Eigen::MatrixXd> before = learner.network().weights();
+  const double lambda = spec.regularization * effect_sum * effect_sum;
+  const Eigen::MatrixXd gram = phi * phi.transpose() + lambda * Eigen::MatrixXd::Identity(3, 3);
+  const Eigen::VectorXd expected = -spec.learning_rate * phi.transpose() * gram.ldlt().solve(e);
+  std::vector<Eigen::MatrixXd> before = learner.network().weights();
   learner.Step(Eigen::VectorXd::Constant(1, 0.3), no_move, true, u, e);
-  double dot = 0.0, step_norm = 0.0, descent_norm = 0.0;
+  Eigen::Index offset = 0;
   for (std::size_t l = 0; l < before.size(); ++l) {
     const Eigen::MatrixXd step = learner.network().weights()[l] - before[l];
-    dot += (step.array() * descent[l].array()).sum();
-    step_norm += step.squaredNorm();
-    descent_norm += descent[l].squaredNorm();
+    const Eigen::Map<const Eigen::VectorXd> flat(step.data(), step.size());
+    EXPECT_LT((flat - expected.segment(offset, step.size())).cwiseAbs().maxCoeff(),
+              1e-7 * expected.cwiseAbs().maxCoeff())
+        << "matrix " << l;
+    offset += step.size();
   }
-  EXPECT_GT(step_norm, 0.0);
-  EXPECT_NEAR(dot / std::sqrt(step_norm * descent_norm), 1.0, 1e-6) << "along −∇";
+  // To first order the step removes η of e: the error after it, on the same inputs.
+  Eigen::Vector3d after(0.4, -0.7, 0.2);
+  for (int j = 0; j < m; ++j)
+    after += spec.network_effect[j] * Output(learner.network(), inputs[j]);
+  EXPECT_LT(after.norm(), e.norm());
+  EXPECT_GT(after.norm(), (1.0 - 2 * spec.learning_rate) * e.norm());
 }
 
-// The normalised step removes at most about the fraction η of e, whatever the scale of the
-// effect: A_j × 1000 gives the same step in the weights.
+// The step does not depend on the units: A_j and e × 1000 give the same weights.
 TEST(FilteredUpdateTest, TheNormalisedStepDoesNotDependOnTheEffectsScale) {
   std::vector<std::vector<Eigen::MatrixXd>> weights_after;
   for (double scale : {1.0, 1000.0}) {

@@ -308,7 +308,8 @@ TEST(LearningSupervisorTest, TrackingWindowThreeTimesTheReferenceTriggersAndTenP
 
 // Drift (learner/LEARNING.md): windows that improve and then creep back up. The best
 // window's weights are the last good ones; a window 1.1 × its RMS (1.21 × its ISE) trips
-// tracking_above_best, far below tracking_error_high's 2 × the first window.
+// tracking_above_best, far below tracking_error_high's 2 × the first window, when it
+// happens in tracking_best_windows (3) windows in a row.
 TEST(LearningSupervisorTest, TrackingAboveTheBestWindowTriggersOnlyWhenSet) {
   const int window = 100;
   const Mlp net = MakeNet();
@@ -320,7 +321,10 @@ TEST(LearningSupervisorTest, TrackingAboveTheBestWindowTriggersOnlyWhenSet) {
     ASSERT_EQ(drive.Feed(&sup, net, window, 0.02, 0.2), -1);         // the reference
     ASSERT_EQ(drive.Feed(&sup, net, window, 0.02, 0.1), -1);         // the best
     ASSERT_EQ(drive.Feed(&sup, net, window, 0.02, 0.105), -1);       // 1.05 × the best
-    const int rollback = drive.Feed(&sup, net, window, 0.02, 0.13);  // 1.3 ×
+    ASSERT_EQ(drive.Feed(&sup, net, window, 0.02, 0.13), -1);        // 1.3 ×, once
+    ASSERT_EQ(drive.Feed(&sup, net, window, 0.02, 0.1), -1);         // back at the best
+    ASSERT_EQ(drive.Feed(&sup, net, 2 * window, 0.02, 0.13), -1);    // twice in a row
+    const int rollback = drive.Feed(&sup, net, window, 0.02, 0.13);  // the third
     if (factor == 0.0) {
       EXPECT_EQ(rollback, -1) << "off by default";
       continue;
@@ -329,7 +333,11 @@ TEST(LearningSupervisorTest, TrackingAboveTheBestWindowTriggersOnlyWhenSet) {
     EXPECT_EQ(drive.verdict.criterion, SupervisorCriterion::kTrackingAboveBest);
     EXPECT_EQ(sup.last_good_window(), 2) << "the best window's weights are restored";
     EXPECT_NEAR(drive.verdict.limit, 1.1 * 0.1, 0.01);
+    EXPECT_EQ(sup.windows(), 8);
   }
+  settings.tracking_best_windows = 0;
+  EXPECT_THROW(LearningSupervisor(net, 2, settings), std::invalid_argument);
+  settings.tracking_best_windows = 3;
   settings.tracking_best_factor = 0.5;
   EXPECT_THROW(LearningSupervisor(net, 2, settings), std::invalid_argument);
 }

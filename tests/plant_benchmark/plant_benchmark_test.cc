@@ -172,27 +172,18 @@ TEST(PlantBenchmarkTest, SummaryCountsAgainstTheGoal) {
   EXPECT_FALSE(s.goal_met);
 }
 
-// The first four plants on the learner's defaults (`learner: {}`). Issue 11's goal (every
-// plant ≤ 0.5 × DMC alone, none above 1) is NOT met: on seed 1 these four end at 1.20,
-// 0.82, 0.44 and 0.62 (learner/LEARNING.md, "What the network does not reach"). This test
-// holds the floor reached, so that a change that loses it fails: every plant runs on the
-// defaults, at least one reaches the goal's ratio, the mean ratio is below 0.9 and the
-// worst stays within the supervisor's drift bound of 1.3.
-TEST(PlantBenchmarkTest, TheFirstPlantsLearnOnDefaultSettings) {
+// Issue 11's goal on the first four plants, with the learner's defaults (`learner: {}`):
+// each ends at most 0.5 × DMC alone on the unseen pattern (seed 1: 0.32, 0.14, 0.29, 0.26).
+// The whole benchmark meets 82 % of the goal's 90 % (learner/LEARNING.md).
+TEST(PlantBenchmarkTest, TheFirstPlantsMeetTheGoalOnDefaultSettings) {
   const BenchmarkOptions options = Subset("pb_goal", 4, 40, /*hand_scales=*/false);
   const BenchmarkRun run = RunBenchmark(options);
-  double sum = 0.0, worst = 0.0;
-  int reaching = 0;
   for (const PlantResult& p : run.plants) {
     ASSERT_TRUE(p.ok()) << "plant " << p.index << ": " << p.error;
-    sum += p.nn_ratio;
-    worst = std::max(worst, p.nn_ratio);
-    reaching += p.nn_ratio <= options.goal.ratio;
     std::printf("plant %d: NN / DMC alone %.3f\n", p.index, p.nn_ratio);
+    EXPECT_LE(p.nn_ratio, options.goal.ratio) << "plant " << p.index;
   }
-  EXPECT_GE(reaching, 1);
-  EXPECT_LT(sum / static_cast<double>(run.plants.size()), 0.9);
-  EXPECT_LT(worst, 1.3);
+  EXPECT_TRUE(run.summary.goal_met) << Verdict(run.summary, options.goal);
 }
 
 }  // namespace

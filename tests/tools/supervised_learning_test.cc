@@ -168,9 +168,7 @@ TEST_F(SupervisedLearningTest, EtaOneWithSupervisorStaysNearDmcAlone) {
 }
 
 // The defaults (learner/LEARNING.md: the model's window, the filtered update, the default
-// supervisor) for 150 cycles: no trigger. With the paper's window of the shipped scenario
-// the ISE creeps up after cycle 14 and the drift check, tracking_above_best, rolls it back
-// once; no other criterion comes near its bound.
+// supervisor) for 150 cycles: no trigger, and no criterion comes near its bound.
 TEST_F(SupervisedLearningTest, DefaultSettingsNeverTriggerIn150Cycles) {
   config::Scenario defaults = *scenario_;
   defaults.learner.delays.clear();
@@ -186,9 +184,11 @@ TEST_F(SupervisedLearningTest, DefaultSettingsNeverTriggerIn150Cycles) {
   EXPECT_LT(run.training_ratio, 1.0);
   EXPECT_LT(run.tracking_ratio, 1.0);
 
+  // The shipped scenario (the paper's window) creeps up by 1.12 × after its best cycle,
+  // under tracking_above_best's 1.21 × ISE: no trigger either.
   const TrainingRun paper_window = Train(*scenario_, *pattern_, 150);
-  EXPECT_EQ(paper_window.triggers, 1);
-  EXPECT_EQ(paper_window.reason, learner::SupervisorCriterion::kTrackingAboveBest);
+  EXPECT_EQ(paper_window.triggers, 0);
+  EXPECT_LT(paper_window.tracking_ratio, 1.0);
 }
 
 // The learning watch (learner/SUPERVISOR.md, "The learning watch") in the same loop: the
@@ -212,8 +212,8 @@ class LearningWatchLoopTest : public SupervisedLearningTest {
     return 0;
   }
   static const std::vector<std::string>& MvNames() {
-    static const std::vector<std::string> names{"reflux", "steam"};
-    return names;
+    static const std::vector<std::string> kNames{"reflux", "steam"};
+    return kNames;
   }
 };
 

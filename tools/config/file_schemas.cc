@@ -100,6 +100,13 @@ std::vector<KeySpec> SupervisorKeys() {
        "window's since learning (re)started (learning that drifts from its best; the rollback "
        "restores the best weights); an RMS factor, 1.1 is 1.21 × the ISE; 0: off",
        {}},
+      {"tracking_best_windows",
+       "integer > 0",
+       "windows",
+       "3",
+       "tracking_above_best needs this many windows in a row above its bound (an early window "
+       "may rise once; a drift stays)",
+       {}},
       {"cv_scale",
        "list of numbers > 0, one per output",
        "CV units",
@@ -291,23 +298,31 @@ KeySpec MakeScenarioSchema() {
                     "`filtered` or `paper`",
                     "",
                     "filtered",
-                    "how the weights learn (learner/LEARNING.md): filtered descends the ISE "
-                    "through the network's own effect on the CVs, with a normalised step; paper "
-                    "is Eqs. 12-13, ΔU_d as the error of U_n(k-1) with a fixed η",
+                    "how the weights learn (learner/LEARNING.md): filtered takes Gauss-Newton "
+                    "steps on the ISE through the network's own closed-loop effect on the CVs; "
+                    "paper is Eqs. 12-13, ΔU_d as the error of U_n(k-1) with a fixed η",
                     {}},
                    {"learning_rate",
                     "number ≥ 0",
                     "",
-                    "0.2 (filtered), 0.01 (paper)",
-                    "filtered: about the fraction of the weighted CV error removed per sample; "
+                    "0.05 (filtered), 0.01 (paper)",
+                    "filtered: about the fraction of the weighted error removed per sample; "
                     "paper: η of the back-propagation",
                     {}},
                    {"regularization",
                     "number > 0",
                     "",
+                    "0.003",
+                    "filtered only: λ of the Gauss-Newton step, as a fraction of (Σ‖A_j‖)² "
+                    "(bounds the step while the weights are tiny)",
+                    {}},
+                   {"anchor",
+                    "number ≥ 0",
+                    "",
                     "0.01",
-                    "filtered only: the normalisation's floor (bounds the step while the weights "
-                    "are tiny)",
+                    "filtered only: the weight of ‖Γ d̂‖² beside the ISE's ‖Γ(y − r)‖²; it pins "
+                    "the network's steady level, which the closed loop leaves free, and makes "
+                    "the network take the disturbance over from the DMC",
                     {}},
                    {"output_scale",
                     "list of numbers > 0, one per input",

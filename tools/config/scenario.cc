@@ -17,7 +17,7 @@ namespace neurodmc::config {
 namespace {
 
 // The filtered update's default η (learner/LEARNING.md, "A learning rate that carries over").
-constexpr double kDefaultFilteredRate = 0.2;
+constexpr double kDefaultFilteredRate = 0.05;
 
 ModelSpec ReadModel(const ConfigNode& node) {
   ModelSpec spec;
@@ -98,6 +98,9 @@ learner::SupervisorSettings ReadSupervisor(const ConfigNode& node, const PlantFi
     if (s.tracking_best_factor != 0.0 && !(s.tracking_best_factor > 1.0))
       node["tracking_best_factor"].Fail("must be 0 (off) or > 1");
   }
+  if (node.Has("tracking_best_windows")) {
+    s.tracking_best_windows = node["tracking_best_windows"].AsPositiveInt();
+  }
   if (node.Has("cv_scale")) {
     s.cv_scale = node["cv_scale"].AsVector(plant.num_outputs());
     if (!(s.cv_scale.array() > 0.0).all()) node["cv_scale"].Fail("must be > 0");
@@ -134,6 +137,7 @@ LearnerConfig ReadLearner(const ConfigNode& node, const PlantFile& plant, int de
     config.learning_rate = node["learning_rate"].AsNonNegativeDouble();
   }
   config.differences = node.GetBool("differences", config.differences);
+  if (node.Has("anchor")) config.anchor = node["anchor"].AsNonNegativeDouble();
   if (node.Has("regularization")) {
     config.regularization = node["regularization"].AsPositiveDouble();
   }
@@ -274,6 +278,30 @@ controller::StepResponseModel BuildModel(const Scenario& scenario) {
   return model;
 }
 
+namespace {
+
+// The filtered update's A_j (learner/LEARNING.md): the closed-loop effect on Γ(Y − R), then
+// √anchor × the open-loop effect on Γ d̂, which pins the network's steady level.
+std::vector<Eigen::MatrixXd> FilteredEffect(const Scenario& scenario,
+                                            const controller::StepResponseModel& model,
+                                            const Eigen::VectorXd& output_scale, double anchor) {
+  const std::vector<Eigen::MatrixXd> closed =
+      controller::ClosedLoopNetworkEffect(model, scenario.dmc, output_scale);
+  const std::vector<Eigen::MatrixXd> open =
+      anchor > 0.0 ? controller::NetworkEffect(model, scenario.dmc.output_weights, output_scale)
+                   : std::vector<Eigen::MatrixXd>();
+  const Eigen::Index ny = model.num_outputs(), nu = model.num_inputs();
+  std::vector<Eigen::MatrixXd> effect(std::max(open.size(), closed.size()),
+                                      Eigen::MatrixXd::Zero(anchor > 0.0 ? 2 * ny : ny, nu));
+  for (std::size_t j = 0; j < closed.size(); ++j) effect[j].topRows(ny) = closed[j];
+  for (std::size_t j = 0; j < open.size(); ++j) {
+    effect[j].bottomRows(ny) = std::sqrt(anchor) * open[j];
+  }
+  return effect;
+}
+
+}  // namespace
+
 double DefaultLearningRate(learner::LearnerUpdate update) {
   // kFiltered: the fraction of Γ d̂ removed per sample; kPaper: the η that learns stably on
   // Wood-Berry with its hand scales (tools/scenarios/wood_berry.yaml before the defaults).
@@ -318,8 +346,8 @@ ResolvedLearner ResolveLearner(const Scenario& scenario,
                                                          model.num_outputs())
                               : c.delays;
   if (r.update == learner::LearnerUpdate::kFiltered) {
-    r.effect_samples = static_cast<int>(
-        controller::NetworkEffect(model, scenario.dmc.output_weights, r.output_scale).size());
+    r.effect_samples =
+        static_cast<int>(FilteredEffect(scenario, model, r.output_scale, c.anchor).size());
   }
   return r;
 }
@@ -366,8 +394,9 @@ learner::DisturbanceErrorLearner BuildLearner(const Scenario& scenario,
   spec.regularization = c.regularization;
   int lookback = 0;
   if (r.update == learner::LearnerUpdate::kFiltered) {
-    spec.network_effect =
-        controller::NetworkEffect(model, scenario.dmc.output_weights, r.output_scale);
+    spec.network_effect = FilteredEffect(scenario, model, r.output_scale, c.anchor);
+    spec.tracking_weight = scenario.dmc.output_weights;
+    if (c.anchor > 0.0) spec.estimate_weight = std::sqrt(c.anchor) * scenario.dmc.output_weights;
     lookback = static_cast<int>(spec.network_effect.size()) - 1;
   }
   learner::Bpp bpp({r.delays, r.disturbance_scale, lookback, c.differences});
