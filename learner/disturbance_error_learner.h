@@ -37,7 +37,7 @@ struct LearnerSpec {
   Eigen::VectorXd estimate_weight{};
   /// kFiltered only: λ of the step, as a fraction of (Σ_j ‖A_j‖)² (it bounds the step while
   /// the weights are tiny).
-  double regularization = 0.003;
+  double regularization = 0.01;
 };
 
 /// What the learner remembers between samples (for a checkpoint), besides the weights: the

@@ -173,8 +173,8 @@ TEST(PlantBenchmarkTest, SummaryCountsAgainstTheGoal) {
 }
 
 // Issue 11's goal on the first four plants, with the learner's defaults (`learner: {}`):
-// each ends at most 0.5 × DMC alone on the unseen pattern (seed 1: 0.32, 0.14, 0.29, 0.26).
-// The whole benchmark meets 82 % of the goal's 90 % (learner/LEARNING.md).
+// each ends at most 0.5 × DMC alone on the unseen pattern (seed 1: 0.23, 0.14, 0.23, 0.23).
+// The whole benchmark: 90 % of the plants, none worse than DMC alone (learner/LEARNING.md).
 TEST(PlantBenchmarkTest, TheFirstPlantsMeetTheGoalOnDefaultSettings) {
   const BenchmarkOptions options = Subset("pb_goal", 4, 40, /*hand_scales=*/false);
   const BenchmarkRun run = RunBenchmark(options);

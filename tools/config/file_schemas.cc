@@ -305,14 +305,14 @@ KeySpec MakeScenarioSchema() {
                    {"learning_rate",
                     "number ≥ 0",
                     "",
-                    "0.05 (filtered), 0.01 (paper)",
+                    "0.2 (filtered), 0.01 (paper)",
                     "filtered: about the fraction of the weighted error removed per sample; "
                     "paper: η of the back-propagation",
                     {}},
                    {"regularization",
                     "number > 0",
                     "",
-                    "0.003",
+                    "0.01",
                     "filtered only: λ of the Gauss-Newton step, as a fraction of (Σ‖A_j‖)² "
                     "(bounds the step while the weights are tiny)",
                     {}},

@@ -17,7 +17,7 @@ namespace neurodmc::config {
 namespace {
 
 // The filtered update's default η (learner/LEARNING.md, "A learning rate that carries over").
-constexpr double kDefaultFilteredRate = 0.05;
+constexpr double kDefaultFilteredRate = 0.2;
 
 ModelSpec ReadModel(const ConfigNode& node) {
   ModelSpec spec;

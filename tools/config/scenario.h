@@ -34,7 +34,7 @@ struct LearnerConfig {
   std::uint64_t seed = 1;
   learner::LearnerUpdate update = learner::LearnerUpdate::kFiltered;
   std::optional<double> learning_rate;  ///< η; none: the update's default
-  double regularization = 0.003;        ///< the filtered update's step floor
+  double regularization = 0.01;         ///< the filtered update's step floor
   double anchor = 0.01;                 ///< the weight of ‖Γ d̂‖² beside the ISE (filtered)
   bool differences = true;              ///< the BPP's inputs after the first are differences
   Eigen::VectorXd output_scale;
