@@ -7,3 +7,8 @@ neurodmc_add_test(neurodmc_plant_benchmark_cli_test
   SOURCES plant_benchmark_cli_test.cc
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(neurodmc_plant_benchmark_cli_test neurodmc-plant-benchmark)
+# Heavy numerics, no clock: with the Release (integration) tests, not under the sanitizers.
+neurodmc_add_test(neurodmc_plant_benchmark_goal_test
+  SOURCES plant_benchmark_goal_test.cc
+  LIBS neurodmc_plant_benchmark
+  LABEL integration PARALLEL "*")

@@ -2,9 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -170,20 +168,6 @@ TEST(PlantBenchmarkTest, SummaryCountsAgainstTheGoal) {
   EXPECT_EQ(s.failed, 1);
   EXPECT_DOUBLE_EQ(s.fraction_reaching_ratio, 0.9);  // a failed plant counts against
   EXPECT_FALSE(s.goal_met);
-}
-
-// Issue 11's goal on the first four plants, with the learner's defaults (`learner: {}`):
-// each ends at most 0.5 × DMC alone on the unseen pattern (seed 1: 0.23, 0.14, 0.23, 0.23).
-// The whole benchmark: 90 % of the plants, none worse than DMC alone (learner/LEARNING.md).
-TEST(PlantBenchmarkTest, TheFirstPlantsMeetTheGoalOnDefaultSettings) {
-  const BenchmarkOptions options = Subset("pb_goal", 4, 40, /*hand_scales=*/false);
-  const BenchmarkRun run = RunBenchmark(options);
-  for (const PlantResult& p : run.plants) {
-    ASSERT_TRUE(p.ok()) << "plant " << p.index << ": " << p.error;
-    std::printf("plant %d: NN / DMC alone %.3f\n", p.index, p.nn_ratio);
-    EXPECT_LE(p.nn_ratio, options.goal.ratio) << "plant " << p.index;
-  }
-  EXPECT_TRUE(run.summary.goal_met) << Verdict(run.summary, options.goal);
 }
 
 }  // namespace
