@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 #include <utility>
 
 #include "controller/app/controller_checkpoint.h"
@@ -139,6 +140,12 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
         "below it), input scale {} (per disturbance)",
         loop_id, fmt::format("{:.6g}", fmt::join(out.data(), out.data() + out.size(), ", ")),
         fmt::format("{:.6g}", fmt::join(in.data(), in.data() + in.size(), ", ")));
+    // Each learner setting and where it came from: the scenario, the model, a default
+    // (learner/LEARNING.md).
+    std::istringstream lines(config::DescribeLearner(config::ResolveLearner(scenario, model)));
+    for (std::string line; std::getline(lines, line);) {
+      spdlog::info("loop '{}': learner {}", loop_id, line);
+    }
   }
   return std::make_unique<LoopInstance>(std::move(settings), std::move(node), std::move(clocked));
 }
