@@ -63,7 +63,7 @@ std::int64_t AsInt64(std::uint64_t value) { return static_cast<std::int64_t>(val
 std::vector<double> ToStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
 // A wire sequence<boolean> as 0 and 1, for the JSON list text of a column.
-std::vector<double> ToDoubles(const std::vector<bool>& flags) {
+std::vector<double> FlagsAsDoubles(const std::vector<bool>& flags) {
   return {flags.begin(), flags.end()};
 }
 
@@ -366,7 +366,7 @@ void SampleLog::WriteBatch(const std::vector<LogRecord>& batch) {
             q.Bind(24, AsInt64(item.qp_failures()));
             q.Bind(25, AsInt64(item.guarded()));
             q.Bind(26, static_cast<std::int64_t>(item.learning_warnings()));
-            q.Bind(27, EncodeVector(ToDoubles(item.network_output_at_bound())));
+            q.Bind(27, EncodeVector(FlagsAsDoubles(item.network_output_at_bound())));
             q.Bind(28, EncodeVector(item.network_output_scale()));
             q.Bind(29, EncodeVector(item.network_input_scale()));
             run(q);
