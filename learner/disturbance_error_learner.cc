@@ -40,7 +40,7 @@ DisturbanceErrorLearner::DisturbanceErrorLearner(Mlp network, Bpp bpp, LearnerSp
     if (m < 1) {
       throw std::invalid_argument(
           "DisturbanceErrorLearner: the filtered update needs the "
-          "network's effect on ΔU_d (at least one sample)");
+          "network's effect on its error (at least one sample)");
     }
     if (bpp_.spec().lookback < m - 1) {
       throw std::invalid_argument(
@@ -87,7 +87,6 @@ DisturbanceErrorLearner::DisturbanceErrorLearner(Mlp network, Bpp bpp, LearnerSp
   passes_[1] = network_.MakeForwardPass();
   workspace_ = network_.MakeWorkspace();
   output_error_ = Eigen::VectorXd::Zero(network_.num_outputs());
-  filtered_error_ = Eigen::VectorXd::Zero(network_.num_outputs());
 }
 
 void DisturbanceErrorLearner::LearnFiltered(const Eigen::Ref<const Eigen::VectorXd>& error) {

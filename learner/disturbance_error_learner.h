@@ -100,8 +100,7 @@ class DisturbanceErrorLearner {
   bool has_previous_ = false;
   BackpropWorkspace workspace_;
   Eigen::VectorXd output_error_;
-  Eigen::VectorXd filtered_error_;  // kFiltered: −A_jᵀ e(k), the error of one past pass
-  int error_size_ = 0;              // kFiltered: rows of A_j
+  int error_size_ = 0;  // kFiltered: rows of A_j
   // kFiltered: ‖A_j‖_F per j, and scratch for the passes of U_n(k−j) and the step.
   void LearnFiltered(const Eigen::Ref<const Eigen::VectorXd>& error);
   Eigen::VectorXd effect_norm_;
