@@ -110,8 +110,10 @@ DmcStatus NeuralDmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
     // the weighted unmodelled effect d̂, as the learner's spec composes it.
     const learner::LearnerSpec& spec = learner_->spec();
     const Eigen::Index nt = spec.tracking_weight.size(), ne = spec.estimate_weight.size();
-    filtered_error_.head(nt) = spec.tracking_weight.cwiseProduct(y - r);
-    filtered_error_.tail(ne) = spec.estimate_weight.cwiseProduct(step->dmc.disturbance_estimate);
+    if (nt > 0) filtered_error_.head(nt) = spec.tracking_weight.cwiseProduct(y - r);
+    if (ne > 0) {
+      filtered_error_.tail(ne) = spec.estimate_weight.cwiseProduct(step->dmc.disturbance_estimate);
+    }
     step->training_error = learner_->Step(d, target_, learning, step->u_network, filtered_error_);
     step->learning = learning;
     Supervise(y, r, step);
