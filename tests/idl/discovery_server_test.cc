@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "idl/participant.h"
+#include "idl/qos.h"
 #include "idl/typed_reader.h"
 #include "idl/typed_writer.h"
 #include "tests/idl/test_support.h"
@@ -28,8 +29,17 @@ using testing::Inbox;
 // Generous: discovery on a loaded 2-core machine can take a while; a pass is fast.
 constexpr seconds kMatchTimeout{15};
 
-ParticipantOptions ClientOf(const std::string& server) {
+// UDPv4 only: what is tested is discovery, and Fast DDS 2.9 can crash deleting one of
+// several shared-memory participants of a process (SharedMemTransport::delete_input_channel,
+// seen once in CI; eProsima/Fast-DDS#3759 hardened that path after 2.9).
+ParticipantOptions UdpOnly() {
   ParticipantOptions options;
+  options.profile = kParticipantUdpProfile;
+  return options;
+}
+
+ParticipantOptions ClientOf(const std::string& server) {
+  ParticipantOptions options = UdpOnly();
   options.discovery_server = server;
   return options;
 }
@@ -77,8 +87,8 @@ TEST(DiscoveryServer, AcceptsTheLimitsOfAWellFormedAddress) {
 TEST(DiscoveryServer, ClientsMeetOnlyThroughTheServer) {
   const std::string loop = neurodmc::testing::TestLoopId("discovery-server");
   {
-    Participant writer_side(neurodmc::testing::TestDomain());
-    Participant reader_side(neurodmc::testing::TestDomain());
+    Participant writer_side(neurodmc::testing::TestDomain(), UdpOnly());
+    Participant reader_side(neurodmc::testing::TestDomain(), UdpOnly());
     TypedWriter<neurodmc::Measurement> writer(writer_side);
     TypedReader<neurodmc::Measurement> reader(reader_side);
     ASSERT_TRUE(writer.WaitForMatch(kMatchTimeout))
