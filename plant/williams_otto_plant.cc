@@ -3,8 +3,7 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -25,8 +24,7 @@ struct WilliamsOttoPlant::Cvode {
   SUNContext context = nullptr;
   void* memory = nullptr;
   N_Vector y = nullptr;
-  SUNMatrix jacobian = nullptr;
-  SUNLinearSolver linear_solver = nullptr;
+  SUNNonlinearSolver nonlinear_solver = nullptr;
 
   WilliamsOttoParameters parameters;
   double feed_a = 0.0;
@@ -38,8 +36,7 @@ struct WilliamsOttoPlant::Cvode {
   Cvode& operator=(const Cvode&) = delete;
   ~Cvode() {
     if (memory != nullptr) CVodeFree(&memory);
-    if (linear_solver != nullptr) SUNLinSolFree(linear_solver);
-    if (jacobian != nullptr) SUNMatDestroy(jacobian);
+    if (nonlinear_solver != nullptr) SUNNonlinSolFree(nonlinear_solver);
     if (y != nullptr) N_VDestroy(y);
     if (context != nullptr) SUNContext_Free(&context);
   }
@@ -67,22 +64,6 @@ struct WilliamsOttoPlant::Cvode {
     double* out = N_VGetArrayPointer(ydot);
     for (int i = 0; i < kWilliamsOttoStates; ++i) out[i] = dx[i];
     return dx.allFinite() ? 0 : 1;
-  }
-
-  // CVLsJacFn: the analytic Jacobian of Eqs. 19-24.
-  static int Jacobian(realtype /*t*/, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, void* user_data,
-                      N_Vector /*tmp1*/, N_Vector /*tmp2*/, N_Vector /*tmp3*/) {
-    const auto* self = static_cast<const Cvode*>(user_data);
-    const double* in = N_VGetArrayPointer(y);
-    WilliamsOttoState x;
-    for (int i = 0; i < kWilliamsOttoStates; ++i) x[i] = in[i];
-    const WilliamsOttoJacobianMatrix j =
-        WilliamsOttoJacobian(self->parameters, self->feed_a, self->feed_b, self->temperature, x);
-    for (sunindextype col = 0; col < kWilliamsOttoStates; ++col) {
-      double* column = SUNDenseMatrix_Column(jac, col);
-      for (sunindextype row = 0; row < kWilliamsOttoStates; ++row) column[row] = j(row, col);
-    }
-    return j.allFinite() ? 0 : 1;
   }
 
   // Failures are reported through AdvanceStatus; CVODE must not print on the hot path.
@@ -140,23 +121,24 @@ WilliamsOttoPlant::WilliamsOttoPlant(WilliamsOttoParameters parameters,
   Check(SUNContext_Create(nullptr, &c.context), "SUNContext_Create");
   c.y = CheckCreated(N_VNew_Serial(kWilliamsOttoStates, c.context), "N_VNew_Serial");
   c.Load(state_);
-  c.memory = CheckCreated(CVodeCreate(CV_BDF, c.context), "CVodeCreate");
+  // Adams-Moulton with fixed-point iteration, CVODE's choice for a non-stiff problem: the
+  // reactor's eigenvalues lie between -0.034 and -0.006 1/s, so over a 60-s sample no mode
+  // is stiff. BDF with Newton (dense, analytic Jacobian) took 35 steps a sample after an
+  // input step, to a 3 x larger error against the RK4 reference; plant/INTEGRATION.md.
+  c.memory = CheckCreated(CVodeCreate(CV_ADAMS, c.context), "CVodeCreate");
   Check(CVodeSetErrHandlerFn(c.memory, &Cvode::SilentErrorHandler, nullptr),
         "CVodeSetErrHandlerFn");
   Check(CVodeInit(c.memory, &Cvode::Rhs, 0.0, c.y), "CVodeInit");
   Check(CVodeSStolerances(c.memory, tolerances_.relative, tolerances_.absolute),
         "CVodeSStolerances");
   Check(CVodeSetUserData(c.memory, &c), "CVodeSetUserData");
-  c.jacobian = CheckCreated(SUNDenseMatrix(kWilliamsOttoStates, kWilliamsOttoStates, c.context),
-                            "SUNDenseMatrix");
-  c.linear_solver = CheckCreated(SUNLinSol_Dense(c.y, c.jacobian, c.context), "SUNLinSol_Dense");
-  Check(CVodeSetLinearSolver(c.memory, c.linear_solver, c.jacobian), "CVodeSetLinearSolver");
-  Check(CVodeSetJacFn(c.memory, &Cvode::Jacobian), "CVodeSetJacFn");
+  c.nonlinear_solver =
+      CheckCreated(SUNNonlinSol_FixedPoint(c.y, 0, c.context), "SUNNonlinSol_FixedPoint");
+  Check(CVodeSetNonlinearSolver(c.memory, c.nonlinear_solver), "CVodeSetNonlinearSolver");
   Check(CVodeSetMaxNumSteps(c.memory, kMaxStepsPerSample), "CVodeSetMaxNumSteps");
 
-  // CVODE allocates lazily in its first CVode call (the linear solver interface clones
-  // the matrix to keep a saved Jacobian). One sample at the steady state here moves that
-  // allocation into the constructor, so Advance allocates nothing from its first call.
+  // CVODE may allocate lazily in its first CVode call. One sample at the steady state here
+  // moves any such allocation into the constructor, so Advance allocates nothing.
   const double t_end = sample_time_minutes_ * kSecondsPerMinute;
   Check(CVodeSetStopTime(c.memory, t_end), "CVodeSetStopTime");
   realtype t_reached = 0.0;
@@ -186,7 +168,7 @@ AdvanceStatus WilliamsOttoPlant::Advance(const Eigen::Ref<const Eigen::VectorXd>
   c.feed_a = feed_a;
   c.feed_b = feed_b;
   c.temperature = temperature;
-  // The held inputs jump at the sample instant, so the BDF history is restarted there.
+  // The held inputs jump at the sample instant, so the multistep history is restarted there.
   // Each sample runs from t = 0, which keeps runs bit-reproducible.
   c.Load(state_);
   const double t_end = sample_time_minutes_ * kSecondsPerMinute;

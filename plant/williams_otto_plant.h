@@ -7,7 +7,7 @@
 
 namespace neurodmc::plant {
 
-/// Settings of the CVODE integration (BDF, dense direct solver).
+/// Settings of the CVODE integration (Adams-Moulton, fixed-point iteration).
 struct CvodeTolerances {
   double relative = 1e-8;
   double absolute = 1e-12;

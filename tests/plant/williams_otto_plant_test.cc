@@ -111,11 +111,12 @@ TEST(WilliamsOttoPlantTest, MatchesRk4Reference) {
               AdvanceStatus::kOk);
     reference = Rk4(p, op.feed_a + s.delta_feed_a, op.feed_b + s.delta_feed_b,
                     op.temperature + s.delta_temperature, reference, 60.0, 0.01);
+    // rtol 1e-8 on fractions below 1: Adams-Moulton stays within 3.5e-9 over the scenario.
     for (int i = 0; i < kWilliamsOttoStates; ++i) {
-      EXPECT_NEAR(plant.state()[i], reference[i], 1e-7) << "species " << i;
+      EXPECT_NEAR(plant.state()[i], reference[i], 1e-8) << "species " << i;
     }
-    EXPECT_NEAR(plant.output()[0], reference[kXc] - plant.steady_state()[kXc], 1e-7);
-    EXPECT_NEAR(plant.output()[1], reference[kXg] - plant.steady_state()[kXg], 1e-7);
+    EXPECT_NEAR(plant.output()[0], reference[kXc] - plant.steady_state()[kXc], 1e-8);
+    EXPECT_NEAR(plant.output()[1], reference[kXg] - plant.steady_state()[kXg], 1e-8);
     max_error = std::max(max_error, (plant.state() - reference).lpNorm<Eigen::Infinity>());
   }
   // The inputs really moved the plant: the comparison is not of two steady states.
@@ -308,9 +309,26 @@ TEST(WilliamsOttoPlantTest, ReportsSolverSteps) {
   WilliamsOttoPlant plant({}, {});
   EXPECT_EQ(plant.last_step_count(), 0);
   ASSERT_EQ(plant.Advance(Vec({0.3, 5.0}), Vec({-2.0})), AdvanceStatus::kOk);
-  // A 1-min sample after a step takes a few dozen BDF steps; far fewer than the cap.
   EXPECT_GT(plant.last_step_count(), 0);
   EXPECT_LT(plant.last_step_count(), 1000);
+}
+
+// The integrator's work is deterministic, so it is checked, not timed: on the input steps
+// of MatchesRk4Reference, Adams-Moulton takes about 21 steps a sample (BDF took about 35;
+// plant/INTEGRATION.md). A change of method or settings that costs more steps shows here.
+TEST(WilliamsOttoPlantTest, StepScenarioCostsFewSolverSteps) {
+  WilliamsOttoPlant plant({}, {});
+  long steps = 0;
+  long samples = 0;
+  for (const Sample& s : StepScenario()) {
+    ASSERT_EQ(plant.Advance(Vec({s.delta_feed_a, s.delta_temperature}), Vec({s.delta_feed_b})),
+              AdvanceStatus::kOk);
+    steps += plant.last_step_count();
+    ++samples;
+  }
+  const double mean = static_cast<double>(steps) / static_cast<double>(samples);
+  RecordProperty("cvode_steps_per_sample", ::testing::PrintToString(mean));
+  EXPECT_LT(mean, 25.0);
 }
 
 }  // namespace

@@ -9,7 +9,7 @@ neurodmc_add_test(neurodmc_config_test
   SOURCES config_test.cc key_schema_test.cc file_schemas_test.cc
   LIBS neurodmc_config)
 neurodmc_add_test(neurodmc_experiment_test
-  SOURCES paper_claims_test.cc learner_defaults_test.cc
+  SOURCES paper_claims_test.cc learner_defaults_test.cc parallel_jobs_test.cc
   LIBS neurodmc_experiment)
 # The learning supervisor in the in-process loop (Wood-Berry at η = 1 and at the default η).
 neurodmc_add_test(neurodmc_supervised_learning_test

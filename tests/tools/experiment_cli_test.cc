@@ -34,6 +34,20 @@ TEST(ExperimentCliTest, AllWritesEveryExperimentToSummary) {
   EXPECT_TRUE(std::ifstream(out + "/wb_train/nn_last_cycle.csv").good());
 }
 
+// Experiments run side by side by default: one at a time must give the same numbers.
+TEST(ExperimentCliTest, RunningSideBySideChangesNoResult) {
+  const std::string parallel = ::testing::TempDir() + "cli_jobs2";
+  const std::string serial = ::testing::TempDir() + "cli_jobs1";
+  const auto two = RunCommand("all --out " + parallel + " --no-plots --quiet --jobs 2");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  const auto one = RunCommand("all --out " + serial + " --no-plots --quiet --jobs 1");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const nlohmann::json a = nlohmann::json::parse(std::ifstream(parallel + "/summary.json"));
+  const nlohmann::json b = nlohmann::json::parse(std::ifstream(serial + "/summary.json"));
+  ASSERT_EQ(a["experiments"].size(), 7u);
+  EXPECT_EQ(a["experiments"], b["experiments"]);
+}
+
 TEST(ExperimentCliTest, BadScenarioStopsWithFileKeyAndReason) {
   const std::string path = ::testing::TempDir() + "cli_bad.yaml";
   std::ifstream in(std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml");

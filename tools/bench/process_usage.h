@@ -16,4 +16,7 @@ ProcessUsage ReadProcessUsage(pid_t pid);
 /// cannot be read.
 double CpuSeconds(pid_t pid);
 
+/// The resident set of a process in MiB (VmRSS of /proc/PID/status); 0 when unreadable.
+double ResidentMiB(pid_t pid);
+
 }  // namespace neurodmc::bench

@@ -99,6 +99,16 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
       !control_reader.WaitForMatch(std::chrono::seconds(20))) {
     throw std::runtime_error("the controller did not appear on domain " + std::to_string(domain));
   }
+  // Idle: every loop matched, no sample yet. From the threads' schedstat (nanoseconds): an
+  // idle controller uses less than one 10-ms tick of /proc/PID/stat in seconds.
+  const double idle_start_us = ReadProcessUsage(controller.pid()).cpu_us;
+  const Clock::time_point idle_wall_start = Clock::now();
+  std::this_thread::sleep_for(std::chrono::duration<double>(options_.idle_seconds));
+  const double idle_percent =
+      100.0 * (ReadProcessUsage(controller.pid()).cpu_us - idle_start_us) /
+      std::chrono::duration<double, std::micro>(Clock::now() - idle_wall_start).count();
+  const double idle_mib = ResidentMiB(controller.pid());
+
   neurodmc::Measurement measurement;
   neurodmc::Disturbance disturbance;
   double cpu_start = 0.0;
@@ -147,6 +157,7 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   }
   const double cpu = CpuSeconds(controller.pid()) - cpu_start;
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  const double busy_mib = ResidentMiB(controller.pid());
   measuring.store(false);
   controller.Stop();
   std::cerr << "\n";
@@ -164,7 +175,10 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
           {"loop_samples", loop_samples},
           {"round_trips", rtt_us.size()},
           {"loops_missing_answers", unanswered},
+          {"controller_idle_cpu_percent_of_one_core", idle_percent},
           {"controller_cpu_percent_of_one_core", 100.0 * cpu / wall},
+          {"controller_rss_mib_idle", idle_mib},
+          {"controller_rss_mib", busy_mib},
           {"controller_cpu_us_per_loop_sample", 1e6 * cpu / loop_samples},
           {"rtt_p50_us", NearestRankPercentile(rtt_us, 0.50)},
           {"rtt_p99_us", NearestRankPercentile(rtt_us, 0.99)},

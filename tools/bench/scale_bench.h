@@ -12,6 +12,7 @@ struct ScaleBenchOptions {
   double period = 1.0;    ///< wall-clock seconds between samples of every loop
   double seconds = 20.0;  ///< measured per size
   int warmup = 3;         ///< periods before measuring
+  double idle_seconds = 10.0;  ///< the controller's idle CPU is measured over this, before samples
   std::string scenario;   ///< the loops' scenario
 };
 

@@ -7,8 +7,9 @@
 // loops (one DMC + network each, learning online), and every --period seconds of wall clock
 // it advances each plant with its latest control and publishes its sample (real time, all
 // loops at once, as N plants on one clock would). Measured over --seconds after a warm-up:
-// - the controller's CPU (user + system, from /proc/PID/stat) as a share of one core, and
-//   per loop-sample;
+// - the controller's CPU idle (every loop matched, no sample yet; --idle-seconds) and busy
+//   (user + system, from /proc/PID/stat), as a share of one core, and per loop-sample;
+// - its resident memory, idle and busy, and per loop;
 // - the round trip per sample: from just before Measurement(k) of loop i is written to the
 //   moment the ControlAction answering it reaches this process (p50, p99, max).
 // stdout: one JSON object; stderr: progress. The controller is ended by PID.
@@ -36,6 +37,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--warmup", options.warmup, "periods before measuring")->capture_default_str();
+  app.add_option("--idle-seconds", options.idle_seconds,
+                 "seconds the idle controller is measured, before any sample")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--scenario", options.scenario, "the loops' scenario")->check(CLI::ExistingFile);
   if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   try {

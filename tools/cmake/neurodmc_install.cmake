@@ -29,7 +29,7 @@ file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/neurodmcConfig.cmake @ONLY CONTENT [[
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.4 NO_MODULE)
 # The plant library is static and uses CVODE inside: its users link SUNDIALS too.
-find_dependency(SUNDIALS 6.4 COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+find_dependency(SUNDIALS 6.4 COMPONENTS cvode nvecserial sunnonlinsolfixedpoint)
 include("${CMAKE_CURRENT_LIST_DIR}/neurodmcTargets.cmake")
 ]])
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/neurodmcConfigVersion.cmake

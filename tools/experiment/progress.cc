@@ -14,6 +14,7 @@ Progress::~Progress() {
 }
 
 void Progress::Advance(const std::string& label, long units) {
+  const std::lock_guard<std::mutex> lock(mutex_);
   done_ = std::min(total_, done_ + units);
   if (!enabled_) return;
   const int percent = static_cast<int>(100 * done_ / total_);

@@ -7,15 +7,18 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
+#include <thread>
 
 #include "tools/config/config_node.h"
 #include "tools/experiment/experiments.h"
+#include "tools/experiment/parallel_jobs.h"
 #include "tools/metrics/atomic_file.h"
 #include "tools/process/process_support.h"
 
@@ -99,6 +102,7 @@ int main(int argc, char** argv) {
   int cycles = 0;
   bool no_plots = false;
   bool quiet = false;
+  int jobs_wanted = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   app.add_option("--out", out, "folder for the results")->capture_default_str();
   app.add_option("--scenario", scenario_path,
                  "scenario YAML (default: tools/scenarios/wood_berry.yaml for wb-*, "
@@ -112,6 +116,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--no-plots", no_plots, "write CSV and JSON only");
   app.add_flag("--quiet", quiet, "no progress bar");
+  app.add_option("--jobs", jobs_wanted, "experiments run at once (default: one per core)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   for (const ExperimentEntry& entry : Experiments()) {
     app.add_subcommand(entry.command, "the " + entry.key + " experiment");
   }
@@ -148,15 +155,22 @@ int main(int argc, char** argv) {
     }
     std::filesystem::create_directories(out);
     neurodmc::experiment::Progress progress(total_units, !quiet);
-    std::vector<ExperimentResult> results;
-    for (const ExperimentEntry* entry : chosen) {
+    // The experiments share only const inputs and the progress bar, and each writes its own
+    // folder, so they run side by side.
+    std::vector<ExperimentResult> results(chosen.size());
+    std::vector<std::function<void()>> jobs;
+    std::vector<long> costs;
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+      const ExperimentEntry* entry = chosen[i];
       const std::string path =
           scenario_path.empty() ? ScenarioFolder() + "/" + entry->scenario : scenario_path;
       ExperimentContext context{&scenarios.at(path), out + "/" + entry->key,
                                 &progress,           patterns[path],
                                 !no_plots,           entry->key};
-      results.push_back(entry->run(context));
+      jobs.emplace_back([entry, context, &results, i] { results[i] = entry->run(context); });
+      costs.push_back(entry->units(scenarios.at(path)));
     }
+    neurodmc::experiment::RunParallelJobs(jobs, costs, jobs_wanted);
     WriteSummaries(out, results);
   } catch (const neurodmc::config::ConfigError& e) {
     std::cerr << "\nneurodmc-experiment: configuration error: " << e.what() << "\n";
