@@ -1,5 +1,8 @@
 #include "controller/app/control_adapter.h"
 
+#include <algorithm>
+#include <cstring>
+
 #include "idl/learning_warnings.h"
 #include "learner/learning_watch.h"
 
@@ -10,8 +13,23 @@ static_assert(dds::kOutputAtBoundWarning == learner::kOutputAtBound &&
                   dds::kLearningWorsensWarning == learner::kLearningWorsens,
               "ControllerStatus.learning_warnings carries learner::LearningWarning bits");
 
+namespace {
+
+// fixed_string::assign(data, n) of Fast DDS 2.9 copies n chars and writes no terminating
+// NUL, while the wire reads up to the NUL: a message reused for loop "a" after loop "abc"
+// went out as "abc"'s. Assigning a terminated C string copies the NUL too.
+void SetLoopId(std::string_view loop_id, eprosima::fastrtps::fixed_string<64>* wire) {
+  char terminated[64 + 1];
+  const std::size_t n = std::min<std::size_t>(loop_id.size(), 64);
+  std::memcpy(terminated, loop_id.data(), n);
+  terminated[n] = '\0';
+  *wire = terminated;
+}
+
+}  // namespace
+
 void FillControlAction(const LoopReport& report, neurodmc::ControlAction* wire) {
-  wire->loop_id().assign(report.loop_id.data(), report.loop_id.size());
+  SetLoopId(report.loop_id, &wire->loop_id());
   wire->sequence_number(report.sequence_number);
   wire->sample_time(report.sample_time);
   wire->u(report.u);  // absolute: operating point + U_c + U_n
@@ -20,7 +38,7 @@ void FillControlAction(const LoopReport& report, neurodmc::ControlAction* wire) 
 }
 
 void FillControllerStatus(const LoopReport& report, neurodmc::ControllerStatus* wire) {
-  wire->loop_id().assign(report.loop_id.data(), report.loop_id.size());
+  SetLoopId(report.loop_id, &wire->loop_id());
   wire->sequence_number(report.sequence_number);
   wire->sample_time(report.sample_time);
   wire->delta_u_model(report.delta_u_model);

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <vector>
 
 namespace neurodmc::bench {
 namespace {
@@ -33,6 +34,17 @@ TEST(ProcessUsageTest, AProcessThatIsNotThereUsedNothing) {
   EXPECT_EQ(ReadProcessUsage(none).cpu_us, 0.0);
   EXPECT_EQ(ReadProcessUsage(none).context_switches, 0.0);
   EXPECT_EQ(CpuSeconds(none), 0.0);
+  EXPECT_EQ(ResidentMiB(none), 0.0);
+}
+
+// 64 MiB touched page by page is resident: the figure moves with what the process holds.
+TEST(ProcessUsageTest, ResidentMemoryGrowsWithTouchedPages) {
+  const double before = ResidentMiB(getpid());
+  EXPECT_GT(before, 0.0);
+  std::vector<char> block(64u << 20);
+  for (std::size_t i = 0; i < block.size(); i += 4096) block[i] = 1;
+  EXPECT_GT(ResidentMiB(getpid()), before + 48.0);
+  EXPECT_EQ(block[4096], 1);
 }
 
 }  // namespace

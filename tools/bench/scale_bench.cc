@@ -121,7 +121,7 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   Eigen::VectorXd u;
   for (std::size_t k = 0; k < periods; ++k) {
     if (k == static_cast<std::size_t>(options_.warmup)) {
-      cpu_start = CpuSeconds(controller.pid());
+      cpu_start = ReadProcessUsage(controller.pid()).cpu_us * 1e-6;
       wall_start = Clock::now();
       measuring.store(true);
     }
@@ -155,7 +155,7 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
     next += period;
     std::this_thread::sleep_until(next);
   }
-  const double cpu = CpuSeconds(controller.pid()) - cpu_start;
+  const double cpu = ReadProcessUsage(controller.pid()).cpu_us * 1e-6 - cpu_start;
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const double busy_mib = ResidentMiB(controller.pid());
   measuring.store(false);
@@ -166,15 +166,20 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   const double loop_samples =
       static_cast<double>(size) * (static_cast<double>(periods) - options_.warmup);
   std::size_t unanswered = 0;
+  nlohmann::json behind = nlohmann::json::object();  // loop → its newest answer, when behind
   for (const std::unique_ptr<BenchLoop>& loop : loops) {
     const auto newest = loop->control.newest();
-    if (!newest || *newest + 1 < periods) ++unanswered;
+    if (!newest || *newest + 1 < periods) {
+      ++unanswered;
+      behind[loop->id] = newest ? nlohmann::json(*newest) : nlohmann::json(nullptr);
+    }
   }
   return {{"loops", size},
           {"period_s", options_.period},
           {"loop_samples", loop_samples},
           {"round_trips", rtt_us.size()},
           {"loops_missing_answers", unanswered},
+          {"newest_answer_of_loops_behind", behind},
           {"controller_idle_cpu_percent_of_one_core", idle_percent},
           {"controller_cpu_percent_of_one_core", 100.0 * cpu / wall},
           {"controller_rss_mib_idle", idle_mib},

@@ -8,7 +8,8 @@
 // it advances each plant with its latest control and publishes its sample (real time, all
 // loops at once, as N plants on one clock would). Measured over --seconds after a warm-up:
 // - the controller's CPU idle (every loop matched, no sample yet; --idle-seconds) and busy
-//   (user + system, from /proc/PID/stat), as a share of one core, and per loop-sample;
+//   (each thread's time on a CPU, from /proc/PID/task/*/schedstat: finer than the 10-ms
+//   ticks of /proc/PID/stat), as a share of one core, and per loop-sample;
 // - its resident memory, idle and busy, and per loop;
 // - the round trip per sample: from just before Measurement(k) of loop i is written to the
 //   moment the ControlAction answering it reaches this process (p50, p99, max).

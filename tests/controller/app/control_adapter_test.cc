@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
 
 #include "idl/learning_warnings.h"
@@ -46,6 +47,30 @@ TEST(ControlAdapterTest, FillsTheControlFromTheReport) {
   EXPECT_EQ(control.u(), (std::vector<double>{96.1, 0.52}));
   EXPECT_EQ(control.u_dmc(), (std::vector<double>{0.1, 0.02}));
   EXPECT_EQ(control.u_network(), (std::vector<double>{-0.01, 0.0}));
+}
+
+// One message is reused for every loop a controller hosts. A shorter id after a longer one
+// must not keep the longer one's tail: "bench-0" after "bench-11" once went out as
+// "bench-01", and loops bench-0..9 of a 12-loop controller got no control after sample 0.
+TEST(ControlAdapterTest, AShorterLoopIdAfterALongerOneIsSentWhole) {
+  neurodmc::ControlAction control;
+  neurodmc::ControllerStatus status;
+  LoopReport report = MakeReport(1);
+  const std::string longest(64, 'x');
+  for (const char* id : {"bench-11", "bench-0", "", "b"}) {
+    for (const std::string& before : {std::string("bench-11"), longest}) {
+      report.loop_id = before;
+      FillControlAction(report, &control);
+      FillControllerStatus(report, &status);
+      ASSERT_EQ(control.loop_id().to_string(), before);
+      report.loop_id = id;
+      FillControlAction(report, &control);
+      FillControllerStatus(report, &status);
+      EXPECT_EQ(control.loop_id().to_string(), id) << "after " << before;
+      EXPECT_EQ(control.loop_id().size(), std::string(id).size());
+      EXPECT_EQ(status.loop_id().to_string(), id) << "after " << before;
+    }
+  }
 }
 
 TEST(ControlAdapterTest, FillsTheStatusFromTheReport) {
