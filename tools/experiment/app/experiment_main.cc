@@ -170,7 +170,17 @@ int main(int argc, char** argv) {
       jobs.emplace_back([entry, context, &results, i] { results[i] = entry->run(context); });
       costs.push_back(entry->units(scenarios.at(path)));
     }
-    neurodmc::experiment::RunParallelJobs(jobs, costs, jobs_wanted);
+    try {
+      neurodmc::experiment::RunParallelJobs(jobs, costs, jobs_wanted);
+    } catch (...) {
+      // The experiments that finished keep their place in summary.json and report.md.
+      std::vector<ExperimentResult> finished;
+      for (ExperimentResult& r : results) {
+        if (!r.name.empty()) finished.push_back(std::move(r));
+      }
+      WriteSummaries(out, finished);
+      throw;
+    }
     WriteSummaries(out, results);
   } catch (const neurodmc::config::ConfigError& e) {
     std::cerr << "\nneurodmc-experiment: configuration error: " << e.what() << "\n";
