@@ -36,10 +36,13 @@
   falls behind for a moment (a monitor writing SQLite on a loaded machine) is caught up by
   the reliable protocol instead of losing the samples that a short KEEP_LAST overwrote.
 
-  Resource limits: up to 64 loops (instances) per endpoint. The depth and
-  max_samples_per_instance are per instance (per loop_id), max_samples is per endpoint:
-  control path and status 65536 / 64 / 1024, set point 64 / 64 / 1, command 1024 / 64 / 16
-  (max_samples / max_instances / max_samples_per_instance). Fast DDS requires
+  Resource limits: up to 1024 loops (instances) per endpoint. Every reader of a topic sees
+  every loop of the domain (a plant's ControlAction reader too), so the limit is per domain,
+  not per process. The depth and max_samples_per_instance are per instance (per loop_id),
+  max_samples is per endpoint: control path and status 1048576 / 1024 / 1024, set point
+  1024 / 1024 / 1, command 16384 / 1024 / 16
+  (max_samples / max_instances / max_samples_per_instance). Limits are caps, not
+  allocations: the history grows with the loops that exist. Fast DDS requires
   max_samples >= max_instances * max_samples_per_instance and depth <= max_samples_per_instance.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -95,8 +98,8 @@
           <depth>1024</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>65536</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>1048576</max_samples>
+          <max_instances>1024</max_instances>
           <max_samples_per_instance>1024</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -138,8 +141,8 @@
           <depth>1024</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>65536</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>1048576</max_samples>
+          <max_instances>1024</max_instances>
           <max_samples_per_instance>1024</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -175,8 +178,8 @@
           <depth>1024</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>65536</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>1048576</max_samples>
+          <max_instances>1024</max_instances>
           <max_samples_per_instance>1024</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -218,8 +221,8 @@
           <depth>1024</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>65536</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>1048576</max_samples>
+          <max_instances>1024</max_instances>
           <max_samples_per_instance>1024</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -256,8 +259,8 @@
           <depth>1</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>64</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>1024</max_samples>
+          <max_instances>1024</max_instances>
           <max_samples_per_instance>1</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -293,8 +296,8 @@
           <depth>1</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>64</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>1024</max_samples>
+          <max_instances>1024</max_instances>
           <max_samples_per_instance>1</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -326,8 +329,8 @@
           <depth>16</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>1024</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>16384</max_samples>
+          <max_instances>1024</max_instances>
           <max_samples_per_instance>16</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
@@ -363,8 +366,8 @@
           <depth>16</depth>
         </historyQos>
         <resourceLimitsQos>
-          <max_samples>1024</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>16384</max_samples>
+          <max_instances>1024</max_instances>
           <max_samples_per_instance>16</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>

@@ -3,8 +3,9 @@
 namespace neurodmc::cyclone {
 namespace {
 
-// The XML's limits: up to 64 loops (instances) per endpoint.
-constexpr int32_t kMaxInstances = 64;
+// The XML's limits: up to 1024 loops (instances) per endpoint; the plant's ControlAction
+// reader sees every loop of the domain.
+constexpr int32_t kMaxInstances = 1024;
 constexpr int32_t kControlPathDepth = 1024;
 constexpr dds_duration_t kDeadline = DDS_SECS(2);
 constexpr dds_duration_t kLivelinessLease = DDS_SECS(2);

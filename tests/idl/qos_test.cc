@@ -194,8 +194,8 @@ TEST_P(ShippedProfiles, HaveTheDocumentedSettings) {
   EXPECT_EQ(r.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
   EXPECT_EQ(w.history().depth, e.depth);
   EXPECT_EQ(r.history().depth, e.depth);
-  EXPECT_EQ(w.resource_limits().max_instances, 64);
-  EXPECT_EQ(r.resource_limits().max_instances, 64);
+  EXPECT_EQ(w.resource_limits().max_instances, 1024);
+  EXPECT_EQ(r.resource_limits().max_instances, 1024);
   EXPECT_EQ(w.deadline().period, e.deadline);
   EXPECT_EQ(r.deadline().period, e.deadline);
   EXPECT_EQ(w.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);

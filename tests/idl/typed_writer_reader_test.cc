@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <map>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -118,6 +120,39 @@ TYPED_TEST(TypedEndpointTest, TakeLoopReceivesEverySampleExactly) {
     });
   }
   EXPECT_EQ(received, sent);
+}
+
+// idl/README.md: an endpoint holds up to 1024 loops, and every reader sees every loop of the
+// domain. A thousand loops' samples all arrive (with the old limit of 64 instances, the
+// writer refused the 65th loop's first write).
+TYPED_TEST(TypedEndpointTest, AThousandLoopsShareOneWriterAndOneReader) {
+  using T = TypeParam;
+  Participant participant(neurodmc::testing::TestDomain());
+  const std::string prefix = neurodmc::testing::TestLoopId("thousand") + "-";
+  std::mutex mutex;
+  std::set<std::string> second_heard;  // the loops whose second sample arrived whole
+  std::condition_variable changed;
+  ReaderOptions<T> options;
+  options.on_sample = [&](const T& sample, const fdds::SampleInfo&) {
+    const std::string id = sample.loop_id().to_string();
+    if (id.rfind(prefix, 0) != 0 || !(sample == MakeSample<T>(id, 2))) return;
+    std::lock_guard<std::mutex> lock(mutex);
+    second_heard.insert(id);
+    changed.notify_all();
+  };
+  TypedReader<T> reader(participant, options);
+  TypedWriter<T> writer(participant);
+  ASSERT_TRUE(writer.WaitForMatch(kMatchTimeout));
+  constexpr int kLoops = 1000;
+  for (std::uint64_t k = 1; k <= 2; ++k) {  // twice, so every instance exists when written
+    for (int i = 0; i < kLoops; ++i) {
+      ASSERT_TRUE(writer.Write(MakeSample<T>(prefix + std::to_string(i), k))) << i;
+    }
+  }
+  std::unique_lock<std::mutex> lock(mutex);
+  const bool all = changed.wait_for(lock, kDeliveryTimeout,
+                                    [&] { return second_heard.size() == kLoops; });
+  EXPECT_TRUE(all) << second_heard.size() << " of " << kLoops << " loops heard";
 }
 
 // The end of a run (idl/README.md): a disposed instance reaches the reader after the samples
