@@ -74,8 +74,8 @@ DisturbanceErrorLearner::DisturbanceErrorLearner(Mlp network, Bpp bpp, LearnerSp
     past_input_ = Eigen::VectorXd::Zero(bpp_.input_size());
     past_pass_ = network_.MakeForwardPass();
     const int nw = network_.num_weights();
-    output_jacobian_ = Eigen::MatrixXd::Zero(nu, nw);
-    filtered_jacobian_ = Eigen::MatrixXd::Zero(error_size_, nw);
+    effect_row_ = Eigen::VectorXd::Zero(nu);
+    filtered_jacobian_.setZero(error_size_, nw);
     gram_ = Eigen::MatrixXd::Zero(error_size_, error_size_);
     gram_solver_ = Eigen::LDLT<Eigen::MatrixXd>(error_size_);
     projected_error_ = Eigen::VectorXd::Zero(error_size_);
@@ -101,9 +101,13 @@ void DisturbanceErrorLearner::LearnFiltered(const Eigen::Ref<const Eigen::Vector
     // The BPP has not taken D(k) yet, so its input j − 1 samples ago made U_n(k−j).
     bpp_.PastInput(j - 1, past_input_);
     network_.Forward(past_input_, &past_pass_);
-    network_.OutputJacobian(past_pass_, &workspace_, output_jacobian_);
-    filtered_jacobian_.noalias() +=
-        spec_.network_effect[static_cast<std::size_t>(j - 1)] * output_jacobian_;
+    // Row r of A_j ∂O/∂W is one back-propagation of A_j's row r: no Jacobian per output
+    // and no small matrix product (they were a third of the step).
+    const Eigen::MatrixXd& a = spec_.network_effect[static_cast<std::size_t>(j - 1)];
+    for (Eigen::Index r = 0; r < a.rows(); ++r) {
+      effect_row_ = a.row(r).transpose();
+      network_.AddOutputGradient(past_pass_, effect_row_, &workspace_, filtered_jacobian_.row(r));
+    }
   }
   // The regularised Gauss-Newton (affine projection) step ΔW = −η Φᵀ (ΦΦᵀ + λI)⁻¹ e: to
   // first order it removes the fraction η of e in every direction of e at once, whatever

@@ -105,8 +105,9 @@ class DisturbanceErrorLearner {
   void LearnFiltered(const Eigen::Ref<const Eigen::VectorXd>& error);
   Eigen::VectorXd effect_norm_;
   Eigen::VectorXd past_input_;
-  Eigen::MatrixXd output_jacobian_;    // ∂O(k−j)/∂W, nu × weights
-  Eigen::MatrixXd filtered_jacobian_;  // Φ = Σ_j A_j ∂O(k−j)/∂W
+  Eigen::VectorXd effect_row_;         // one row of A_j, as the output vector to back-propagate
+  // Φ = Σ_j A_j ∂O(k−j)/∂W, row-major: it is filled row by row (AddOutputGradient).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> filtered_jacobian_;
   Eigen::MatrixXd gram_;               // ΦΦᵀ + λI
   Eigen::LDLT<Eigen::MatrixXd> gram_solver_;
   Eigen::VectorXd projected_error_, weight_step_;

@@ -127,23 +127,33 @@ void Mlp::OutputJacobian(const ForwardPass& pass, BackpropWorkspace* workspace,
          "workspace came from MakeWorkspace()");
   Demand(jacobian.rows() == num_outputs && jacobian.cols() == num_weights(),
          "jacobian is num_outputs x num_weights");
-  const std::vector<Eigen::VectorXd>& outputs = pass.layer_outputs;
+  jacobian.setZero();
   for (int j = 0; j < num_outputs; ++j) {
     workspace->unit_error.setZero();
     workspace->unit_error[j] = 1.0;
-    ComputeDeltas(pass, workspace->unit_error, workspace);
-    Eigen::Index offset = 0;
-    for (std::size_t m = 0; m < weights_.size(); ++m) {
-      const Eigen::VectorXd& delta = workspace->deltas[m];
-      const Eigen::Index rows = weights_[m].rows();
-      const Eigen::Index n_in = layer_sizes_[m];
-      // Column c of matrix m holds ∂O_j/∂W(r, c) = δ_r · o_c (1 for the bias column).
-      for (Eigen::Index c = 0; c < n_in; ++c) {
-        jacobian.row(j).segment(offset + c * rows, rows) = (outputs[m][c] * delta).transpose();
-      }
-      if (bias_) jacobian.row(j).segment(offset + n_in * rows, rows) = delta.transpose();
-      offset += weights_[m].size();
+    AddOutputGradient(pass, workspace->unit_error, workspace, jacobian.row(j));
+  }
+}
+
+void Mlp::AddOutputGradient(const ForwardPass& pass, const Eigen::Ref<const Eigen::VectorXd>& v,
+                            BackpropWorkspace* workspace,
+                            Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> row) const {
+  Demand(workspace != nullptr && v.size() == layer_sizes_.back(),
+         "workspace came from MakeWorkspace() and v has one entry per output");
+  Demand(row.size() == num_weights(), "row has one entry per weight");
+  ComputeDeltas(pass, v, workspace);
+  const std::vector<Eigen::VectorXd>& outputs = pass.layer_outputs;
+  Eigen::Index offset = 0;
+  for (std::size_t m = 0; m < weights_.size(); ++m) {
+    const Eigen::VectorXd& delta = workspace->deltas[m];
+    const Eigen::Index rows = weights_[m].rows();
+    const Eigen::Index n_in = layer_sizes_[m];
+    // Column c of matrix m holds ∂(vᵀO)/∂W(r, c) = δ_r · o_c (1 for the bias column).
+    for (Eigen::Index c = 0; c < n_in; ++c) {
+      row.segment(offset + c * rows, rows) += (outputs[m][c] * delta).transpose();
     }
+    if (bias_) row.segment(offset + n_in * rows, rows) += delta.transpose();
+    offset += weights_[m].size();
   }
 }
 

@@ -49,6 +49,12 @@ class Mlp {
   void OutputJacobian(const ForwardPass& pass, BackpropWorkspace* workspace,
                       Eigen::Ref<Eigen::MatrixXd> jacobian) const;
 
+  /// row += vᵀ · ∂O^L/∂W at `pass` (one back-propagation of v, however many outputs),
+  /// with the weights in OutputJacobian()'s order. Real-time safe.
+  void AddOutputGradient(const ForwardPass& pass, const Eigen::Ref<const Eigen::VectorXd>& v,
+                         BackpropWorkspace* workspace,
+                         Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> row) const;
+
   /// W += step_size · step, with step in OutputJacobian()'s order. Real-time safe.
   void AddToWeights(const Eigen::Ref<const Eigen::VectorXd>& step, double step_size);
 

@@ -58,6 +58,29 @@ TEST(FilteredUpdateTest, OutputJacobianIsTheFiniteDifferenceOne) {
   }
 }
 
+// One back-propagation of v gives vᵀ ∂O/∂W (the filtered update fills Φ's rows so), and it
+// adds to the row, whether the row is contiguous or a row of a column-major matrix.
+TEST(FilteredUpdateTest, AnOutputGradientIsVTimesTheFiniteDifferenceJacobian) {
+  for (bool bias : {false, true}) {
+    Mlp network({5, 7, 4, 3}, bias);
+    network.InitializeRandom(5, 0.8);
+    const Eigen::VectorXd input = Eigen::VectorXd::LinSpaced(5, 0.6, -0.4);
+    ForwardPass pass = network.MakeForwardPass();
+    network.Forward(input, &pass);
+    BackpropWorkspace workspace = network.MakeWorkspace();
+    const Eigen::Vector3d v(0.7, -1.3, 2.1);
+    const Eigen::RowVectorXd expected = v.transpose() * NumericJacobian(network, input);
+    Eigen::MatrixXd column_major = Eigen::MatrixXd::Zero(2, network.num_weights());
+    column_major.row(1).setConstant(0.25);
+    network.AddOutputGradient(pass, v, &workspace, column_major.row(1));
+    EXPECT_LT((column_major.row(1).array() - 0.25 - expected.array()).abs().maxCoeff(), 1e-8);
+    EXPECT_EQ(column_major.row(0).cwiseAbs().maxCoeff(), 0.0);
+    Eigen::RowVectorXd contiguous = Eigen::RowVectorXd::Zero(network.num_weights());
+    network.AddOutputGradient(pass, v, &workspace, contiguous);
+    EXPECT_LT((contiguous - expected).cwiseAbs().maxCoeff(), 1e-8);
+  }
+}
+
 TEST(FilteredUpdateTest, TheBppRebuildsThePastInputsAndTheirDifferences) {
   BppSpec spec{{0, 1, 3}, Eigen::Vector2d(2.0, 0.5), 4};
   Bpp plain(spec);

@@ -1,7 +1,8 @@
 find_package(benchmark REQUIRED)
 add_executable(neurodmc-bench-core core_bench.cc williams_otto_bench.cc)
 target_link_libraries(neurodmc-bench-core PRIVATE neurodmc_controller neurodmc_plant neurodmc_modeling
-                      benchmark::benchmark_main)
+                      neurodmc_config benchmark::benchmark_main)
+target_compile_definitions(neurodmc-bench-core PRIVATE NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The closed-loop round trip over DDS against a bare DDS ping-pong (plain executables that
 # print JSON; no Google Benchmark). neurodmc-bench-loop starts neurodmc-controller and
@@ -13,9 +14,10 @@ neurodmc_expose_headers(neurodmc_bench_support FOLDER tools/bench
 target_link_libraries(neurodmc_bench_support PUBLIC neurodmc_plant_runner
                       nlohmann_json::nlohmann_json)
 add_library(neurodmc_bench_dds udp_qos_file.cc bench_peer_end.cc echo_peer.cc loop_bench.cc
-            scale_bench.cc)
+            minimal_ping_pong.cc scale_bench.cc)
 neurodmc_expose_headers(neurodmc_bench_dds FOLDER tools/bench
-  HEADERS udp_qos_file.h bench_peer_end.h echo_peer.h loop_bench.h scale_bench.h)
+  HEADERS udp_qos_file.h bench_peer_end.h echo_peer.h loop_bench.h minimal_ping_pong.h
+          scale_bench.h)
 target_link_libraries(neurodmc_bench_dds PUBLIC neurodmc_bench_support neurodmc_plant_dds
                       neurodmc_plant_app neurodmc_process)
 

@@ -3,6 +3,7 @@
 
 #include "controller/neural_dmc.h"
 #include "plant/transfer_function_plant.h"
+#include "tools/config/scenario.h"
 #include "tools/modeling/plant_step_response.h"
 
 namespace {
@@ -42,6 +43,28 @@ void BM_WoodBerryControlStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_WoodBerryControlStep);
+
+// One Wood-Berry control step as neurodmc-controller runs it on the shipped scenario
+// (tools/scenarios/wood_berry.yaml): the filtered update, the BPP window and the scales the
+// model chooses (tools/config/KEYS.md), learning on. What the paper's step above costs is
+// the floor; this is what a user's loop costs.
+void BM_WoodBerryShippedDefaultsStep(benchmark::State& state) {
+  const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(
+      std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml");
+  NeuralDmc controller = neurodmc::config::BuildController(
+      scenario, neurodmc::config::BuildModel(scenario),
+      neurodmc::config::ControllerKind::kNeuralDmc);
+  auto action = controller.MakeControlStep();
+  Eigen::VectorXd y = Eigen::Vector2d(0.1, -0.05);
+  const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.2);
+  const Eigen::VectorXd r = Eigen::Vector2d::Zero();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(controller.Step(y, d, r, true, &action));
+    benchmark::DoNotOptimize(action.u.data());
+    y *= -1.0;
+  }
+}
+BENCHMARK(BM_WoodBerryShippedDefaultsStep);
 
 // One 3-min sample of the exact Wood-Berry plant.
 void BM_WoodBerryPlantSample(benchmark::State& state) {

@@ -9,10 +9,17 @@
 // written inside the reader's listener, as the controller does. The answer carries u,
 // u_dmc and u_network with as many values as the measurement has CVs (2 for Wood-Berry),
 // so the bytes on the wire match the controller's.
+//
+// With --minimal it is instead the pong side of the minimal ping-pong (MinimalPingPong):
+// nothing of ours, default QoS, one small message each way.
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <string>
 
 #include "tools/bench/echo_peer.h"
+#include "tools/bench/minimal_ping_pong.h"
 #include "tools/process/process_support.h"
 
 int main(int argc, char** argv) {
@@ -27,10 +34,22 @@ int main(int argc, char** argv) {
   app.add_flag("--status", status,
                "also publish a ControllerStatus per sample, as the controller does");
   app.add_option("--qos", qos, "QoS profile XML (default: the one shipped)");
+  bool minimal = false;
+  app.add_flag("--minimal", minimal,
+               "be the pong side of the minimal Fast DDS ping-pong instead (default QoS, "
+               "topics of its own; --loop-id, --status and --qos do not apply)");
   if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   return neurodmc::process::RunProcess("neurodmc-bench-echo", [&] {
     neurodmc::process::SetUpLogging("bench-echo", common.log_level);
     neurodmc::process::ShutdownSignal::Install();
+    if (minimal) {
+      neurodmc::bench::MinimalPingPong pong(common.domain,
+                                            neurodmc::bench::MinimalPingPong::Side::kPong);
+      while (!neurodmc::process::ShutdownSignal::WaitFor(std::chrono::milliseconds(200))) {
+      }
+      spdlog::info("minimal pong stopped after {} replies", pong.answered());
+      return neurodmc::process::kExitOk;
+    }
     neurodmc::bench::EchoPeer peer(common.domain, common.loop_id, qos, status);
     peer.Run();
     return neurodmc::process::kExitOk;

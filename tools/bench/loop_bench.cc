@@ -21,6 +21,7 @@
 #include "tools/bench/bench_peer_end.h"
 #include "tools/bench/cpu_pinning.h"
 #include "tools/bench/echo_source.h"
+#include "tools/bench/minimal_ping_pong.h"
 #include "tools/bench/process_usage.h"
 #include "tools/bench/rtt_summary.h"
 #include "tools/bench/udp_qos_file.h"
@@ -101,10 +102,11 @@ int LoopBench::Run(nlohmann::json* out) {
 
   const int domain =
       options_.domain >= 0 ? options_.domain : 10 + 2 * static_cast<int>(getpid() % 100);
-  const int loop_domain = domain, echo_domain = domain + 1;
-  if (echo_domain > dds::kMaxDomainId) {
-    throw std::runtime_error("--domain must leave room for the echo's domain (at most " +
-                             std::to_string(dds::kMaxDomainId - 1) + ")");
+  const int loop_domain = domain, echo_domain = domain + 1, minimal_domain = domain + 2;
+  if (minimal_domain > dds::kMaxDomainId) {
+    throw std::runtime_error(
+        "--domain must leave room for the echo's and the minimal ping-pong's domains (at most " +
+        std::to_string(dds::kMaxDomainId - 2) + ")");
   }
   const std::string loop_id = "bench-" + std::to_string(getpid());
   const std::string bin = SelfDirectory();
@@ -137,6 +139,10 @@ int LoopBench::Run(nlohmann::json* out) {
   if (!qos.empty()) {
     for (auto* argv : {&controller_argv, &echo_argv}) argv->insert(argv->end(), {"--qos", qos});
   }
+  // The minimal ping-pong's pong: default QoS and participant, so no --qos.
+  const std::vector<std::string> pong_argv = {
+      options_.echo.empty() ? bin + "/neurodmc-bench-echo" : options_.echo, "--minimal",
+      "--domain", std::to_string(minimal_domain), "--log-level", options_.child_log_level};
   if (options_.echo_status) echo_argv.push_back("--status");
   for (const std::string& a : options_.controller_args) controller_argv.push_back(a);
 
@@ -154,27 +160,33 @@ int LoopBench::Run(nlohmann::json* out) {
   const process::ChildOptions child_options{"", cpus.peers, /*end_with_parent=*/true, {}};
   process::ChildProcess controller(controller_argv, child_options);
   process::ChildProcess echo(echo_argv, child_options);
-  spdlog::info("started the controller (pid {}) and the echo (pid {})", controller.pid(),
-               echo.pid());
+  process::ChildProcess pong(pong_argv, child_options);
+  spdlog::info("started the controller (pid {}), the echo (pid {}) and the minimal pong (pid {})",
+               controller.pid(), echo.pid(), pong.pid());
   std::optional<BenchPeerEnd> loop_end, echo_end;
   loop_end.emplace(loop_domain, qos, loop_id, steady.inputs, options_.status_reader);
   // The echo answers with as many values as the measurement has CVs.
   echo_end.emplace(echo_domain, qos, loop_id, Eigen::VectorXd::Zero(plant->num_outputs()),
                    options_.status_reader && options_.echo_status);
+  std::optional<MinimalPingPong> ping;
+  ping.emplace(minimal_domain, MinimalPingPong::Side::kPing);
 
   spdlog::info("waiting for the controller (domain {}) and the echo (domain {})", loop_domain,
                echo_domain);
   const Clock::time_point discovery_deadline =
       Clock::now() + FromSeconds(options_.discovery_timeout);
-  while (!(loop_end->Matched(true) && echo_end->Matched(false))) {
-    if (controller.Finished() || echo.Finished()) {
-      spdlog::error("a peer ended during discovery: controller {}, echo {}", Describe(controller),
-                    Describe(echo));
+  while (!(loop_end->Matched(true) && echo_end->Matched(false) && ping->Matched())) {
+    if (controller.Finished() || echo.Finished() || pong.Finished()) {
+      spdlog::error("a peer ended during discovery: controller {}, echo {}, minimal pong {}",
+                    Describe(controller), Describe(echo), Describe(pong));
       return kExitFailure;
     }
     if (Clock::now() > discovery_deadline || process::ShutdownSignal::requested()) {
-      spdlog::error("discovery incomplete after {} s (controller matched: {}, echo matched: {})",
-                    options_.discovery_timeout, loop_end->Matched(true), echo_end->Matched(false));
+      spdlog::error(
+          "discovery incomplete after {} s (controller matched: {}, echo matched: {}, minimal "
+          "pong matched: {})",
+          options_.discovery_timeout, loop_end->Matched(true), echo_end->Matched(false),
+          ping->Matched());
       return kExitTimeout;
     }
     process::ShutdownSignal::WaitFor(std::chrono::milliseconds(10));
@@ -199,22 +211,31 @@ int LoopBench::Run(nlohmann::json* out) {
   EchoSource echo_source(loop.runner().sample(), first, total, plant->sample_time());
   run_options.timeout_hint = " (the echo)";
   Series bare(echo_source, *echo_end, clock, run_options, options_.samples);
+  std::vector<double> minimal_rtt_us;
+  minimal_rtt_us.reserve(static_cast<std::size_t>(options_.samples));
+  std::uint64_t ping_number = 0;
+  const auto minimal = [&](bool record) {
+    const std::optional<double> rtt = ping->RoundTrip(++ping_number, run_options.timeout);
+    if (rtt && record) minimal_rtt_us.push_back(*rtt);
+    return rtt.has_value();
+  };
 
   const auto failed = [&] {
     if (process::ShutdownSignal::requested()) {
       spdlog::warn("interrupted: stopping the peers");
     } else {
       spdlog::error(
-          "controller {}, echo {}; malformed controls: {} from the controller, {} from "
-          "the echo",
-          Describe(controller), Describe(echo), loop_end->ports().mailbox().malformed(),
+          "controller {}, echo {}, minimal pong {}; malformed controls: {} from the "
+          "controller, {} from the echo",
+          Describe(controller), Describe(echo), Describe(pong),
+          loop_end->ports().mailbox().malformed(),
           echo_end->ports().mailbox().malformed());
     }
     return kExitFailure;
   };
   spdlog::info("warm-up: {} samples each", options_.warmup);
   for (long i = 0; i < options_.warmup; ++i) {
-    if (!bare.Sample(false) || !loop.Sample(false)) return failed();
+    if (!minimal(false) || !bare.Sample(false) || !loop.Sample(false)) return failed();
   }
   spdlog::info("measuring {} samples each, alternating in blocks of {}", options_.samples,
                options_.block);
@@ -225,6 +246,9 @@ int LoopBench::Run(nlohmann::json* out) {
   while (static_cast<long>(loop.rtt_us().size()) < options_.samples) {
     const long block =
         std::min<long>(options_.block, options_.samples - static_cast<long>(loop.rtt_us().size()));
+    for (long i = 0; i < block; ++i) {
+      if (!minimal(true)) return failed();
+    }
     for (long i = 0; i < block; ++i) {
       if (!bare.Sample(true)) return failed();
     }
@@ -262,11 +286,15 @@ int LoopBench::Run(nlohmann::json* out) {
   }
   loop_end.reset();
   echo_end.reset();
+  ping.reset();
   const int controller_code = controller.Stop(std::chrono::seconds(5));
   const int echo_code = echo.Stop(std::chrono::seconds(5));
-  if (controller_code != 0 || echo_code != 0) {
-    spdlog::error("a peer did not exit cleanly: controller exit code {}, echo exit code {}",
-                  controller_code, echo_code);
+  const int pong_code = pong.Stop(std::chrono::seconds(5));
+  if (controller_code != 0 || echo_code != 0 || pong_code != 0) {
+    spdlog::error(
+        "a peer did not exit cleanly: controller exit code {}, echo exit code {}, minimal pong "
+        "exit code {}",
+        controller_code, echo_code, pong_code);
     return kExitFailure;
   }
 
@@ -278,6 +306,12 @@ int LoopBench::Run(nlohmann::json* out) {
       round3(o["loop_rtt_us"]["p50"].get<double>() / o["raw_rtt_us"]["p50"].get<double>());
   o["ratio_p99"] =
       round3(o["loop_rtt_us"]["p99"].get<double>() / o["raw_rtt_us"]["p99"].get<double>());
+  // The honest anchor: our loop against the smallest Fast DDS ping-pong (default QoS).
+  o["minimal_rtt_us"] = RoundTripSummary(minimal_rtt_us);
+  o["ratio_p50_vs_minimal"] =
+      round3(o["loop_rtt_us"]["p50"].get<double>() / o["minimal_rtt_us"]["p50"].get<double>());
+  o["ratio_p99_vs_minimal"] =
+      round3(o["loop_rtt_us"]["p99"].get<double>() / o["minimal_rtt_us"]["p99"].get<double>());
   o["samples"] = options_.samples;
   o["warmup"] = options_.warmup;
   o["block"] = options_.block;
@@ -290,7 +324,7 @@ int LoopBench::Run(nlohmann::json* out) {
                               : nlohmann::json(false);
   o["scenario"] = options_.config;
   if (!options_.controller_args.empty()) o["controller_args"] = options_.controller_args;
-  o["domains"] = {{"loop", loop_domain}, {"echo", echo_domain}};
+  o["domains"] = {{"loop", loop_domain}, {"echo", echo_domain}, {"minimal", minimal_domain}};
   o["elapsed_s"] = std::round(elapsed * 100.0) / 100.0;
   o["peer_usage"] = peer_usage;
   return kExitOk;
