@@ -121,6 +121,10 @@ class ControllerNode {
 
   void set_learning(bool learning) { learning_ = learning; }
   bool learning() const { return learning_; }
+  /// After the answer is sent: NeuralDmc::PrepareNextStep() while learning is on.
+  void PrepareNextStep() {
+    if (learning_) controller_.PrepareNextStep();
+  }
   /// In manual the controller sends the MVs it holds and the DMC does not move. With readback
   /// the DMC's record follows the MVs the plant applied (an operator's), and the return to
   /// auto starts from them (bumpless); without, the MVs are held as they were.

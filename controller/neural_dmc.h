@@ -61,6 +61,14 @@ class NeuralDmc {
                                const Eigen::Ref<const Eigen::VectorXd>& r, bool learn,
                                ControlStep* step);
 
+  /// Computes ahead, off the answer's path, what the next learning Step() would compute
+  /// first (DisturbanceErrorLearner::PrepareNextStep): call it once the control is sent.
+  /// Changes no result. Does nothing without a learner or while learning is paused.
+  /// Real-time safe.
+  void PrepareNextStep() {
+    if (learner_ && !learning_paused()) learner_->PrepareNextStep();
+  }
+
   /// A step of the right sizes, all zeros, for Step() to fill (allocates; call it once).
   ControlStep MakeControlStep() const;
   void Reset();

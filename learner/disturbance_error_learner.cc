@@ -89,8 +89,7 @@ DisturbanceErrorLearner::DisturbanceErrorLearner(Mlp network, Bpp bpp, LearnerSp
   output_error_ = Eigen::VectorXd::Zero(network_.num_outputs());
 }
 
-void DisturbanceErrorLearner::LearnFiltered(const Eigen::Ref<const Eigen::VectorXd>& error) {
-  Demand(error.size() == error_size_, "filtered_error has one entry per row of the A_j");
+void DisturbanceErrorLearner::ComputeFilteredJacobian() {
   // e(k) holds the network's own past outputs: e(k) = (the disturbance's part) +
   // Σ_j A_j O(k−j), so ∂e/∂W = Φ = Σ_j A_j ∂O(k−j)/∂W. Each pass is made again from its
   // sample's input with today's weights, the usual approximation of filtered-error learning
@@ -109,13 +108,24 @@ void DisturbanceErrorLearner::LearnFiltered(const Eigen::Ref<const Eigen::Vector
       network_.AddOutputGradient(past_pass_, effect_row_, &workspace_, filtered_jacobian_.row(r));
     }
   }
+  gram_.noalias() = filtered_jacobian_ * filtered_jacobian_.transpose();
+  gram_.diagonal().array() += regularization_floor_;
+  gram_solver_.compute(gram_);
+}
+
+void DisturbanceErrorLearner::PrepareNextStep() {
+  if (spec_.update != LearnerUpdate::kFiltered || !has_previous_ || prepared_) return;
+  ComputeFilteredJacobian();
+  prepared_ = true;
+}
+
+void DisturbanceErrorLearner::LearnFiltered(const Eigen::Ref<const Eigen::VectorXd>& error) {
+  Demand(error.size() == error_size_, "filtered_error has one entry per row of the A_j");
+  if (!prepared_) ComputeFilteredJacobian();
   // The regularised Gauss-Newton (affine projection) step ΔW = −η Φᵀ (ΦΦᵀ + λI)⁻¹ e: to
   // first order it removes the fraction η of e in every direction of e at once, whatever
   // the plant's gains and their conditioning (learner/LEARNING.md). λ bounds the step
   // where Φ is small (tiny weights, a direction no output reaches).
-  gram_.noalias() = filtered_jacobian_ * filtered_jacobian_.transpose();
-  gram_.diagonal().array() += regularization_floor_;
-  gram_solver_.compute(gram_);
   projected_error_ = gram_solver_.solve(error);
   weight_step_.noalias() = filtered_jacobian_.transpose() * projected_error_;
   network_.AddToWeights(weight_step_, -spec_.learning_rate);
@@ -140,6 +150,7 @@ double DisturbanceErrorLearner::Step(const Eigen::Ref<const Eigen::VectorXd>& di
       network_.Backpropagate(passes_[previous_], output_error_, spec_.learning_rate, &workspace_);
     }
   }
+  prepared_ = false;  // the weights or the BPP change from here
   bpp_.Push(disturbance);
   const int current = 1 - previous_;
   network_.Forward(bpp_.input(), &passes_[current]);
@@ -171,6 +182,7 @@ void DisturbanceErrorLearner::Restore(const LearnerMemory& memory) {
     throw std::invalid_argument(
         "DisturbanceErrorLearner: the forward pass to restore does not fit the network");
   }
+  prepared_ = false;
   bpp_.Restore(memory.bpp);
   previous_ = 0;
   passes_[0].layer_outputs = memory.previous_pass;
@@ -178,6 +190,7 @@ void DisturbanceErrorLearner::Restore(const LearnerMemory& memory) {
 }
 
 void DisturbanceErrorLearner::Reset() {
+  prepared_ = false;
   bpp_.Reset();
   has_previous_ = false;
   previous_ = 0;

@@ -72,6 +72,15 @@ class DisturbanceErrorLearner {
               Eigen::Ref<Eigen::VectorXd> u_network,
               const Eigen::Ref<const Eigen::VectorXd>& filtered_error = Eigen::VectorXd());
 
+  /// Computes ahead what the next Step()'s filtered update needs that no new sample changes:
+  /// Φ = Σ_j A_j ∂O(k−j)/∂W from the BPP's inputs and the current weights, and the factorised
+  /// ΦΦᵀ + λI. The next Step() then only solves, steps the weights and runs the forward pass,
+  /// so a caller that prepares after answering keeps this work off the answer's path. No
+  /// result changes: Step() computes the same itself when nothing is prepared, and whatever
+  /// changes the weights or the BPP first (Step, mutable_network(), Reset, Restore) discards
+  /// it. Does nothing for kPaper or before the first Step(). Real-time safe.
+  void PrepareNextStep();
+
   /// Makes U_n(k) again from the BPP's current input with the current weights, replacing the
   /// pass of the last Step() (the next Step() learns through this one). For weights that
   /// were replaced after that Step(), e.g. rolled back by the learning supervisor. Real-time
@@ -86,7 +95,11 @@ class DisturbanceErrorLearner {
   void Restore(const LearnerMemory& memory);
 
   const Mlp& network() const { return network_; }
-  Mlp& mutable_network() { return network_; }
+  /// Discards what PrepareNextStep() made: the weights may change through it.
+  Mlp& mutable_network() {
+    prepared_ = false;
+    return network_;
+  }
   const Bpp& bpp() const { return bpp_; }
   const LearnerSpec& spec() const { return spec_; }
   int num_outputs() const { return network_.num_outputs(); }
@@ -103,6 +116,8 @@ class DisturbanceErrorLearner {
   int error_size_ = 0;  // kFiltered: rows of A_j
   // kFiltered: ‖A_j‖_F per j, and scratch for the passes of U_n(k−j) and the step.
   void LearnFiltered(const Eigen::Ref<const Eigen::VectorXd>& error);
+  void ComputeFilteredJacobian();  // Φ and the factorised ΦΦᵀ + λI, into the members below
+  bool prepared_ = false;          // they hold the next Step()'s already
   Eigen::VectorXd effect_norm_;
   Eigen::VectorXd past_input_;
   Eigen::VectorXd effect_row_;         // one row of A_j, as the output vector to back-propagate

@@ -144,6 +144,7 @@ void ControllerApplication::Answer(LoopInstance& loop, Decide&& decide) {
   LoopReport& report = ThreadReport();
   if (!decide(&report)) return;
   port_.Publish(report);
+  loop.PrepareNextSample();
   if (report.checkpoint_due) {
     loop.QueueCheckpoint();
     Raise(&checkpoints_queued_);

@@ -316,6 +316,11 @@ void LoopInstance::OnCommand(const LoopCommand& command) {
   }
 }
 
+void LoopInstance::PrepareNextSample() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  node_.PrepareNextStep();
+}
+
 void LoopInstance::QueueCheckpoint() {
   std::lock_guard<std::mutex> lock(mutex_);
   since_checkpoint_ = 0;

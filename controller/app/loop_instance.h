@@ -98,6 +98,10 @@ class LoopInstance {
   /// sample is not used): raises the floor below which samples are stale (see above).
   void NoteListening(std::uint64_t sequence_number);
 
+  /// After the answer to a sample is published: the learner's work that the next sample
+  /// does not change is done now (ControllerNode::PrepareNextStep), off the answer's path.
+  void PrepareNextSample();
+
   /// Asks the main thread for a periodic checkpoint: a flag, no copy, no allocation, no I/O.
   void QueueCheckpoint();
   /// Main thread: if one was asked for, copies the weights and the node's memory under the

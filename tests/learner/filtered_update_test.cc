@@ -165,6 +165,53 @@ TEST(FilteredUpdateTest, OneStepIsTheGaussNewtonStepOnTheFilteredError) {
   EXPECT_GT(after.norm(), (1.0 - 2 * spec.learning_rate) * e.norm());
 }
 
+// PrepareNextStep() moves work earlier and changes nothing: three learners on the same
+// samples, one never prepared, one prepared after every step, one prepared and then given
+// new weights through mutable_network() (which must discard what was prepared), end with
+// bit-identical weights and outputs.
+TEST(FilteredUpdateTest, PreparingTheNextStepChangesNoResult) {
+  const int m = 3;
+  Mlp network({2, 6, 2});
+  network.InitializeRandom(4, 0.6);
+  LearnerSpec spec;
+  spec.learning_rate = 0.2;
+  spec.output_scale = Eigen::Vector2d(1.0, 0.5);
+  spec.update = LearnerUpdate::kFiltered;
+  for (int j = 0; j < m; ++j) {
+    Eigen::MatrixXd a(2, 2);
+    a << 0.8 / (j + 1), 0.1, -0.3, 0.6 - 0.2 * j;
+    spec.network_effect.push_back(a);
+  }
+  const Bpp bpp({{0, 1}, Eigen::VectorXd::Constant(1, 1.0), m - 1});
+  DisturbanceErrorLearner plain(network, bpp, spec);
+  DisturbanceErrorLearner prepared(network, bpp, spec);
+  DisturbanceErrorLearner replaced(network, bpp, spec);
+  Mlp other = network;
+  other.InitializeRandom(11, 0.6);
+  Eigen::Vector2d u_plain, u_prepared, u_replaced;
+  for (int k = 0; k < 30; ++k) {
+    const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, std::sin(0.9 * k));
+    const Eigen::Vector2d move(0.05 * std::cos(k), -0.02 * k);
+    const Eigen::Vector2d e(std::sin(0.4 * k), 0.3 - 0.05 * k);
+    if (k == 12) {  // both change weights; one had prepared with the old ones
+      plain.mutable_network() = other;
+      prepared.mutable_network() = other;
+      replaced.mutable_network() = other;
+    }
+    plain.Step(d, move, true, u_plain, e);
+    prepared.Step(d, move, true, u_prepared, e);
+    replaced.Step(d, move, true, u_replaced, e);
+    prepared.PrepareNextStep();
+    prepared.PrepareNextStep();  // twice is once
+    replaced.PrepareNextStep();
+    ASSERT_EQ(u_prepared, u_plain) << k;
+    ASSERT_EQ(u_replaced, u_plain) << k;
+  }
+  EXPECT_EQ(prepared.network().weights(), plain.network().weights());
+  EXPECT_EQ(replaced.network().weights(), plain.network().weights());
+  EXPECT_NE(plain.network().weights(), network.weights());  // it did learn
+}
+
 // The step does not depend on the units: A_j and e × 1000 give the same weights.
 TEST(FilteredUpdateTest, TheNormalisedStepDoesNotDependOnTheEffectsScale) {
   std::vector<std::vector<Eigen::MatrixXd>> weights_after;
