@@ -10,6 +10,9 @@
 namespace neurodmc::controller {
 namespace {
 
+// The main thread looks for silent loops at most ten times a second, however many loops.
+constexpr std::chrono::milliseconds kSilenceCheckInterval{100};
+
 // Seconds on the steady clock: the controller's clock for the ages of clocked inputs.
 double SteadySeconds(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(t.time_since_epoch()).count();
@@ -99,16 +102,31 @@ void ControllerApplication::Serve() {
       if (done) return;
       continue;
     }
+    // A silent loop is looked for here, not by a DDS deadline (SilenceWatch): at the earliest
+    // moment a loop could have fallen silent, and no sooner than kSilenceCheckInterval.
+    lock.unlock();
+    const Clock::time_point now = Clock::now();
+    std::optional<Clock::time_point> wake_at;
+    for (auto& loop : loops_) {
+      const std::optional<Clock::time_point> at = loop->CheckSilence(now);
+      if (at && (!wake_at || *at < *wake_at)) wake_at = *at;
+    }
+    if (wake_at) wake_at = std::max(*wake_at, now + kSilenceCheckInterval);
+    lock.lock();
+    if (stop_requested_ || checkpoints_queued_ || samples_reached_) continue;
     const Clock::rep last = last_measurement_.load();
     if (settings_.idle_exit_s > 0.0 && last != 0) {
       const Clock::time_point deadline = Clock::time_point(Clock::duration(last)) +
                                          std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(settings_.idle_exit_s));
-      if (Clock::now() >= deadline) {
+      if (now >= deadline) {
         spdlog::info("no measurement for {} s: stopping", settings_.idle_exit_s);
         return;
       }
-      wake_.wait_until(lock, deadline);
+      if (!wake_at || deadline < *wake_at) wake_at = deadline;
+    }
+    if (wake_at) {
+      wake_.wait_until(lock, *wake_at);
     } else {
       wake_.wait(lock);
     }
@@ -160,6 +178,7 @@ void ControllerApplication::OnMeasurement(std::string_view loop_id, std::uint64_
   LoopInstance* loop = Find(loop_id);
   if (loop == nullptr) return;
   const Clock::time_point now = Clock::now();
+  loop->NoteArrival(now);
   // The first one starts the idle deadline, which the thread in Run() may be asleep without.
   if (last_measurement_.exchange(now.time_since_epoch().count()) == 0 &&
       settings_.idle_exit_s > 0.0) {

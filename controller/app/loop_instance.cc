@@ -267,7 +267,27 @@ bool LoopInstance::OnOtherController(const std::string& other, std::uint64_t oth
   return false;
 }
 
+void LoopInstance::NoteArrival(SilenceWatch::Clock::time_point now) {
+  if (const auto ended = silence_.Arrived(now)) {
+    spdlog::info("loop '{}': measurements again after {:.1f} s without", settings_.loop_id,
+                 std::chrono::duration<double>(*ended).count());
+  }
+}
+
+std::optional<SilenceWatch::Clock::time_point> LoopInstance::CheckSilence(
+    SilenceWatch::Clock::time_point now) {
+  if (silence_.BecameSilent(now)) {
+    spdlog::warn(
+        "loop '{}': no measurement for {:.1f} s (its sample period is about {:.3g} s): is the "
+        "plant silent?",
+        settings_.loop_id, std::chrono::duration<double>(silence_.SilentFor(now)).count(),
+        std::chrono::duration<double>(silence_.period()).count());
+  }
+  return silence_.SilentAt();
+}
+
 void LoopInstance::OnRunEnded() {
+  silence_.Stop();
   std::lock_guard<std::mutex> lock(mutex_);
   node_.EndRun();
   floor_.reset();  // the next run starts at sample 0

@@ -12,6 +12,7 @@
 #include "controller/app/clocked_mailbox.h"
 #include "controller/app/loop_command.h"
 #include "controller/app/loop_report.h"
+#include "controller/app/silence_watch.h"
 #include "controller/clocked_inputs.h"
 #include "controller/controller_node.h"
 #include "learner/mlp.h"
@@ -98,6 +99,13 @@ class LoopInstance {
   /// sample is not used): raises the floor below which samples are stale (see above).
   void NoteListening(std::uint64_t sequence_number);
 
+  /// A measurement of this loop arrived (any thread that receives them): the silence
+  /// watch learns the period, and says so when a silence ends.
+  void NoteArrival(SilenceWatch::Clock::time_point now);
+  /// The main thread's look: warns once when the loop has been silent for two sample
+  /// periods (SilenceWatch). Returns when to look again (nothing: no silence to wait for).
+  std::optional<SilenceWatch::Clock::time_point> CheckSilence(SilenceWatch::Clock::time_point now);
+
   /// After the answer to a sample is published: the learner's work that the next sample
   /// does not change is done now (ControllerNode::PrepareNextStep), off the answer's path.
   void PrepareNextSample();
@@ -134,6 +142,7 @@ class LoopInstance {
   mutable std::mutex mutex_;
   ControllerNode node_;
   std::optional<ClockedMailbox> mailbox_;  // engaged in clocked mode; fixed after construction
+  SilenceWatch silence_;                   // thread-safe on its own
   TickInputs tick_;                        // clocked: the inputs of the current tick
   bool holding_ = false;                   // clocked: the last tick held the MVs
   std::uint64_t held_ticks_ = 0;           // clocked: ticks held in the current outage

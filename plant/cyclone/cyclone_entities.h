@@ -96,7 +96,7 @@ class Reader {
  public:
   explicit Reader(const Participant& participant)
       : endpoint_(participant, CycloneTopic<T>::descriptor(), CycloneTopic<T>::kTopic,
-                  CycloneTopic<T>::MakeQos(), Endpoint::Kind::kReader) {}
+                  AsReaderQos(CycloneTopic<T>::MakeQos()), Endpoint::Kind::kReader) {}
   int matched_writers() const { return endpoint_.matched(); }
   bool WaitForMatch(std::chrono::nanoseconds timeout, int count = 1) const {
     return endpoint_.WaitForMatch(timeout, count);

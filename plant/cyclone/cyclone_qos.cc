@@ -45,4 +45,10 @@ Qos SetPointQos() {
   return qos;
 }
 
+Qos AsReaderQos(Qos qos) {
+  dds_qset_deadline(qos.get(), DDS_INFINITY);
+  dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, DDS_INFINITY);
+  return qos;
+}
+
 }  // namespace neurodmc::cyclone

@@ -8,9 +8,9 @@
 //   control path RELIABLE     VOLATILE         KEEP_LAST 1024 2 s       AUTOMATIC, 2 s
 //   set point    RELIABLE     TRANSIENT_LOCAL  KEEP_LAST 1    none      AUTOMATIC, 2 s
 //
-// A writer may offer a shorter deadline and lease than its readers request, never a longer
-// one: Cyclone's defaults (no deadline is fine, but an INFINITE liveliness lease) would not
-// match the Fast DDS readers' 2 s, hence the explicit lease. Data representation is XCDR1
+// Those deadlines and leases are what the writers offer; readers request none
+// (AsReaderQos), as the Fast DDS readers do, so any writer matches them and a Fast DDS
+// reader that requests 2 s matches these writers. Data representation is XCDR1
 // only: the types are @final, and a Cyclone writer on XCDR2 delivers nothing to Fast DDS 2.9.
 
 #include <dds/dds.h>
@@ -41,5 +41,10 @@ Qos StatusQos();
 
 /// SetPoint (neurodmc_set_point_writer / _reader): a late joiner gets the latest value.
 Qos SetPointQos();
+
+/// A reader's QoS from its topic's: no deadline and an infinite liveliness lease requested,
+/// as the Fast DDS readers do (idl/README.md, "Why readers request no deadline"). Every
+/// writer matches it on those two.
+Qos AsReaderQos(Qos qos);
 
 }  // namespace neurodmc::cyclone

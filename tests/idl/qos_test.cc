@@ -196,12 +196,14 @@ TEST_P(ShippedProfiles, HaveTheDocumentedSettings) {
   EXPECT_EQ(r.history().depth, e.depth);
   EXPECT_EQ(w.resource_limits().max_instances, 1024);
   EXPECT_EQ(r.resource_limits().max_instances, 1024);
+  // Writers offer the deadline and the lease; readers request neither (idl/README.md, "Why
+  // readers request no deadline"), so that no timer is rescheduled per sample received.
   EXPECT_EQ(w.deadline().period, e.deadline);
-  EXPECT_EQ(r.deadline().period, e.deadline);
+  EXPECT_EQ(r.deadline().period, eprosima::fastrtps::c_TimeInfinite);
   EXPECT_EQ(w.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
   EXPECT_EQ(r.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
   EXPECT_EQ(w.liveliness().lease_duration, Duration_t(2, 0));
-  EXPECT_EQ(r.liveliness().lease_duration, Duration_t(2, 0));
+  EXPECT_EQ(r.liveliness().lease_duration, eprosima::fastrtps::c_TimeInfinite);
   EXPECT_EQ(w.liveliness().announcement_period, Duration_t(0, 500000000));
   // XCDR1: Fast DDS's default, and the only one the @final types use with other vendors.
   EXPECT_TRUE(w.representation().m_value.empty() ||

@@ -1,5 +1,6 @@
 // TypedWriter and TypedReader over real DDS: exact round trips of every type, the QoS the
-// profiles promise (late joiners, deadlines, liveliness), and replies from a listener.
+// profiles promise (late joiners, deadlines, a dead writer noticed), and replies from a
+// listener.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -309,9 +310,10 @@ TEST(TypedReader, ListenerCanReplyFromInsideOnSample) {
   for (std::uint64_t k = 0; k < kSamples; ++k) EXPECT_EQ(got[k], k);
 }
 
-// A writer that stops writing is noticed: the shipped control-path profile has a 2 s
-// deadline, and both sides hear of the miss.
-TEST(Deadline, ReaderAndWriterHearOfASilentWriter) {
+// A writer that stops writing hears of it: the shipped control-path writer offers a 2 s
+// deadline. The shipped reader requests none (no timer rescheduled per sample received) and
+// is told nothing.
+TEST(Deadline, AWriterHearsItWentSilentAndTheShippedReaderIsNotTold) {
   Participant participant(neurodmc::testing::TestDomain());
   const std::string loop = neurodmc::testing::TestLoopId("deadline");
   Inbox<fdds::InstanceHandle_t> received;
@@ -336,16 +338,11 @@ TEST(Deadline, ReaderAndWriterHearOfASilentWriter) {
   ASSERT_TRUE(received.WaitFor(3, kDeliveryTimeout));
   const auto silent_since = std::chrono::steady_clock::now();
 
-  // The deadline is 2 s: the miss for the silent loop's instance comes after that, and well
-  // before 2 s + 8 s.
-  const fdds::InstanceHandle_t silent_instance = received.items()[0];
-  ASSERT_TRUE(reader_missed.WaitUntil(
-      [&](const std::vector<fdds::InstanceHandle_t>& missed) {
-        return std::find(missed.begin(), missed.end(), silent_instance) != missed.end();
-      },
-      seconds(10)));
-  EXPECT_GE(std::chrono::steady_clock::now() - silent_since, milliseconds(1500));
+  // The offered deadline is 2 s: the writer's miss comes after that, and well before 10 s.
   ASSERT_TRUE(writer_missed.WaitFor(1, seconds(10)));
+  EXPECT_GE(std::chrono::steady_clock::now() - silent_since, milliseconds(1500));
+  EXPECT_TRUE(reader_missed.items().empty());
+  EXPECT_EQ(reader.native()->get_qos().deadline().period, eprosima::fastrtps::c_TimeInfinite);
 }
 
 TEST(Deadline, CanBeShortenedForAFasterLoop) {
@@ -404,23 +401,24 @@ TEST(Deadline, AnIncompatibleRequestIsReportedAndDoesNotMatch) {
   EXPECT_EQ(reader.matched_writers(), 0);
 }
 
-// A writer whose process dies is noticed through liveliness (AUTOMATIC, 2 s lease): the
-// writer runs in a child process, which the test kills with -9.
+// A writer whose process dies is noticed: its participant is dropped after the 4 s discovery
+// lease (the shipped reader requests no liveliness lease of its own), and the reader's
+// matched writers fall. The writer runs in a child process, which the test kills with -9.
 TEST(Liveliness, ReaderHearsThatAKilledWritersProcessIsGone) {
   const int domain = neurodmc::testing::TestDomain();
   const std::string loop = neurodmc::testing::TestLoopId("liveliness");
   Participant participant(domain);
   Inbox<Measurement> received;
   Inbox<fdds::InstanceHandle_t> publication;
-  Inbox<fdds::LivelinessChangedStatus> liveliness;
+  Inbox<fdds::SubscriptionMatchedStatus> matches;
   ReaderOptions<Measurement> options;
   options.on_sample = [&](const Measurement& m, const fdds::SampleInfo& info) {
     if (m.loop_id() != loop) return;
     received.Push(m);
     publication.Push(info.publication_handle);
   };
-  options.on_liveliness_changed = [&](const fdds::LivelinessChangedStatus& s) {
-    liveliness.Push(s);
+  options.on_subscription_matched = [&](const fdds::SubscriptionMatchedStatus& s) {
+    matches.Push(s);
   };
   TypedReader<Measurement> reader(participant, options);
 
@@ -453,21 +451,21 @@ TEST(Liveliness, ReaderHearsThatAKilledWritersProcessIsGone) {
   reaper.pid = 0;
   const auto killed_at = std::chrono::steady_clock::now();
 
-  // Wait, at most 10 s in all, for the change that says this writer is no longer alive.
+  // Wait, at most 10 s in all, for the reader to lose this writer.
   const auto give_up = killed_at + seconds(10);
   bool lost = false;
   for (std::size_t seen = 0; !lost && std::chrono::steady_clock::now() < give_up;) {
     const auto left =
         std::chrono::duration_cast<milliseconds>(give_up - std::chrono::steady_clock::now());
-    if (!liveliness.WaitFor(seen + 1, left)) break;
-    const std::vector<fdds::LivelinessChangedStatus> events = liveliness.items();
+    if (!matches.WaitFor(seen + 1, left)) break;
+    const std::vector<fdds::SubscriptionMatchedStatus> events = matches.items();
     for (; seen < events.size(); ++seen) {
       lost = lost || (events[seen].last_publication_handle == writer_handle &&
-                      events[seen].not_alive_count_change > 0);
+                      events[seen].current_count_change < 0);
     }
   }
-  ASSERT_TRUE(lost) << "no liveliness loss within 10 s of the kill";
-  EXPECT_LT(std::chrono::steady_clock::now() - killed_at, seconds(6));
+  ASSERT_TRUE(lost) << "the reader did not lose the killed writer within 10 s";
+  EXPECT_LT(std::chrono::steady_clock::now() - killed_at, seconds(8));
 }
 
 }  // namespace
