@@ -178,7 +178,8 @@ void ControllerApplication::OnMeasurement(std::string_view loop_id, std::uint64_
   LoopInstance* loop = Find(loop_id);
   if (loop == nullptr) return;
   const Clock::time_point now = Clock::now();
-  loop->NoteArrival(now);
+  // Once per silence (or start): the thread in Run() has a new moment to look at.
+  if (loop->NoteArrival(now)) Raise(nullptr);
   // The first one starts the idle deadline, which the thread in Run() may be asleep without.
   if (last_measurement_.exchange(now.time_since_epoch().count()) == 0 &&
       settings_.idle_exit_s > 0.0) {

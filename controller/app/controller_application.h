@@ -56,6 +56,8 @@ class ControllerApplication : private ControllerPort::Receiver {
   /// Whether Run() returned because another controller drives every loop this one serves
   /// (and none is a standby): the process exits with process::kExitRefused.
   bool refused() const { return refused_.load(); }
+  /// The loop of that id, or nullptr (for a look at its state, e.g. in tests).
+  const LoopInstance* loop(std::string_view loop_id) const { return Find(loop_id); }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -75,6 +77,7 @@ class ControllerApplication : private ControllerPort::Receiver {
   /// driving, Run() returns.
   void OnOtherController(std::string_view loop_id, const std::string& other,
                          std::uint64_t other_samples, const std::string& own) override;
+
 
   // Whether it still listens for another controller before it answers (--listen).
   bool Listening() const { return Clock::now().time_since_epoch().count() < listen_until_.load(); }

@@ -267,16 +267,19 @@ bool LoopInstance::OnOtherController(const std::string& other, std::uint64_t oth
   return false;
 }
 
-void LoopInstance::NoteArrival(SilenceWatch::Clock::time_point now) {
-  if (const auto ended = silence_.Arrived(now)) {
+bool LoopInstance::NoteArrival(SilenceWatch::Clock::time_point now) {
+  const SilenceWatch::Arrival arrival = silence_.Arrived(now);
+  if (arrival.silence_ended) {
     spdlog::info("loop '{}': measurements again after {:.1f} s without", settings_.loop_id,
-                 std::chrono::duration<double>(*ended).count());
+                 std::chrono::duration<double>(*arrival.silence_ended).count());
   }
+  return arrival.armed;
 }
 
 std::optional<SilenceWatch::Clock::time_point> LoopInstance::CheckSilence(
     SilenceWatch::Clock::time_point now) {
   if (silence_.BecameSilent(now)) {
+    ++silences_;
     spdlog::warn(
         "loop '{}': no measurement for {:.1f} s (its sample period is about {:.3g} s): is the "
         "plant silent?",

@@ -100,11 +100,14 @@ class LoopInstance {
   void NoteListening(std::uint64_t sequence_number);
 
   /// A measurement of this loop arrived (any thread that receives them): the silence
-  /// watch learns the period, and says so when a silence ends.
-  void NoteArrival(SilenceWatch::Clock::time_point now);
+  /// watch learns the period, and says so when a silence ends. True when the main thread
+  /// must look again (SilenceWatch::Arrival::armed).
+  bool NoteArrival(SilenceWatch::Clock::time_point now);
   /// The main thread's look: warns once when the loop has been silent for two sample
   /// periods (SilenceWatch). Returns when to look again (nothing: no silence to wait for).
   std::optional<SilenceWatch::Clock::time_point> CheckSilence(SilenceWatch::Clock::time_point now);
+  /// How many silences CheckSilence() has reported.
+  std::uint64_t silences() const { return silences_.load(); }
 
   /// After the answer to a sample is published: the learner's work that the next sample
   /// does not change is done now (ControllerNode::PrepareNextStep), off the answer's path.
@@ -143,6 +146,7 @@ class LoopInstance {
   ControllerNode node_;
   std::optional<ClockedMailbox> mailbox_;  // engaged in clocked mode; fixed after construction
   SilenceWatch silence_;                   // thread-safe on its own
+  std::atomic<std::uint64_t> silences_{0};
   TickInputs tick_;                        // clocked: the inputs of the current tick
   bool holding_ = false;                   // clocked: the last tick held the MVs
   std::uint64_t held_ticks_ = 0;           // clocked: ticks held in the current outage

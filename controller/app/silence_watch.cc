@@ -4,10 +4,11 @@
 
 namespace neurodmc::controller {
 
-std::optional<SilenceWatch::Clock::duration> SilenceWatch::Arrived(Clock::time_point now) {
+SilenceWatch::Arrival SilenceWatch::Arrived(Clock::time_point now) {
   std::lock_guard<std::mutex> lock(mutex_);
-  std::optional<Clock::duration> ended;
-  if (reported_ && last_) ended = now - *last_;
+  Arrival arrival;
+  const bool was_armed = SilentAtLocked().has_value();
+  if (reported_ && last_) arrival.silence_ended = now - *last_;
   if (last_ && !reported_ && !stopped_ && now > *last_) {
     // An exponential average over about eight intervals: a single late sample moves it
     // little, a change of period is followed within a few samples.
@@ -17,7 +18,8 @@ std::optional<SilenceWatch::Clock::duration> SilenceWatch::Arrived(Clock::time_p
   last_ = now;
   reported_ = false;
   stopped_ = false;
-  return ended;
+  arrival.armed = !was_armed && SilentAtLocked().has_value();
+  return arrival;
 }
 
 std::optional<SilenceWatch::Clock::time_point> SilenceWatch::SilentAtLocked() const {

@@ -18,9 +18,16 @@ class SilenceWatch {
   using Clock = std::chrono::steady_clock;
   static constexpr Clock::duration kMinimumSilence = std::chrono::seconds(1);
 
-  /// A measurement arrived at @p now. When it ends a silence that BecameSilent() reported,
-  /// returns how long that silence lasted.
-  std::optional<Clock::duration> Arrived(Clock::time_point now);
+  /// What an arrival changed.
+  struct Arrival {
+    /// It ended a silence that BecameSilent() reported, which lasted this long.
+    std::optional<Clock::duration> silence_ended;
+    /// SilentAt() had nothing and has a time now (the second arrival, or the first after a
+    /// silence or a run's end): whoever sleeps until SilentAt() must look again.
+    bool armed = false;
+  };
+  /// A measurement arrived at @p now.
+  Arrival Arrived(Clock::time_point now);
   /// When the loop counts as silent if nothing arrives first: nothing before two arrivals,
   /// while a reported silence lasts, or after Stop().
   std::optional<Clock::time_point> SilentAt() const;

@@ -7,6 +7,7 @@
 #include <future>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "learner/weight_file.h"
@@ -195,6 +196,29 @@ TEST(ControllerApplicationTest, ReturnsWhenNoMeasurementHasComeForTheIdleTime) {
   SendPair(running.receiver(), "a", 0);
   ASSERT_TRUE(running.Returned());
   EXPECT_EQ(running.port().closed(), 1);
+}
+
+// A plant that stops sending is noticed by the main thread (SilenceWatch): a loop sampled
+// every 50 ms counts as silent after SilenceWatch::kMinimumSilence, once; a loop whose run
+// ended is not silent.
+TEST(ControllerApplicationTest, TheMainThreadNoticesALoopWhosePlantWentSilent) {
+  Running running({}, Loops({"a", "b"}));
+  ControllerPort::Receiver& receiver = running.receiver();
+  auto next = std::chrono::steady_clock::now();
+  for (std::uint64_t k = 0; k < 6; ++k) {  // the plants' own pace
+    SendPair(receiver, "a", k);
+    SendPair(receiver, "b", k);
+    std::this_thread::sleep_until(next += 50ms);
+  }
+  receiver.OnRunEnded("b");
+  const LoopInstance* a = running.application().loop("a");
+  const LoopInstance* b = running.application().loop("b");
+  ASSERT_NE(a, nullptr);
+  ASSERT_TRUE(neurodmc::testing::WaitUntil([&] { return a->silences() == 1; }, 10s));
+  EXPECT_EQ(b->silences(), 0u);
+  SendPair(receiver, "a", 6);  // back: the next silence is a new one
+  ASSERT_TRUE(neurodmc::testing::WaitUntil([&] { return a->silences() == 2; }, 10s));
+  EXPECT_EQ(b->silences(), 0u);
 }
 
 TEST(ControllerApplicationTest, ClockedLoopTicksOnTheNewestSampleOfItsMailbox) {

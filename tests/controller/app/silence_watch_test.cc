@@ -24,7 +24,11 @@ TEST(SilenceWatchTest, NothingIsSilentBeforeAPeriodIsKnown) {
 
 TEST(SilenceWatchTest, ASilenceOfTwoPeriodsIsReportedOnceAndItsEndIsTold) {
   SilenceWatch watch;
-  for (int k = 0; k <= 10; ++k) EXPECT_FALSE(watch.Arrived(kStart + k * seconds(3)));
+  for (int k = 0; k <= 10; ++k) {
+    const SilenceWatch::Arrival arrival = watch.Arrived(kStart + k * seconds(3));
+    EXPECT_FALSE(arrival.silence_ended);
+    EXPECT_EQ(arrival.armed, k == 1) << k;  // the second arrival gives the first SilentAt
+  }
   EXPECT_EQ(watch.period(), seconds(3));
   const Clock::time_point last = kStart + seconds(30);
   ASSERT_TRUE(watch.SilentAt());
@@ -34,9 +38,10 @@ TEST(SilenceWatchTest, ASilenceOfTwoPeriodsIsReportedOnceAndItsEndIsTold) {
   EXPECT_FALSE(watch.BecameSilent(last + seconds(9)));  // once per silence
   EXPECT_FALSE(watch.SilentAt());
   EXPECT_EQ(watch.SilentFor(last + seconds(9)), seconds(9));
-  const auto ended = watch.Arrived(last + seconds(20));
-  ASSERT_TRUE(ended);
-  EXPECT_EQ(*ended, seconds(20));
+  const SilenceWatch::Arrival back = watch.Arrived(last + seconds(20));
+  ASSERT_TRUE(back.silence_ended);
+  EXPECT_EQ(*back.silence_ended, seconds(20));
+  EXPECT_TRUE(back.armed);
   EXPECT_EQ(watch.period(), seconds(3));  // the silence is not an interval
   EXPECT_TRUE(watch.SilentAt());
 }
@@ -66,7 +71,9 @@ TEST(SilenceWatchTest, AfterTheRunEndsNothingIsSilentUntilTheNextRun) {
   watch.Stop();
   EXPECT_FALSE(watch.SilentAt());
   EXPECT_FALSE(watch.BecameSilent(kStart + seconds(60)));
-  EXPECT_FALSE(watch.Arrived(kStart + seconds(120)));  // a new run: no silence to end
+  const SilenceWatch::Arrival next_run = watch.Arrived(kStart + seconds(120));
+  EXPECT_FALSE(next_run.silence_ended);  // a new run: no silence to end
+  EXPECT_TRUE(next_run.armed);
   EXPECT_EQ(watch.period(), seconds(1));               // the gap between runs is no interval
   EXPECT_EQ(*watch.SilentAt(), kStart + seconds(122));
 }
