@@ -57,10 +57,21 @@
         <transport_id>neurodmc_udpv4</transport_id>
         <type>UDPv4</type>
       </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>neurodmc_shm</transport_id>
+        <type>SHM</type>
+        <segment_size>2097152</segment_size>
+        <port_queue_capacity>4096</port_queue_capacity>
+      </transport_descriptor>
     </transport_descriptors>
 
-    <!-- Every process: the default transports (shared memory between processes on one host,
-         UDPv4 otherwise; intra-process delivery inside one process). -->
+    <!-- Every process: shared memory between processes on one host, UDPv4 otherwise
+         (Fast DDS's default transports), intra-process delivery inside one process. The
+         shared-memory segment is 2 MiB and its port queue 4096 messages instead of the
+         defaults' 512 KiB and 512: a controller of 1000 loops sampled together receives
+         2000 messages in a burst, which overflowed them, and the samples lost waited a
+         second for the reliable protocol's repair (neurodmc-bench-scale: p99 1.1 s, 0.1 s
+         now). -->
     <participant profile_name="neurodmc_participant">
       <rtps>
         <name>neurodmc</name>
@@ -72,6 +83,11 @@
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
           </discovery_config>
         </builtin>
+        <userTransports>
+          <transport_id>neurodmc_shm</transport_id>
+          <transport_id>neurodmc_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
 

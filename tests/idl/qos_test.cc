@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fstream>
@@ -133,6 +135,31 @@ TEST(LoadQosProfiles, LoadsTheShippedProfilesAndLoadsTheFileAgainWithoutError) {
   EXPECT_NE(factory->get_participant_qos_from_profile("neurodmc_no_such_profile", qos),
             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   EXPECT_NO_THROW(LoadQosProfiles(BuildQosFile()));
+}
+
+// The default participant: shared memory sized for a burst of 1000 loops (idl/README.md,
+// "Fast DDS only"), then UDPv4; the UDP profile has no shared memory at all.
+TEST(LoadQosProfiles, TheDefaultParticipantHasRoomForABurstOfAThousandLoops) {
+  ASSERT_NO_THROW(LoadQosProfiles(BuildQosFile()));
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  ASSERT_EQ(factory->get_participant_qos_from_profile(kParticipantProfile, qos),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  const auto& transports = qos.transport().user_transports;
+  ASSERT_EQ(transports.size(), 2u);
+  const auto* shm = dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(transports[0].get());
+  ASSERT_NE(shm, nullptr);
+  EXPECT_EQ(shm->segment_size(), 2u << 20);
+  EXPECT_EQ(shm->port_queue_capacity(), 4096u);
+  EXPECT_NE(dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(
+                transports[1].get()),
+            nullptr);
+  ASSERT_EQ(factory->get_participant_qos_from_profile(kParticipantUdpProfile, qos),
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+  for (const auto& transport : qos.transport().user_transports) {
+    EXPECT_EQ(dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(transport.get()), nullptr);
+  }
 }
 
 // Each file is read once per process: a file that no longer parses after its first load is
