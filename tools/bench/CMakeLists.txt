@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
-add_executable(neurodmc-bench-core core_bench.cc williams_otto_bench.cc)
+add_executable(neurodmc-bench-core core_bench.cc williams_otto_bench.cc recorder_bench.cc)
 target_link_libraries(neurodmc-bench-core PRIVATE neurodmc_controller neurodmc_plant neurodmc_modeling
-                      neurodmc_config benchmark::benchmark_main)
+                      neurodmc_config neurodmc_monitor benchmark::benchmark_main)
 target_compile_definitions(neurodmc-bench-core PRIVATE NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The closed-loop round trip over DDS against a bare DDS ping-pong (plain executables that
