@@ -53,19 +53,19 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
       static_cast<std::size_t>(options_.warmup + options_.seconds / options_.period + 0.5);
 
   std::vector<std::unique_ptr<BenchLoop>> loops;
-  std::vector<std::string> argv{
-      (std::filesystem::read_symlink("/proc/self/exe").parent_path() / "neurodmc-controller")
-          .string(),
-      "--config",
-      options_.scenario,
-      "--domain",
-      std::to_string(domain),
-      "--log-level",
-      "warn"};
+  // The loops are dealt to the controller processes in turn (--processes): one domain, as a
+  // site that shards its loops over processes or hosts would run them.
+  const int processes = std::max(1, std::min(options_.processes, size));
+  std::vector<std::vector<std::string>> argvs(
+      static_cast<std::size_t>(processes),
+      {(std::filesystem::read_symlink("/proc/self/exe").parent_path() / "neurodmc-controller")
+           .string(),
+       "--config", options_.scenario, "--domain", std::to_string(domain), "--log-level", "warn"});
   for (int i = 0; i < size; ++i) {
     loops.push_back(std::make_unique<BenchLoop>(
         "bench-" + std::to_string(i), config::MakePlant(scenario.plant), steady.inputs, periods));
-    argv.insert(argv.end(), {"--loop", loops.back()->id});
+    argvs[static_cast<std::size_t>(i % processes)].insert(
+        argvs[static_cast<std::size_t>(i % processes)].end(), {"--loop", loops.back()->id});
   }
   std::mutex mutex;
   std::vector<double> rtt_us;
@@ -93,21 +93,36 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   };
   dds::TypedReader<neurodmc::ControlAction> control_reader(participant, std::move(on_control));
 
-  process::ChildProcess controller(argv);
-  if (!measurement_writer.WaitForMatch(std::chrono::seconds(20)) ||
-      !disturbance_writer.WaitForMatch(std::chrono::seconds(20)) ||
-      !control_reader.WaitForMatch(std::chrono::seconds(20))) {
-    throw std::runtime_error("the controller did not appear on domain " + std::to_string(domain));
+  std::vector<std::unique_ptr<process::ChildProcess>> controllers;
+  for (const std::vector<std::string>& argv : argvs) {
+    controllers.push_back(std::make_unique<process::ChildProcess>(argv));
+  }
+  // What the controllers used so far, summed: CPU µs (schedstat) and resident MiB.
+  const auto cpu_us = [&] {
+    double total = 0.0;
+    for (const auto& c : controllers) total += ReadProcessUsage(c->pid()).cpu_us;
+    return total;
+  };
+  const auto resident_mib = [&] {
+    double total = 0.0;
+    for (const auto& c : controllers) total += ResidentMiB(c->pid());
+    return total;
+  };
+  const auto match_timeout = std::chrono::seconds(20 + 5 * processes);
+  if (!measurement_writer.WaitForMatch(match_timeout, processes) ||
+      !disturbance_writer.WaitForMatch(match_timeout, processes) ||
+      !control_reader.WaitForMatch(match_timeout, processes)) {
+    throw std::runtime_error("the controllers did not appear on domain " + std::to_string(domain));
   }
   // Idle: every loop matched, no sample yet. From the threads' schedstat (nanoseconds): an
   // idle controller uses less than one 10-ms tick of /proc/PID/stat in seconds.
-  const double idle_start_us = ReadProcessUsage(controller.pid()).cpu_us;
+  const double idle_start_us = cpu_us();
   const Clock::time_point idle_wall_start = Clock::now();
   std::this_thread::sleep_for(std::chrono::duration<double>(options_.idle_seconds));
   const double idle_percent =
-      100.0 * (ReadProcessUsage(controller.pid()).cpu_us - idle_start_us) /
+      100.0 * (cpu_us() - idle_start_us) /
       std::chrono::duration<double, std::micro>(Clock::now() - idle_wall_start).count();
-  const double idle_mib = ResidentMiB(controller.pid());
+  const double idle_mib = resident_mib();
 
   neurodmc::Measurement measurement;
   neurodmc::Disturbance disturbance;
@@ -121,7 +136,7 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   Eigen::VectorXd u;
   for (std::size_t k = 0; k < periods; ++k) {
     if (k == static_cast<std::size_t>(options_.warmup)) {
-      cpu_start = ReadProcessUsage(controller.pid()).cpu_us * 1e-6;
+      cpu_start = cpu_us() * 1e-6;
       wall_start = Clock::now();
       measuring.store(true);
     }
@@ -155,11 +170,11 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
     next += period;
     std::this_thread::sleep_until(next);
   }
-  const double cpu = ReadProcessUsage(controller.pid()).cpu_us * 1e-6 - cpu_start;
+  const double cpu = cpu_us() * 1e-6 - cpu_start;
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
-  const double busy_mib = ResidentMiB(controller.pid());
+  const double busy_mib = resident_mib();
   measuring.store(false);
-  controller.Stop();
+  for (const auto& c : controllers) c->Stop();
   std::cerr << "\n";
 
   std::lock_guard<std::mutex> lock(mutex);
@@ -175,6 +190,7 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
     }
   }
   return {{"loops", size},
+          {"controller_processes", processes},
           {"period_s", options_.period},
           {"loop_samples", loop_samples},
           {"round_trips", rtt_us.size()},

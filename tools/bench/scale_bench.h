@@ -13,6 +13,7 @@ struct ScaleBenchOptions {
   double seconds = 20.0;  ///< measured per size
   int warmup = 3;         ///< periods before measuring
   double idle_seconds = 10.0;  ///< the controller's idle CPU is measured over this, before samples
+  int processes = 1;           ///< controller processes the loops are dealt to (one domain)
   std::string scenario;   ///< the loops' scenario
 };
 

@@ -4,7 +4,8 @@
 //                 Reader<ControlAction> → ControlHold per loop ←─ neurodmc-controller --loop × N
 //
 // For each size N (default 1, 8, 64) ScaleBench starts one neurodmc-controller serving N
-// loops (one DMC + network each, learning online), and every --period seconds of wall clock
+// loops (one DMC + network each, learning online; with --processes P, P controllers on the
+// same domain, the loops dealt to them in turn), and every --period seconds of wall clock
 // it advances each plant with its latest control and publishes its sample (real time, all
 // loops at once, as N plants on one clock would). Measured over --seconds after a warm-up:
 // - the controller's CPU idle (every loop matched, no sample yet; --idle-seconds) and busy
@@ -38,6 +39,11 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--warmup", options.warmup, "periods before measuring")->capture_default_str();
+  app.add_option("--processes", options.processes,
+                 "controller processes the loops are dealt to, on one domain (CPU and memory "
+                 "are summed over them)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--idle-seconds", options.idle_seconds,
                  "seconds the idle controller is measured, before any sample")
       ->check(CLI::NonNegativeNumber)
