@@ -120,10 +120,10 @@ class DisturbanceErrorLearner {
   bool prepared_ = false;          // they hold the next Step()'s already
   Eigen::VectorXd effect_norm_;
   Eigen::VectorXd past_input_;
-  Eigen::VectorXd effect_row_;         // one row of A_j, as the output vector to back-propagate
+  Eigen::VectorXd effect_row_;  // one row of A_j, as the output vector to back-propagate
   // Φ = Σ_j A_j ∂O(k−j)/∂W, row-major: it is filled row by row (AddOutputGradient).
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> filtered_jacobian_;
-  Eigen::MatrixXd gram_;               // ΦΦᵀ + λI
+  Eigen::MatrixXd gram_;  // ΦΦᵀ + λI
   Eigen::LDLT<Eigen::MatrixXd> gram_solver_;
   Eigen::VectorXd projected_error_, weight_step_;
   double regularization_floor_ = 0.0;  // λ

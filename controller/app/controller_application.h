@@ -78,7 +78,6 @@ class ControllerApplication : private ControllerPort::Receiver {
   void OnOtherController(std::string_view loop_id, const std::string& other,
                          std::uint64_t other_samples, const std::string& own) override;
 
-
   // Whether it still listens for another controller before it answers (--listen).
   bool Listening() const { return Clock::now().time_since_epoch().count() < listen_until_.load(); }
   // The loop a sample is for; nullptr for another loop's (a binary search, no allocation).

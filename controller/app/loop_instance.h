@@ -147,9 +147,9 @@ class LoopInstance {
   std::optional<ClockedMailbox> mailbox_;  // engaged in clocked mode; fixed after construction
   SilenceWatch silence_;                   // thread-safe on its own
   std::atomic<std::uint64_t> silences_{0};
-  TickInputs tick_;                        // clocked: the inputs of the current tick
-  bool holding_ = false;                   // clocked: the last tick held the MVs
-  std::uint64_t held_ticks_ = 0;           // clocked: ticks held in the current outage
+  TickInputs tick_;               // clocked: the inputs of the current tick
+  bool holding_ = false;          // clocked: the last tick held the MVs
+  std::uint64_t held_ticks_ = 0;  // clocked: ticks held in the current outage
   std::optional<std::uint64_t> last_command_;
   std::atomic<bool> drives_;
   std::set<std::string> other_controllers_;  // the writers already reported, under mutex_

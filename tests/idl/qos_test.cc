@@ -1,6 +1,8 @@
 // Finding and loading idl/neurodmc_qos.xml, and the settings of its profiles.
 #include "idl/qos.h"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -9,8 +11,6 @@
 #include <cstdio>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fstream>
@@ -148,17 +148,20 @@ TEST(LoadQosProfiles, TheDefaultParticipantHasRoomForABurstOfAThousandLoops) {
   EXPECT_FALSE(qos.transport().use_builtin_transports);
   const auto& transports = qos.transport().user_transports;
   ASSERT_EQ(transports.size(), 2u);
-  const auto* shm = dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(transports[0].get());
+  const auto* shm = dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(
+      transports[0].get());
   ASSERT_NE(shm, nullptr);
   EXPECT_EQ(shm->segment_size(), 2u << 20);
   EXPECT_EQ(shm->port_queue_capacity(), 4096u);
-  EXPECT_NE(dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(
-                transports[1].get()),
-            nullptr);
+  EXPECT_NE(
+      dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(transports[1].get()),
+      nullptr);
   ASSERT_EQ(factory->get_participant_qos_from_profile(kParticipantUdpProfile, qos),
             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
   for (const auto& transport : qos.transport().user_transports) {
-    EXPECT_EQ(dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(transport.get()), nullptr);
+    EXPECT_EQ(
+        dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(transport.get()),
+        nullptr);
   }
 }
 

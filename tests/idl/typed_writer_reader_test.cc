@@ -151,8 +151,8 @@ TYPED_TEST(TypedEndpointTest, AThousandLoopsShareOneWriterAndOneReader) {
     }
   }
   std::unique_lock<std::mutex> lock(mutex);
-  const bool all = changed.wait_for(lock, kDeliveryTimeout,
-                                    [&] { return second_heard.size() == kLoops; });
+  const bool all =
+      changed.wait_for(lock, kDeliveryTimeout, [&] { return second_heard.size() == kLoops; });
   EXPECT_TRUE(all) << second_heard.size() << " of " << kLoops << " loops heard";
 }
 

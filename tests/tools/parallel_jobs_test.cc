@@ -52,10 +52,8 @@ TEST(ParallelJobs, AFailureLetsTheOthersFinishAndTheFirstInOrderIsRethrown) {
   for (int threads : {1, 2}) {
     std::atomic<int> finished{0};
     std::vector<std::function<void()>> jobs{
-        [&] { ++finished; },
-        [] { throw std::runtime_error("second"); },
-        [&] { ++finished; },
-        [] { throw std::runtime_error("fourth"); },
+        [&] { ++finished; }, [] { throw std::runtime_error("second"); },
+        [&] { ++finished; }, [] { throw std::runtime_error("fourth"); },
         [&] { ++finished; },
     };
     // The fourth is the costliest, so with two threads it starts (and fails) first.

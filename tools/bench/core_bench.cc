@@ -51,9 +51,9 @@ BENCHMARK(BM_WoodBerryControlStep);
 void BM_WoodBerryShippedDefaultsStep(benchmark::State& state) {
   const neurodmc::config::Scenario scenario = neurodmc::config::LoadScenario(
       std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/wood_berry.yaml");
-  NeuralDmc controller = neurodmc::config::BuildController(
-      scenario, neurodmc::config::BuildModel(scenario),
-      neurodmc::config::ControllerKind::kNeuralDmc);
+  NeuralDmc controller =
+      neurodmc::config::BuildController(scenario, neurodmc::config::BuildModel(scenario),
+                                        neurodmc::config::ControllerKind::kNeuralDmc);
   auto action = controller.MakeControlStep();
   Eigen::VectorXd y = Eigen::Vector2d(0.1, -0.05);
   const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.2);

@@ -141,8 +141,12 @@ int LoopBench::Run(nlohmann::json* out) {
   }
   // The minimal ping-pong's pong: default QoS and participant, so no --qos.
   const std::vector<std::string> pong_argv = {
-      options_.echo.empty() ? bin + "/neurodmc-bench-echo" : options_.echo, "--minimal",
-      "--domain", std::to_string(minimal_domain), "--log-level", options_.child_log_level};
+      options_.echo.empty() ? bin + "/neurodmc-bench-echo" : options_.echo,
+      "--minimal",
+      "--domain",
+      std::to_string(minimal_domain),
+      "--log-level",
+      options_.child_log_level};
   if (options_.echo_status) echo_argv.push_back("--status");
   for (const std::string& a : options_.controller_args) controller_argv.push_back(a);
 
@@ -228,8 +232,7 @@ int LoopBench::Run(nlohmann::json* out) {
           "controller {}, echo {}, minimal pong {}; malformed controls: {} from the "
           "controller, {} from the echo",
           Describe(controller), Describe(echo), Describe(pong),
-          loop_end->ports().mailbox().malformed(),
-          echo_end->ports().mailbox().malformed());
+          loop_end->ports().mailbox().malformed(), echo_end->ports().mailbox().malformed());
     }
     return kExitFailure;
   };

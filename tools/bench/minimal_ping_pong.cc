@@ -63,24 +63,24 @@ MinimalPingPong::MinimalPingPong(int domain, Side side)
     throw std::runtime_error("MinimalPingPong: register_type");
   }
   const bool ping = side == Side::kPing;
-  fdds::Topic* out = Created(participant_->create_topic(ping ? kPingTopic : kPongTopic,
-                                                        type.get_type_name(),
-                                                        fdds::TOPIC_QOS_DEFAULT),
-                             "create_topic");
-  fdds::Topic* in = Created(participant_->create_topic(ping ? kPongTopic : kPingTopic,
-                                                       type.get_type_name(),
-                                                       fdds::TOPIC_QOS_DEFAULT),
-                            "create_topic");
+  fdds::Topic* out =
+      Created(participant_->create_topic(ping ? kPingTopic : kPongTopic, type.get_type_name(),
+                                         fdds::TOPIC_QOS_DEFAULT),
+              "create_topic");
+  fdds::Topic* in =
+      Created(participant_->create_topic(ping ? kPongTopic : kPingTopic, type.get_type_name(),
+                                         fdds::TOPIC_QOS_DEFAULT),
+              "create_topic");
   fdds::Publisher* publisher =
       Created(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT), "create_publisher");
   fdds::Subscriber* subscriber =
       Created(participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT), "create_subscriber");
-  writer_ = Created(publisher->create_datawriter(out, fdds::DATAWRITER_QOS_DEFAULT),
-                    "create_datawriter");
+  writer_ =
+      Created(publisher->create_datawriter(out, fdds::DATAWRITER_QOS_DEFAULT), "create_datawriter");
   fdds::DataReaderQos reader_qos = fdds::DATAREADER_QOS_DEFAULT;
   reader_qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  reader_ = Created(subscriber->create_datareader(in, reader_qos, listener_.get()),
-                    "create_datareader");
+  reader_ =
+      Created(subscriber->create_datareader(in, reader_qos, listener_.get()), "create_datareader");
 }
 
 MinimalPingPong::~MinimalPingPong() {

@@ -51,7 +51,7 @@ class MinimalPingPong {
   std::condition_variable arrived_;
   std::optional<std::uint64_t> newest_;  // ping: the newest pong; guarded by mutex_
   std::chrono::steady_clock::time_point newest_arrival_;  // ping: when it came; guarded
-  std::uint64_t answered_ = 0;           // pong: guarded by mutex_
+  std::uint64_t answered_ = 0;                            // pong: guarded by mutex_
 };
 
 }  // namespace neurodmc::bench

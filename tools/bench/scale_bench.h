@@ -9,12 +9,12 @@ namespace neurodmc::bench {
 /// What neurodmc-bench-scale is asked to measure (its command line).
 struct ScaleBenchOptions {
   std::vector<int> sizes{1, 8, 64};
-  double period = 1.0;    ///< wall-clock seconds between samples of every loop
-  double seconds = 20.0;  ///< measured per size
-  int warmup = 3;         ///< periods before measuring
+  double period = 1.0;         ///< wall-clock seconds between samples of every loop
+  double seconds = 20.0;       ///< measured per size
+  int warmup = 3;              ///< periods before measuring
   double idle_seconds = 10.0;  ///< the controller's idle CPU is measured over this, before samples
   int processes = 1;           ///< controller processes the loops are dealt to (one domain)
-  std::string scenario;   ///< the loops' scenario
+  std::string scenario;        ///< the loops' scenario
 };
 
 /// One controller process hosting N loops, against N simulated plants in this process that

@@ -74,7 +74,7 @@ TEST(SilenceWatchTest, AfterTheRunEndsNothingIsSilentUntilTheNextRun) {
   const SilenceWatch::Arrival next_run = watch.Arrived(kStart + seconds(120));
   EXPECT_FALSE(next_run.silence_ended);  // a new run: no silence to end
   EXPECT_TRUE(next_run.armed);
-  EXPECT_EQ(watch.period(), seconds(1));               // the gap between runs is no interval
+  EXPECT_EQ(watch.period(), seconds(1));  // the gap between runs is no interval
   EXPECT_EQ(*watch.SilentAt(), kStart + seconds(122));
 }
 
