@@ -21,6 +21,25 @@ neurodmc::plant::TransferFunctionMatrix WoodBerry() {
                                                   {4.9, 13.2, 3.0}});
 }
 
+// Steps @p controller with changing measurements, learning on; with @p prepare_off_the_clock
+// NeuralDmc::PrepareNextStep runs between the steps, untimed.
+void RunSteps(benchmark::State& state, NeuralDmc& controller, bool prepare_off_the_clock) {
+  auto action = controller.MakeControlStep();
+  Eigen::VectorXd y = Eigen::Vector2d(0.1, -0.05);
+  const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.2);
+  const Eigen::VectorXd r = Eigen::Vector2d::Zero();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(controller.Step(y, d, r, true, &action));
+    benchmark::DoNotOptimize(action.u.data());
+    y *= -1.0;  // keep the inputs changing so nothing settles into a trivial case
+    if (prepare_off_the_clock) {
+      state.PauseTiming();
+      controller.PrepareNextStep();
+      state.ResumeTiming();
+    }
+  }
+}
+
 // One Wood-Berry control step as the paper runs it: DMC (P = 40, N = 5, model horizon 200)
 // with the ΔU_m/ΔU_d split, one learning step of the 4-10-2 network, and its forward pass.
 void BM_WoodBerryControlStep(benchmark::State& state) {
@@ -32,15 +51,7 @@ void BM_WoodBerryControlStep(benchmark::State& state) {
       std::move(network), neurodmc::learner::Bpp({{0, 1, 2, 3}, Eigen::VectorXd::Constant(1, 0.5)}),
       {0.01, Eigen::Vector2d(0.3, 0.3)});
   NeuralDmc controller(std::move(dmc), std::move(learner));
-  auto action = controller.MakeControlStep();
-  Eigen::VectorXd y = Eigen::Vector2d(0.1, -0.05);
-  const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.2);
-  const Eigen::VectorXd r = Eigen::Vector2d::Zero();
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(controller.Step(y, d, r, true, &action));
-    benchmark::DoNotOptimize(action.u.data());
-    y *= -1.0;  // keep the inputs changing so nothing settles into a trivial case
-  }
+  RunSteps(state, controller, false);
 }
 BENCHMARK(BM_WoodBerryControlStep);
 
@@ -54,17 +65,11 @@ void BM_WoodBerryShippedDefaultsStep(benchmark::State& state) {
   NeuralDmc controller =
       neurodmc::config::BuildController(scenario, neurodmc::config::BuildModel(scenario),
                                         neurodmc::config::ControllerKind::kNeuralDmc);
-  auto action = controller.MakeControlStep();
-  Eigen::VectorXd y = Eigen::Vector2d(0.1, -0.05);
-  const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.2);
-  const Eigen::VectorXd r = Eigen::Vector2d::Zero();
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(controller.Step(y, d, r, true, &action));
-    benchmark::DoNotOptimize(action.u.data());
-    y *= -1.0;
-  }
+  RunSteps(state, controller, state.range(0) != 0);
 }
-BENCHMARK(BM_WoodBerryShippedDefaultsStep);
+// /0: the whole step; /1: the answer's path, with what the controller computes after the
+// answer is sent (NeuralDmc::PrepareNextStep) done off the clock.
+BENCHMARK(BM_WoodBerryShippedDefaultsStep)->Arg(0)->Arg(1);
 
 // One 3-min sample of the exact Wood-Berry plant.
 void BM_WoodBerryPlantSample(benchmark::State& state) {
