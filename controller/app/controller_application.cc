@@ -104,6 +104,7 @@ void ControllerApplication::Serve() {
     }
     // A silent loop is looked for here, not by a DDS deadline (SilenceWatch): at the earliest
     // moment a loop could have fallen silent, and no sooner than kSilenceCheckInterval.
+    silence_armed_ = false;  // an arrival that arms a loop from here on is seen below
     lock.unlock();
     const Clock::time_point now = Clock::now();
     std::optional<Clock::time_point> wake_at;
@@ -113,7 +114,7 @@ void ControllerApplication::Serve() {
     }
     if (wake_at) wake_at = std::max(*wake_at, now + kSilenceCheckInterval);
     lock.lock();
-    if (stop_requested_ || checkpoints_queued_ || samples_reached_) continue;
+    if (stop_requested_ || checkpoints_queued_ || samples_reached_ || silence_armed_) continue;
     const Clock::rep last = last_measurement_.load();
     if (settings_.idle_exit_s > 0.0 && last != 0) {
       const Clock::time_point deadline = Clock::time_point(Clock::duration(last)) +
@@ -179,7 +180,7 @@ void ControllerApplication::OnMeasurement(std::string_view loop_id, std::uint64_
   if (loop == nullptr) return;
   const Clock::time_point now = Clock::now();
   // Once per silence (or start): the thread in Run() has a new moment to look at.
-  if (loop->NoteArrival(now)) Raise(nullptr);
+  if (loop->NoteArrival(now)) Raise(&silence_armed_);
   // The first one starts the idle deadline, which the thread in Run() may be asleep without.
   if (last_measurement_.exchange(now.time_since_epoch().count()) == 0 &&
       settings_.idle_exit_s > 0.0) {

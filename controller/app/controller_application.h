@@ -102,6 +102,7 @@ class ControllerApplication : private ControllerPort::Receiver {
   bool stop_requested_ = false;
   bool checkpoints_queued_ = false;
   bool samples_reached_ = false;
+  bool silence_armed_ = false;  // a loop has a new moment to fall silent at (SilenceWatch)
   bool clock_running_ = true;
   std::atomic<bool> refused_{false};
   std::atomic<Clock::rep> listen_until_{0};  // steady_clock ticks: no answer before
