@@ -117,7 +117,7 @@ class DisturbanceErrorLearner {
   // kFiltered: ‖A_j‖_F per j, and scratch for the passes of U_n(k−j) and the step.
   void LearnFiltered(const Eigen::Ref<const Eigen::VectorXd>& error);
   void ComputeFilteredJacobian();  // Φ and the factorised ΦΦᵀ + λI, into the members below
-  bool prepared_ = false;          // they hold the next Step()'s already
+  bool prepared_ = false;          // true: they already hold what the next Step() needs
   Eigen::VectorXd effect_norm_;
   Eigen::VectorXd past_input_;
   Eigen::VectorXd effect_row_;  // one row of A_j, as the output vector to back-propagate
