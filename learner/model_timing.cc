@@ -9,6 +9,9 @@ namespace neurodmc::learner {
 
 namespace {
 
+// A first-order lag is within 5 % of its final value after 3 τ.
+constexpr int kSettlingTimeConstants = 3;
+
 int HorizonOf(const Eigen::MatrixXd& steps, int num_outputs) {
   if (num_outputs < 1 || steps.rows() == 0 || steps.rows() % num_outputs != 0) {
     throw std::invalid_argument("model timing: " + std::to_string(steps.rows()) +
@@ -66,7 +69,11 @@ std::vector<int> DelaysFromModel(const Eigen::MatrixXd& input_steps,
     for (Eigen::Index l = 0; l < nd; ++l) {
       const ElementTiming& t = d[static_cast<std::size_t>(i * nd + l)];
       if (!t.responds) continue;
-      newest_needed = std::max(newest_needed, std::max(0, t.dead_time - fastest) + t.time_constant);
+      // The cancelling feedforward −G_d/G_u is a lead-lag behind the dead-time lead: its
+      // answer to a step in D settles within 5 % after three of the disturbance's time
+      // constants, so the network needs D's history over the lead plus 3 τ.
+      newest_needed = std::max(newest_needed, std::max(0, t.dead_time - fastest) +
+                                                  kSettlingTimeConstants * t.time_constant);
     }
   }
   const int count = std::clamp(newest_needed + 1, min_delays, max_delays);

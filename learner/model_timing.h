@@ -20,10 +20,10 @@ std::vector<ElementTiming> TimingOf(const Eigen::MatrixXd& steps, int num_output
 
 /// The BPP's delays, 0 … n (n + 1 per disturbance), from the model (learner/LEARNING.md,
 /// "The window"): n covers, for every CV and disturbance, the disturbance's dead time
-/// beyond the CV's fastest MV plus the disturbance's time constant, between min_delays
-/// and max_delays delays.
+/// beyond the CV's fastest MV plus three of the disturbance's time constants (the
+/// cancelling feedforward settles within 5 %), between min_delays and max_delays delays.
 std::vector<int> DelaysFromModel(const Eigen::MatrixXd& input_steps,
                                  const Eigen::MatrixXd& disturbance_steps, int num_outputs,
-                                 int min_delays = 4, int max_delays = 16);
+                                 int min_delays = 4, int max_delays = 32);
 
 }  // namespace neurodmc::learner

@@ -102,16 +102,16 @@ TEST(ModelTimingTest, DeadTimeAndTimeConstantOfASampledFopdt) {
 
 TEST(ModelTimingTest, TheWindowCoversTheDisturbancesLeadOverTheMvAndItsLag) {
   // The MV answers after 1 sample; the disturbance arrives after 6 with τ = 4: the network
-  // must hold D for 6 − 1 + 4 = 9 samples, delays 0..9.
+  // must hold D for 6 − 1 + 3 · 4 = 17 samples, delays 0..17.
   const std::vector<int> delays =
       DelaysFromModel(Fopdt(1.0, 3.0, 1, 80), Fopdt(1.0, 4.0, 6, 80), 1);
-  ASSERT_EQ(delays.size(), 10u);
+  ASSERT_EQ(delays.size(), 18u);
   EXPECT_EQ(delays.front(), 0);
-  EXPECT_EQ(delays.back(), 9);
+  EXPECT_EQ(delays.back(), 17);
   // A disturbance faster than the MV needs only its own lag, but at least 4 delays.
   EXPECT_EQ(DelaysFromModel(Fopdt(1.0, 3.0, 5, 80), Fopdt(1.0, 1.0, 0, 80), 1).size(), 4u);
-  // And at most 16.
-  EXPECT_EQ(DelaysFromModel(Fopdt(1.0, 3.0, 0, 200), Fopdt(1.0, 40.0, 9, 200), 1).size(), 16u);
+  // And at most 32.
+  EXPECT_EQ(DelaysFromModel(Fopdt(1.0, 3.0, 0, 200), Fopdt(1.0, 40.0, 9, 200), 1).size(), 32u);
 }
 
 }  // namespace

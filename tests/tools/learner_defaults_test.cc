@@ -85,7 +85,8 @@ TEST(LearnerDefaultsTest, AnEmptyLearnerSectionResolvesFromTheModel) {
   EXPECT_NEAR(r.output_scale(1), 0.292, 1e-3);
   EXPECT_EQ(r.disturbance_scale(0), 0.5);
   EXPECT_EQ(r.delays_from, "model");
-  EXPECT_EQ(r.delays.size(), 9u);  // 0..8: the feed's 8.1 min to x_D beyond reflux's 1 min, + τ
+  // 0..20: the feed reaches x_D 2 samples after the reflux (8.1 against 1 min), + 3 τ (τ = 6).
+  EXPECT_EQ(r.delays.size(), 21u);
   EXPECT_GT(r.effect_samples, 10);
   const std::string text = config::DescribeLearner(r);
   EXPECT_NE(text.find("output_scale 0.135"), std::string::npos) << text;
@@ -154,9 +155,9 @@ TEST(LearnerDefaultsTest, ADefaultNetworkDoesNotDriftOver150Cycles) {
   EXPECT_GT(DriftOf(paper), 2.0);
 }
 
-// The window from the model brings the network closer to feedforward DMC on the unseen
-// pattern than the paper's four delays (both still far from it: learner/LEARNING.md).
-TEST(LearnerDefaultsTest, TheModelsWindowComesCloserToFeedforwardDmc) {
+// The window from the model (lead + 3 τ) brings the network within 3 × feedforward DMC on the
+// unseen pattern (2.7 ×, learner/LEARNING.md); the paper's four delays stay 8.5 × away.
+TEST(LearnerDefaultsTest, TheModelsWindowComesWithin3TimesFeedforwardDmc) {
   config::Scenario s = config::LoadScenario(WriteWoodBerry("window", 1.0));
   const auto total = [](const nlohmann::json& v) {
     double t = 0.0;
@@ -168,6 +169,8 @@ TEST(LearnerDefaultsTest, TheModelsWindowComesCloserToFeedforwardDmc) {
   const nlohmann::json paper = RunGeneralization(Context(s, "window_paper")).summary;
   EXPECT_LT(total(chosen["nn_ise"]), total(paper["nn_ise"]));
   EXPECT_LT(total(chosen["ffdmc_ise"]), total(chosen["nn_ise"]));
+  EXPECT_LE(total(chosen["nn_ise"]), 3.0 * total(chosen["ffdmc_ise"]));
+  EXPECT_GT(total(paper["nn_ise"]), 3.0 * total(paper["ffdmc_ise"]));
   EXPECT_LT(total(chosen["nn_ise"]), 0.1 * total(chosen["dmc_alone_ise"]));
 }
 

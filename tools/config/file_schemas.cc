@@ -336,8 +336,8 @@ KeySpec MakeScenarioSchema() {
                     "samples",
                     "from the model",
                     "the network's inputs are D(k - n) for each n here; from the model: 0..n, "
-                    "n covering each disturbance's dead time beyond its CV's fastest MV plus its "
-                    "time constant (4 to 16 delays)",
+                    "n covering each disturbance's dead time beyond its CV's fastest MV plus three "
+                    "of its time constants (4 to 32 delays)",
                     {}},
                    {"differences",
                     "true or false",

@@ -16,7 +16,7 @@ dmc:                       # the paper's tuning
   move_suppression: [1, 1] # Λ = I
 
 # The 4-10-2 network of Fig. 3 on D(k-n), n = 0..3: the paper's BPP, kept for the
-# reproduction (without `delays` the model would choose 0..8). Everything else is the
+# reproduction (without `delays` the model would choose 0..20). Everything else is the
 # default (learner/LEARNING.md): the filtered update, its learning rate, and the scales from
 # the model (2 x the steady-state feedforward over the disturbance range below, ±0.5 lb/min).
 learner:
