@@ -2,6 +2,7 @@
 if(TARGET neurodmc_bench_dds)
   neurodmc_add_test(neurodmc_bench_test
     SOURCES rtt_summary_test.cc process_usage_test.cc udp_qos_file_test.cc echo_source_test.cc
+            recorded_rows_test.cc
     LIBS neurodmc_bench_dds)
 endif()
 

@@ -14,12 +14,12 @@ neurodmc_expose_headers(neurodmc_bench_support FOLDER tools/bench
 target_link_libraries(neurodmc_bench_support PUBLIC neurodmc_plant_runner
                       nlohmann_json::nlohmann_json)
 add_library(neurodmc_bench_dds udp_qos_file.cc bench_peer_end.cc echo_peer.cc loop_bench.cc
-            minimal_ping_pong.cc scale_bench.cc)
+            minimal_ping_pong.cc scale_bench.cc recorded_rows.cc)
 neurodmc_expose_headers(neurodmc_bench_dds FOLDER tools/bench
   HEADERS udp_qos_file.h bench_peer_end.h echo_peer.h loop_bench.h minimal_ping_pong.h
-          scale_bench.h)
+          scale_bench.h recorded_rows.h)
 target_link_libraries(neurodmc_bench_dds PUBLIC neurodmc_bench_support neurodmc_plant_dds
-                      neurodmc_plant_app neurodmc_process)
+                      neurodmc_plant_app neurodmc_process neurodmc_monitor)
 
 add_executable(neurodmc-bench-echo echo_peer_main.cc)
 target_link_libraries(neurodmc-bench-echo PRIVATE neurodmc_bench_dds)
@@ -32,4 +32,4 @@ add_dependencies(neurodmc-bench-loop neurodmc-bench-echo neurodmc-controller)
 add_executable(neurodmc-bench-scale scale_bench_main.cc)
 target_link_libraries(neurodmc-bench-scale PRIVATE neurodmc_bench_dds neurodmc_process)
 target_compile_definitions(neurodmc-bench-scale PRIVATE NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(neurodmc-bench-scale neurodmc-controller)
+add_dependencies(neurodmc-bench-scale neurodmc-controller neurodmc-monitor)

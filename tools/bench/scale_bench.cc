@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -18,6 +19,7 @@
 #include "plant/app/control_hold.h"
 #include "plant/app/run_schedule.h"
 #include "tools/bench/process_usage.h"
+#include "tools/bench/recorded_rows.h"
 #include "tools/bench/rtt_summary.h"
 #include "tools/config/plant_file.h"
 #include "tools/config/plant_scenario.h"
@@ -52,15 +54,15 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   const auto periods =
       static_cast<std::size_t>(options_.warmup + options_.seconds / options_.period + 0.5);
 
+  const std::filesystem::path bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
   std::vector<std::unique_ptr<BenchLoop>> loops;
   // The loops are dealt to the controller processes in turn (--processes): one domain, as a
   // site that shards its loops over processes or hosts would run them.
   const int processes = std::max(1, std::min(options_.processes, size));
   std::vector<std::vector<std::string>> argvs(
       static_cast<std::size_t>(processes),
-      {(std::filesystem::read_symlink("/proc/self/exe").parent_path() / "neurodmc-controller")
-           .string(),
-       "--config", options_.scenario, "--domain", std::to_string(domain), "--log-level", "warn"});
+      {(bin / "neurodmc-controller").string(), "--config", options_.scenario, "--domain",
+       std::to_string(domain), "--log-level", "warn"});
   for (int i = 0; i < size; ++i) {
     loops.push_back(std::make_unique<BenchLoop>(
         "bench-" + std::to_string(i), config::MakePlant(scenario.plant), steady.inputs, periods));
@@ -97,6 +99,24 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   for (const std::vector<std::string>& argv : argvs) {
     controllers.push_back(std::make_unique<process::ChildProcess>(argv));
   }
+  // The monitor stops by itself once every published sample is recorded and joined with its
+  // status (--samples), or --linger seconds after the last one arrived.
+  const bool monitored = !options_.monitor_folder.empty();
+  const std::string db = options_.monitor_folder + "/loops-" + std::to_string(size) + ".sqlite";
+  std::unique_ptr<process::ChildProcess> monitor;
+  if (monitored) {
+    std::filesystem::create_directories(options_.monitor_folder);
+    monitor = std::make_unique<process::ChildProcess>(
+        std::vector<std::string>{(bin / "neurodmc-monitor").string(), "--all-loops", "--domain",
+                                 std::to_string(domain), "--config", options_.scenario, "--db", db,
+                                 "--overwrite", "--no-plots", "--view", "none", "--log-level",
+                                 "warn", "--samples", std::to_string(size * periods), "--linger",
+                                 "5"},
+        options_.monitor_folder + "/monitor-" + std::to_string(size) + ".log");
+  }
+  const auto monitor_cpu_us = [&] {
+    return monitored ? ReadProcessUsage(monitor->pid()).cpu_us : 0.0;
+  };
   // What the controllers used so far, summed: CPU µs (schedstat) and resident MiB.
   const auto cpu_us = [&] {
     double total = 0.0;
@@ -109,10 +129,12 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
     return total;
   };
   const auto match_timeout = std::chrono::seconds(20 + 5 * processes);
-  if (!measurement_writer.WaitForMatch(match_timeout, processes) ||
-      !disturbance_writer.WaitForMatch(match_timeout, processes) ||
+  const int readers = processes + (monitored ? 1 : 0);
+  if (!measurement_writer.WaitForMatch(match_timeout, readers) ||
+      !disturbance_writer.WaitForMatch(match_timeout, readers) ||
       !control_reader.WaitForMatch(match_timeout, processes)) {
-    throw std::runtime_error("the controllers did not appear on domain " + std::to_string(domain));
+    throw std::runtime_error("the controllers (and monitor) did not appear on domain " +
+                             std::to_string(domain));
   }
   // Idle: every loop matched, no sample yet. From the threads' schedstat (nanoseconds): an
   // idle controller uses less than one 10-ms tick of /proc/PID/stat in seconds.
@@ -126,7 +148,7 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
 
   neurodmc::Measurement measurement;
   neurodmc::Disturbance disturbance;
-  double cpu_start = 0.0;
+  double cpu_start = 0.0, monitor_cpu_start = 0.0;
   Clock::time_point wall_start;
   std::cerr << "  " << size << " loop(s): ";
   Clock::time_point next = Clock::now();
@@ -137,6 +159,7 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   for (std::size_t k = 0; k < periods; ++k) {
     if (k == static_cast<std::size_t>(options_.warmup)) {
       cpu_start = cpu_us() * 1e-6;
+      monitor_cpu_start = monitor_cpu_us() * 1e-6;
       wall_start = Clock::now();
       measuring.store(true);
     }
@@ -173,7 +196,22 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   const double cpu = cpu_us() * 1e-6 - cpu_start;
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
   const double busy_mib = resident_mib();
+  const double monitor_cpu = monitor_cpu_us() * 1e-6 - monitor_cpu_start;
   measuring.store(false);
+  nlohmann::json recorded = nullptr;
+  if (monitored) {
+    // The controllers stay up until the monitor has the statuses of the last samples.
+    const Clock::time_point drain_start = Clock::now();
+    const std::optional<int> exit_code = monitor->Wait(std::chrono::seconds(60));
+    const double drain_s = std::chrono::duration<double>(Clock::now() - drain_start).count();
+    if (!exit_code) monitor->Stop();
+    recorded = {{"db", db},
+                {"published_samples_per_table", size * periods},
+                {"distinct_samples_recorded", DistinctSamplesPerTable(db)},
+                {"monitor_exit_code", monitor->exit_code().value_or(-1)},
+                {"seconds_from_last_sample_to_monitor_exit", drain_s},
+                {"monitor_cpu_percent_of_one_core", 100.0 * monitor_cpu / wall}};
+  }
   for (const auto& c : controllers) c->Stop();
   std::cerr << "\n";
 
@@ -203,7 +241,8 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
           {"controller_cpu_us_per_loop_sample", 1e6 * cpu / loop_samples},
           {"rtt_p50_us", NearestRankPercentile(rtt_us, 0.50)},
           {"rtt_p99_us", NearestRankPercentile(rtt_us, 0.99)},
-          {"rtt_max_us", NearestRankPercentile(rtt_us, 1.0)}};
+          {"rtt_max_us", NearestRankPercentile(rtt_us, 1.0)},
+          {"monitor", recorded}};
 }
 
 }  // namespace neurodmc::bench

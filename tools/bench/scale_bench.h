@@ -15,6 +15,9 @@ struct ScaleBenchOptions {
   double idle_seconds = 10.0;  ///< the controller's idle CPU is measured over this, before samples
   int processes = 1;           ///< controller processes the loops are dealt to (one domain)
   std::string scenario;        ///< the loops' scenario
+  /// Not empty: a neurodmc-monitor --all-loops records every loop to
+  /// <monitor_folder>/loops-<N>.sqlite, and the report says what reached the log.
+  std::string monitor_folder;
 };
 
 /// One controller process hosting N loops, against N simulated plants in this process that
@@ -22,7 +25,9 @@ struct ScaleBenchOptions {
 /// (user + system, as a share of one core and per loop-sample) and the round trip from just
 /// before Measurement(k) of loop i is written to the arrival of the ControlAction answering
 /// it. A loop late in the burst waits for those before it: that wait is part of the cost of
-/// hosting many loops, and the percentiles show it.
+/// hosting many loops, and the percentiles show it. With a monitor, the samples its log holds
+/// after the run are counted per table against those published, and its CPU is measured
+/// over the same window as the controllers'.
 class ScaleBench {
  public:
   explicit ScaleBench(ScaleBenchOptions options) : options_(std::move(options)) {}

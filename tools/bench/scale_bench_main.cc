@@ -13,7 +13,10 @@
 //   ticks of /proc/PID/stat), as a share of one core, and per loop-sample;
 // - its resident memory, idle and busy, and per loop;
 // - the round trip per sample: from just before Measurement(k) of loop i is written to the
-//   moment the ControlAction answering it reaches this process (p50, p99, max).
+//   moment the ControlAction answering it reaches this process (p50, p99, max);
+// - with --monitor DIR, a neurodmc-monitor recording every loop: its CPU, and the distinct
+//   samples its log holds per topic against those published (a recorder that keeps up
+//   loses none).
 // stdout: one JSON object; stderr: progress. The controller is ended by PID.
 #include <unistd.h>
 
@@ -49,6 +52,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--scenario", options.scenario, "the loops' scenario")->check(CLI::ExistingFile);
+  app.add_option("--monitor", options.monitor_folder,
+                 "also run neurodmc-monitor --all-loops, recording to DIR/loops-N.sqlite, and "
+                 "count what reached its log");
   if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   try {
     const neurodmc::bench::ScaleBench bench(options);
