@@ -114,9 +114,9 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
                                  "5"},
         options_.monitor_folder + "/monitor-" + std::to_string(size) + ".log");
   }
-  const auto monitor_cpu_us = [&] {
-    return monitored ? ReadProcessUsage(monitor->pid()).cpu_us : 0.0;
-  };
+  // The monitor's from /proc/PID/stat, which keeps the time of threads that have ended
+  // (schedstat of the live threads lost some and went below its start).
+  const auto monitor_cpu_us = [&] { return monitored ? 1e6 * CpuSeconds(monitor->pid()) : 0.0; };
   // What the controllers used so far, summed: CPU µs (schedstat) and resident MiB.
   const auto cpu_us = [&] {
     double total = 0.0;
