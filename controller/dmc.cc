@@ -65,12 +65,12 @@ Dmc::Dmc(StepResponseModel model, DmcTuning tuning)
                                     "): an MV has no effect within P and Λ is 0");
   gain_ = qr.solve(right);
   first_move_gain_ = gain_.topRows(nu_);
+  summed_first_move_gain_ = Eigen::MatrixXd::Zero(nu_, ny_);
+  for (int i = 0; i < p; ++i) summed_first_move_gain_ += first_move_gain_.middleCols(i * ny_, ny_);
 
   free_response_ = Eigen::VectorXd::Zero((horizon_ + 1) * ny_);
   u_dmc_ = Eigen::VectorXd::Zero(nu_);
   last_disturbance_ = Eigen::VectorXd::Zero(nd_);
-  error_model_ = Eigen::VectorXd::Zero(p * ny_);
-  error_disturbance_ = Eigen::VectorXd::Zero(p * ny_);
   delta_d_ = Eigen::VectorXd::Zero(nd_);
   zero_move_ = Eigen::VectorXd::Zero(nu_);
   error_total_ = Eigen::VectorXd::Zero(p * ny_);
@@ -142,13 +142,19 @@ DmcStatus Dmc::Plan(const Eigen::Ref<const Eigen::VectorXd>& y,
   AddMeasuredDisturbance(d);
 
   moves->disturbance_estimate = y - free_response_.head(ny_);  // Eq. 9
-  // Eq. 10: e_m(i) = R − Ŷ*(k+i), e_d(i) = −d(k), i = 1..P.
-  for (int i = 0; i < p; ++i) {
-    error_model_.segment(i * ny_, ny_) = r - free_response_.segment((i + 1) * ny_, ny_);
-    error_disturbance_.segment(i * ny_, ny_) = -moves->disturbance_estimate;
+  // Eqs. 10-11 without forming e_m and e_d: with e_m(i) = R − Ŷ*(k+i) and e_d(i) = −d̂(k)
+  // for i = 1..P, K e_m = K_Σ R − K Ŷ*(k+1 … k+P) (a contiguous slice of the free response)
+  // and K e_d = −K_Σ d̂(k).
+  const auto predicted = free_response_.segment(ny_, p * ny_);
+  moves->delta_u_model.noalias() = summed_first_move_gain_ * r;
+  moves->delta_u_model.noalias() -= first_move_gain_ * predicted;
+  moves->delta_u_disturbance.noalias() = -summed_first_move_gain_ * moves->disturbance_estimate;
+  if (constrained_) {
+    for (int i = 0; i < p; ++i) {
+      error_total_.segment(i * ny_, ny_) =
+          r - moves->disturbance_estimate - predicted.segment(i * ny_, ny_);
+    }
   }
-  moves->delta_u_model.noalias() = first_move_gain_ * error_model_;              // Eq. 11
-  moves->delta_u_disturbance.noalias() = first_move_gain_ * error_disturbance_;  // Eq. 11
   setpoint_ = r;
   return DmcStatus::kOk;
 }
@@ -160,7 +166,6 @@ void Dmc::Commit(const Eigen::Ref<const Eigen::VectorXd>& u_network,
   moves->qp_failed = false;
   moves->pinned.setZero();
   if (constrained_) {
-    error_total_ = error_model_ + error_disturbance_;
     const ConstrainedMove solved =
         constrained_->Solve(error_total_, setpoint_, u_dmc_, u_network, u_network_before,
                             unconstrained_first_, moves->delta_u_total);

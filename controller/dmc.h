@@ -139,18 +139,20 @@ class Dmc {
   int ny_, nu_, nd_, horizon_;
   Eigen::MatrixXd dynamic_matrix_;
   Eigen::MatrixXd gain_;
-  Eigen::MatrixXd first_move_gain_;  // the first nu rows of K
-  Eigen::VectorXd free_response_;    // (horizon + 1) · ny
+  // The first nu rows of K, row-major: each MV's move is one dot product over P · ny.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> first_move_gain_;
+  // K_Σ: the sum of first_move_gain_'s P column blocks (nu × ny), what it makes of an error
+  // that is the same at every i (R, and d̂ in e_d).
+  Eigen::MatrixXd summed_first_move_gain_;
+  Eigen::VectorXd free_response_;  // (horizon + 1) · ny
   Eigen::VectorXd u_dmc_;
   Eigen::VectorXd last_disturbance_;
-  Eigen::VectorXd error_model_;        // e_m (Eq. 10), P · ny
-  Eigen::VectorXd error_disturbance_;  // e_d (Eq. 10), P · ny
   Eigen::VectorXd delta_d_;
   Eigen::VectorXd zero_move_;
   std::optional<ConstrainedMoves> constrained_;  // with limits
-  Eigen::VectorXd error_total_;                  // e = e_m + e_d, for the constrained problem
-  Eigen::VectorXd setpoint_;                     // R of the planned step
-  Eigen::VectorXd unconstrained_first_;          // ΔU_m + ΔU_d
+  Eigen::VectorXd error_total_;          // e = e_m + e_d (Eq. 10), for the constrained problem
+  Eigen::VectorXd setpoint_;             // R of the planned step
+  Eigen::VectorXd unconstrained_first_;  // ΔU_m + ΔU_d
 };
 
 }  // namespace neurodmc::controller

@@ -21,8 +21,10 @@ double WeightRms(const std::vector<Eigen::MatrixXd>& weights) {
   double sum = 0.0;
   Eigen::Index count = 0;
   for (const Eigen::MatrixXd& w : weights) {
-    if (!w.allFinite()) return std::numeric_limits<double>::quiet_NaN();
-    sum += w.squaredNorm();
+    const double squares = w.squaredNorm();
+    // One pass in the common case: a finite sum of squares means finite weights.
+    if (!std::isfinite(squares) && !w.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+    sum += squares;
     count += w.size();
   }
   return count > 0 ? std::sqrt(sum / static_cast<double>(count)) : 0.0;

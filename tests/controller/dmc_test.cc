@@ -125,12 +125,17 @@ TEST(DmcTest, SplitAddsUpToTheFullMove) {
     const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.1 * k);
     const Eigen::VectorXd free = dmc.free_response();
     ASSERT_EQ(dmc.Step(y, d, r, &moves), DmcStatus::kOk);
-    Eigen::VectorXd e(80);
-    for (int i = 0; i < 40; ++i)
-      e.segment(2 * i, 2) = r - free.segment(2 * (i + 1), 2) - (y - free.head(2));
-    const Eigen::VectorXd expected = (dmc.gain() * e).head(2);
+    // Each part on its own: the Dmc sums K's column blocks for what is the same at every i.
+    Eigen::VectorXd e_m(80), e_d(80);
+    for (int i = 0; i < 40; ++i) {
+      e_m.segment(2 * i, 2) = r - free.segment(2 * (i + 1), 2);
+      e_d.segment(2 * i, 2) = -(y - free.head(2));
+    }
+    const Eigen::VectorXd expected = (dmc.gain() * (e_m + e_d)).head(2);
     EXPECT_EQ(moves.delta_u_total, moves.delta_u_model + moves.delta_u_disturbance);
     EXPECT_TRUE(moves.delta_u_total.isApprox(expected, 1e-12));
+    EXPECT_TRUE(moves.delta_u_model.isApprox((dmc.gain() * e_m).head(2), 1e-12));
+    EXPECT_TRUE(moves.delta_u_disturbance.isApprox((dmc.gain() * e_d).head(2), 1e-12));
     EXPECT_TRUE(moves.disturbance_estimate.isApprox(y - free.head(2), 1e-15));
   }
 }
