@@ -115,6 +115,25 @@ TEST(MonitorDdsTest, RecordsEverySampleOfItsLoopAndSumsTheIsePerCycle) {
   EXPECT_EQ(k, static_cast<std::uint64_t>(samples));
 }
 
+// The monitor's readers request no deadline (the contract, idl/README.md), so a plant whose
+// writers offer a long one, or none, is still heard. (They asked for 24 h until 2026-12:
+// a writer offering 48 h was refused, and every sample rescheduled a timer.)
+TEST(MonitorDdsTest, WritersOfferingAnyDeadlineAreHeard) {
+  const std::string loop = TestLoopId("any_deadline");
+  const std::string path = TestFolder("any_deadline") + "/log.sqlite";
+  SampleLog log(path, SmallMeta(loop));
+  Monitor monitor({loop, false, SmallShape(4)}, &log);
+  dds::Participant monitor_participant(TestDomain());
+  MonitorSubscriber subscriber(monitor_participant, monitor);
+  dds::Participant plant(TestDomain());
+  dds::WriterOptions two_days;
+  two_days.deadline = std::chrono::hours(48);
+  dds::TypedWriter<neurodmc::Measurement> measurement(plant, two_days);
+  ASSERT_TRUE(measurement.WaitForMatch(10s));
+  ASSERT_TRUE(measurement.Write(MakeMeasurement(loop, 0)));
+  ASSERT_TRUE(WaitUntil([&] { return Rows(path, "measurement") == 1; }, 20000ms));
+}
+
 TEST(MonitorDdsTest, ALateMonitorStillGetsTheCurrentSetPoint) {
   const std::string loop = TestLoopId("late");
   const std::string path = TestFolder("late") + "/log.sqlite";

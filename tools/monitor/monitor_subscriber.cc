@@ -5,20 +5,18 @@
 namespace neurodmc::monitor {
 
 template <class T>
-dds::ReaderOptions<T> MonitorSubscriber::OptionsFor(Monitor& monitor, bool long_deadline) {
+dds::ReaderOptions<T> MonitorSubscriber::OptionsFor(Monitor& monitor) {
   dds::ReaderOptions<T> options;
   options.on_sample = [&monitor](const T& sample, const eprosima::fastdds::dds::SampleInfo&) {
     monitor.Receive(sample);
   };
-  // A finite deadline on the set point reader would refuse its writers, which offer none.
-  if (long_deadline) options.deadline = kDeadline;
   return options;
 }
 
 MonitorSubscriber::MonitorSubscriber(const dds::Participant& participant, Monitor& monitor) {
   // The set point first: a late joiner gets the current one (TRANSIENT_LOCAL) before the
   // samples it applies to.
-  set_point_.emplace(participant, OptionsFor<neurodmc::SetPoint>(monitor, false));
+  set_point_.emplace(participant, OptionsFor<neurodmc::SetPoint>(monitor));
   // Their writers tell the controllers of a loop apart: one per loop is right.
   dds::ReaderOptions<neurodmc::ControllerStatus> statuses;
   statuses.on_sample = [&monitor](const neurodmc::ControllerStatus& s,
@@ -26,13 +24,12 @@ MonitorSubscriber::MonitorSubscriber(const dds::Participant& participant, Monito
     monitor.Receive(s);
     monitor.NoteController(s.loop_id().to_string(), dds::WriterId(info.publication_handle));
   };
-  statuses.deadline = kDeadline;
   status_.emplace(participant, std::move(statuses));
-  control_action_.emplace(participant, OptionsFor<neurodmc::ControlAction>(monitor, true));
-  disturbance_.emplace(participant, OptionsFor<neurodmc::Disturbance>(monitor, true));
+  control_action_.emplace(participant, OptionsFor<neurodmc::ControlAction>(monitor));
+  disturbance_.emplace(participant, OptionsFor<neurodmc::Disturbance>(monitor));
   // The plant disposes its measurement instance at the end of its run (idl/README.md).
   dds::ReaderOptions<neurodmc::Measurement> measurements =
-      OptionsFor<neurodmc::Measurement>(monitor, true);
+      OptionsFor<neurodmc::Measurement>(monitor);
   measurements.on_disposed = [&monitor](const std::string& loop_id) { monitor.RunEnded(loop_id); };
   measurement_.emplace(participant, std::move(measurements));
 }

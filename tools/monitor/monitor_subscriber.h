@@ -14,14 +14,12 @@ namespace neurodmc::monitor {
 /// SetPoint, ControlAction, ControllerStatus), each handing its samples to the Monitor from
 /// its listener.
 ///
-/// The readers of the deadline-bound topics (all but SetPoint, whose profile has none) ask
-/// for a deadline of a day instead of the profile's 2 s: a reader matches only writers that
-/// offer no longer a deadline than it asks, and the monitor should hear every loop, however
-/// slow its writers are configured to be.
+/// The readers take the profiles' QoS as they are: they request no deadline and no
+/// liveliness lease, so they match every writer however slow it is configured to be, and
+/// Fast DDS reschedules no timer per sample received (idl/README.md, "Why readers request
+/// no deadline").
 class MonitorSubscriber {
  public:
-  static constexpr std::chrono::hours kDeadline{24};
-
   /// @p monitor must outlive this object. Destroying it stops every callback.
   /// @throws std::runtime_error when Fast DDS refuses a reader.
   MonitorSubscriber(const dds::Participant& participant, Monitor& monitor);
@@ -33,7 +31,7 @@ class MonitorSubscriber {
 
  private:
   template <class T>
-  static dds::ReaderOptions<T> OptionsFor(Monitor& monitor, bool long_deadline);
+  static dds::ReaderOptions<T> OptionsFor(Monitor& monitor);
 
   std::optional<dds::TypedReader<neurodmc::Measurement>> measurement_;
   std::optional<dds::TypedReader<neurodmc::Disturbance>> disturbance_;
