@@ -120,6 +120,12 @@ SampleLog::SampleLog(const std::string& path, const LogMeta& meta, const Recordi
       throw std::runtime_error(path + ": SQLite refused WAL mode");
     }
     db_->Exec("PRAGMA synchronous=NORMAL");
+    // A checkpoint every 10,000 pages (40 MiB of WAL) instead of 1,000, and a page cache of
+    // up to 64 MiB: with 1000 loops the (loop_id, seq) indexes dirty pages all over the file,
+    // and the default checkpointed them again and again (neurodmc-bench-core's recorder:
+    // 19-24k → 26-27k loop-samples a second).
+    db_->Exec("PRAGMA wal_autocheckpoint=10000");
+    db_->Exec("PRAGMA cache_size=-65536");
     db_->Exec("BEGIN");
     if (!append) db_->Exec(kSchema);
     EnsureRunTable(*db_);
