@@ -11,29 +11,30 @@
   table, and plant/cyclone/cyclone_qos.cc sets them with the Cyclone C API.
 
   Classes of traffic (the writer and the reader profile of a class have the same values,
-  but for the deadline and the liveliness lease, which only writers set):
+  but for the liveliness lease, which only writers set):
     class          topics                                     reliability durability       history
     control path   Measurement, Disturbance, ControlAction    RELIABLE    VOLATILE         KEEP_LAST 1024
     status         ControllerStatus                           RELIABLE    VOLATILE         KEEP_LAST 1024
     set point      SetPoint                                   RELIABLE    TRANSIENT_LOCAL  KEEP_LAST 1
     command        OperatorCommand                            RELIABLE    VOLATILE         KEEP_LAST 16
 
-  Silent peers: the writers of the control path and the status offer a 2 s DEADLINE (the
-  writer hears that it stopped); set points and commands have none. Every writer offers
-  AUTOMATIC LIVELINESS with a 2 s lease, asserted every 0.5 s. The READERS request neither
-  (an infinite deadline and lease, the DDS defaults): a requested deadline or finite lease
-  makes Fast DDS 2.9 reschedule a timer on every sample received, which more than doubled
-  the loop's round trip (idl/README.md, "Why readers request no deadline"). The controller
-  watches for a silent plant itself, on its main thread (controller/app/silence_watch.h),
-  and a peer whose process died is dropped with its participant after the 4 s discovery
-  lease. OWNERSHIP is not set (SHARED).
+  Silent peers: no endpoint sets a DEADLINE (infinite, the DDS default). Every writer
+  offers AUTOMATIC LIVELINESS with a 2 s lease, asserted every 0.5 s; the READERS request an
+  infinite lease. A requested deadline or finite lease makes Fast DDS 2.9 reschedule a timer
+  on every sample received, and an offered deadline makes it look through every instance
+  of the writer on every write (idl/README.md, "Why no endpoint sets a deadline"). The
+  controller watches for a silent plant itself, on its main thread
+  (controller/app/silence_watch.h), a plant times out each answer itself, and a peer whose
+  process died is dropped with its participant after the 4 s discovery lease. OWNERSHIP is
+  not set (SHARED).
 
   Compatibility rules when overriding in code (TypedWriter/TypedReader options) or when
   matching these profiles from another vendor: a writer may offer a SHORTER deadline than
   its readers request, never a longer one, or they do not match (Fast DDS then reports an
   incompatible QoS on both sides, and no sample flows). The same holds for the liveliness
-  lease. Our readers request none, so every writer matches them on these two; our writers
-  offer 2 s, so a reader of yours may request 2 s or longer, or none. RELIABLE readers need
+  lease. Our readers request neither, so every writer matches them on these two; our
+  writers offer no deadline, so a reader of yours must request none, and a 2 s lease, so it
+  may request 2 s or longer, or none. RELIABLE readers need
   RELIABLE writers; TRANSIENT_LOCAL readers need TRANSIENT_LOCAL writers: a VOLATILE writer
   fails the set point reader.
 
@@ -131,12 +132,6 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
-        <deadline>
-          <period>
-            <sec>2</sec>
-            <nanosec>0</nanosec>
-          </period>
-        </deadline>
         <liveliness>
           <kind>AUTOMATIC</kind>
           <lease_duration>
@@ -198,12 +193,6 @@
         <durability>
           <kind>VOLATILE</kind>
         </durability>
-        <deadline>
-          <period>
-            <sec>2</sec>
-            <nanosec>0</nanosec>
-          </period>
-        </deadline>
         <liveliness>
           <kind>AUTOMATIC</kind>
           <lease_duration>

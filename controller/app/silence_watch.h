@@ -7,7 +7,7 @@
 namespace neurodmc::controller {
 
 /// Notices that a loop's plant stopped sending, without a DDS deadline (whose timer Fast DDS
-/// reschedules on every sample; idl/README.md, "Why readers request no deadline"). The
+/// reschedules on every sample; idl/README.md, "Why no endpoint sets a deadline"). The
 /// thread that receives the loop's measurements notes each arrival, the watch learns the
 /// sample period from their intervals, and the controller's main thread asks, a few times
 /// a second at most, whether the loop has been silent for two periods (and at least

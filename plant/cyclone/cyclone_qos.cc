@@ -7,7 +7,6 @@ namespace {
 // reader sees every loop of the domain.
 constexpr int32_t kMaxInstances = 1024;
 constexpr int32_t kControlPathDepth = 1024;
-constexpr dds_duration_t kDeadline = DDS_SECS(2);
 constexpr dds_duration_t kLivelinessLease = DDS_SECS(2);
 // Fast DDS's default for RELIABLE writers: how long a write may block on a full history.
 constexpr dds_duration_t kMaxBlockingTime = DDS_MSECS(100);
@@ -28,7 +27,6 @@ Qos ControlPathQos() {
   dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, kControlPathDepth);
   dds_qset_resource_limits(qos.get(), kMaxInstances * kControlPathDepth, kMaxInstances,
                            kControlPathDepth);
-  dds_qset_deadline(qos.get(), kDeadline);
   return qos;
 }
 
@@ -46,7 +44,6 @@ Qos SetPointQos() {
 }
 
 Qos AsReaderQos(Qos qos) {
-  dds_qset_deadline(qos.get(), DDS_INFINITY);
   dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, DDS_INFINITY);
   return qos;
 }

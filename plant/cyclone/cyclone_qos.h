@@ -5,12 +5,12 @@
 // silently not match, so each value below is the one the Fast DDS side offers or requests:
 //
 //   class        reliability  durability       history        deadline  liveliness
-//   control path RELIABLE     VOLATILE         KEEP_LAST 1024 2 s       AUTOMATIC, 2 s
+//   control path RELIABLE     VOLATILE         KEEP_LAST 1024 none      AUTOMATIC, 2 s
 //   set point    RELIABLE     TRANSIENT_LOCAL  KEEP_LAST 1    none      AUTOMATIC, 2 s
 //
-// Those deadlines and leases are what the writers offer; readers request none
-// (AsReaderQos), as the Fast DDS readers do, so any writer matches them and a Fast DDS
-// reader that requests 2 s matches these writers. Data representation is XCDR1
+// No endpoint sets a deadline. The leases are what the writers offer; readers request an
+// infinite one (AsReaderQos), as the Fast DDS readers do, so any writer matches them and a
+// Fast DDS reader that requests 2 s matches these writers. Data representation is XCDR1
 // only: the types are @final, and a Cyclone writer on XCDR2 delivers nothing to Fast DDS 2.9.
 
 #include <dds/dds.h>
@@ -42,9 +42,9 @@ Qos StatusQos();
 /// SetPoint (neurodmc_set_point_writer / _reader): a late joiner gets the latest value.
 Qos SetPointQos();
 
-/// A reader's QoS from its topic's: no deadline and an infinite liveliness lease requested,
-/// as the Fast DDS readers do (idl/README.md, "Why readers request no deadline"). Every
-/// writer matches it on those two.
+/// A reader's QoS from its topic's: an infinite liveliness lease requested, as the Fast DDS
+/// readers do (idl/README.md, "Why no endpoint sets a deadline"). Every writer matches it
+/// on the lease.
 Qos AsReaderQos(Qos qos);
 
 }  // namespace neurodmc::cyclone

@@ -192,7 +192,6 @@ struct EndpointProfile {
   const char* reader;
   fdds::DurabilityQosPolicyKind durability;
   int depth;
-  Duration_t deadline;
 };
 
 // Names the test instance (and the value gtest prints) after the writer profile.
@@ -226,9 +225,10 @@ TEST_P(ShippedProfiles, HaveTheDocumentedSettings) {
   EXPECT_EQ(r.history().depth, e.depth);
   EXPECT_EQ(w.resource_limits().max_instances, 1024);
   EXPECT_EQ(r.resource_limits().max_instances, 1024);
-  // Writers offer the deadline and the lease; readers request neither (idl/README.md, "Why
-  // readers request no deadline"), so that no timer is rescheduled per sample received.
-  EXPECT_EQ(w.deadline().period, e.deadline);
+  // No endpoint sets a deadline (idl/README.md, "Why no endpoint sets a deadline"): a
+  // requested one reschedules a timer per sample received, an offered one looks through
+  // every instance per write. Writers offer the lease, readers request none.
+  EXPECT_EQ(w.deadline().period, eprosima::fastrtps::c_TimeInfinite);
   EXPECT_EQ(r.deadline().period, eprosima::fastrtps::c_TimeInfinite);
   EXPECT_EQ(w.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
   EXPECT_EQ(r.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
@@ -243,15 +243,13 @@ TEST_P(ShippedProfiles, HaveTheDocumentedSettings) {
 INSTANTIATE_TEST_SUITE_P(
     AllEndpoints, ShippedProfiles,
     ::testing::Values(EndpointProfile{kControlPathWriterProfile, kControlPathReaderProfile,
-                                      fdds::VOLATILE_DURABILITY_QOS, 1024, Duration_t(2, 0)},
+                                      fdds::VOLATILE_DURABILITY_QOS, 1024},
                       EndpointProfile{kStatusWriterProfile, kStatusReaderProfile,
-                                      fdds::VOLATILE_DURABILITY_QOS, 1024, Duration_t(2, 0)},
+                                      fdds::VOLATILE_DURABILITY_QOS, 1024},
                       EndpointProfile{kSetPointWriterProfile, kSetPointReaderProfile,
-                                      fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1,
-                                      eprosima::fastrtps::c_TimeInfinite},
+                                      fdds::TRANSIENT_LOCAL_DURABILITY_QOS, 1},
                       EndpointProfile{kCommandWriterProfile, kCommandReaderProfile,
-                                      fdds::VOLATILE_DURABILITY_QOS, 16,
-                                      eprosima::fastrtps::c_TimeInfinite}),
+                                      fdds::VOLATILE_DURABILITY_QOS, 16}),
     [](const ::testing::TestParamInfo<EndpointProfile>& profile) {
       return std::string(profile.param.writer);
     });
@@ -270,7 +268,8 @@ TEST(ShippedProfilesApplied, CreatedEndpointsCarryTheProfile) {
   EXPECT_EQ(r.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
 
   TypedWriter<Measurement> measurement_writer(participant);
-  EXPECT_EQ(measurement_writer.native()->get_qos().deadline().period, Duration_t(2, 0));
+  EXPECT_EQ(measurement_writer.native()->get_qos().deadline().period,
+            eprosima::fastrtps::c_TimeInfinite);
   EXPECT_EQ(measurement_writer.native()->get_qos().history().depth, 1024);
 }
 

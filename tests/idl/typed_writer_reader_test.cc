@@ -310,10 +310,10 @@ TEST(TypedReader, ListenerCanReplyFromInsideOnSample) {
   for (std::uint64_t k = 0; k < kSamples; ++k) EXPECT_EQ(got[k], k);
 }
 
-// A writer that stops writing hears of it: the shipped control-path writer offers a 2 s
-// deadline. The shipped reader requests none (no timer rescheduled per sample received) and
-// is told nothing.
-TEST(Deadline, AWriterHearsItWentSilentAndTheShippedReaderIsNotTold) {
+// A writer given a deadline hears that it stopped writing (the shipped profiles set none:
+// idl/README.md, "Why no endpoint sets a deadline"). The shipped reader requests none and is
+// told nothing.
+TEST(Deadline, AWriterGivenOneHearsItWentSilentAndTheShippedReaderIsNotTold) {
   Participant participant(neurodmc::testing::TestDomain());
   const std::string loop = neurodmc::testing::TestLoopId("deadline");
   Inbox<fdds::InstanceHandle_t> received;
@@ -328,6 +328,7 @@ TEST(Deadline, AWriterHearsItWentSilentAndTheShippedReaderIsNotTold) {
   };
   TypedReader<Measurement> reader(participant, reader_options);
   WriterOptions writer_options;
+  writer_options.deadline = seconds(2);
   writer_options.on_deadline_missed = [&](const fdds::OfferedDeadlineMissedStatus& s) {
     writer_missed.Push(static_cast<int>(s.total_count));
   };
@@ -382,7 +383,7 @@ TEST(Deadline, AnIncompatibleRequestIsReportedAndDoesNotMatch) {
   Participant participant(neurodmc::testing::TestDomain());
   Inbox<int> incompatible;
   ReaderOptions<Measurement> reader_options;
-  reader_options.deadline = milliseconds(100);  // the writer offers 2 s
+  reader_options.deadline = milliseconds(100);  // the shipped writer offers none (infinite)
   reader_options.on_incompatible_qos = [&](const fdds::RequestedIncompatibleQosStatus& s) {
     incompatible.Push(static_cast<int>(s.last_policy_id));
   };
@@ -397,7 +398,7 @@ TEST(Deadline, AnIncompatibleRequestIsReportedAndDoesNotMatch) {
   EXPECT_EQ(incompatible.items()[0], static_cast<int>(fdds::DEADLINE_QOS_POLICY_ID));
   ASSERT_TRUE(writer_incompatible.WaitFor(1, kMatchTimeout));
   EXPECT_EQ(writer_incompatible.items()[0], static_cast<int>(fdds::DEADLINE_QOS_POLICY_ID));
-  // Every measurement writer offers at least 200 ms, so this reader matches none.
+  // Every measurement writer here offers longer (none, or 200 ms), so this reader matches none.
   EXPECT_EQ(reader.matched_writers(), 0);
 }
 
