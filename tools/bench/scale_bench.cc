@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <unordered_map>
 
 #include "idl/participant.h"
 #include "idl/typed_reader.h"
@@ -56,6 +57,9 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
 
   const std::filesystem::path bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
   std::vector<std::unique_ptr<BenchLoop>> loops;
+  // The loop of each id, for the listener: a linear search was 500 string compares per
+  // control at 1000 loops, in the thread whose arrival times are measured.
+  std::unordered_map<std::string, BenchLoop*> by_id;
   // The loops are dealt to the controller processes in turn (--processes): one domain, as a
   // site that shards its loops over processes or hosts would run them.
   const int processes = std::max(1, std::min(options_.processes, size));
@@ -66,6 +70,7 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   for (int i = 0; i < size; ++i) {
     loops.push_back(std::make_unique<BenchLoop>(
         "bench-" + std::to_string(i), config::MakePlant(scenario.plant), steady.inputs, periods));
+    by_id.emplace(loops.back()->id, loops.back().get());
     argvs[static_cast<std::size_t>(i % processes)].insert(
         argvs[static_cast<std::size_t>(i % processes)].end(), {"--loop", loops.back()->id});
   }
@@ -81,10 +86,9 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
     const Clock::time_point now = Clock::now();
     const std::string id = action.loop_id().to_string();
     std::lock_guard<std::mutex> lock(mutex);
-    const auto at = std::find_if(loops.begin(), loops.end(),
-                                 [&](const std::unique_ptr<BenchLoop>& l) { return l->id == id; });
-    if (at == loops.end() || action.sequence_number() >= (*at)->sent.size()) return;
-    BenchLoop& loop = **at;
+    const auto at = by_id.find(id);
+    if (at == by_id.end() || action.sequence_number() >= at->second->sent.size()) return;
+    BenchLoop& loop = *at->second;
     const plant::ControlHold::Verdict verdict =
         loop.control.Put(action.sequence_number(), dds::FromWire(action.u()));
     if (verdict == plant::ControlHold::Verdict::kHeld && measuring.load()) {
