@@ -46,7 +46,7 @@ if(NEURODMC_SANITIZE)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunnonlinsolfixedpoint)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode nvecserial)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)

@@ -10,6 +10,6 @@ add_library(neurodmc_plant
 neurodmc_expose_headers(neurodmc_plant FOLDER plant)
 target_link_libraries(neurodmc_plant
   PUBLIC Eigen3::Eigen neurodmc_common
-  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint)
+  PRIVATE SUNDIALS::arkode SUNDIALS::nvecserial)
 add_subdirectory(app)
 add_subdirectory(cyclone)

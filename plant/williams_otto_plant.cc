@@ -1,9 +1,8 @@
 #include "plant/williams_otto_plant.h"
 
-#include <cvode/cvode.h>
+#include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -13,30 +12,28 @@ namespace neurodmc::plant {
 namespace {
 
 constexpr double kSecondsPerMinute = 60.0;
-// Generous: a 1-min sample takes a few dozen steps at the default tolerances.
+// Generous: a 1-min sample takes about a dozen steps at the default tolerances.
 constexpr long kMaxStepsPerSample = 100000;
 
 }  // namespace
 
 // The SUNDIALS objects, and the inputs held over the current sample that the callbacks
-// read. It lives on the heap, so the user-data pointer CVODE keeps stays valid.
-struct WilliamsOttoPlant::Cvode {
+// read. It lives on the heap, so the user-data pointer ARKODE keeps stays valid.
+struct WilliamsOttoPlant::Integrator {
   SUNContext context = nullptr;
   void* memory = nullptr;
   N_Vector y = nullptr;
-  SUNNonlinearSolver nonlinear_solver = nullptr;
 
   WilliamsOttoParameters parameters;
   double feed_a = 0.0;
   double feed_b = 0.0;
   double temperature = 0.0;
 
-  Cvode() = default;
-  Cvode(const Cvode&) = delete;
-  Cvode& operator=(const Cvode&) = delete;
-  ~Cvode() {
-    if (memory != nullptr) CVodeFree(&memory);
-    if (nonlinear_solver != nullptr) SUNNonlinSolFree(nonlinear_solver);
+  Integrator() = default;
+  Integrator(const Integrator&) = delete;
+  Integrator& operator=(const Integrator&) = delete;
+  ~Integrator() {
+    if (memory != nullptr) ERKStepFree(&memory);
     if (y != nullptr) N_VDestroy(y);
     if (context != nullptr) SUNContext_Free(&context);
   }
@@ -52,10 +49,10 @@ struct WilliamsOttoPlant::Cvode {
     return x;
   }
 
-  // CVRhsFn: Eqs. 19-24. A non-finite derivative is a recoverable error, so that CVODE
-  // retries with a smaller step and eventually fails rather than carrying NaN along.
+  // ARKRhsFn: Eqs. 19-24. A non-finite derivative is an error, so that the integration
+  // fails rather than carrying NaN along.
   static int Rhs(realtype /*t*/, N_Vector y, N_Vector ydot, void* user_data) {
-    const auto* self = static_cast<const Cvode*>(user_data);
+    const auto* self = static_cast<const Integrator*>(user_data);
     const double* in = N_VGetArrayPointer(y);
     WilliamsOttoState x;
     for (int i = 0; i < kWilliamsOttoStates; ++i) x[i] = in[i];
@@ -66,7 +63,7 @@ struct WilliamsOttoPlant::Cvode {
     return dx.allFinite() ? 0 : 1;
   }
 
-  // Failures are reported through AdvanceStatus; CVODE must not print on the hot path.
+  // Failures are reported through AdvanceStatus; ARKODE must not print on the hot path.
   static void SilentErrorHandler(int /*error_code*/, const char* /*module*/,
                                  const char* /*function*/, char* /*message*/, void* /*eh_data*/) {}
 };
@@ -90,7 +87,7 @@ T* CheckCreated(T* pointer, const char* what) {
 
 WilliamsOttoPlant::WilliamsOttoPlant(WilliamsOttoParameters parameters,
                                      WilliamsOttoOperatingPoint operating_point,
-                                     double sample_time_minutes, CvodeTolerances tolerances)
+                                     double sample_time_minutes, IntegratorTolerances tolerances)
     : parameters_(parameters),
       operating_point_(operating_point),
       sample_time_minutes_(sample_time_minutes),
@@ -112,8 +109,8 @@ WilliamsOttoPlant::WilliamsOttoPlant(WilliamsOttoParameters parameters,
       parameters_, operating_point_.feed_a, operating_point_.feed_b, operating_point_.temperature);
   state_ = steady_state_;
 
-  cvode_ = std::make_unique<Cvode>();
-  Cvode& c = *cvode_;
+  integrator_ = std::make_unique<Integrator>();
+  Integrator& c = *integrator_;
   c.parameters = parameters_;
   c.feed_a = operating_point_.feed_a;
   c.feed_b = operating_point_.feed_b;
@@ -121,30 +118,28 @@ WilliamsOttoPlant::WilliamsOttoPlant(WilliamsOttoParameters parameters,
   Check(SUNContext_Create(nullptr, &c.context), "SUNContext_Create");
   c.y = CheckCreated(N_VNew_Serial(kWilliamsOttoStates, c.context), "N_VNew_Serial");
   c.Load(state_);
-  // Adams-Moulton with fixed-point iteration, CVODE's choice for a non-stiff problem: the
-  // reactor's eigenvalues lie between -0.034 and -0.006 1/s, so over a 60-s sample no mode
-  // is stiff. BDF with Newton (dense, analytic Jacobian) took 35 steps a sample after an
-  // input step, to a 3 x larger error against the RK4 reference; plant/INTEGRATION.md.
-  c.memory = CheckCreated(CVodeCreate(CV_ADAMS, c.context), "CVodeCreate");
-  Check(CVodeSetErrHandlerFn(c.memory, &Cvode::SilentErrorHandler, nullptr),
-        "CVodeSetErrHandlerFn");
-  Check(CVodeInit(c.memory, &Cvode::Rhs, 0.0, c.y), "CVodeInit");
-  Check(CVodeSStolerances(c.memory, tolerances_.relative, tolerances_.absolute),
-        "CVodeSStolerances");
-  Check(CVodeSetUserData(c.memory, &c), "CVodeSetUserData");
-  c.nonlinear_solver =
-      CheckCreated(SUNNonlinSol_FixedPoint(c.y, 0, c.context), "SUNNonlinSol_FixedPoint");
-  Check(CVodeSetNonlinearSolver(c.memory, c.nonlinear_solver), "CVodeSetNonlinearSolver");
-  Check(CVodeSetMaxNumSteps(c.memory, kMaxStepsPerSample), "CVodeSetMaxNumSteps");
+  // An explicit Runge-Kutta method, Cash-Karp 6(4)5: the reactor is not stiff (its
+  // eigenvalues lie between -0.034 and -0.006 1/s), and the held inputs jump at every
+  // sample, so a multistep method (CVODE's Adams or BDF) restarts at order 1 each sample and
+  // spends ~20 steps climbing back. A one-step method has no history to lose: 11 steps a
+  // sample, 50 x closer to the RK4 reference than CVODE was; plant/INTEGRATION.md.
+  c.memory = CheckCreated(ERKStepCreate(&Integrator::Rhs, 0.0, c.y, c.context), "ERKStepCreate");
+  Check(ERKStepSetErrHandlerFn(c.memory, &Integrator::SilentErrorHandler, nullptr),
+        "ERKStepSetErrHandlerFn");
+  Check(ERKStepSetTableNum(c.memory, ARKODE_CASH_KARP_6_4_5), "ERKStepSetTableNum");
+  Check(ERKStepSStolerances(c.memory, tolerances_.relative, tolerances_.absolute),
+        "ERKStepSStolerances");
+  Check(ERKStepSetUserData(c.memory, &c), "ERKStepSetUserData");
+  Check(ERKStepSetMaxNumSteps(c.memory, kMaxStepsPerSample), "ERKStepSetMaxNumSteps");
 
-  // CVODE may allocate lazily in its first CVode call. One sample at the steady state here
+  // ARKODE may allocate lazily in its first evolve. One sample at the steady state here
   // moves any such allocation into the constructor, so Advance allocates nothing.
   const double t_end = sample_time_minutes_ * kSecondsPerMinute;
-  Check(CVodeSetStopTime(c.memory, t_end), "CVodeSetStopTime");
+  Check(ERKStepSetStopTime(c.memory, t_end), "ERKStepSetStopTime");
   realtype t_reached = 0.0;
-  Check(CVode(c.memory, t_end, c.y, &t_reached, CV_NORMAL), "CVode (warm-up sample)");
+  Check(ERKStepEvolve(c.memory, t_end, c.y, &t_reached, ARK_NORMAL), "ERKStepEvolve (warm-up)");
   c.Load(state_);
-  Check(CVodeReInit(c.memory, 0.0, c.y), "CVodeReInit");
+  Check(ERKStepReInit(c.memory, &Integrator::Rhs, 0.0, c.y), "ERKStepReInit");
 }
 
 WilliamsOttoPlant::~WilliamsOttoPlant() = default;
@@ -164,25 +159,26 @@ AdvanceStatus WilliamsOttoPlant::Advance(const Eigen::Ref<const Eigen::VectorXd>
     return AdvanceStatus::kInvalidInput;
   }
 
-  Cvode& c = *cvode_;
+  Integrator& c = *integrator_;
   c.feed_a = feed_a;
   c.feed_b = feed_b;
   c.temperature = temperature;
-  // The held inputs jump at the sample instant, so the multistep history is restarted there.
+  // The held inputs jump at the sample instant, so the step-size history is restarted there.
   // Each sample runs from t = 0, which keeps runs bit-reproducible.
   c.Load(state_);
   const double t_end = sample_time_minutes_ * kSecondsPerMinute;
-  if (CVodeReInit(c.memory, 0.0, c.y) < 0 || CVodeSetStopTime(c.memory, t_end) < 0) {
+  if (ERKStepReInit(c.memory, &Integrator::Rhs, 0.0, c.y) < 0 ||
+      ERKStepSetStopTime(c.memory, t_end) < 0) {
     return AdvanceStatus::kSolverFailure;
   }
   realtype t_reached = 0.0;
-  if (CVode(c.memory, t_end, c.y, &t_reached, CV_NORMAL) < 0) {
+  if (ERKStepEvolve(c.memory, t_end, c.y, &t_reached, ARK_NORMAL) < 0) {
     return AdvanceStatus::kSolverFailure;
   }
   const WilliamsOttoState next = c.Stored();
   if (!next.allFinite()) return AdvanceStatus::kSolverFailure;
   long steps = 0;
-  CVodeGetNumSteps(c.memory, &steps);
+  ERKStepGetNumSteps(c.memory, &steps);
 
   state_ = next;
   last_step_count_ = steps;
@@ -195,13 +191,13 @@ void WilliamsOttoPlant::Reset() {
   state_ = steady_state_;
   output_.setZero();
   last_step_count_ = 0;
-  Cvode& c = *cvode_;
+  Integrator& c = *integrator_;
   c.feed_a = operating_point_.feed_a;
   c.feed_b = operating_point_.feed_b;
   c.temperature = operating_point_.temperature;
   c.Load(state_);
   // Cannot fail with a valid memory block and vector; Advance re-initialises anyway.
-  static_cast<void>(CVodeReInit(c.memory, 0.0, c.y));
+  static_cast<void>(ERKStepReInit(c.memory, &Integrator::Rhs, 0.0, c.y));
 }
 
 }  // namespace neurodmc::plant

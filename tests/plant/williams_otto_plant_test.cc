@@ -26,7 +26,7 @@ Eigen::VectorXd Vec(std::initializer_list<double> values) {
 
 // An independent reference: classical RK4 with a fixed step on WilliamsOttoRhs, with
 // the inputs held over the interval. The slowest eigenvalue is ~1e-2 1/s, so a step of
-// 0.01 s leaves a truncation error far below CVODE's tolerances.
+// 0.01 s leaves a truncation error far below the integrator's tolerances.
 WilliamsOttoState Rk4(const WilliamsOttoParameters& p, double feed_a, double feed_b,
                       double temperature, WilliamsOttoState x, double duration_s, double step_s) {
   const long steps = std::lround(duration_s / step_s);
@@ -79,9 +79,9 @@ TEST(WilliamsOttoPlantTest, ConstructorRejectsBadArguments) {
   EXPECT_THROW(WilliamsOttoPlant(p, op, 0.0), std::invalid_argument);
   EXPECT_THROW(WilliamsOttoPlant(p, op, -1.0), std::invalid_argument);
   EXPECT_THROW(WilliamsOttoPlant(p, op, kNan), std::invalid_argument);
-  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, CvodeTolerances{0.0, 1e-12}), std::invalid_argument);
-  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, CvodeTolerances{1e-8, -1.0}), std::invalid_argument);
-  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, CvodeTolerances{kNan, 1e-12}), std::invalid_argument);
+  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, IntegratorTolerances{0.0, 1e-12}), std::invalid_argument);
+  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, IntegratorTolerances{1e-8, -1.0}), std::invalid_argument);
+  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, IntegratorTolerances{kNan, 1e-12}), std::invalid_argument);
   WilliamsOttoOperatingPoint no_temperature;
   no_temperature.temperature = 0.0;
   EXPECT_THROW(WilliamsOttoPlant(p, no_temperature), std::invalid_argument);
@@ -111,12 +111,13 @@ TEST(WilliamsOttoPlantTest, MatchesRk4Reference) {
               AdvanceStatus::kOk);
     reference = Rk4(p, op.feed_a + s.delta_feed_a, op.feed_b + s.delta_feed_b,
                     op.temperature + s.delta_temperature, reference, 60.0, 0.01);
-    // rtol 1e-8 on fractions below 1: Adams-Moulton stays within 3.5e-9 over the scenario.
+    // rtol 1e-8 on fractions below 1: Cash-Karp stays within 2.5e-11 over the scenario
+    // (CVODE's Adams-Moulton, until 2026-12, within 3.5e-9).
     for (int i = 0; i < kWilliamsOttoStates; ++i) {
-      EXPECT_NEAR(plant.state()[i], reference[i], 1e-8) << "species " << i;
+      EXPECT_NEAR(plant.state()[i], reference[i], 1e-9) << "species " << i;
     }
-    EXPECT_NEAR(plant.output()[0], reference[kXc] - plant.steady_state()[kXc], 1e-8);
-    EXPECT_NEAR(plant.output()[1], reference[kXg] - plant.steady_state()[kXg], 1e-8);
+    EXPECT_NEAR(plant.output()[0], reference[kXc] - plant.steady_state()[kXc], 1e-9);
+    EXPECT_NEAR(plant.output()[1], reference[kXg] - plant.steady_state()[kXg], 1e-9);
     max_error = std::max(max_error, (plant.state() - reference).lpNorm<Eigen::Infinity>());
   }
   // The inputs really moved the plant: the comparison is not of two steady states.
@@ -220,7 +221,7 @@ TEST(WilliamsOttoPlantTest, SolverFailureLeavesStateUnchanged) {
   // Finite and physically admissible, but beyond what double precision can integrate.
   ExpectRefused(plant, Vec({1e300, 0.0}), Vec({0.0}), AdvanceStatus::kSolverFailure);
   ExpectRefused(plant, Vec({0.0, 0.0}), Vec({1e200}), AdvanceStatus::kSolverFailure);
-  // CVODE is re-initialised at every sample, so the plant carries on normally.
+  // The integrator is re-initialised at every sample, so the plant carries on normally.
   WilliamsOttoPlant twin({}, {});
   MoveOffSteadyState(twin);
   ASSERT_EQ(plant.Advance(Vec({0.1, 1.0}), Vec({0.5})), AdvanceStatus::kOk);
@@ -314,8 +315,9 @@ TEST(WilliamsOttoPlantTest, ReportsSolverSteps) {
 }
 
 // The integrator's work is deterministic, so it is checked, not timed: on the input steps
-// of MatchesRk4Reference, Adams-Moulton takes about 21 steps a sample (BDF took about 35;
-// plant/INTEGRATION.md). A change of method or settings that costs more steps shows here.
+// of MatchesRk4Reference, Cash-Karp takes about 10 steps a sample (CVODE's Adams-Moulton
+// took about 21, its BDF about 35; plant/INTEGRATION.md). A change of method or settings
+// that costs more steps shows here.
 TEST(WilliamsOttoPlantTest, StepScenarioCostsFewSolverSteps) {
   WilliamsOttoPlant plant({}, {});
   long steps = 0;
@@ -327,8 +329,8 @@ TEST(WilliamsOttoPlantTest, StepScenarioCostsFewSolverSteps) {
     ++samples;
   }
   const double mean = static_cast<double>(steps) / static_cast<double>(samples);
-  RecordProperty("cvode_steps_per_sample", ::testing::PrintToString(mean));
-  EXPECT_LT(mean, 25.0);
+  RecordProperty("integrator_steps_per_sample", ::testing::PrintToString(mean));
+  EXPECT_LE(mean, 12.0);
 }
 
 }  // namespace

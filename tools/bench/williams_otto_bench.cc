@@ -1,4 +1,4 @@
-// One 1-min sample of the Williams-Otto reactor on CVODE (BDF, dense, analytic Jacobian).
+// One 1-min sample of the Williams-Otto reactor on ARKODE (Cash-Karp explicit Runge-Kutta).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -9,9 +9,9 @@ using neurodmc::plant::AdvanceStatus;
 using neurodmc::plant::WilliamsOttoPlant;
 
 // One sample with a constant small input (ΔF_a = 0.1 kg/s, ΔT_r = 1 °R, ΔF_b = -0.5 kg/s)
-// from the steady state. Each iteration resets first (a copy and CVodeReInit, cheap next
+// from the steady state. Each iteration resets first (a copy and ERKStepReInit, cheap next
 // to the integration): left to run on, the plant would settle at the new steady state
-// and the samples would become the trivial 3-step ones. The counter reports CVODE steps.
+// and the samples would become the trivial 3-step ones. The counter reports the integrator's steps.
 static void BM_WilliamsOttoSample(benchmark::State& state) {
   WilliamsOttoPlant plant({}, {}, 1.0);
   Eigen::VectorXd u(2);
@@ -29,7 +29,7 @@ static void BM_WilliamsOttoSample(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   if (failures > 0) state.SkipWithError("Advance failed");
-  state.counters["cvode_steps_per_sample"] =
+  state.counters["steps_per_sample"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_WilliamsOttoSample);

@@ -468,7 +468,7 @@ KeySpec MakePlantFileSchema() {
            "map",
            "",
            "the defaults below",
-           "williams_otto: CVODE's tolerances",
+           "williams_otto: the integrator's tolerances (ARKODE, Cash-Karp)",
            {
                {"relative_tolerance", "number > 0", "", "1e-8", "", {}},
                {"absolute_tolerance", "number > 0", "", "1e-12", "", {}},

@@ -37,7 +37,7 @@ struct PlantFile {
   std::vector<SignalInfo> outputs, inputs, disturbances;
   std::optional<plant::TransferFunctionMatrix> transfer_functions;  ///< first type only
   plant::WilliamsOttoParameters williams_otto;                      ///< second type only
-  plant::CvodeTolerances tolerances;
+  plant::IntegratorTolerances tolerances;
 
   int num_outputs() const { return static_cast<int>(outputs.size()); }
   int num_inputs() const { return static_cast<int>(inputs.size()); }
