@@ -44,6 +44,27 @@ if(NEURODMC_SANITIZE)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# ThreadSanitizer (tools/test --threads, build/tsan): the unit tests and the lockstep
+# multi-process tests, whose processes run listener, clock, checkpoint and recorder threads.
+option(NEURODMC_THREAD_SANITIZE "Build with ThreadSanitizer" OFF)
+if(NEURODMC_THREAD_SANITIZE)
+  if(NEURODMC_SANITIZE)
+    message(FATAL_ERROR "NEURODMC_THREAD_SANITIZE and NEURODMC_SANITIZE exclude each other")
+  endif()
+  add_compile_options(-O1 -g1 -fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+# libFuzzer targets (tests/fuzz) in the sanitizer tree: every file is compiled with the
+# fuzzer's coverage instrumentation, so that the fuzzers see which branches of the parsers
+# and adapters an input reached (the unit tests linked from the same objects do not call it).
+option(NEURODMC_FUZZ "Build the libFuzzer targets (Clang, with NEURODMC_SANITIZE)" OFF)
+if(NEURODMC_FUZZ)
+  if(NOT NEURODMC_SANITIZE OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "NEURODMC_FUZZ needs Clang and NEURODMC_SANITIZE=ON "
+                        "(CC=clang CXX=clang++ cmake ... -DNEURODMC_SANITIZE=ON -DNEURODMC_FUZZ=ON)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode nvecserial)

@@ -1,5 +1,6 @@
 #include "controller/clocked_inputs.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace neurodmc::controller {
@@ -19,7 +20,8 @@ Rejection ClockedInputs::Keep(std::uint64_t sequence_number, double sample_time,
                               const Eigen::Ref<const Eigen::VectorXd>& values, double now_s,
                               int size, std::optional<LatestSample>* slot) {
   if (values.size() != size) return Rejection::kWrongLength;
-  if (!values.allFinite()) return Rejection::kNonFinite;
+  // A tick echoes the measurement's sample time: a non-finite one must not be kept.
+  if (!values.allFinite() || !std::isfinite(sample_time)) return Rejection::kNonFinite;
   if (*slot && sequence_number < (*slot)->sequence_number) return Rejection::kOutOfOrder;
   if (!*slot) *slot = LatestSample{0, 0.0, Eigen::VectorXd(size), 0.0};  // allocates once
   LatestSample& kept = **slot;

@@ -133,6 +133,9 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
     std::uint64_t sequence_number, double sample_time,
     const Eigen::Ref<const Eigen::VectorXd>& values,
     const Eigen::Ref<const Eigen::VectorXd>& applied_u) {
+  // The sample time is informative but echoed in the answer: a non-finite one would go out
+  // on the wire. Rejected as a non-finite value, answered with sample time 0.
+  if (!std::isfinite(sample_time)) return Reject(sequence_number, 0.0, Rejection::kNonFinite, true);
   if (last_used_ && sequence_number == *last_used_) {
     // Answer it again with the same control: a plant that re-offers a sample lost the
     // answer. It is not used twice, and not counted as rejected: re-offering is the
@@ -186,6 +189,7 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
 NodeOutput ControllerNode::StepOn(std::uint64_t sequence_number, double sample_time,
                                   const Eigen::Ref<const Eigen::VectorXd>& measurement,
                                   const Eigen::Ref<const Eigen::VectorXd>& disturbance) {
+  if (!std::isfinite(sample_time)) return Reject(sequence_number, 0.0, Rejection::kNonFinite, true);
   if (measurement.size() != ny_ || disturbance.size() != nd_) {
     return Reject(sequence_number, sample_time, Rejection::kWrongLength, true);
   }

@@ -32,6 +32,20 @@ void RequireSizes(const StepResponseModel& model, const Eigen::VectorXd& output_
   }
 }
 
+// Every pulse response of the model, W (S_j − S_{j−1}) D, j = 1..horizon: none dropped.
+std::vector<Eigen::MatrixXd> Pulses(const StepResponseModel& model,
+                                    const Eigen::VectorXd& output_weights,
+                                    const Eigen::VectorXd& output_scale) {
+  std::vector<Eigen::MatrixXd> pulses;
+  pulses.reserve(static_cast<std::size_t>(model.horizon));
+  for (int j = 1; j <= model.horizon; ++j) {
+    Eigen::MatrixXd pulse = model.input_step(j);
+    if (j > 1) pulse -= model.input_step(j - 1);
+    pulses.push_back(output_weights.asDiagonal() * pulse * output_scale.asDiagonal());
+  }
+  return pulses;
+}
+
 }  // namespace
 
 std::vector<Eigen::MatrixXd> NetworkEffect(const StepResponseModel& model,
@@ -39,13 +53,7 @@ std::vector<Eigen::MatrixXd> NetworkEffect(const StepResponseModel& model,
                                            const Eigen::VectorXd& output_scale,
                                            double tail_fraction) {
   RequireSizes(model, output_weights, output_scale);
-  std::vector<Eigen::MatrixXd> effect;
-  effect.reserve(static_cast<std::size_t>(model.horizon));
-  for (int j = 1; j <= model.horizon; ++j) {
-    Eigen::MatrixXd pulse = model.input_step(j);
-    if (j > 1) pulse -= model.input_step(j - 1);
-    effect.push_back(output_weights.asDiagonal() * pulse * output_scale.asDiagonal());
-  }
+  std::vector<Eigen::MatrixXd> effect = Pulses(model, output_weights, output_scale);
   DropTail(&effect, tail_fraction);
   return effect;
 }
@@ -59,8 +67,11 @@ std::vector<Eigen::MatrixXd> ClosedLoopNetworkEffect(const StepResponseModel& mo
   linear.limits = {};
   linear.feedforward = false;
   const int ny = model.num_outputs(), nu = model.num_inputs(), h = model.horizon;
+  // All of them: the simulation below convolves up to the horizon. (Through NetworkEffect,
+  // whose tail drop removes pulses that are exactly zero, a model that settles exactly
+  // within its horizon was read past the end; found by tests/fuzz.)
   const std::vector<Eigen::MatrixXd> pulse =
-      NetworkEffect(model, Eigen::VectorXd::Ones(ny), Eigen::VectorXd::Ones(nu), 0.0);
+      Pulses(model, Eigen::VectorXd::Ones(ny), Eigen::VectorXd::Ones(nu));
   const Eigen::VectorXd zero_d = Eigen::VectorXd::Zero(model.num_disturbances());
   const Eigen::VectorXd zero_y = Eigen::VectorXd::Zero(ny), zero_u = Eigen::VectorXd::Zero(nu);
   std::vector<Eigen::MatrixXd> effect(static_cast<std::size_t>(h), Eigen::MatrixXd::Zero(ny, nu));

@@ -1,5 +1,6 @@
 #include "controller/neural_dmc.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -104,7 +105,6 @@ DmcStatus NeuralDmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
     // Learn from ΔU_d(k) against the pass that produced U_n(k−1), then make U_n(k). An MV
     // whose move a limit pinned at k−1 is not learned for (controller/LIMITS.md): the DMC
     // could not answer there, so its ΔU_d says nothing about U_n(k−1).
-    const bool learning = learn && !learning_paused();
     target_ = step->dmc.delta_u_disturbance.cwiseProduct((1.0 - pinned_before_.array()).matrix());
     // The filtered update's error (learner/LEARNING.md): the weighted tracking error, then
     // the weighted unmodelled effect d̂, as the learner's spec composes it.
@@ -114,6 +114,13 @@ DmcStatus NeuralDmc::Step(const Eigen::Ref<const Eigen::VectorXd>& y,
     if (ne > 0) {
       filtered_error_.tail(ne) = spec.estimate_weight.cwiseProduct(step->dmc.disturbance_estimate);
     }
+    // Readings so far out (finite, but past any valid range a plant file sets) that the
+    // error's square overflows: a step on it would publish an infinite training error and
+    // drive the weights to infinities. Found by tests/fuzz; the DMC's move is the node's
+    // to guard.
+    const bool learning = learn && !learning_paused() &&
+                          std::isfinite(target_.cwiseQuotient(spec.output_scale).squaredNorm()) &&
+                          std::isfinite(filtered_error_.squaredNorm());
     step->training_error = learner_->Step(d, target_, learning, step->u_network, filtered_error_);
     step->learning = learning;
     Supervise(y, r, step);

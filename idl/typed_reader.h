@@ -23,6 +23,7 @@
 #include <string_view>
 #include <utility>
 
+#include "idl/guarded_type_support.h"
 #include "idl/participant.h"
 #include "idl/types.h"
 
@@ -236,8 +237,9 @@ class TypedReader : private detail::ReaderBase {
       // Reading options.deadline and moving from options in one argument list is safe:
       // the listener moves only the callbacks out, never the deadline.
       : ReaderBase(participant.core(), topic_name,
-                   eprosima::fastdds::dds::TypeSupport(new typename Traits::PubSubType()), profile,
-                   options.deadline,
+                   eprosima::fastdds::dds::TypeSupport(
+                       new GuardedPubSubType<typename Traits::PubSubType>()),
+                   profile, options.deadline,
                    std::make_unique<detail::ReaderListener<T>>(std::move(options))) {}
 
   /// Takes the samples available now (at most @p max_samples) and calls

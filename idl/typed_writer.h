@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "idl/guarded_type_support.h"
 #include "idl/participant.h"
 #include "idl/types.h"
 
@@ -109,8 +110,9 @@ class TypedWriter : private detail::WriterBase {
   TypedWriter(const Participant& participant, const std::string& topic_name,
               const std::string& profile, WriterOptions options = {})
       : WriterBase(participant.core(), topic_name,
-                   eprosima::fastdds::dds::TypeSupport(new typename Traits::PubSubType()), profile,
-                   std::move(options)) {}
+                   eprosima::fastdds::dds::TypeSupport(
+                       new GuardedPubSubType<typename Traits::PubSubType>()),
+                   profile, std::move(options)) {}
 
   /// Publishes @p sample (its instance is its loop_id). With a reader in the same process,
   /// that reader's listener runs inside this call: never call it holding a mutex that the

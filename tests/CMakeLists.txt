@@ -57,8 +57,10 @@ function(neurodmc_add_test name)
     # test registered there would be a binary never built.
     return()
   elseif(ARG_PARALLEL)
+    # lockstep: no clock in the verdict, so they hold under a sanitizer's slowdown too
+    # (tools/test --threads runs them under ThreadSanitizer).
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "${ARG_PARALLEL}"
-      PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL})
+      PROPERTIES ENVIRONMENT "${environment}" LABELS "${ARG_LABEL};lockstep")
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "-${ARG_PARALLEL}"
       PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL} RESOURCE_LOCK neurodmc_realtime)
   else()
@@ -86,6 +88,9 @@ add_subdirectory(cyclone)
 add_subdirectory(network)
 add_subdirectory(examples)
 add_subdirectory(dependencies)
+if(NEURODMC_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Every unit-test binary and what it runs: the sanitizer pass of tools/test builds only these.
 get_property(unit_test_targets GLOBAL PROPERTY NEURODMC_UNIT_TEST_TARGETS)

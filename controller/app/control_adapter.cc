@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "idl/learning_warnings.h"
+#include "idl/wire_vector.h"
 #include "learner/learning_watch.h"
 
 namespace neurodmc::controller {
@@ -27,6 +28,10 @@ void SetLoopId(std::string_view loop_id, eprosima::fastrtps::fixed_string<64>* w
 }
 
 }  // namespace
+
+std::string_view View(const eprosima::fastrtps::fixed_string<64>& loop_id) {
+  return {loop_id.c_str(), loop_id.size()};
+}
 
 void FillControlAction(const LoopReport& report, neurodmc::ControlAction* wire) {
   SetLoopId(report.loop_id, &wire->loop_id());
@@ -94,6 +99,26 @@ std::optional<LoopCommand> ToLoopCommand(const neurodmc::OperatorCommand& wire) 
   }
   command.argument = wire.argument().to_string();
   return command;
+}
+
+void Deliver(const neurodmc::Measurement& wire, ControllerPort::Receiver* receiver) {
+  receiver->OnMeasurement(View(wire.loop_id()), wire.sequence_number(), wire.sample_time(),
+                          dds::FromWire(wire.values()), dds::FromWire(wire.applied_u()));
+}
+
+void Deliver(const neurodmc::Disturbance& wire, ControllerPort::Receiver* receiver) {
+  receiver->OnDisturbance(View(wire.loop_id()), wire.sequence_number(),
+                          dds::FromWire(wire.values()));
+}
+
+void Deliver(const neurodmc::SetPoint& wire, ControllerPort::Receiver* receiver) {
+  receiver->OnSetPoint(View(wire.loop_id()), dds::FromWire(wire.values()));
+}
+
+void Deliver(const neurodmc::OperatorCommand& wire, ControllerPort::Receiver* receiver) {
+  if (const std::optional<LoopCommand> command = ToLoopCommand(wire)) {
+    receiver->OnCommand(View(wire.loop_id()), *command);
+  }
 }
 
 }  // namespace neurodmc::controller

@@ -1,12 +1,17 @@
 #pragma once
 
 #include <optional>
+#include <string_view>
 
 #include "control_action.h"
+#include "controller/app/controller_port.h"
 #include "controller/app/loop_command.h"
 #include "controller/app/loop_report.h"
 #include "controller_status.h"
+#include "disturbance.h"
+#include "measurement.h"
 #include "operator_command.h"
+#include "set_point.h"
 
 namespace neurodmc::controller {
 
@@ -24,5 +29,16 @@ void FillControllerStatus(const LoopReport& report, neurodmc::ControllerStatus* 
 /// An operator's command as the loop takes it; none for a command kind this build does not
 /// know (a newer sender).
 std::optional<LoopCommand> ToLoopCommand(const neurodmc::OperatorCommand& wire);
+
+/// A wire loop id as a view (no copy, no allocation), valid while the message is.
+std::string_view View(const eprosima::fastrtps::fixed_string<64>& loop_id);
+
+/// Hands a wire sample to @p receiver as the transport does: the loop id as a view, the
+/// vectors mapped, not copied (valid during the call only); a command of a kind this build
+/// does not know is dropped. The DDS port and the fuzzers (tests/fuzz) both go through here.
+void Deliver(const neurodmc::Measurement& wire, ControllerPort::Receiver* receiver);
+void Deliver(const neurodmc::Disturbance& wire, ControllerPort::Receiver* receiver);
+void Deliver(const neurodmc::SetPoint& wire, ControllerPort::Receiver* receiver);
+void Deliver(const neurodmc::OperatorCommand& wire, ControllerPort::Receiver* receiver);
 
 }  // namespace neurodmc::controller

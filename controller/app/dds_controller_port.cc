@@ -6,18 +6,9 @@
 #include <utility>
 
 #include "controller/app/control_adapter.h"
-#include "idl/wire_vector.h"
 #include "idl/writer_id.h"
 
 namespace neurodmc::controller {
-namespace {
-
-std::string_view View(const eprosima::fastrtps::fixed_string<64>& id) {
-  return {id.c_str(), id.size()};
-}
-
-}  // namespace
-
 DdsControllerPort::DdsControllerPort(dds::Participant& participant)
     : participant_(participant),
       control_writer_(participant),
@@ -26,29 +17,25 @@ DdsControllerPort::DdsControllerPort(dds::Participant& participant)
       own_writer_id_(dds::WriterId(own_status_writer_)) {}
 
 void DdsControllerPort::Open(Receiver* receiver) {
-  using dds::FromWire;
   using dds::ReaderOptions;
   ReaderOptions<neurodmc::Measurement> on_measurement;
   on_measurement.on_sample = [receiver](const neurodmc::Measurement& m, const auto&) {
-    receiver->OnMeasurement(View(m.loop_id()), m.sequence_number(), m.sample_time(),
-                            FromWire(m.values()), FromWire(m.applied_u()));
+    Deliver(m, receiver);
   };
   on_measurement.on_disposed = [receiver](const std::string& loop_id) {
     receiver->OnRunEnded(loop_id);
   };
   ReaderOptions<neurodmc::Disturbance> on_disturbance;
   on_disturbance.on_sample = [receiver](const neurodmc::Disturbance& d, const auto&) {
-    receiver->OnDisturbance(View(d.loop_id()), d.sequence_number(), FromWire(d.values()));
+    Deliver(d, receiver);
   };
   ReaderOptions<neurodmc::SetPoint> on_setpoint;
   on_setpoint.on_sample = [receiver](const neurodmc::SetPoint& s, const auto&) {
-    receiver->OnSetPoint(View(s.loop_id()), FromWire(s.values()));
+    Deliver(s, receiver);
   };
   ReaderOptions<neurodmc::OperatorCommand> on_command;
   on_command.on_sample = [receiver](const neurodmc::OperatorCommand& c, const auto&) {
-    if (const std::optional<LoopCommand> command = ToLoopCommand(c)) {
-      receiver->OnCommand(View(c.loop_id()), *command);
-    }
+    Deliver(c, receiver);
   };
   // The statuses of every controller of the domain: one of another writer on a loop we
   // serve is a second controller on it.

@@ -440,4 +440,10 @@ std::uint64_t LoopInstance::handled() const {
   return handled_;
 }
 
+std::optional<learner::Mlp> LoopInstance::CopyNetwork() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!node_.controller().has_learner()) return std::nullopt;
+  return node_.controller().learner().network();
+}
+
 }  // namespace neurodmc::controller

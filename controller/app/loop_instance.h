@@ -126,6 +126,9 @@ class LoopInstance {
 
   /// Samples (and clocked ticks) answered so far.
   std::uint64_t handled() const;
+  /// A copy of the network's weights as they are now, under the loop's lock (none without a
+  /// learner): for tests and the fuzzers, which check what an input did to them.
+  std::optional<learner::Mlp> CopyNetwork() const;
 
  private:
   bool Answer(const NodeOutput& out, double compute_us, LoopReport* report);

@@ -20,8 +20,7 @@ dds::ReaderOptions<neurodmc::ControlAction> ControlOptions(const std::string& lo
                           const neurodmc::ControlAction& action,
                           const eprosima::fastdds::dds::SampleInfo& info) {
     const RunTime arrival = std::chrono::steady_clock::now();  // first, before any other work
-    if (action.loop_id() != loop_id) return;
-    mailbox->Put(action.sequence_number(), dds::FromWire(action.u()), arrival);
+    if (!OfferControl(action, loop_id, mailbox, arrival)) return;
     if (controllers->Note(info.publication_handle)) {
       spdlog::error(
           "loop '{}': a second controller answers it (writers {} and {}): the plant applies "
@@ -33,6 +32,13 @@ dds::ReaderOptions<neurodmc::ControlAction> ControlOptions(const std::string& lo
 }
 
 }  // namespace
+
+std::optional<ControlHold::Verdict> OfferControl(const neurodmc::ControlAction& action,
+                                                 const std::string& loop_id,
+                                                 ControlMailbox* mailbox, RunTime arrival) {
+  if (action.loop_id() != loop_id) return std::nullopt;
+  return mailbox->Put(action.sequence_number(), dds::FromWire(action.u()), arrival);
+}
 
 FastDdsPlantPorts::FastDdsPlantPorts(const dds::Participant& participant, std::string loop_id,
                                      Eigen::VectorXd initial_u)

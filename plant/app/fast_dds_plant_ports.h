@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <chrono>
+#include <optional>
 #include <string>
 
 #include "idl/participant.h"
@@ -13,6 +14,12 @@
 #include "plant/app/sample_writers.h"
 
 namespace neurodmc::plant {
+
+/// Offers a control from the wire to the loop's mailbox, as the control reader's listener
+/// does: one of another loop is ignored (none). The fuzzers (tests/fuzz) go through here too.
+std::optional<ControlHold::Verdict> OfferControl(const neurodmc::ControlAction& action,
+                                                 const std::string& loop_id,
+                                                 ControlMailbox* mailbox, RunTime arrival);
 
 /// A PlantRunner's ports on Fast DDS: SampleWriters out, and a ControlAction reader whose
 /// listener puts the loop's controls into a ControlMailbox (the listener thread puts, the

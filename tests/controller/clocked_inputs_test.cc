@@ -40,6 +40,9 @@ TEST(ClockedInputsTest, KeepsTheNewestAndRefusesWhatIsBad) {
             Rejection::kNonFinite);
   EXPECT_EQ(inputs.OnDisturbance(0, Eigen::VectorXd::Constant(1, INFINITY), 1.1),
             Rejection::kNonFinite);
+  // A tick echoes the sample time (found by tests/fuzz).
+  EXPECT_EQ(inputs.OnMeasurement(6, std::nan(""), Eigen::Vector2d(1, 2), 1.1),
+            Rejection::kNonFinite);
   EXPECT_EQ(inputs.measurement()->values, Eigen::Vector2d(1, 2));  // the good one is kept
   EXPECT_EQ(inputs.measurement()->arrived_s, 1.0);
   // A re-sent sample refreshes its age.

@@ -52,6 +52,25 @@ TEST(ControllerNodeTest, RejectsBadSamplesAndHoldsTheMvs) {
   EXPECT_EQ(node.counters().samples, 2u);
 }
 
+// Found by tests/fuzz: the sample time is echoed, so a NaN or an infinity in it went out in
+// the answer. It is rejected like a non-finite value, and the answer carries 0.
+TEST(ControllerNodeTest, ANonFiniteSampleTimeIsRejectedAndNotEchoed) {
+  for (const double bad : {NAN, INFINITY, -INFINITY}) {
+    ControllerNode node = MakeNode();
+    node.OnDisturbance(0, kFixedD);
+    const auto triggered = node.OnMeasurement(0, bad, Eigen::Vector2d(0.1, 0.2));
+    ASSERT_TRUE(triggered.has_value());
+    EXPECT_EQ(triggered->rejection, Rejection::kNonFinite);
+    EXPECT_FALSE(triggered->stepped);
+    EXPECT_EQ(triggered->sample_time, 0.0);
+    const NodeOutput clocked = node.StepOn(1, bad, Eigen::Vector2d(0.1, 0.2), kFixedD);
+    EXPECT_EQ(clocked.rejection, Rejection::kNonFinite);
+    EXPECT_EQ(clocked.sample_time, 0.0);
+    EXPECT_EQ(node.counters().rejected, 2u);
+    EXPECT_EQ(node.counters().samples, 0u);
+  }
+}
+
 TEST(ControllerNodeTest, NewerMeasurementSupersedesOneStillWaiting) {
   ControllerNode node = MakeNode();
   EXPECT_FALSE(node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0)).has_value());

@@ -79,6 +79,24 @@ TEST(NeuralDmcTest, BadMeasurementChangesNothing) {
   EXPECT_EQ(neural.learner().network().weights(), weights);
 }
 
+// Found by tests/fuzz: finite readings so large that the square of the learner's error
+// overflows published an infinite training error. Such a step does not learn.
+TEST(NeuralDmcTest, AnOverflowingErrorIsNotLearnedFrom) {
+  NeuralDmc neural(PaperDmc(), PaperLearner());
+  ControlStep step = neural.MakeControlStep();
+  const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.4);
+  ASSERT_EQ(neural.Step(Eigen::Vector2d(0.1, 0.2), d, Eigen::Vector2d::Zero(), true, &step),
+            DmcStatus::kOk);
+  const std::vector<Eigen::MatrixXd> weights = neural.learner().network().weights();
+  const Eigen::Vector2d huge(1e306, -1e306);
+  ASSERT_EQ(neural.Step(huge, d, Eigen::Vector2d::Zero(), true, &step), DmcStatus::kOk);
+  EXPECT_FALSE(std::isfinite(step.dmc.delta_u_disturbance.squaredNorm()))
+      << "the error must overflow for this test to mean anything";
+  EXPECT_FALSE(step.learning);
+  EXPECT_EQ(step.training_error, 0.0);
+  EXPECT_EQ(neural.learner().network().weights(), weights);
+}
+
 TEST(NeuralDmcTest, RejectsLearnerOfWrongShape) {
   learner::Mlp network({4, 10, 3});
   learner::DisturbanceErrorLearner three_outputs(

@@ -242,6 +242,30 @@ TEST(SampleLogTest, AFileThatIsNotALogIsRefusedAndLeftAsItWas) {
   EXPECT_EQ(text, "my notes\n");
 }
 
+// Found by tests/fuzz: a damaged vector cell made DecodeVector's invalid_argument escape
+// ReadSampleLog, which declares runtime_error only, and neurodmc-monitor export ended in
+// std::terminate. It is a runtime_error naming the file, the table and the row.
+TEST(SampleLogTest, ADamagedCellIsRefusedWithItsPlace) {
+  const std::string path = TestFolder("damaged_cell") + "/log.sqlite";
+  {
+    SampleLog log(path, SmallMeta("loop-a"));
+    for (std::uint64_t k = 0; k < 3; ++k) log.Append(MakeMeasurement("loop-a", k));
+  }
+  {
+    SqliteDb db(path, SqliteDb::Mode::kReadWrite);
+    db.Exec("UPDATE measurement SET y = '[0.5,-0.2^' WHERE seq = 1");
+  }
+  try {
+    static_cast<void>(ReadSampleLog(path));
+    FAIL() << "a damaged cell was read";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find("table measurement"), std::string::npos) << what;
+    EXPECT_NE(what.find("not a vector of numbers"), std::string::npos) << what;
+  }
+}
+
 TEST(SampleLogTest, AVersionOneLogReadsAsOneRunAndIsAppendedTo) {
   const std::string path = TestFolder("version_one") + "/log.sqlite";
   {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 #include "tools/monitor/log_added_columns.h"
 #include "tools/monitor/log_runs.h"
@@ -51,9 +52,9 @@ struct RxRange {
 
 // Runs "SELECT ... FROM table WHERE rx in range [AND loop_id = ?]" and hands each row to read.
 template <class Read>
-void ReadTable(SqliteDb& db, const std::string& columns, const std::string& table,
-               const std::string& loop_id, RxRange range, std::vector<LogRecord>* out,
-               Read&& read) {
+void ReadTable(const std::string& path, SqliteDb& db, const std::string& columns,
+               const std::string& table, const std::string& loop_id, RxRange range,
+               std::vector<LogRecord>* out, Read&& read) {
   SqliteStatement q(db, "SELECT rx, received_at, " + columns + " FROM " + table +
                             " WHERE rx >= ? AND (? = 0 OR rx < ?)" +
                             (loop_id.empty() ? "" : " AND loop_id = ?"));
@@ -65,7 +66,13 @@ void ReadTable(SqliteDb& db, const std::string& columns, const std::string& tabl
     LogRecord record;
     record.rx = AsUint64(q.ColumnInt(0));
     record.received_at = q.ColumnDouble(1);
-    record.item = read(q);
+    try {
+      record.item = read(q);
+    } catch (const std::invalid_argument& e) {
+      // A damaged cell (DecodeVector): the reader's one kind of error, with its place.
+      throw std::runtime_error(path + ": table " + table + ", row rx " + std::to_string(record.rx) +
+                               ": " + e.what());
+    }
     out->push_back(std::move(record));
   }
 }
@@ -118,7 +125,7 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
   RxRange range{contents.run.first_rx,
                 index + 1 < contents.runs.size() ? contents.runs[index + 1].first_rx : 0};
   auto& out = contents.records;
-  ReadTable(*db, "loop_id, seq, t, y, " + ColumnOr(*db, "measurement", "applied_u", "'[]'"),
+  ReadTable(path, *db, "loop_id, seq, t, y, " + ColumnOr(*db, "measurement", "applied_u", "'[]'"),
             "measurement", loop_id, range, &out, [](const SqliteStatement& q) {
               neurodmc::Measurement m;
               m.loop_id(q.ColumnText(2));
@@ -128,7 +135,7 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
               m.applied_u(DecodeVector(q.ColumnText(6)));
               return LogItem{std::move(m)};
             });
-  ReadTable(*db, "loop_id, seq, t, d", "disturbance", loop_id, range, &out,
+  ReadTable(path, *db, "loop_id, seq, t, d", "disturbance", loop_id, range, &out,
             [](const SqliteStatement& q) {
               neurodmc::Disturbance d;
               d.loop_id(q.ColumnText(2));
@@ -137,15 +144,16 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
               d.values(DecodeVector(q.ColumnText(5)));
               return LogItem{std::move(d)};
             });
-  ReadTable(*db, "loop_id, t, r", "set_point", loop_id, range, &out, [](const SqliteStatement& q) {
-    neurodmc::SetPoint p;
-    p.loop_id(q.ColumnText(2));
-    p.sample_time(RealOrNan(q, 3));
-    p.values(DecodeVector(q.ColumnText(4)));
-    return LogItem{std::move(p)};
-  });
-  ReadTable(*db, "loop_id, seq, t, u, u_dmc, u_network", "control_action", loop_id, range, &out,
+  ReadTable(path, *db, "loop_id, t, r", "set_point", loop_id, range, &out,
             [](const SqliteStatement& q) {
+              neurodmc::SetPoint p;
+              p.loop_id(q.ColumnText(2));
+              p.sample_time(RealOrNan(q, 3));
+              p.values(DecodeVector(q.ColumnText(4)));
+              return LogItem{std::move(p)};
+            });
+  ReadTable(path, *db, "loop_id, seq, t, u, u_dmc, u_network", "control_action", loop_id, range,
+            &out, [](const SqliteStatement& q) {
               neurodmc::ControlAction c;
               c.loop_id(q.ColumnText(2));
               c.sequence_number(AsUint64(q.ColumnInt(3)));
@@ -155,7 +163,7 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
               c.u_network(DecodeVector(q.ColumnText(7)));
               return LogItem{std::move(c)};
             });
-  ReadTable(*db,
+  ReadTable(path, *db,
             "loop_id, seq, t, delta_u_model, delta_u_disturbance, disturbance_estimate, setpoint, "
             "accepted, learning, auto_mode, training_error, compute_time_us, samples, rejected, "
             "late" +
@@ -195,8 +203,8 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
               s.network_input_scale(DecodeVector(q.ColumnText(28)));
               return LogItem{std::move(s)};
             });
-  ReadTable(*db, "loop_id, cycle, first_seq, samples, ise, dud_rms", "cycle_ise", loop_id, range,
-            &out, [](const SqliteStatement& q) {
+  ReadTable(path, *db, "loop_id, cycle, first_seq, samples, ise, dud_rms", "cycle_ise", loop_id,
+            range, &out, [](const SqliteStatement& q) {
               CycleRecord c;
               c.loop_id = q.ColumnText(2);
               c.cycle = AsUint64(q.ColumnInt(3));

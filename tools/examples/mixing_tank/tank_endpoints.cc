@@ -1,5 +1,7 @@
 #include "tank_endpoints.h"
 
+#include <fastcdr/exceptions/Exception.h>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -28,6 +30,20 @@ constexpr char kControlActionTopic[] = "neurodmc/control_action";
 constexpr char kSetPointTopic[] = "neurodmc/set_point";
 constexpr char kControlPathWriter[] = "neurodmc_control_path_writer";
 constexpr char kControlPathReader[] = "neurodmc_control_path_reader";
+
+// The control this plant reads, decoded without letting a malformed payload throw: the
+// deserialize fastddsgen 2.3 generates lets Fast CDR's BadParamException (e.g. a loop_id
+// over its bound) escape on Fast DDS's receive thread (idl/README.md, "Malformed samples").
+class GuardedControlActionType final : public neurodmc::ControlActionPubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return neurodmc::ControlActionPubSubType::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+  }
+};
 constexpr char kSetPointWriter[] = "neurodmc_set_point_writer";
 
 eprosima::fastrtps::Duration_t ToDuration(std::chrono::nanoseconds d) {
@@ -91,7 +107,7 @@ TankEndpoints::TankEndpoints(int domain, const std::string& qos_file,
     fdds::Topic* setpoint = MakeTopic(participant_, kSetPointTopic,
                                       fdds::TypeSupport(new neurodmc::SetPointPubSubType()));
     fdds::Topic* control = MakeTopic(participant_, kControlActionTopic,
-                                     fdds::TypeSupport(new neurodmc::ControlActionPubSubType()));
+                                     fdds::TypeSupport(new GuardedControlActionType()));
     fdds::Publisher* publisher = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     fdds::Subscriber* subscriber = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (!publisher || !subscriber)
