@@ -4,11 +4,11 @@
 // with a deserialize that refuses a malformed payload instead of throwing.
 //
 // Why: fastddsgen 2.3's deserialize catches only Fast CDR's NotEnoughMemoryException. A
-// payload with, for instance, a loop_id longer than its 64-character bound makes Fast CDR
-// throw BadParamException out of it, and Fast DDS calls deserialize on its receive thread,
-// where nothing of ours can catch it: one malformed sample from the network ended the
-// process (found by tests/fuzz, fuzz_controller_inputs). Returning false makes Fast DDS
-// drop the sample, as it drops one cut short.
+// payload whose encapsulation header names no CDR kind makes Fast CDR throw
+// BadParamException out of it (read_encapsulation), and Fast DDS calls deserialize on its
+// receive thread, where nothing of ours can catch it: one malformed sample from the network
+// could end the process (found by tests/fuzz, fuzz_controller_inputs). Returning false makes
+// Fast DDS drop the sample, as it drops one cut short.
 
 #include <fastcdr/exceptions/Exception.h>
 #include <fastdds/rtps/common/SerializedPayload.h>

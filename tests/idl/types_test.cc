@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "idl/guarded_type_support.h"
 #include "tests/idl/test_support.h"
 
 namespace neurodmc::dds {
@@ -112,6 +113,29 @@ TEST(WireTypes, LoopIdIsBoundedTo64Characters) {
   EXPECT_EQ(m.loop_id().to_string(), testing::LongLoopId());
   m.loop_id(testing::LongLoopId() + "tail");  // truncated, never an overflow
   EXPECT_EQ(m.loop_id().to_string(), testing::LongLoopId());
+}
+
+// A payload whose encapsulation header names no CDR kind (its second byte 0x7f). The
+// generated deserialize lets Fast CDR's BadParamException out of read_encapsulation (found
+// by tests/fuzz); the type support our readers register refuses the sample instead, and
+// Fast DDS then drops it.
+TYPED_TEST(WireTypeTest, AMalformedPayloadIsRefusedNotThrown) {
+  GuardedPubSubType<typename TopicTraits<TypeParam>::PubSubType> guarded;
+  TypeParam sample = MakeSample<TypeParam>("loop", 7);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(
+      guarded.getSerializedSizeProvider(&sample)());
+  ASSERT_TRUE(guarded.serialize(&sample, &payload));
+  payload.data[1] = 0x7f;
+  typename TopicTraits<TypeParam>::PubSubType generated;
+  TypeParam back;
+  EXPECT_ANY_THROW(generated.deserialize(&payload, &back)) << "what the guard is for";
+  bool accepted = true;
+  EXPECT_NO_THROW(accepted = guarded.deserialize(&payload, &back));
+  EXPECT_FALSE(accepted);
+  // The guard changes nothing else: a sound payload still reads back exactly.
+  payload.data[1] = 0x01;
+  ASSERT_TRUE(guarded.deserialize(&payload, &back));
+  EXPECT_EQ(back, sample);
 }
 
 TEST(WireTypes, CommandKindsHaveTheirWireOrdinals) {

@@ -32,8 +32,9 @@ constexpr char kControlPathWriter[] = "neurodmc_control_path_writer";
 constexpr char kControlPathReader[] = "neurodmc_control_path_reader";
 
 // The control this plant reads, decoded without letting a malformed payload throw: the
-// deserialize fastddsgen 2.3 generates lets Fast CDR's BadParamException (e.g. a loop_id
-// over its bound) escape on Fast DDS's receive thread (idl/README.md, "Malformed samples").
+// deserialize fastddsgen 2.3 generates lets Fast CDR's BadParamException (an encapsulation
+// header of no CDR kind) escape on Fast DDS's receive thread (idl/README.md, "Malformed
+// samples").
 class GuardedControlActionType final : public neurodmc::ControlActionPubSubType {
  public:
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
