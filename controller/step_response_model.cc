@@ -110,11 +110,18 @@ StepResponseModel ReadStepResponseCsv(const std::string& path) {
     }
     Column column{name.output - 1, name.kind == 'd', name.index - 1};
     if (column.output < 0 || column.index < 0) throw fail(1, "indices are 1-based");
+    // Every element is named once, so no index exceeds the number of columns; a larger one
+    // would also overflow ny · (nu + nd) below (found by tests/fuzz).
+    const int elements = static_cast<int>(header.size()) - 1;
+    if (column.output >= elements || column.index >= elements) {
+      throw fail(1, "column '" + header[c] + "': an index above the " +
+                        std::to_string(elements) + " elements the header names");
+    }
     ny = std::max(ny, column.output + 1);
     (column.disturbance ? nd : nu) = std::max(column.disturbance ? nd : nu, column.index + 1);
     columns.push_back(column);
   }
-  if (static_cast<int>(columns.size()) != ny * (nu + nd)) {
+  if (static_cast<long long>(columns.size()) != static_cast<long long>(ny) * (nu + nd)) {
     throw fail(1, "the header must name every one of the " + std::to_string(ny) + " × " +
                       std::to_string(nu + nd) + " elements once");
   }

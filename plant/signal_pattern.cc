@@ -101,7 +101,18 @@ SignalSchedule ReadPatternCsv(const std::string& path, double sample_time, int n
   }
   if (rows.empty()) throw fail(line, "no data rows");
 
-  const int samples = std::max(1, static_cast<int>(std::lround(times.back() / sample_time)));
+  // A pattern is held in memory, a row per sample: a last time whose samples would not fit
+  // (a time column in another unit, a typo of digits) is refused, not allocated (found by
+  // tests/fuzz: 5e14 min ran the reader out of memory).
+  const double length = std::round(times.back() / sample_time);
+  if (!(length <= static_cast<double>(kMaxPatternSamples))) {
+    std::ostringstream why;
+    why << "the last time " << times.back() << " makes " << length << " samples of "
+        << sample_time << ", more than " << kMaxPatternSamples
+        << " (is the time column in the plant's time unit?)";
+    throw fail(line, why.str());
+  }
+  const int samples = std::max(1, static_cast<int>(length));
   SignalSchedule schedule;
   schedule.disturbance = Eigen::MatrixXd::Zero(samples, num_disturbances);
   schedule.setpoint = Eigen::MatrixXd::Zero(samples, num_outputs);

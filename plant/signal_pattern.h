@@ -43,11 +43,14 @@ struct RandomCycleSpec {
 };
 SignalSchedule MakeRandomCycle(const RandomCycleSpec& spec, int cycle);
 
+/// The longest pattern ReadPatternCsv reads, in samples (a year at 30 s; 8 bytes a value).
+inline constexpr int kMaxPatternSamples = 1'000'000;
+
 /// Reads a pattern from CSV: a header line, then rows `time, d_1..d_nd[, r_1..r_ny]`
 /// with rising times starting at 0. Sample k takes the last row whose time is ≤ k·T
 /// (zero-order hold); the pattern lasts until the last row's time, i.e.
-/// round(t_last / T) samples (at least one). Without set-point columns the set points
-/// are zero.
+/// round(t_last / T) samples (at least one, at most kMaxPatternSamples). Without set-point
+/// columns the set points are zero.
 /// @throws std::runtime_error naming the file, the line and the reason.
 SignalSchedule ReadPatternCsv(const std::string& path, double sample_time, int num_disturbances,
                               int num_outputs);

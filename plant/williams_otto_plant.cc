@@ -12,8 +12,12 @@ namespace neurodmc::plant {
 namespace {
 
 constexpr double kSecondsPerMinute = 60.0;
-// Generous: a 1-min sample takes about a dozen steps at the default tolerances.
-constexpr long kMaxStepsPerSample = 100000;
+// A 1-min sample takes about a dozen steps at the default tolerances. Inputs far outside the
+// reactor's range make it stiff, and an explicit method then crawls: T_r + 500 °R took 25,000
+// steps (40 ms), + 1500 °R failed after 100,000 (150 ms; found by tests/fuzz). Past 5,000
+// steps (about 8 ms) the sample is refused as a solver failure, so that a wild control
+// cannot stall the plant's loop.
+constexpr long kMaxStepsPerSample = 5000;
 
 }  // namespace
 

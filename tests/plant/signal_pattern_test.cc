@@ -85,5 +85,22 @@ TEST(SignalPatternTest, CsvErrorsNameFileAndLine) {
   EXPECT_THROW(ReadPatternCsv("/nonexistent/x.csv", 3.0, 1, 2), std::runtime_error);
 }
 
+// Found by tests/fuzz: a last time of 5e14 made the reader allocate a row per sample and
+// run out of memory. More than kMaxPatternSamples is refused, and says why.
+TEST(SignalPatternTest, APatternTooLongToHoldIsRefused) {
+  const std::string path = WriteFile("long.csv", "time,d1\n0,0\n511111111111111,1\n");
+  try {
+    ReadPatternCsv(path, 3.0, 1, 2);
+    FAIL() << "a pattern of 1.7e14 samples was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("long.csv:3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("time unit"), std::string::npos) << e.what();
+  }
+  // The longest one allowed still reads.
+  const std::string longest = WriteFile(
+      "longest.csv", "time,d1\n0,0\n" + std::to_string(3 * kMaxPatternSamples) + ",1\n");
+  EXPECT_EQ(ReadPatternCsv(longest, 3.0, 1, 2).num_samples(), kMaxPatternSamples);
+}
+
 }  // namespace
 }  // namespace neurodmc::plant

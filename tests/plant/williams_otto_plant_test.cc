@@ -306,6 +306,18 @@ TEST(WilliamsOttoPlantTest, AdvanceDoesNotAllocate) {
   EXPECT_EQ(statuses[7], AdvanceStatus::kOk);
 }
 
+// Found by tests/fuzz: a reactor temperature far above its range makes the reaction stiff,
+// and the explicit integrator took 100,000 steps before it gave up. It now gives up after
+// 5,000, the state as it was; a temperature within reach of the range still integrates.
+TEST(WilliamsOttoPlantTest, AStiffSampleFarOutsideTheRangeIsRefusedNotCrawledThrough) {
+  WilliamsOttoPlant plant({}, {});
+  const WilliamsOttoState before = plant.state();
+  EXPECT_EQ(plant.Advance(Vec({0.0, 1500.0}), Vec({0.0})), AdvanceStatus::kSolverFailure);
+  EXPECT_EQ(plant.state(), before);
+  ASSERT_EQ(plant.Advance(Vec({0.0, 100.0}), Vec({0.0})), AdvanceStatus::kOk);
+  EXPECT_LT(plant.last_step_count(), 5000);
+}
+
 TEST(WilliamsOttoPlantTest, ReportsSolverSteps) {
   WilliamsOttoPlant plant({}, {});
   EXPECT_EQ(plant.last_step_count(), 0);
