@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -23,8 +24,9 @@
 //   <rows lines of cols weights, %.17g, separated by one space>
 //   matrix 1 2 10
 //   ...
-//   end
-// The closing "end" makes a file cut short at any byte fail to load. Version 2 is the same
+//   end 3f1c0a9e5b7d2c41    (FNV-1a 64 of every byte before this line, 16 hex digits)
+// The closing "end" makes a file cut short at any byte fail to load, and its checksum one
+// changed anywhere (a file of an older build has "end" alone, and loads). Version 2 is the same
 // with lines of another layer between the last matrix and "end" (a controller checkpoint's
 // memory, controller/app/controller_checkpoint.cc), handed back to it unread.
 
@@ -39,29 +41,60 @@ std::string ErrnoText() { return std::strerror(errno); }
   throw std::runtime_error("SaveWeights: cannot write weight file '" + path + "': " + reason);
 }
 
-// Writes everything into an already opened temporary file; false on an I/O error.
-bool WriteContents(const Mlp& network, const std::string& trailer, std::FILE* file) {
+// FNV-1a, 64 bits: a checksum of every byte before the "end" line. Not a defence against
+// tampering (issue 14's), but a flipped bit or a spliced file is not loaded as weights.
+std::uint64_t Checksum(const std::string& text, std::size_t length) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (std::size_t i = 0; i < length; ++i) {
+    hash ^= static_cast<unsigned char>(text[i]);
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+std::string Hex(std::uint64_t value) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(value));
+  return text;
+}
+
+// Appends printf-formatted text.
+template <class... Args>
+void Append(std::string* out, const char* format, Args... args) {
+  char buffer[64];
+  const int n = std::snprintf(buffer, sizeof buffer, format, args...);
+  out->append(buffer, static_cast<std::size_t>(n));
+}
+
+// The whole file, its checksum on the "end" line.
+std::string Contents(const Mlp& network, const std::string& trailer) {
   const int version = trailer.empty() ? kWeightFileVersion : kWeightFileVersionWithTrailer;
-  bool ok = std::fprintf(file, "%s %d\n", kMagic, version) > 0;
-  ok = ok && std::fputs("layer_sizes", file) >= 0;
-  for (int size : network.layer_sizes()) ok = ok && std::fprintf(file, " %d", size) > 0;
-  ok = ok && std::fprintf(file, "\nbias %d\n", network.has_bias() ? 1 : 0) > 0;
+  std::string text;
+  Append(&text, "%s %d\nlayer_sizes", kMagic, version);
+  for (int size : network.layer_sizes()) Append(&text, " %d", size);
+  Append(&text, "\nbias %d\n", network.has_bias() ? 1 : 0);
   const std::vector<Eigen::MatrixXd>& weights = network.weights();
-  for (std::size_t l = 0; ok && l < weights.size(); ++l) {
+  for (std::size_t l = 0; l < weights.size(); ++l) {
     const Eigen::MatrixXd& w = weights[l];
-    ok = std::fprintf(file, "matrix %zu %td %td\n", l, static_cast<std::ptrdiff_t>(w.rows()),
-                      static_cast<std::ptrdiff_t>(w.cols())) > 0;
-    for (Eigen::Index r = 0; ok && r < w.rows(); ++r) {
-      for (Eigen::Index c = 0; ok && c < w.cols(); ++c) {
+    Append(&text, "matrix %zu %td %td\n", l, static_cast<std::ptrdiff_t>(w.rows()),
+           static_cast<std::ptrdiff_t>(w.cols()));
+    for (Eigen::Index r = 0; r < w.rows(); ++r) {
+      for (Eigen::Index c = 0; c < w.cols(); ++c) {
         // 17 significant digits identify every double, so strtod gets the same bits back.
-        ok = std::fprintf(file, c == 0 ? "%.17g" : " %.17g", w(r, c)) > 0;
+        Append(&text, c == 0 ? "%.17g" : " %.17g", w(r, c));
       }
-      ok = ok && std::fputc('\n', file) != EOF;
+      text += '\n';
     }
   }
-  ok = ok && std::fwrite(trailer.data(), 1, trailer.size(), file) == trailer.size();
-  ok = ok && std::fputs("end\n", file) >= 0;
-  return ok && std::fflush(file) == 0 && std::ferror(file) == 0;
+  text += trailer;
+  text += "end " + Hex(Checksum(text, text.size())) + "\n";
+  return text;
+}
+
+// Writes the contents into an already opened temporary file; false on an I/O error.
+bool WriteContents(const std::string& contents, std::FILE* file) {
+  return std::fwrite(contents.data(), 1, contents.size(), file) == contents.size() &&
+         std::fflush(file) == 0 && std::ferror(file) == 0;
 }
 
 // Flushes the rename itself to disk; best effort, as some file systems refuse to sync a folder.
@@ -78,7 +111,8 @@ void SyncFolder(const std::string& path) {
 struct Line {
   int number = 0;
   std::vector<std::string> tokens;
-  std::string text;  // the whole line, without its line end (for a version-2 trailer)
+  std::string text;        // the whole line, without its line end (for a version-2 trailer)
+  std::size_t offset = 0;  // of its first byte in the file
 };
 
 class Parser {
@@ -92,6 +126,7 @@ class Parser {
       if (!has_newline) end = text.size();
       Line line;
       line.number = ++number;
+      line.offset = start;
       line.text.assign(text, start,
                        end > start && text[end - 1] == '\r' ? end - start - 1 : end - start);
       std::size_t i = start;
@@ -157,10 +192,13 @@ class Parser {
   }
 
   bool AtEnd() const { return next_ >= lines_.size(); }
-  // Whether the next line is `keyword` alone; false at the end of the file.
+  // Where @p line starts in the file: the bytes before it are what a checksum covers.
+  static std::size_t Offset(const Line& line) { return line.offset; }
+  // Whether the next line is `keyword`, alone or with one value (the checksum of "end");
+  // false at the end of the file.
   bool NextIs(const std::string& keyword) const {
-    return next_ < lines_.size() && lines_[next_].tokens.size() == 1 &&
-           lines_[next_].tokens.front() == keyword;
+    return next_ < lines_.size() && !lines_[next_].tokens.empty() &&
+           lines_[next_].tokens.size() <= 2 && lines_[next_].tokens.front() == keyword;
   }
 
  private:
@@ -196,7 +234,7 @@ void SaveWeights(const Mlp& network, const std::string& path, const std::string&
     ::unlink(temporary.c_str());
     FailSave(path, "fdopen failed: " + reason);
   }
-  const bool written = WriteContents(network, trailer, file);
+  const bool written = WriteContents(Contents(network, trailer), file);
   std::string reason = written ? std::string() : "write failed: " + ErrnoText();
   // fsync before rename, so the new name never points at data still in the page cache.
   if (written && durability == Durability::kSynced && ::fsync(fd) != 0) {
@@ -299,7 +337,18 @@ Mlp LoadWeights(const std::string& path, WeightFileTrailer* trailer) {
       kept.lines.push_back(line.text);
     }
   }
-  parser.Expect("end", 0);
+  const Line& end = parser.Expect("end", -1);
+  if (end.tokens.size() > 2) parser.FailAt(end, "malformed: 'end' takes one checksum");
+  // A file of an older build has no checksum; one written since has it, of every byte
+  // before this line.
+  if (end.tokens.size() == 2) {
+    const std::string computed = Hex(Checksum(text, parser.Offset(end)));
+    if (end.tokens[1] != computed) {
+      parser.FailAt(end, "checksum mismatch: the file says " + end.tokens[1] +
+                             ", its contents give " + computed +
+                             " (changed or damaged after it was written)");
+    }
+  }
   if (trailer != nullptr) *trailer = std::move(kept);
   while (!parser.AtEnd()) {
     const Line& extra = parser.Next("nothing");

@@ -153,6 +153,13 @@ int main(int argc, char** argv) {
   neurodmc::controller::SaveCheckpoint((scratch / "c").string(), network, node.memory(), "fuzz",
                                        neurodmc::learner::Durability::kAtomicOnly);
   Put(corpus / "checkpoint_file" / "checkpoint", FileBytes(scratch / "c"));
+  // The same closed with "end" alone, as older builds wrote it: a mutation of a file with a
+  // checksum is refused by it, one of this loads, so the fuzzer reaches the restore too.
+  const Bytes sealed = FileBytes(scratch / "c");
+  const std::string text(sealed.begin(), sealed.end());
+  const std::string legacy = text.substr(0, text.rfind("end ")) + "end\n";
+  Put(corpus / "checkpoint_file" / "checkpoint_without_checksum",
+      Bytes(legacy.begin(), legacy.end()));
   neurodmc::learner::SaveWeights(network, (scratch / "w").string(), {},
                                  neurodmc::learner::Durability::kAtomicOnly);
   Put(corpus / "checkpoint_file" / "weights", FileBytes(scratch / "w"));

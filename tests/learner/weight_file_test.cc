@@ -134,7 +134,11 @@ TEST_F(WeightFileTest, FileStartsWithMagicAndVersion) {
   const std::string text = ReadText(path);
   EXPECT_EQ(text.rfind("neurodmc-weights 1\nlayer_sizes 2 3 1\nbias 1\nmatrix 0 3 3\n", 0), 0u)
       << text;
-  EXPECT_EQ(text.substr(text.size() - 4), "end\n");
+  // "end" and the checksum: 16 hex digits.
+  const std::string last = text.substr(text.rfind('\n', text.size() - 2) + 1);
+  EXPECT_EQ(last.size(), 4u + 16u + 1u) << last;
+  EXPECT_EQ(last.rfind("end ", 0), 0u) << last;
+  EXPECT_EQ(last.find_first_not_of("0123456789abcdef", 4), 20u) << last;
 }
 
 TEST_F(WeightFileTest, SaveReplacesAtomicallyAndLeavesNoTemporary) {
@@ -235,7 +239,7 @@ TEST_F(WeightFileTest, ATrailerComesBackUnreadAndAFileCutInItFails) {
   SaveWeights(net, path, "memory 1\nvalues 1 2\n");
   const std::string with_trailer = ReadText(path);
   const std::string cut = PathOf("cut.weights");
-  WriteText(cut, with_trailer.substr(0, with_trailer.size() - 4));
+  WriteText(cut, with_trailer.substr(0, with_trailer.rfind("end ")));
   ExpectLoadError(cut, "ends where 'end' was expected");
 }
 
@@ -252,6 +256,35 @@ TEST_F(WeightFileTest, LoadNonFiniteWeightThrows) {
     SCOPED_TRACE(bad);
     ExpectLoadError(broken, "non-finite weight");
   }
+}
+
+// A file changed after it was written, where every line still parses (a digit flipped in
+// a weight): the checksum on the "end" line refuses it. A file of an older build ("end"
+// alone) still loads.
+TEST_F(WeightFileTest, AChangedFileIsRefusedByItsChecksumAndAnOldOneWithoutLoads) {
+  const std::string path = PathOf("net.weights");
+  const Mlp net = MakeNet({2, 3, 1}, false, 7);
+  SaveWeights(net, path);
+  const std::string full = ReadText(path);
+  const std::size_t end = full.rfind("end ");
+  ASSERT_NE(end, std::string::npos);
+  ASSERT_EQ(full.size() - end, std::string("end ").size() + 16 + 1) << "16 hex digits";
+
+  std::string flipped = full;
+  const std::size_t digit = flipped.find_first_of("123456789", full.find("matrix 0 3 2\n") + 13);
+  flipped[digit] = flipped[digit] == '9' ? '8' : static_cast<char>(flipped[digit] + 1);
+  const std::string broken = PathOf("flipped.weights");
+  WriteText(broken, flipped);
+  ExpectLoadError(broken, "checksum mismatch");
+
+  WriteText(broken, full.substr(0, end) + "end 0000000000000000\n");
+  ExpectLoadError(broken, "checksum mismatch");
+  WriteText(broken, full.substr(0, end) + "end 1 2\n");
+  ExpectLoadError(broken, "one checksum");
+
+  const std::string old = PathOf("old.weights");
+  WriteText(old, full.substr(0, end) + "end\n");
+  ExpectBitIdentical(LoadWeights(old), net);
 }
 
 TEST_F(WeightFileTest, LoadWrongCountsAndMalformedThrow) {

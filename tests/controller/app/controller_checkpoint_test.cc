@@ -261,7 +261,7 @@ TEST_F(ControllerCheckpointTest, AFileCutShortAnywhereGivesAClearError) {
     WriteText(cut, full.substr(0, length));
     ExpectLoadError(cut, "");
   }
-  WriteText(cut, full.substr(0, full.size() - 4));  // without its closing "end"
+  WriteText(cut, full.substr(0, full.rfind("end ")));  // without its closing "end"
   ExpectLoadError(cut, "ends where 'end' was expected");
   ExpectLoadError(folder_ + "/absent.txt", "No such file");
 }
@@ -275,7 +275,9 @@ TEST_F(ControllerCheckpointTest, AGarbledMemoryNamesTheLineAndTheReason) {
     const std::size_t at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
     text.replace(at, from.size(), to);
-    WriteText(broken, text);
+    // Closed with "end" alone, as an older build wrote it: the checksum would refuse the
+    // change first, and the memory's own checks are what is tested here.
+    WriteText(broken, text.substr(0, text.rfind("end ")) + "end\n");
   };
   with("last_used 18446744073709551614", "last_used -1");
   ExpectLoadError(broken, "'-1' in 'last_used' is not a count");
