@@ -70,6 +70,7 @@ std::optional<NodeOutput> ControllerNode::OnDisturbance(
 }
 
 void ControllerNode::EndRun() {
+  zero_offers_ = 0;
   last_used_.reset();
   pending_measurement_.reset();
   disturbance_sequence_.reset();
@@ -136,6 +137,16 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
   // The sample time is informative but echoed in the answer: a non-finite one would go out
   // on the wire. Rejected as a non-finite value, answered with sample time 0.
   if (!std::isfinite(sample_time)) return Reject(sequence_number, 0.0, Rejection::kNonFinite, true);
+  // A plant restarted without ending its run (killed) starts again at sample 0 and re-offers
+  // it until answered. Once is an old sample; offered again with no sample used between, it
+  // is a new run (a writer's history holds sample 0 once). The disturbance 0 of this offer
+  // came just before it and is kept.
+  if (sequence_number == 0 && last_used_ && *last_used_ > 0 && ++zero_offers_ >= 2) {
+    const std::optional<std::uint64_t> kept = disturbance_sequence_;
+    EndRun();
+    if (kept && *kept == 0) disturbance_sequence_ = kept;
+    ++new_runs_;
+  }
   if (last_used_ && sequence_number == *last_used_) {
     // Answer it again with the same control: a plant that re-offers a sample lost the
     // answer. It is not used twice, and not counted as rejected: re-offering is the
@@ -227,6 +238,7 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   out.step = &step_;
   out.u = &u_;
   last_used_ = sequence_number;
+  zero_offers_ = 0;
   if (setpoint_absolute_) {
     setpoint_ = *setpoint_absolute_;
     setpoint_deviation_ = setpoint_ - point_.outputs;

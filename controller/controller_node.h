@@ -99,7 +99,9 @@ class ControllerNode {
   /// @p applied_u: the readback, the absolute MVs in force from sample k−1 to k; empty when
   /// the plant does not send it (what was sent is then taken as applied). Before the DMC
   /// computes, its record of past moves takes what was applied (Dmc::CorrectLastMove); a
-  /// sample whose readback differs from what was sent is not learned from.
+  /// sample whose readback differs from what was sent is not learned from. Sample 0 offered
+  /// twice after later samples were used is a plant restarted without ending its run: a
+  /// new run (new_runs()).
   std::optional<NodeOutput> OnMeasurement(std::uint64_t sequence_number, double sample_time,
                                           const Eigen::Ref<const Eigen::VectorXd>& values,
                                           const Eigen::Ref<const Eigen::VectorXd>& applied_u);
@@ -116,6 +118,9 @@ class ControllerNode {
   /// nothing it sends is taken for a duplicate or an old sample. The network, the DMC's
   /// past moves and the operating point stay.
   void EndRun();
+  /// How many times a plant restarted without ending its run: sample 0 offered twice (its
+  /// re-offer) after later samples were used begins a new run, as EndRun.
+  std::uint64_t new_runs() const { return new_runs_; }
   /// Clocked mode: a tick that cannot step (@p why: kMissing or kStale) holds the MVs.
   NodeOutput Hold(std::uint64_t sequence_number, double sample_time, Rejection why);
 
@@ -180,6 +185,8 @@ class ControllerNode {
   std::optional<std::pair<std::uint64_t, Rejection>> bad_disturbance_;
   double pending_sample_time_ = 0.0;
   std::optional<std::uint64_t> last_used_;
+  int zero_offers_ = 0;             // offers of sample 0 since a sample was used (a restart?)
+  std::uint64_t new_runs_ = 0;      // runs begun by a restarted plant (see OnMeasurement)
   Eigen::VectorXd applied_;         // the readback kept for the step (absolute)
   Eigen::VectorXd correction_;      // applied − sent (preallocated: the step allocates nothing)
   Eigen::VectorXd candidate_;       // the absolute MVs a step computed, before the guard

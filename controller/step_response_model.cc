@@ -114,8 +114,8 @@ StepResponseModel ReadStepResponseCsv(const std::string& path) {
     // would also overflow ny · (nu + nd) below (found by tests/fuzz).
     const int elements = static_cast<int>(header.size()) - 1;
     if (column.output >= elements || column.index >= elements) {
-      throw fail(1, "column '" + header[c] + "': an index above the " +
-                        std::to_string(elements) + " elements the header names");
+      throw fail(1, "column '" + header[c] + "': an index above the " + std::to_string(elements) +
+                        " elements the header names");
     }
     ny = std::max(ny, column.output + 1);
     (column.disturbance ? nd : nu) = std::max(column.disturbance ? nd : nu, column.index + 1);
@@ -164,7 +164,13 @@ StepResponseModel ReadStepResponseCsv(const std::string& path) {
           i * ny + column.output, column.index) = rows[i][c + 1];
     }
   }
-  model.Validate();
+  try {
+    model.Validate();
+  } catch (const std::invalid_argument& e) {
+    // What the reader's own checks let through (found by tests/fuzz: a header of
+    // disturbance columns only), refused as the file's error it is.
+    throw fail(1, e.what());
+  }
   return model;
 }
 

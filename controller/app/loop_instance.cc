@@ -186,8 +186,15 @@ bool LoopInstance::OnMeasurement(std::uint64_t sequence_number, double sample_ti
   std::lock_guard<std::mutex> lock(mutex_);
   if (Stale(sequence_number, true)) return false;
   const Clock::time_point start = Clock::now();
+  const std::uint64_t runs = node_.new_runs();
   const std::optional<NodeOutput> out =
       node_.OnMeasurement(sequence_number, sample_time, values, applied_u);
+  if (node_.new_runs() != runs) {
+    spdlog::info(
+        "loop '{}': sample 0 offered again after later samples: the plant restarted without "
+        "ending its run; a new run (the network and the DMC's record stay)",
+        settings_.loop_id);
+  }
   return out && Answer(*out, MicrosecondsSince(start), report);
 }
 

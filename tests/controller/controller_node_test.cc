@@ -71,6 +71,41 @@ TEST(ControllerNodeTest, ANonFiniteSampleTimeIsRejectedAndNotEchoed) {
   }
 }
 
+// A plant killed and started again does not end its run: it starts at sample 0 and
+// re-offers it until answered. The first offer is an old sample (dropped); the second is a
+// new run, answered at once with the disturbance 0 that came before it.
+TEST(ControllerNodeTest, APlantRestartedWithoutEndingItsRunIsANewRunAtItsSecondOffer) {
+  ControllerNode node = MakeNode();
+  for (std::uint64_t k = 0; k < 6; ++k) {
+    node.OnDisturbance(k, kFixedD);
+    ASSERT_TRUE(node.OnMeasurement(k, 3.0 * k, Eigen::Vector2d(0.1, 0.2))->stepped);
+  }
+  EXPECT_EQ(node.new_runs(), 0u);
+  node.OnDisturbance(0, kFixedD);
+  const auto first = node.OnMeasurement(0, 0.0, Eigen::Vector2d(0.1, 0.2));
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->rejection, Rejection::kOutOfOrder);
+  EXPECT_FALSE(first->publish_control);
+  node.OnDisturbance(0, kFixedD);
+  const auto second = node.OnMeasurement(0, 0.0, Eigen::Vector2d(0.1, 0.2));
+  ASSERT_TRUE(second.has_value());
+  EXPECT_TRUE(second->stepped);
+  EXPECT_EQ(node.new_runs(), 1u);
+  node.OnDisturbance(1, kFixedD);
+  EXPECT_TRUE(node.OnMeasurement(1, 3.0, Eigen::Vector2d(0.1, 0.2))->stepped);
+  EXPECT_EQ(node.counters().samples, 8u);
+  // An old sample other than 0, however often offered, is never taken for a new run.
+  for (std::uint64_t k = 2; k < 4; ++k) {
+    node.OnDisturbance(k, kFixedD);
+    ASSERT_TRUE(node.OnMeasurement(k, 3.0 * k, Eigen::Vector2d(0.1, 0.2))->stepped);
+  }
+  for (int offer = 0; offer < 3; ++offer) {
+    EXPECT_EQ(node.OnMeasurement(2, 6.0, Eigen::Vector2d(0.1, 0.2))->rejection,
+              Rejection::kOutOfOrder);
+  }
+  EXPECT_EQ(node.new_runs(), 1u);
+}
+
 TEST(ControllerNodeTest, NewerMeasurementSupersedesOneStillWaiting) {
   ControllerNode node = MakeNode();
   EXPECT_FALSE(node.OnMeasurement(0, 0.0, Eigen::Vector2d(0, 0)).has_value());

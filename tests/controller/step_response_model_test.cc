@@ -54,6 +54,8 @@ TEST(StepResponseModelTest, CsvErrorsNameTheProblem) {
   expect_error("time,y0:u1\n1,0.5\n", "1-based");
   // Found by tests/fuzz: y9:u349451202 overflowed ny · (nu + nd).
   expect_error("time,y9:u349451202\n1,0.5\n", "an index above the 1 elements");
+  // Found by tests/fuzz: no MV column let Validate's invalid_argument out.
+  expect_error("time,y1:d1\n3,1.4\n", "broken.csv:1");
   expect_error("time,y1:u1,y2:u2\n1,0.5,0.1\n", "every one");
   expect_error("time,y1:u1\n1,0.5\n2,nan\n", "broken.csv:3");
   expect_error("time,y1:u1\n1,0.5\n3,0.7\n", "times must be");

@@ -37,6 +37,16 @@ class LogDatabase {
     const auto values = Column(sql);
     return values.empty() || values[0].empty() ? -1 : std::stol(values[0]);
   }
+  // The measurements the log holds for run @p run (a monitor's start; -1 while that run does
+  // not exist yet).
+  long MeasurementsOfRun(int run) const {
+    const std::string id = std::to_string(run), next_id = std::to_string(run + 1);
+    const std::string first = "(SELECT first_rx FROM run WHERE id = " + id + ")";
+    const std::string next = "(SELECT first_rx FROM run WHERE id = " + next_id + ")";
+    if (Number("SELECT COUNT(*) FROM run WHERE id = " + id) != 1) return -1;
+    return Number("SELECT COUNT(*) FROM measurement WHERE rx >= " + first + " AND (rx < " + next +
+                  " OR " + next + " IS NULL)");
+  }
 
  private:
   sqlite3* db_ = nullptr;

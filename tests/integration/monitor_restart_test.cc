@@ -18,14 +18,8 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// The measurements the log holds for run @p run (-1 while that run does not exist yet).
 long MeasurementsOfRun(const std::string& db, int run) {
-  const LogDatabase log(db);
-  const std::string first = "(SELECT first_rx FROM run WHERE id = " + std::to_string(run) + ")";
-  const std::string next = "(SELECT first_rx FROM run WHERE id = " + std::to_string(run + 1) + ")";
-  if (log.Number("SELECT COUNT(*) FROM run WHERE id = " + std::to_string(run)) != 1) return -1;
-  return log.Number("SELECT COUNT(*) FROM measurement WHERE rx >= " + first + " AND (rx < " + next +
-                    " OR " + next + " IS NULL)");
+  return LogDatabase(db).MeasurementsOfRun(run);
 }
 
 TEST(MonitorRestartTest, EveryRestartAfterKillMinus9RecordsAndKeepsTheEarlierRows) {
