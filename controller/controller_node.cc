@@ -297,6 +297,13 @@ void ControllerNode::Guard() {
   }
   step_.dmc.u_dmc = controller_.dmc().u_dmc();
   step_.u = u_ - point_.inputs;
+  // The status reports the split of the move that was not made: a part that overflowed
+  // (readings far past any valid range) is reported as no move, so that nothing non-finite
+  // goes out (found by tests/fuzz). `guarded` says it happened.
+  for (Eigen::VectorXd* part : {&step_.dmc.delta_u_model, &step_.dmc.delta_u_disturbance,
+                                &step_.dmc.delta_u_total, &step_.dmc.disturbance_estimate}) {
+    *part = part->unaryExpr([](double v) { return std::isfinite(v) ? v : 0.0; });
+  }
 }
 
 NodeMemory ControllerNode::memory() const {

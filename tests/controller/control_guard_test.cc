@@ -35,6 +35,33 @@ TEST(ControlGuardTest, ANonFiniteControlIsHeldAndCounted) {
   EXPECT_TRUE(node.controller().dmc().u_dmc().allFinite()) << "the record stays finite";
 }
 
+// Found by tests/fuzz: with no valid range set, finite readings so large that the moves
+// overflow were guarded (the MVs held), but the status still carried the split of the move
+// that was not made: infinities went out.
+TEST(ControlGuardTest, AnOverflowingMoveIsHeldAndItsStatusIsFinite) {
+  ControllerNode node(testing::WoodBerryNeuralDmc(true), true);
+  const Eigen::VectorXd d = Eigen::VectorXd::Constant(1, 0.2);
+  // Readings at the edge of the doubles, alternating: the moves grow until they overflow.
+  std::uint64_t k = 0;
+  for (; k < 20 && node.counters().guarded == 0; ++k) {
+    node.OnDisturbance(k, d);
+    const double y = k % 2 == 0 ? 1.7e308 : -1.7e308;
+    const Eigen::VectorXd held = node.u();
+    const auto out = node.OnMeasurement(k, 3.0 * k, Eigen::Vector2d(y, y));
+    ASSERT_TRUE(out.has_value());
+    EXPECT_TRUE(out->u->allFinite());
+    if (node.counters().guarded == 0) continue;
+    EXPECT_EQ(*out->u, held) << "a guarded move holds the MVs";
+    EXPECT_TRUE(out->step->dmc.delta_u_model.allFinite());
+    EXPECT_TRUE(out->step->dmc.delta_u_disturbance.allFinite());
+    EXPECT_TRUE(out->step->dmc.delta_u_total.allFinite());
+    EXPECT_TRUE(out->step->dmc.disturbance_estimate.allFinite());
+    EXPECT_TRUE(out->step->u_network.allFinite());
+  }
+  EXPECT_EQ(node.counters().guarded, 1u)
+      << "the moves must overflow for this test to mean anything";
+}
+
 TEST(ControlGuardTest, AReadingOutsideItsValidRangeIsRejected) {
   ValidRanges ranges{Eigen::Vector2d(-10, -10), Eigen::Vector2d(10, 10),
                      Eigen::VectorXd::Constant(1, -5), Eigen::VectorXd::Constant(1, 5)};
