@@ -101,9 +101,9 @@ SignalSchedule ReadPatternCsv(const std::string& path, double sample_time, int n
   }
   if (rows.empty()) throw fail(line, "no data rows");
 
-  // A pattern is held in memory, a row per sample: a last time whose samples would not fit
-  // (a time column in another unit, a typo of digits) is refused, not allocated (found by
-  // tests/fuzz: 5e14 min ran the reader out of memory).
+  // A pattern is held in memory, a row per sample: a last time that makes more samples than
+  // a pattern has (a time column in another unit, a typo of digits) is refused, not
+  // allocated (found by tests/fuzz: 5e14 min ran the reader out of memory).
   const double length = std::round(times.back() / sample_time);
   if (!(length <= static_cast<double>(kMaxPatternSamples))) {
     std::ostringstream why;

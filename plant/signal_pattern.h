@@ -43,8 +43,9 @@ struct RandomCycleSpec {
 };
 SignalSchedule MakeRandomCycle(const RandomCycleSpec& spec, int cycle);
 
-/// The longest pattern ReadPatternCsv reads, in samples (a year at 30 s; 8 bytes a value).
-inline constexpr int kMaxPatternSamples = 1'000'000;
+/// The longest pattern ReadPatternCsv reads, in samples (35 days at 30 s, 200 at 3 min):
+/// patterns are held in memory, and a longer one is a time column in another unit.
+inline constexpr int kMaxPatternSamples = 100'000;
 
 /// Reads a pattern from CSV: a header line, then rows `time, d_1..d_nd[, r_1..r_ny]`
 /// with rising times starting at 0. Sample k takes the last row whose time is ≤ k·T

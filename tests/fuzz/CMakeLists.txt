@@ -26,28 +26,29 @@ function(neurodmc_add_fuzzer name)
   set_tests_properties(Fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 900)
 endfunction()
 
-# The runs add up to 1,040,000 inputs, spent where an input is cheap (inputs a second under
-# ASan on one core of the development machine: CSV readers ~3,300, checkpoints ~1,800, wire
-# records ~2,000, a scenario that loads builds a DMC ~150).
-neurodmc_add_fuzzer(controller_inputs RUNS 200000 MAX_LEN 4096
+# The runs add up to 1,000,000 inputs, spent where an input is cheap (inputs a second under
+# ASan on one core of the development machine, over a whole run: wire records into the
+# controller ~2,000, checkpoints ~650, sample logs ~350, plant files ~350, controls into the
+# plant ~400, scenarios (each builds a DMC) ~300; the CSV readers are the cheapest).
+neurodmc_add_fuzzer(controller_inputs RUNS 250000 MAX_LEN 4096
   SOURCES fuzz_controller_inputs.cc
   LIBS neurodmc_controller_dds neurodmc_modeling)
 neurodmc_add_fuzzer(plant_control RUNS 40000 MAX_LEN 1024
   SOURCES fuzz_plant_control.cc
   LIBS neurodmc_plant_dds neurodmc_plant_config)
-neurodmc_add_fuzzer(scenario_file RUNS 10000
+neurodmc_add_fuzzer(scenario_file RUNS 10000 MAX_LEN 2048
   SOURCES fuzz_scenario_file.cc
   LIBS neurodmc_config)
-neurodmc_add_fuzzer(plant_file RUNS 60000
+neurodmc_add_fuzzer(plant_file RUNS 50000 MAX_LEN 1024
   SOURCES fuzz_plant_file.cc
   LIBS neurodmc_plant_config)
-neurodmc_add_fuzzer(checkpoint_file RUNS 100000 MAX_LEN 16384
+neurodmc_add_fuzzer(checkpoint_file RUNS 60000 MAX_LEN 12288
   SOURCES fuzz_checkpoint_file.cc
   LIBS neurodmc_controller_app neurodmc_modeling)
-neurodmc_add_fuzzer(step_response_csv RUNS 300000
+neurodmc_add_fuzzer(step_response_csv RUNS 300000 MAX_LEN 2048
   SOURCES fuzz_step_response_csv.cc
   LIBS neurodmc_controller)
-neurodmc_add_fuzzer(pattern_csv RUNS 300000
+neurodmc_add_fuzzer(pattern_csv RUNS 260000 MAX_LEN 1024
   SOURCES fuzz_pattern_csv.cc
   LIBS neurodmc_plant)
 neurodmc_add_fuzzer(sample_log RUNS 30000 MAX_LEN 16384
