@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "tests/support/address_sanitizer.h"
+#include "tests/support/sanitizer.h"
 #include "tests/support/malloc_counter.h"
 
 namespace neurodmc::controller {
@@ -24,7 +24,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // The sanitizer run checks memory, not numbers, and is some 40 times slower: it takes the
 // first fifth of the random problems and times only a few solves.
-#if defined(NEURODMC_ADDRESS_SANITIZER)
+#if defined(NEURODMC_SANITIZER)
 constexpr int kRandomProblems = 200;
 constexpr int kTimedSolves = 3;
 #else

@@ -10,9 +10,9 @@
 
 #include <cstring>
 
-#include "tests/support/address_sanitizer.h"
+#include "tests/support/sanitizer.h"
 
-#if !defined(NEURODMC_ADDRESS_SANITIZER)
+#if !defined(NEURODMC_SANITIZER)
 namespace {
 
 constexpr int kCrashSignals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};

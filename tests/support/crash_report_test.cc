@@ -3,17 +3,17 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
-#include "tests/support/address_sanitizer.h"
+#include "tests/support/sanitizer.h"
 
 namespace {
 
-#if !defined(NEURODMC_ADDRESS_SANITIZER)
+#if !defined(NEURODMC_SANITIZER)
 void CrashOnPurpose(int signal_number) { raise(signal_number); }
 #endif
 
 TEST(CrashReportTest, ACrashNamesItsSignalPrintsTheStackAndStillDiesOfIt) {
-#if defined(NEURODMC_ADDRESS_SANITIZER)
-  GTEST_SKIP() << "AddressSanitizer reports crashes itself";
+#if defined(NEURODMC_SANITIZER)
+  GTEST_SKIP() << "the sanitizer reports crashes itself";
 #else
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(CrashOnPurpose(SIGSEGV), ::testing::KilledBySignal(SIGSEGV),

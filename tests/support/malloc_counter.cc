@@ -2,11 +2,11 @@
 
 #include <cstdlib>
 
-#include "tests/support/address_sanitizer.h"
+#include "tests/support/sanitizer.h"
 
-// Under AddressSanitizer, which owns malloc, the counter uses the sanitizer's allocation
+// Under a sanitizer, which owns malloc (ASan, TSan), the counter uses the sanitizer's allocation
 // hook instead of interposing malloc itself.
-#if defined(NEURODMC_ADDRESS_SANITIZER)
+#if defined(NEURODMC_SANITIZER)
 // The sanitizer runtime's hook (sanitizer/allocator_interface.h, which GCC does not ship).
 // NOLINTNEXTLINE(readability-identifier-naming)
 extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
@@ -19,7 +19,7 @@ thread_local bool counting = false;
 thread_local std::size_t allocations = 0;
 }  // namespace
 
-#if defined(NEURODMC_ADDRESS_SANITIZER)
+#if defined(NEURODMC_SANITIZER)
 namespace {
 void CountAllocation(const volatile void*, std::size_t) {
   if (counting) ++allocations;
@@ -64,7 +64,7 @@ MallocCounter::~MallocCounter() { counting = false; }
 std::size_t MallocCounter::count() const { return allocations; }
 
 bool MallocCounter::supported() {
-#if defined(NEURODMC_ADDRESS_SANITIZER)
+#if defined(NEURODMC_SANITIZER)
   return kHookInstalled != 0;
 #else
   return true;
