@@ -164,6 +164,14 @@ transfer_functions:
   EXPECT_THROW(LoadPlantFile("/nonexistent/plant.yaml"), ConfigError);
   std::ofstream(path) << "name: [unclosed\n";
   EXPECT_THROW(LoadPlantFile(path), ConfigError);
+  // Found by tests/fuzz: a folder for a file (`plant: ../../plant/models/`) let the stream's
+  // own exception out, and the process ended on it.
+  try {
+    LoadPlantFile(::testing::TempDir());
+    FAIL() << "a folder was read as a plant file";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a folder, not a file"), std::string::npos) << e.what();
+  }
 }
 
 // learner.supervisor: on by default with the window of one training cycle; its keys are read

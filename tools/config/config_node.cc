@@ -2,11 +2,18 @@
 
 #include <cmath>
 #include <filesystem>
+#include <ios>
 #include <limits>
 
 namespace neurodmc::config {
 
 ConfigNode ConfigNode::LoadFile(const std::string& path) {
+  // A folder opens, and then fails to read with an exception of the stream's own (found by
+  // tests/fuzz: `plant: ../../plant/models/`): said as the mistake it is.
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw ConfigError(path, "", "is a folder, not a file");
+  }
   try {
     return ConfigNode(YAML::LoadFile(path), path, "");
   } catch (const YAML::BadFile&) {
@@ -14,6 +21,8 @@ ConfigNode ConfigNode::LoadFile(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(path, "",
                       "not valid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  } catch (const std::ios_base::failure& e) {
+    throw ConfigError(path, "", std::string("cannot read the file: ") + e.what());
   }
 }
 
