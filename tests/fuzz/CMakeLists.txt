@@ -27,31 +27,31 @@ function(neurodmc_add_fuzzer name)
 endfunction()
 
 # The runs add up to 1,000,000 inputs, spent where an input is cheap (inputs a second under
-# ASan on one core of the development machine, over a whole run: wire records into the
-# controller ~2,000, checkpoints ~650, sample logs ~350, plant files ~350, controls into the
-# plant ~400, scenarios (each builds a DMC) ~300; the CSV readers are the cheapest).
-neurodmc_add_fuzzer(controller_inputs RUNS 250000 MAX_LEN 4096
+# ASan on one core of the development machine, over a whole run: step-response CSVs ~4,000,
+# wire records into the controller ~1,300, pattern CSVs ~950, controls into the plant ~800,
+# scenarios ~550, plant files ~580, checkpoints ~490, sample logs ~380): about 11 CPU-minutes.
+neurodmc_add_fuzzer(controller_inputs RUNS 200000 MAX_LEN 4096
   SOURCES fuzz_controller_inputs.cc
   LIBS neurodmc_controller_dds neurodmc_modeling)
-neurodmc_add_fuzzer(plant_control RUNS 40000 MAX_LEN 1024
+neurodmc_add_fuzzer(plant_control RUNS 30000 MAX_LEN 1024
   SOURCES fuzz_plant_control.cc
   LIBS neurodmc_plant_dds neurodmc_plant_config)
 neurodmc_add_fuzzer(scenario_file RUNS 10000 MAX_LEN 2048
   SOURCES fuzz_scenario_file.cc
   LIBS neurodmc_config)
-neurodmc_add_fuzzer(plant_file RUNS 50000 MAX_LEN 1024
+neurodmc_add_fuzzer(plant_file RUNS 30000 MAX_LEN 1024
   SOURCES fuzz_plant_file.cc
   LIBS neurodmc_plant_config)
-neurodmc_add_fuzzer(checkpoint_file RUNS 60000 MAX_LEN 12288
+neurodmc_add_fuzzer(checkpoint_file RUNS 40000 MAX_LEN 12288
   SOURCES fuzz_checkpoint_file.cc
   LIBS neurodmc_controller_app neurodmc_modeling)
-neurodmc_add_fuzzer(step_response_csv RUNS 300000 MAX_LEN 2048
+neurodmc_add_fuzzer(step_response_csv RUNS 520000 MAX_LEN 2048
   SOURCES fuzz_step_response_csv.cc
   LIBS neurodmc_controller)
-neurodmc_add_fuzzer(pattern_csv RUNS 260000 MAX_LEN 1024
+neurodmc_add_fuzzer(pattern_csv RUNS 150000 MAX_LEN 1024
   SOURCES fuzz_pattern_csv.cc
   LIBS neurodmc_plant)
-neurodmc_add_fuzzer(sample_log RUNS 30000 MAX_LEN 16384
+neurodmc_add_fuzzer(sample_log RUNS 20000 MAX_LEN 16384
   SOURCES fuzz_sample_log.cc
   LIBS neurodmc_monitor)
 
