@@ -41,10 +41,21 @@ void SetUpLogging(const std::string& process_name, const std::string& level) {
 namespace {
 
 std::atomic<bool> stop_requested{false};
-std::mutex stop_mutex;
-std::condition_variable stop_changed;
-std::function<void()> on_request;  // guarded by stop_mutex
 int wake_pipe[2] = {-1, -1};
+
+// The stop's state, made once and never destroyed: the watcher thread is detached and may
+// be in Request() while the process runs its static destructors (a signal during exit), so
+// globals with destructors were destroyed under it (found by ThreadSanitizer, a death test
+// of ShutdownSignalTest).
+struct StopState {
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::function<void()> on_request;  // guarded by mutex
+};
+StopState& State() {
+  static StopState* const state = new StopState;  // NOLINT(cppcoreguidelines-owning-memory)
+  return *state;
+}
 
 // A signal handler may only do async-signal-safe work: it writes one byte to a pipe, and
 // a watcher thread turns that into the flag and the notification.
@@ -92,23 +103,26 @@ void ShutdownSignal::Install() {
 bool ShutdownSignal::requested() { return stop_requested.load(); }
 
 void ShutdownSignal::Request() {
+  StopState& state = State();
   {
-    std::lock_guard<std::mutex> lock(stop_mutex);
+    std::lock_guard<std::mutex> lock(state.mutex);
     stop_requested = true;
-    if (on_request) on_request();  // under the lock: it cannot run after OnRequest({})
+    if (state.on_request) state.on_request();  // under the lock: never after OnRequest({})
   }
-  stop_changed.notify_all();
+  state.changed.notify_all();
 }
 
 void ShutdownSignal::OnRequest(std::function<void()> callback) {
-  std::lock_guard<std::mutex> lock(stop_mutex);
-  on_request = std::move(callback);
-  if (on_request && stop_requested) on_request();
+  StopState& state = State();
+  std::lock_guard<std::mutex> lock(state.mutex);
+  state.on_request = std::move(callback);
+  if (state.on_request && stop_requested) state.on_request();
 }
 
 bool ShutdownSignal::WaitFor(std::chrono::nanoseconds timeout) {
-  std::unique_lock<std::mutex> lock(stop_mutex);
-  return stop_changed.wait_for(lock, timeout, [] { return stop_requested.load(); });
+  StopState& state = State();
+  std::unique_lock<std::mutex> lock(state.mutex);
+  return state.changed.wait_for(lock, timeout, [] { return stop_requested.load(); });
 }
 
 int RunProcess(const std::string& process_name, const std::function<int()>& body) {
