@@ -125,6 +125,7 @@ inline std::vector<double> CycleTotals(const nlohmann::json& summary) {
 inline std::vector<double> NumbersAfterHeader(const std::string& path) {
   std::string text = ReadFile(path);
   text = text.substr(0, text.find("\nnode_memory "));
+  text = text.substr(0, text.find("\nend"));  // not the checksum, which may look like a number
   std::istringstream lines(text);
   std::string line;
   std::getline(lines, line);

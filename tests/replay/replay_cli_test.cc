@@ -91,10 +91,12 @@ TEST(ReplayCliTest, LockstepReplayThroughAFreshControllerReproducesTheRecordedCo
   EXPECT_TRUE(FileContains(folder + "/replay/comparison.csv", "\n599,1797,"));
   // An independent witness: the network learned the same, so the fresh controller's
   // checkpoint at exit (weights and memory) is the recorded run's, byte for byte but for the
-  // loop id in it.
+  // loop id in it (and so the checksum of the "end" line, which covers it).
   const auto without_loop_id = [](std::string text) {
     const std::size_t at = text.find("\nloop ");
     if (at != std::string::npos) text.erase(at, text.find('\n', at + 1) - at);
+    const std::size_t end = text.rfind("\nend ");
+    if (end != std::string::npos) text.erase(end + 4);
     return text;
   };
   const std::string recorded_weights = ReadFile(folder + "/rec/weights.txt");
