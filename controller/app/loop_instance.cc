@@ -371,9 +371,9 @@ bool LoopInstance::SavePendingCheckpoint() {
   }
   try {  // without the lock: the control path goes on meanwhile
     // Renamed into place without fsync: whole or absent after a kill -9, which loses nothing
-    // the kernel holds. An fsync took long enough here that a fast loop ran 20-35 samples
-    // past the checkpoint being written (tests/integration/kill_anywhere_test.cc), beyond
-    // the period. The exit checkpoint and SAVE_WEIGHTS are fsynced.
+    // the kernel holds. With an fsync each, a fast lockstep loop ran 20-35 samples past the
+    // checkpoint being written with a period of 10 (idle machine; 10 at most without). The
+    // exit checkpoint and SAVE_WEIGHTS are fsynced.
     SaveCheckpoint(settings_.checkpoint, *saving_, saving_memory_, settings_.loop_id,
                    learner::Durability::kAtomicOnly);
     // Debug: a periodic save every N samples is routine, and at info it filled the log.
