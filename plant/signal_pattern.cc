@@ -107,8 +107,8 @@ SignalSchedule ReadPatternCsv(const std::string& path, double sample_time, int n
   const double length = std::round(times.back() / sample_time);
   if (!(length <= static_cast<double>(kMaxPatternSamples))) {
     std::ostringstream why;
-    why << "the last time " << times.back() << " makes " << length << " samples of "
-        << sample_time << ", more than " << kMaxPatternSamples
+    why << "the last time " << times.back() << " makes " << length << " samples of " << sample_time
+        << ", more than " << kMaxPatternSamples
         << " (is the time column in the plant's time unit?)";
     throw fail(line, why.str());
   }

@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "tests/support/sanitizer.h"
 #include "tests/support/malloc_counter.h"
+#include "tests/support/sanitizer.h"
 
 namespace neurodmc::controller {
 namespace {

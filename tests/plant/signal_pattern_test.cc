@@ -97,8 +97,8 @@ TEST(SignalPatternTest, APatternTooLongToHoldIsRefused) {
     EXPECT_NE(std::string(e.what()).find("time unit"), std::string::npos) << e.what();
   }
   // The longest one allowed still reads.
-  const std::string longest = WriteFile(
-      "longest.csv", "time,d1\n0,0\n" + std::to_string(3 * kMaxPatternSamples) + ",1\n");
+  const std::string longest =
+      WriteFile("longest.csv", "time,d1\n0,0\n" + std::to_string(3 * kMaxPatternSamples) + ",1\n");
   EXPECT_EQ(ReadPatternCsv(longest, 3.0, 1, 2).num_samples(), kMaxPatternSamples);
 }
 

@@ -79,9 +79,12 @@ TEST(WilliamsOttoPlantTest, ConstructorRejectsBadArguments) {
   EXPECT_THROW(WilliamsOttoPlant(p, op, 0.0), std::invalid_argument);
   EXPECT_THROW(WilliamsOttoPlant(p, op, -1.0), std::invalid_argument);
   EXPECT_THROW(WilliamsOttoPlant(p, op, kNan), std::invalid_argument);
-  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, IntegratorTolerances{0.0, 1e-12}), std::invalid_argument);
-  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, IntegratorTolerances{1e-8, -1.0}), std::invalid_argument);
-  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, IntegratorTolerances{kNan, 1e-12}), std::invalid_argument);
+  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, IntegratorTolerances{0.0, 1e-12}),
+               std::invalid_argument);
+  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, IntegratorTolerances{1e-8, -1.0}),
+               std::invalid_argument);
+  EXPECT_THROW(WilliamsOttoPlant(p, op, 1.0, IntegratorTolerances{kNan, 1e-12}),
+               std::invalid_argument);
   WilliamsOttoOperatingPoint no_temperature;
   no_temperature.temperature = 0.0;
   EXPECT_THROW(WilliamsOttoPlant(p, no_temperature), std::invalid_argument);
