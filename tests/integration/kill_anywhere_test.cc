@@ -118,8 +118,8 @@ TEST(KillAnywhereTest, ThirtyKillsOfARandomProcessAtARandomMomentAreEachSurvived
       argv("neurodmc-monitor", {"--db", db, "--view", "none", "--no-plots"});
   int starts[3] = {1, 1, 1};
   auto log_of = [&](int which) {
-    static const char* const names[] = {"controller", "plant", "monitor"};
-    return folder + "/" + names[which] + "_" + std::to_string(starts[which]) + ".log";
+    static const char* const kNames[] = {"controller", "plant", "monitor"};
+    return folder + "/" + kNames[which] + "_" + std::to_string(starts[which]) + ".log";
   };
   std::optional<process::ChildProcess> processes[3];
   processes[0].emplace(controller_command, log_of(0));

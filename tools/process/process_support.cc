@@ -53,8 +53,8 @@ struct StopState {
   std::function<void()> on_request;  // guarded by mutex
 };
 StopState& State() {
-  static StopState* const state = new StopState;  // NOLINT(cppcoreguidelines-owning-memory)
-  return *state;
+  static StopState* const kState = new StopState;  // NOLINT(cppcoreguidelines-owning-memory)
+  return *kState;
 }
 
 // A signal handler may only do async-signal-safe work: it writes one byte to a pipe, and
