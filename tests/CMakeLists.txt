@@ -30,6 +30,9 @@ target_include_directories(neurodmc_crash_report PRIVATE ${PROJECT_SOURCE_DIR})
 # PARALLEL names the integration tests whose verdict reads no clock (lockstep runs, exit
 # codes): they take no lock. Every test runs on DDS domains of its own
 # (tests/support/test_domain.h).
+# LABEL numeric: long numerical claims (150 cycles of learning, the experiment CLI's whole
+# run). They check numbers, not memory: they run in the Release tree only, where they take
+# a tenth of the CPU they took under ASan (470 CPU-s there, CI's longest phase).
 function(neurodmc_add_test name)
   cmake_parse_arguments(ARG "" "LABEL;PARALLEL" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_LABEL)
@@ -44,7 +47,14 @@ function(neurodmc_add_test name)
   target_compile_definitions(${name} PRIVATE
     NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NEURODMC_BINARY_DIR="${CMAKE_BINARY_DIR}")
   set(environment "NEURODMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-  if(NOT ARG_LABEL STREQUAL "integration")
+  if(ARG_LABEL STREQUAL "numeric")
+    if(NEURODMC_SANITIZE OR NEURODMC_THREAD_SANITIZE)
+      set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    else()
+      gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST
+        PROPERTIES ENVIRONMENT "${environment}" LABELS numeric)
+    endif()
+  elseif(NOT ARG_LABEL STREQUAL "integration")
     set_property(GLOBAL APPEND PROPERTY NEURODMC_UNIT_TEST_TARGETS ${name})
     if(NOT NEURODMC_RELEASE_UNIT_TESTS AND NOT NEURODMC_SANITIZE)
       set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)

@@ -23,7 +23,10 @@ function(neurodmc_add_fuzzer name)
   add_test(NAME Fuzz.${name}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer $<TARGET_FILE:${target}>
             ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${ARG_RUNS} ${ARG_MAX_LEN})
-  set_tests_properties(Fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 900)
+  # COST: ctest starts the costliest tests first; the fuzzers are the longest (1 to 3
+  # minutes each), and started last they left one core idle at the end of CI's run.
+  math(EXPR cost "${ARG_RUNS} / 1000")
+  set_tests_properties(Fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 900 COST ${cost})
 endfunction()
 
 # The runs add up to 1,000,000 inputs, spent where an input is cheap (inputs a second under
