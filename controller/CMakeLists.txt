@@ -6,6 +6,8 @@ add_library(neurodmc_controller
   neural_dmc.cc
   move_limits.cc
   constrained_moves.cc
+  dropped_output_gains.cc
+  cv_health.cc
   rejection.cc
   controller_node.cc
   clocked_inputs.cc

@@ -6,7 +6,7 @@
 namespace neurodmc::controller {
 
 ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoint point,
-                               ValidRanges ranges)
+                               ValidRanges ranges, BadValuePolicy bad_values)
     : controller_(std::move(controller)),
       learning_(learning),
       ny_(controller_.dmc().num_outputs()),
@@ -16,6 +16,8 @@ ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoi
                  ? OperatingPoint::Zero(ny_, nu_, nd_)
                  : std::move(point)),
       ranges_(std::move(ranges)),
+      bad_(Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(ny_, false)),
+      target_deviation_(Eigen::VectorXd::Zero(ny_)),
       outputs_known_(!point_.capture_outputs),
       disturbances_known_(!point_.capture_disturbances),
       setpoint_(point_.outputs),
@@ -32,6 +34,30 @@ ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoi
       point_.disturbances.size() != nd_) {
     throw std::invalid_argument("the operating point does not fit the controller's sizes");
   }
+  if (!bad_values.empty()) {
+    const OutputMask droppable = bad_values.Droppable();
+    health_ = CvHealth(std::move(bad_values), ny_);
+    controller_.mutable_dmc().PrepareDroppedOutputs(droppable);
+  }
+}
+
+std::optional<Rejection> ControllerNode::JudgeOutputs(
+    const Eigen::Ref<const Eigen::VectorXd>& values) {
+  const bool ranged = ranges_.output_min.size() == ny_ && ranges_.output_max.size() == ny_;
+  std::optional<Rejection> rejection;
+  for (int i = 0; i < ny_; ++i) {
+    const double v = values[i];
+    const bool finite = std::isfinite(v);
+    bad_[i] = !finite || (ranged && (v < ranges_.output_min[i] || v > ranges_.output_max[i]));
+    if (!bad_[i]) continue;
+    const Rejection why = finite ? Rejection::kOutOfRange : Rejection::kNonFinite;
+    // A reading the policy does not handle rejects the sample, as does one from which the
+    // operating point was to be captured; a NaN is reported before a range.
+    if (!health_.Handles(i) || !outputs_known_) {
+      if (!rejection || why == Rejection::kNonFinite) rejection = why;
+    }
+  }
+  return rejection;
 }
 
 bool ControllerNode::OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values) {
@@ -70,6 +96,7 @@ std::optional<NodeOutput> ControllerNode::OnDisturbance(
 }
 
 void ControllerNode::EndRun() {
+  health_.Reset();
   zero_offers_ = 0;
   last_used_.reset();
   pending_measurement_.reset();
@@ -160,9 +187,8 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
   if (values.size() != ny_) {
     return Reject(sequence_number, sample_time, Rejection::kWrongLength, true);
   }
-  if (!values.allFinite()) return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
-  if (!ValidRanges::Within(values, ranges_.output_min, ranges_.output_max)) {
-    return Reject(sequence_number, sample_time, Rejection::kOutOfRange, true);
+  if (const std::optional<Rejection> why = JudgeOutputs(values)) {
+    return Reject(sequence_number, sample_time, *why, true);
   }
   if (applied_u.size() != 0 && applied_u.size() != nu_) {
     return Reject(sequence_number, sample_time, Rejection::kWrongLength, true);
@@ -178,6 +204,9 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
     outputs_known_ = true;
   }
   measurement_ = values - point_.outputs;
+  for (int i = 0; i < ny_; ++i) {
+    if (bad_[i]) measurement_[i] = 0.0;  // predicted instead (BAD_VALUES.md)
+  }
   KeepReadback(applied_u);
   std::optional<NodeOutput> superseded;
   // The same sample offered again (a plant re-offers what was not answered) replaces the
@@ -204,11 +233,11 @@ NodeOutput ControllerNode::StepOn(std::uint64_t sequence_number, double sample_t
   if (measurement.size() != ny_ || disturbance.size() != nd_) {
     return Reject(sequence_number, sample_time, Rejection::kWrongLength, true);
   }
-  if (!measurement.allFinite() || !disturbance.allFinite()) {
-    return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+  if (!disturbance.allFinite()) return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+  if (const std::optional<Rejection> why = JudgeOutputs(measurement)) {
+    return Reject(sequence_number, sample_time, *why, true);
   }
-  if (!ValidRanges::Within(measurement, ranges_.output_min, ranges_.output_max) ||
-      !ValidRanges::Within(disturbance, ranges_.disturbance_min, ranges_.disturbance_max)) {
+  if (!ValidRanges::Within(disturbance, ranges_.disturbance_min, ranges_.disturbance_max)) {
     return Reject(sequence_number, sample_time, Rejection::kOutOfRange, true);
   }
   if (!outputs_known_) {
@@ -220,6 +249,9 @@ NodeOutput ControllerNode::StepOn(std::uint64_t sequence_number, double sample_t
     disturbances_known_ = true;
   }
   measurement_ = measurement - point_.outputs;
+  for (int i = 0; i < ny_; ++i) {
+    if (bad_[i]) measurement_[i] = 0.0;  // predicted instead (BAD_VALUES.md)
+  }
   disturbance_ = disturbance - point_.disturbances;
   KeepReadback(Eigen::VectorXd());  // clocked mode does not use readback (idl/README.md)
   return Step(sequence_number, sample_time);
@@ -250,6 +282,17 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   last_readback_ = ApplyReadback();
   out.readback = last_readback_;
   first_step_ = false;
+  if (health_.enabled()) health_.Update(bad_, measurement_);
+  if (auto_ && health_.shed()) {
+    // SHED (BAD_VALUES.md): the controller holds the MVs it sent, so time passes in the
+    // DMC's record with no move (with readback, the record follows what was applied).
+    if (controller_.mutable_dmc().Idle(disturbance_) != DmcStatus::kOk) {
+      return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+    }
+    last_move_trusted_ = false;
+    ++counters_.samples;
+    return out;
+  }
   if (!auto_) {
     // Manual: send the MVs held. With readback the DMC's record follows what the operator
     // applied (time passes in it with no move of its own): the return to auto is bumpless.
@@ -263,7 +306,23 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   // ΔU_d is a target only when the move before it was applied as sent (NOTES.md): after a
   // held or overridden control, or a sample in manual, this one is not learned from.
   const bool trusted = last_readback_ == Readback::kUnknown || last_readback_ == Readback::kAsSent;
-  const bool learn = learning_ && trusted && (last_move_trusted_ || counters_.samples == 0);
+  bool learn = learning_ && trusted && (last_move_trusted_ || counters_.samples == 0);
+  if (health_.enabled()) {
+    // PRED and DROP: the predicted CVs' d̂ held, the dropped ones out of the moves; a CV that
+    // came back works towards a ramped set point. ΔU_d is then not the disturbance's alone:
+    // learning pauses.
+    Dmc& dmc = controller_.mutable_dmc();
+    (void)dmc.SetOutputStates(health_.predicted(), health_.dropped());
+    // The CVs without a good reading as the model predicts them (what the DMC uses for them;
+    // the supervisor and the watch see the same).
+    for (int i = 0; i < ny_; ++i) {
+      if (bad_[i]) measurement_[i] = dmc.free_response()[i] + dmc.last_disturbance_estimate()[i];
+    }
+    target_deviation_ = setpoint_deviation_;
+    health_.RampSetpoint(target_deviation_, &setpoint_deviation_);
+    setpoint_ = point_.outputs + setpoint_deviation_;
+    learn = learn && !health_.degraded();
+  }
   // The limits are absolute; the point may have been captured since the last step.
   controller_.mutable_dmc().SetLimitOrigin(point_.inputs, point_.outputs);
   if (controller_.Step(measurement_, disturbance_, setpoint_deviation_, learn, &step_) !=
@@ -362,6 +421,7 @@ void ControllerNode::Restore(const NodeMemory& memory) {
   auto_ = memory.automatic;
   learning_ = memory.learning;
   counters_ = memory.counters;
+  health_.Reset();
   pending_measurement_.reset();
   disturbance_sequence_.reset();
   bad_disturbance_.reset();

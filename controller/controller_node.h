@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "controller/cv_health.h"
 #include "controller/neural_dmc.h"
 #include "controller/operating_point.h"
 #include "controller/rejection.h"
@@ -84,9 +85,13 @@ struct NodeMemory {
 class ControllerNode {
  public:
   /// @p point: the operating point; an empty one means all zeros (the wire carries deviations).
-  /// @p ranges: the readings accepted (empty: any finite one).
+  /// @p ranges: the readings accepted (empty: any finite one). @p bad_values: what a bad
+  /// CV reading (non-finite or outside its range) does (controller/BAD_VALUES.md): for a CV
+  /// it handles, the sample is used with that CV predicted, then dropped or shed; empty (or
+  /// for the CVs it leaves out) such a reading rejects the sample.
+  /// @throws std::invalid_argument on a bad_values policy that does not fit.
   ControllerNode(NeuralDmc controller, bool learning, OperatingPoint point = {},
-                 ValidRanges ranges = {});
+                 ValidRanges ranges = {}, BadValuePolicy bad_values = {});
 
   /// The latest absolute set point; false (and ignored) on a wrong length or a non-finite value.
   bool OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values);
@@ -137,6 +142,8 @@ class ControllerNode {
   bool automatic() const { return auto_; }
 
   const NodeCounters& counters() const { return counters_; }
+  /// Each CV's state (GOOD, PRED, DROP, SHED) after the last sample, and its counters.
+  const CvHealth& cv_health() const { return health_; }
   const NeuralDmc& controller() const { return controller_; }
   NeuralDmc& mutable_controller() { return controller_; }
   const ControlStep& last_step() const { return step_; }
@@ -160,6 +167,10 @@ class ControllerNode {
   void KeepReadback(const Eigen::Ref<const Eigen::VectorXd>& applied_u);
   // Compares the kept readback with what was sent and corrects the DMC's record.
   Readback ApplyReadback();
+  // Marks in bad_ the CVs of @p values without a good reading; returns the rejection when
+  // one of them is not handled by the bad-value policy (or the operating point is still to
+  // be captured from this reading).
+  std::optional<Rejection> JudgeOutputs(const Eigen::Ref<const Eigen::VectorXd>& values);
   // Holds the MVs instead of a control that is not finite or outside the limits.
   void Guard();
   // @p counted: whether it counts in counters().rejected (a re-offer does not).
@@ -172,6 +183,9 @@ class ControllerNode {
   int ny_, nu_, nd_;
   OperatingPoint point_;
   ValidRanges ranges_;
+  CvHealth health_;
+  Eigen::Array<bool, Eigen::Dynamic, 1> bad_;  // per CV of the measurement kept: no good reading
+  Eigen::VectorXd target_deviation_;           // the set point before a return ramp
   bool outputs_known_;  // not waiting for a capture
   bool disturbances_known_;
   std::optional<Eigen::VectorXd> setpoint_absolute_;  // none yet: hold the operating point

@@ -76,6 +76,7 @@ Dmc::Dmc(StepResponseModel model, DmcTuning tuning)
   error_total_ = Eigen::VectorXd::Zero(p * ny_);
   setpoint_ = Eigen::VectorXd::Zero(ny_);
   unconstrained_first_ = Eigen::VectorXd::Zero(nu_);
+  last_estimate_ = Eigen::VectorXd::Zero(ny_);
   if (!tuning_.limits.empty()) {
     try {
       tuning_.limits = tuning_.limits.Completed(nu_, ny_);
@@ -101,6 +102,21 @@ DmcMoves Dmc::MakeMoves() const {
 void Dmc::SetLimitOrigin(const Eigen::Ref<const Eigen::VectorXd>& u_origin,
                          const Eigen::Ref<const Eigen::VectorXd>& y_origin) {
   if (constrained_) constrained_->SetOrigin(u_origin, y_origin);
+  dropped_gains_.SetOrigin(u_origin, y_origin);
+}
+
+void Dmc::PrepareDroppedOutputs(OutputMask droppable) {
+  dropped_gains_ = DroppedOutputGains(dynamic_matrix_, tuning_.output_weights,
+                                      tuning_.move_suppression, tuning_.limits,
+                                      tuning_.prediction_horizon, tuning_.control_horizon,
+                                      droppable);
+}
+
+bool Dmc::SetOutputStates(OutputMask predicted, OutputMask dropped) {
+  if (dropped != 0 && dropped_gains_.Find(dropped) == nullptr) return false;
+  held_ = predicted | dropped;
+  dropped_ = dropped;
+  return true;
 }
 
 void Dmc::Restore(const DmcMemory& memory) {
@@ -116,6 +132,7 @@ void Dmc::Restore(const DmcMemory& memory) {
 }
 
 void Dmc::Reset() {
+  last_estimate_.setZero();
   free_response_.setZero();
   u_dmc_.setZero();
   last_disturbance_.setZero();
@@ -142,13 +159,25 @@ DmcStatus Dmc::Plan(const Eigen::Ref<const Eigen::VectorXd>& y,
   AddMeasuredDisturbance(d);
 
   moves->disturbance_estimate = y - free_response_.head(ny_);  // Eq. 9
+  if (held_ != 0) {
+    // A CV without a good reading is predicted: the model's Ŷ*(k) with the last d̂, so its
+    // estimate holds (BAD_VALUES.md).
+    for (int i = 0; i < ny_; ++i) {
+      if (held_ & (OutputMask{1} << i)) moves->disturbance_estimate[i] = last_estimate_[i];
+    }
+  }
+  last_estimate_ = moves->disturbance_estimate;
+  const DroppedOutputGains::Gains* reduced = dropped_ ? dropped_gains_.Find(dropped_) : nullptr;
+  const auto& first_move_gain = reduced ? reduced->first_move : first_move_gain_;
+  const auto& summed_first_move_gain = reduced ? reduced->summed_first_move
+                                               : summed_first_move_gain_;
   // Eqs. 10-11 without forming e_m and e_d: with e_m(i) = R − Ŷ*(k+i) and e_d(i) = −d̂(k)
   // for i = 1..P, K e_m = K_Σ R − K Ŷ*(k+1 … k+P) (a contiguous slice of the free response)
   // and K e_d = −K_Σ d̂(k).
   const auto predicted = free_response_.segment(ny_, p * ny_);
-  moves->delta_u_model.noalias() = summed_first_move_gain_ * r;
-  moves->delta_u_model.noalias() -= first_move_gain_ * predicted;
-  moves->delta_u_disturbance.noalias() = -summed_first_move_gain_ * moves->disturbance_estimate;
+  moves->delta_u_model.noalias() = summed_first_move_gain * r;
+  moves->delta_u_model.noalias() -= first_move_gain * predicted;
+  moves->delta_u_disturbance.noalias() = -summed_first_move_gain * moves->disturbance_estimate;
   if (constrained_) {
     for (int i = 0; i < p; ++i) {
       error_total_.segment(i * ny_, ny_) =
@@ -165,9 +194,12 @@ void Dmc::Commit(const Eigen::Ref<const Eigen::VectorXd>& u_network,
   moves->constrained = false;
   moves->qp_failed = false;
   moves->pinned.setZero();
-  if (constrained_) {
+  DroppedOutputGains::Gains* reduced = dropped_ ? dropped_gains_.Find(dropped_) : nullptr;
+  std::optional<ConstrainedMoves>& chosen = reduced ? reduced->constrained : constrained_;
+  ConstrainedMoves* problem = chosen ? &*chosen : nullptr;
+  if (problem) {
     const ConstrainedMove solved =
-        constrained_->Solve(error_total_, setpoint_, u_dmc_, u_network, u_network_before,
+        problem->Solve(error_total_, setpoint_, u_dmc_, u_network, u_network_before,
                             unconstrained_first_, moves->delta_u_total);
     moves->constrained = solved.constrained;
     moves->qp_failed = solved.fallback;

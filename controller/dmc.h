@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "controller/constrained_moves.h"
+#include "controller/dropped_output_gains.h"
 #include "controller/move_limits.h"
 #include "controller/step_response_model.h"
 
@@ -104,6 +105,20 @@ class Dmc {
   /// so that the return to auto starts from where the plant is (bumpless).
   [[nodiscard]] DmcStatus Idle(const Eigen::Ref<const Eigen::VectorXd>& d);
 
+  /// Bad measurements (controller/BAD_VALUES.md): the CVs of @p droppable may be dropped
+  /// from control at run time. Builds their gains now (DroppedOutputGains; allocates).
+  /// @throws std::invalid_argument as DroppedOutputGains.
+  void PrepareDroppedOutputs(OutputMask droppable);
+  /// For the next Plan: the CVs of @p predicted have no good reading (the value passed for
+  /// them is ignored): their d̂ is held at its last value, which predicts them from the
+  /// model; those of @p dropped also leave the moves (their prepared gains). Real-time safe.
+  /// @return false (nothing changes) when @p dropped was not prepared.
+  bool SetOutputStates(OutputMask predicted, OutputMask dropped);
+  OutputMask dropped_outputs() const { return dropped_; }
+  /// d̂ of the last Plan: with Ŷ*(k) (the head of free_response()), what predicts a CV
+  /// that has no good reading.
+  const Eigen::VectorXd& last_disturbance_estimate() const { return last_estimate_; }
+
   /// A DmcMoves with every vector sized for this controller.
   DmcMoves MakeMoves() const;
 
@@ -153,6 +168,12 @@ class Dmc {
   Eigen::VectorXd error_total_;          // e = e_m + e_d (Eq. 10), for the constrained problem
   Eigen::VectorXd setpoint_;             // R of the planned step
   Eigen::VectorXd unconstrained_first_;  // ΔU_m + ΔU_d
+  // Bad measurements: the gains without each subset of droppable CVs, the CVs held
+  // (predicted or dropped) and dropped for the next Plan, and d̂ of the last Plan.
+  DroppedOutputGains dropped_gains_;
+  OutputMask held_ = 0;
+  OutputMask dropped_ = 0;
+  Eigen::VectorXd last_estimate_;
 };
 
 }  // namespace neurodmc::controller
