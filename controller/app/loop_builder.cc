@@ -88,10 +88,12 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
                         scenario.learner.seed,
                         scenario.learner.initial_weight_scale,
                         options_.standby,
+                        {},
                         {}};
   for (const config::SignalInfo& mv : scenario.plant.inputs) settings.mv_names.push_back(mv.name);
+  for (const config::SignalInfo& cv : scenario.plant.outputs) settings.cv_names.push_back(cv.name);
   ControllerNode node(std::move(controller), !options_.no_learning, scenario.operating_point,
-                      config::ValidRangesOf(scenario.plant));
+                      config::ValidRangesOf(scenario.plant), scenario.bad_values);
   if (memory) {
     if (const std::string misfit = MemoryMisfit(*memory, node); !misfit.empty()) {
       throw config::ConfigError(resumed_from, "",

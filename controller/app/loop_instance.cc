@@ -27,7 +27,11 @@ void Assign(const Eigen::Ref<const Eigen::VectorXd>& values, std::vector<double>
 
 LoopInstance::LoopInstance(LoopSettings settings, ControllerNode node,
                            std::optional<ClockedInputs> clocked)
-    : settings_(std::move(settings)), node_(std::move(node)), drives_(!settings_.standby) {
+    : settings_(std::move(settings)),
+      node_(std::move(node)),
+      drives_(!settings_.standby),
+      reported_cv_states_(static_cast<std::size_t>(node_.controller().dmc().num_outputs()),
+                          CvState::kGood) {
   if (settings_.standby) {
     spdlog::info("loop '{}': standby, it answers nothing (another controller drives the loop)",
                  settings_.loop_id);
@@ -85,6 +89,7 @@ bool LoopInstance::Answer(const NodeOutput& out, double compute_us, LoopReport* 
         step.verdict.value, step.verdict.limit, seen.empty() ? "" : "; ", seen);
   }
   ReportWatch(out, report);
+  ReportCvStates(out, report);
   report->counters = node_.counters();
   report->checkpoint_due = false;
   if (out.stepped) {
@@ -140,6 +145,31 @@ void LoopInstance::ReportWatch(const NodeOutput& out, LoopReport* report) {
       spdlog::info("loop '{}': at sample {}, {}", settings_.loop_id, out.sequence_number,
                    watch->DescribeClear(w));
     }
+  }
+}
+
+// Called with mutex_ held.
+void LoopInstance::ReportCvStates(const NodeOutput& out, LoopReport* report) {
+  const CvHealth& health = node_.cv_health();
+  const std::size_t ny = reported_cv_states_.size();
+  report->cv_state.resize(ny);  // kept: no allocation
+  report->bad_reads = health.bad_reads();
+  for (std::size_t i = 0; i < ny; ++i) {
+    const CvState state = health.enabled() ? health.state(static_cast<int>(i)) : CvState::kGood;
+    report->cv_state[i] = static_cast<std::uint8_t>(state);
+    if (state == reported_cv_states_[i]) continue;
+    static constexpr const char* kMeaning[] = {
+        "its readings are used again", "its reading is bad: predicted from the model",
+        "bad past its budget: dropped from the DMC, which controls the other CVs",
+        "a critical CV bad past its budget: the controller holds the MVs"};
+    const std::string name =
+        i < settings_.cv_names.size() ? settings_.cv_names[i] : "CV " + std::to_string(i + 1);
+    const auto log_level =
+        state == CvState::kGood ? spdlog::level::info : spdlog::level::warn;
+    spdlog::log(log_level, "loop '{}': {} {} → {} at sample {}: {}", settings_.loop_id, name,
+                ToString(reported_cv_states_[i]), ToString(state), out.sequence_number,
+                kMeaning[static_cast<int>(state)]);
+    reported_cv_states_[i] = state;
   }
 }
 

@@ -36,6 +36,8 @@ struct LoopSettings {
   bool standby = false;
   /// The MVs' names, for the learning watch's log lines (empty: numbered from 1).
   std::vector<std::string> mv_names;
+  /// The CVs' names, for the log lines of bad readings (empty: numbered from 1).
+  std::vector<std::string> cv_names;
 };
 
 /// One loop of a controller process: its ControllerNode (DMC + network), in triggered or
@@ -135,6 +137,9 @@ class LoopInstance {
   // The learning watch's part of an answer: its warnings and the scales into @p report, and
   // a log line for each warning that started or cleared at this step (mutex_ held).
   void ReportWatch(const NodeOutput& out, LoopReport* report);
+  // Each CV's state into @p report, and a log line for each CV whose state changed at this
+  // sample (mutex_ held).
+  void ReportCvStates(const NodeOutput& out, LoopReport* report);
   // Writes a checkpoint of the node now (mutex_ held); @p why for the log (null: no line).
   void Save(const std::string& path, const char* why,
             learner::Durability durability = learner::Durability::kSynced);
@@ -156,6 +161,7 @@ class LoopInstance {
   std::optional<std::uint64_t> last_command_;
   std::atomic<bool> drives_;
   std::set<std::string> other_controllers_;  // the writers already reported, under mutex_
+  std::vector<CvState> reported_cv_states_;  // each CV's state as last reported, under mutex_
   std::uint64_t handled_ = 0;
   int since_checkpoint_ = 0;
   bool checkpoint_asked_ = false;  // a periodic checkpoint is due, under mutex_

@@ -35,6 +35,9 @@ struct LoopReport {
   /// the learner's output (per MV) and input (per disturbance) scales. Empty without a network.
   std::vector<bool> network_output_at_bound;
   std::vector<double> network_output_scale, network_input_scale;
+  /// Per CV, its CvState (GOOD, PRED, DROP, SHED), and the bad readings handled so far.
+  std::vector<std::uint8_t> cv_state;
+  std::uint64_t bad_reads = 0;
   NodeCounters counters;
 };
 

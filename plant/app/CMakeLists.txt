@@ -13,10 +13,10 @@ target_link_libraries(neurodmc_plant_runner PUBLIC neurodmc_plant neurodmc_metri
                       neurodmc_process spdlog::spdlog)
 
 add_library(neurodmc_plant_app run_schedule.cc plant_run_options.cc plant_setup.cc
-            simulated_plant_source.cc)
+            simulated_plant_source.cc sensor_faults.cc)
 neurodmc_expose_headers(neurodmc_plant_app FOLDER plant/app
   HEADERS run_schedule.h plant_run_options.h plant_setup.h simulated_plant_source.h
-          measurement_noise.h)
+          measurement_noise.h sensor_faults.h)
 target_link_libraries(neurodmc_plant_app PUBLIC neurodmc_plant_runner neurodmc_plant_config
                       neurodmc_process)
 

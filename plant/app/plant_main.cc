@@ -40,6 +40,7 @@ struct Options : neurodmc::plant::PlantRunOptions {
   int substeps = 1;
   std::string summary;
   std::uint64_t noise_seed = 1;
+  std::vector<std::string> bad_readings;
   neurodmc::process::TransportOptions transport;
 };
 
@@ -53,8 +54,11 @@ int Run(const Options& options) {
   neurodmc::plant::PlantSetup setup = neurodmc::plant::LoadPlantSetup(options, options.substeps);
   neurodmc::plant::MeasurementNoise noise(options.measurement_noise, setup.plant->num_outputs(),
                                           options.noise_seed);
+  std::vector<std::string> cv_names;
+  for (const auto& cv : setup.plant_file.outputs) cv_names.push_back(cv.name);
+  const neurodmc::plant::SensorFaults sensor_faults(options.bad_readings, cv_names);
   neurodmc::plant::SimulatedPlantSource source(*setup.plant, *setup.schedule, setup.steady,
-                                               setup.run, &noise);
+                                               setup.run, &noise, &sensor_faults);
   const long total = source.shape().samples;
 
   // Before the participant: its threads (the control path) inherit the scheduling.
@@ -146,6 +150,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--noise-seed", options.noise_seed, "seed of the measurement noise")
       ->capture_default_str();
+  app.add_option("--bad-reading", options.bad_readings,
+                 "a fault on purpose: CV:FROM:TO makes the published CV (by name or 1-based "
+                 "index) read NaN over samples [FROM, TO), as a broken transmitter's would; "
+                 "repeatable");
   app.add_option(
          "--substeps", options.substeps,
          "real time: advance and publish this many times per sample (a plant that "

@@ -7,12 +7,14 @@
 namespace neurodmc::plant {
 
 SimulatedPlantSource::SimulatedPlantSource(Plant& plant, RunSchedule& schedule, SteadyState steady,
-                                           SimulatedRun run, MeasurementNoise* noise)
+                                           SimulatedRun run, MeasurementNoise* noise,
+                                           const SensorFaults* faults)
     : plant_(plant),
       schedule_(schedule),
       steady_(std::move(steady)),
       run_(run),
       noise_(noise),
+      faults_(faults),
       d_(Eigen::VectorXd::Zero(plant.num_disturbances())) {
   if (steady_.outputs.size() != plant.num_outputs() ||
       steady_.inputs.size() != plant.num_inputs() ||
@@ -46,6 +48,7 @@ void SimulatedPlantSource::Fill(long k, PlantSample* sample) {
   d_ = now.disturbance.row(row).transpose();
   sample->measurement = steady_.outputs + plant_.output();
   if (noise_ != nullptr) sample->measurement = noise_->Add(sample->measurement);
+  if (faults_ != nullptr) faults_->Apply(k, &sample->measurement);
   sample->disturbance = steady_.disturbances + d_;
   sample->setpoint = steady_.outputs + sample->setpoint_deviation;
   sample->control_due = run_.substeps == 1;  // between the controller's samples none is due

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 
 #include "plant/app/measurement_noise.h"
+#include "plant/app/sensor_faults.h"
 #include "plant/app/run_schedule.h"
 #include "plant/app/sample_source.h"
 #include "plant/plant.h"
@@ -30,10 +31,11 @@ struct SimulatedRun {
 /// neurodmc-plant, neurodmc-cyclone-plant and the loop benchmark.
 class SimulatedPlantSource final : public SampleSource {
  public:
-  /// The plant, the schedule and the noise (null: none) must outlive the source.
+  /// The plant, the schedule, the noise and the sensor faults (null: none) must outlive the
+  /// source.
   /// @throws std::invalid_argument for sizes that do not fit the plant.
   SimulatedPlantSource(Plant& plant, RunSchedule& schedule, SteadyState steady, SimulatedRun run,
-                       MeasurementNoise* noise = nullptr);
+                       MeasurementNoise* noise = nullptr, const SensorFaults* faults = nullptr);
 
   SourceShape shape() const override;
   void Fill(long k, PlantSample* sample) override;
@@ -46,6 +48,7 @@ class SimulatedPlantSource final : public SampleSource {
   const SteadyState steady_;
   const SimulatedRun run_;
   MeasurementNoise* noise_;
+  const SensorFaults* faults_;
   Eigen::VectorXd d_;  // the deviation of sample k's disturbance, held over its Advance
 };
 

@@ -132,7 +132,7 @@ std::unique_ptr<controller::LoopInstance> FreshLoop(bool clocked) {
   static const controller::ControllerNode prototype(testing::WoodBerryNeuralDmc(true), true);
   std::optional<controller::ClockedInputs> inputs;
   if (clocked) inputs.emplace(2, 1, 2.5, 2.5);
-  controller::LoopSettings settings{kLoopId, "", 0, 1, 0.01, false, {}};
+  controller::LoopSettings settings{kLoopId, "", 0, 1, 0.01, false, {}, {}};
   return std::make_unique<controller::LoopInstance>(std::move(settings), prototype,
                                                     std::move(inputs));
 }

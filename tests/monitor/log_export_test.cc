@@ -88,9 +88,12 @@ TEST(LogExportTest, WritesTheJoinedSeriesTheIsePerCycleAndTheSummary) {
   EXPECT_EQ(trace[0],
             "seq,time,y:x_d,y:x_b,r:x_d,r:x_b,d:F,u:R,u:S,u_dmc:R,u_dmc:S,u_network:R,"
             "u_network:S,delta_u_model:R,delta_u_model:S,delta_u_disturbance:R,"
-            "delta_u_disturbance:S,d_hat:x_d,d_hat:x_b,accepted,in_ise");
+            "delta_u_disturbance:S,d_hat:x_d,d_hat:x_b,accepted,in_ise,cv_state:x_d,"
+            "cv_state:x_b");
   const auto row = Split(trace[2]);  // sample 1
-  ASSERT_EQ(row.size(), 21u) << trace[2];
+  ASSERT_EQ(row.size(), 23u) << trace[2];
+  EXPECT_EQ(row[21] + row[22], "00");
+  EXPECT_EQ(Split(trace[5])[22], "1");  // sample 4: x_b predicted
   EXPECT_EQ(row[0], "1");
   EXPECT_EQ(std::strtod(row[1].c_str(), nullptr), 3.0);
   EXPECT_EQ(std::strtod(row[2].c_str(), nullptr), testing::Awkward(1, 0));  // exact
@@ -102,7 +105,7 @@ TEST(LogExportTest, WritesTheJoinedSeriesTheIsePerCycleAndTheSummary) {
   EXPECT_EQ(row[19], "1");
   EXPECT_EQ(row[20], "1");
   const auto missing_action = Split(trace[4]);  // sample 3: u, u_dmc, u_network are empty
-  ASSERT_EQ(missing_action.size(), 21u) << trace[4];
+  ASSERT_EQ(missing_action.size(), 23u) << trace[4];
   for (int i = 7; i < 13; ++i) EXPECT_EQ(missing_action[static_cast<std::size_t>(i)], "") << i;
   EXPECT_NE(missing_action[13], "");
 

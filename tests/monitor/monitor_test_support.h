@@ -104,6 +104,9 @@ inline neurodmc::ControllerStatus MakeStatus(const std::string& loop, std::uint6
   s.samples(k + 1);
   s.rejected(0);
   s.late(0);
+  // x_b predicted at every fifth sample (a bad reading the controller handled).
+  s.cv_state({0, static_cast<std::uint8_t>(k % 5 == 4 ? 1 : 0)});
+  s.bad_reads(k / 5);
   return s;
 }
 

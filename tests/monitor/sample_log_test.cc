@@ -346,8 +346,11 @@ TEST(SampleLogTest, AVersionThreeLogReadsWithoutLearningWarningsAndIsAppendedTo)
     SampleLog log(path, SmallMeta("loop-a"));
     for (std::uint64_t k = 0; k < 3; ++k) log.Append(watched(k));
   }
-  {  // what a monitor of schema version 3 left: no version-4 columns
+  {  // what a monitor of schema version 3 left: no version-4 (nor version-5) columns
     SqliteDb db(path, SqliteDb::Mode::kReadWrite);
+    for (const AddedColumn& column : kVersionFiveStatusColumns) {
+      db.Exec(std::string("ALTER TABLE controller_status DROP COLUMN ") + column.name);
+    }
     for (const AddedColumn& column : kVersionFourStatusColumns) {
       db.Exec(std::string("ALTER TABLE controller_status DROP COLUMN ") + column.name);
     }
@@ -381,6 +384,46 @@ TEST(SampleLogTest, AVersionThreeLogReadsWithoutLearningWarningsAndIsAppendedTo)
   EXPECT_EQ(both[0].network_output_scale(), (std::vector<double>{0.5, 0.3}));
   EXPECT_EQ(both[0].network_input_scale(), (std::vector<double>{0.25}));
   EXPECT_EQ(statuses_of(ReadSampleLog(path, "", 1))[0].learning_warnings(), 0u);
+}
+
+// A log of schema version 4 has no bad-reading columns: its statuses read with the CV states
+// not known and no bad reads; appended to, it gains them.
+TEST(SampleLogTest, AVersionFourLogReadsWithoutCvStatesAndIsAppendedTo) {
+  const std::string path = TestFolder("version_four") + "/log.sqlite";
+  auto predicted = [](std::uint64_t k) {
+    neurodmc::ControllerStatus s = MakeStatus("loop-a", k);
+    s.cv_state({2, 1});
+    s.bad_reads(7);
+    return s;
+  };
+  {
+    SampleLog log(path, SmallMeta("loop-a"));
+    for (std::uint64_t k = 0; k < 2; ++k) log.Append(predicted(k));
+  }
+  {
+    SqliteDb db(path, SqliteDb::Mode::kReadWrite);
+    for (const AddedColumn& column : kVersionFiveStatusColumns) {
+      db.Exec(std::string("ALTER TABLE controller_status DROP COLUMN ") + column.name);
+    }
+    db.Exec("UPDATE meta SET value = '4' WHERE key = 'schema_version'");
+  }
+  auto first_status = [](const SampleLogContents& contents) {
+    for (const LogRecord& record : contents.records) {
+      if (const auto* s = std::get_if<neurodmc::ControllerStatus>(&record.item)) return *s;
+    }
+    return neurodmc::ControllerStatus();
+  };
+  const neurodmc::ControllerStatus old = first_status(ReadSampleLog(path));
+  EXPECT_TRUE(old.cv_state().empty());
+  EXPECT_EQ(old.bad_reads(), 0u);
+  EXPECT_EQ(old.learning(), true);  // the other columns still where they were
+  {
+    SampleLog log(path, SmallMeta("loop-a"));
+    log.Append(predicted(2));
+  }
+  const neurodmc::ControllerStatus added = first_status(ReadSampleLog(path, "", 2));
+  EXPECT_EQ(added.cv_state(), (std::vector<std::uint8_t>{2, 1}));
+  EXPECT_EQ(added.bad_reads(), 7u);
 }
 
 TEST(SampleLogTest, RecordsCyclesAndRefusesWhatIsNotALog) {

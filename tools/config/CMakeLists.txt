@@ -7,9 +7,10 @@ neurodmc_expose_headers(neurodmc_plant_config FOLDER tools/config
   HEADERS config_node.h key_schema.h file_schemas.h plant_file.h plant_scenario.h)
 target_link_libraries(neurodmc_plant_config PUBLIC neurodmc_plant neurodmc_common yaml-cpp)
 
-add_library(neurodmc_config operating_point_reader.cc limits_reader.cc scenario.cc)
+add_library(neurodmc_config operating_point_reader.cc limits_reader.cc bad_values_reader.cc
+  scenario.cc)
 neurodmc_expose_headers(neurodmc_config FOLDER tools/config
-  HEADERS operating_point_reader.h limits_reader.h scenario.h)
+  HEADERS operating_point_reader.h limits_reader.h bad_values_reader.h scenario.h)
 target_link_libraries(neurodmc_config PUBLIC neurodmc_plant_config neurodmc_controller
                       neurodmc_learner PRIVATE neurodmc_modeling)
 

@@ -8,6 +8,7 @@
 #include "learner/feedforward_scales.h"
 #include "learner/model_timing.h"
 #include "tools/config/config_node.h"
+#include "tools/config/bad_values_reader.h"
 #include "tools/config/limits_reader.h"
 #include "tools/config/operating_point_reader.h"
 #include "tools/modeling/plant_step_response.h"
@@ -193,6 +194,9 @@ Scenario LoadScenario(const std::string& path) {
   scenario.dmc = ReadDmc(root["dmc"], scenario.plant);
   scenario.dmc.feedforward = false;
   if (root.Has("limits")) scenario.dmc.limits = ReadLimits(root["limits"], scenario.plant);
+  if (root.Has("bad_values")) {
+    scenario.bad_values = ReadBadValues(root["bad_values"], &scenario.plant);
+  }
   // The supervisor's windows compare with each other, so one holds a whole training cycle
   // (learner/SUPERVISOR.md); without one, SupervisorSettings' default.
   const int window = scenario.training.cycle_duration > 0.0
@@ -223,8 +227,15 @@ Scenario LoadScenario(const std::string& path) {
   // Build the model and the controllers once now, so that what does not fit fails at
   // load time, before any work starts.
   const controller::StepResponseModel model = BuildModel(scenario);
-  (void)BuildController(scenario, model, ControllerKind::kFeedforwardDmc);
+  controller::NeuralDmc probe = BuildController(scenario, model, ControllerKind::kFeedforwardDmc);
   if (root.Has("learner")) (void)BuildController(scenario, model, ControllerKind::kNeuralDmc);
+  if (!scenario.bad_values.empty()) {
+    try {
+      probe.mutable_dmc().PrepareDroppedOutputs(scenario.bad_values.Droppable());
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(scenario.path, "bad_values", e.what());
+    }
+  }
   return scenario;
 }
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/cv_health.h"
 #include "controller/dmc.h"
 #include "controller/neural_dmc.h"
 #include "controller/operating_point.h"
@@ -57,6 +58,8 @@ struct Scenario : PlantScenario {
   controller::OperatingPoint operating_point;
   ModelSpec model;
   controller::DmcTuning dmc;
+  /// `bad_values`: what a bad CV reading does (empty: it rejects the sample).
+  controller::BadValuePolicy bad_values;
   LearnerConfig learner;
   double fault_fraction = 0.5;
   std::vector<std::uint64_t> fault_seeds;

@@ -21,14 +21,31 @@ void AddVersionThreeColumns(SqliteDb& db) {
   }
 }
 
-void AddVersionFourColumns(SqliteDb& db) {
-  for (const AddedColumn& column : kVersionFourStatusColumns) {
+namespace {
+
+template <std::size_t N>
+void AddStatusColumns(SqliteDb& db, const AddedColumn (&columns)[N]) {
+  for (const AddedColumn& column : columns) {
     if (!HasColumn(db, "controller_status", column.name)) {
       db.Exec(std::string("ALTER TABLE controller_status ADD COLUMN ") + column.name + " " +
               column.type);
     }
   }
 }
+
+template <std::size_t N>
+std::string StatusColumns(SqliteDb& db, const AddedColumn (&columns)[N]) {
+  std::string list;
+  for (const AddedColumn& column : columns) {
+    list += ", " + ColumnOr(db, "controller_status", column.name, column.absent);
+  }
+  return list;
+}
+
+}  // namespace
+
+void AddVersionFourColumns(SqliteDb& db) { AddStatusColumns(db, kVersionFourStatusColumns); }
+void AddVersionFiveColumns(SqliteDb& db) { AddStatusColumns(db, kVersionFiveStatusColumns); }
 
 std::string ColumnOr(SqliteDb& db, const std::string& table, const std::string& column,
                      const std::string& absent) {
@@ -44,11 +61,10 @@ std::string VersionThreeStatusColumns(SqliteDb& db) {
 }
 
 std::string VersionFourStatusColumns(SqliteDb& db) {
-  std::string columns;
-  for (const AddedColumn& column : kVersionFourStatusColumns) {
-    columns += ", " + ColumnOr(db, "controller_status", column.name, column.absent);
-  }
-  return columns;
+  return StatusColumns(db, kVersionFourStatusColumns);
+}
+std::string VersionFiveStatusColumns(SqliteDb& db) {
+  return StatusColumns(db, kVersionFiveStatusColumns);
 }
 
 }  // namespace neurodmc::monitor

@@ -31,14 +31,22 @@ inline constexpr AddedColumn kVersionFourStatusColumns[] = {
     {"network_output_scale", "TEXT NOT NULL DEFAULT '[]'", "'[]'"},
     {"network_input_scale", "TEXT NOT NULL DEFAULT '[]'", "'[]'"}};
 
+/// Schema version 5 added the bad CV readings' columns to controller_status: cv_state (a
+/// JSON list, one CvState code per CV) and bad_reads. In an older log they read as not known
+/// (an empty list) and 0.
+inline constexpr AddedColumn kVersionFiveStatusColumns[] = {
+    {"cv_state", "TEXT NOT NULL DEFAULT '[]'", "'[]'"},
+    {"bad_reads", "INTEGER NOT NULL DEFAULT 0", "0"}};
+
 /// Whether @p table has a column @p column.
 bool HasColumn(SqliteDb& db, const std::string& table, const std::string& column);
 
 /// Adds the version-3 columns to an older log that is being appended to (with their
 /// defaults, which say "not known" for the rows already there). Idempotent.
 void AddVersionThreeColumns(SqliteDb& db);
-/// The same for the version-4 columns. Idempotent.
+/// The same for the version-4 and version-5 columns. Idempotent.
 void AddVersionFourColumns(SqliteDb& db);
+void AddVersionFiveColumns(SqliteDb& db);
 
 /// The SELECT expression for @p column of @p table: the column, or @p absent (an SQL
 /// literal) in a log that predates it.
@@ -48,7 +56,9 @@ std::string ColumnOr(SqliteDb& db, const std::string& table, const std::string& 
 /// ", held, overridden, ..." for a SELECT of controller_status: each version-3 column, or 0
 /// in a log that predates it.
 std::string VersionThreeStatusColumns(SqliteDb& db);
-/// The same for the version-4 columns (kVersionFourStatusColumns' `absent` where missing).
+/// The same for the version-4 columns (kVersionFourStatusColumns' `absent` where missing),
+/// and the version-5 ones.
 std::string VersionFourStatusColumns(SqliteDb& db);
+std::string VersionFiveStatusColumns(SqliteDb& db);
 
 }  // namespace neurodmc::monitor

@@ -42,6 +42,8 @@ struct Columns {
   int u(int i) const { return 3 + 2 * ny + nd + i; }
   int u_dmc(int i) const { return u(0) + nu + i; }
   int u_network(int i) const { return u(0) + 2 * nu + i; }
+  // After u_network: ΔU_m, ΔU_d (nu each), d̂ (ny), accepted, in_ise, then the CV states.
+  int cv_state(int i) const { return u(0) + 5 * nu + ny + 2 + i; }
 };
 
 std::string TraceCsv(const std::vector<JoinedSample>& samples, const std::vector<std::string>& y,
@@ -62,7 +64,9 @@ std::string TraceCsv(const std::vector<JoinedSample>& samples, const std::vector
   add("delta_u_model", u);
   add("delta_u_disturbance", u);
   add("d_hat", y);
-  text += ",accepted,in_ise\n";
+  text += ",accepted,in_ise";
+  add("cv_state", y);
+  text += "\n";
   for (const JoinedSample& s : samples) {
     std::string line = std::to_string(s.sequence_number) + "," + FormatExact(s.sample_time);
     AppendFields(line, s.y, ny);
@@ -75,8 +79,9 @@ std::string TraceCsv(const std::vector<JoinedSample>& samples, const std::vector
     AppendFields(line, s.delta_u_disturbance, nu);
     AppendFields(line, s.disturbance_estimate, ny);
     line += s.has_status ? (s.accepted ? ",1" : ",0") : ",";
-    line += s.in_ise ? ",1\n" : ",0\n";
-    text += line;
+    line += s.in_ise ? ",1" : ",0";
+    AppendFields(line, s.cv_state, ny);
+    text += line + "\n";
   }
   return text;
 }
@@ -103,7 +108,7 @@ std::vector<std::string> DrawPlots(const std::string& folder, const std::string&
                                    const std::vector<std::string>& y,
                                    const std::vector<std::string>& u, int nd,
                                    const std::string& time_unit, bool have_samples,
-                                   const std::vector<CycleResult>& cycles) {
+                                   bool had_bad_cvs, const std::vector<CycleResult>& cycles) {
   std::vector<std::string> drawn;
   const Columns col{static_cast<int>(y.size()), static_cast<int>(u.size()), nd};
   const std::string xlabel = time_unit.empty() ? "time" : "time [" + time_unit + "]";
@@ -117,6 +122,15 @@ std::vector<std::string> DrawPlots(const std::string& folder, const std::string&
                             false,
                             {{"trace.csv", col.time(), col.y(i), "y"},
                              {"trace.csv", col.time(), col.r(i), "set point r"}}});
+    }
+    if (had_bad_cvs) {
+      // When a CV went bad: each CV's state under the trends (BAD_VALUES.md).
+      metrics::Panel states{"CV state: 0 GOOD, 1 PRED, 2 DROP, 3 SHED", false, {}, -0.2, 3.2};
+      for (int i = 0; i < col.ny; ++i) {
+        states.series.push_back({"trace.csv", col.time(), col.cv_state(i),
+                                 "state " + y[static_cast<std::size_t>(i)]});
+      }
+      cvs.panels.push_back(states);
     }
     draw(cvs);
     metrics::Figure mvs{"mvs.png", loop_id + ": MVs, U = U_c + U_n", xlabel, {}};
@@ -177,8 +191,10 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
   metrics::WriteTextFile(out.trace_csv, TraceCsv(joined, y, u, d));
   metrics::WriteTextFile(out.ise_csv, IseCsv(out.cycles, y));
   if (plots) {
+    bool had_bad_cvs = false;
+    for (const JoinedSample& s : joined) had_bad_cvs = had_bad_cvs || (s.cv_state.array() != 0.0).any();
     out.plots = DrawPlots(folder, loop_id, y, u, shape.num_disturbances, meta.time_unit,
-                          !joined.empty(), out.cycles);
+                          !joined.empty(), had_bad_cvs, out.cycles);
   }
 
   const LoopCounters& n = view.counters();

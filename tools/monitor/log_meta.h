@@ -29,7 +29,7 @@ struct LogMeta {
 /// The version of the schema that SampleLog writes (meta key "schema_version").
 // 2: the run table (log_runs.h); 3: the readback columns; 4: the learning watch's and the
 // learner's scales (log_added_columns.h).
-inline constexpr int kSampleLogSchemaVersion = 4;
+inline constexpr int kSampleLogSchemaVersion = 5;
 
 /// Now, as ISO 8601 UTC with milliseconds ("2024-05-01T12:00:00.123Z").
 std::string NowIso8601();

@@ -167,7 +167,8 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
             "loop_id, seq, t, delta_u_model, delta_u_disturbance, disturbance_estimate, setpoint, "
             "accepted, learning, auto_mode, training_error, compute_time_us, samples, rejected, "
             "late" +
-                VersionThreeStatusColumns(*db) + VersionFourStatusColumns(*db),
+                VersionThreeStatusColumns(*db) + VersionFourStatusColumns(*db) +
+                VersionFiveStatusColumns(*db),
             "controller_status", loop_id, range, &out, [](const SqliteStatement& q) {
               neurodmc::ControllerStatus s;
               s.loop_id(q.ColumnText(2));
@@ -201,6 +202,15 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
               }
               s.network_output_scale(DecodeVector(q.ColumnText(27)));
               s.network_input_scale(DecodeVector(q.ColumnText(28)));
+              const std::vector<double> cv_state = DecodeVector(q.ColumnText(29));
+              s.cv_state().resize(cv_state.size());
+              for (std::size_t i = 0; i < cv_state.size(); ++i) {
+                // A code that is no state (a log edited by hand) reads as a reserved one.
+                const double code = cv_state[i];
+                s.cv_state()[i] = code >= 0.0 && code <= 255.0 ? static_cast<std::uint8_t>(code)
+                                                               : std::uint8_t{255};
+              }
+              s.bad_reads(AsUint64(q.ColumnInt(30)));
               return LogItem{std::move(s)};
             });
   ReadTable(path, *db, "loop_id, cycle, first_seq, samples, ise, dud_rms", "cycle_ise", loop_id,

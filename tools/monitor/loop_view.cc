@@ -127,6 +127,8 @@ void LoopView::Add(const neurodmc::ControllerStatus& s) {
   latest_.network_output_scale = dds::FromWire(s.network_output_scale());
   latest_.network_input_scale = dds::FromWire(s.network_input_scale());
   latest_.readback = s.readback();
+  latest_.cv_state = s.cv_state();
+  latest_.bad_reads = s.bad_reads();
   latest_.have_status = true;
   latest_.r = dds::FromWire(s.setpoint());
   latest_.delta_u_disturbance = dds::FromWire(s.delta_u_disturbance());
@@ -223,6 +225,8 @@ void LoopView::Emit(std::uint64_t k, const Row& row) {
       s.delta_u_model = Sized(row.status->delta_u_model(), nu);
       s.delta_u_disturbance = Sized(row.status->delta_u_disturbance(), nu);
       s.disturbance_estimate = Sized(row.status->disturbance_estimate(), ny);
+      const std::vector<std::uint8_t>& states = row.status->cv_state();
+      s.cv_state = Sized(std::vector<double>(states.begin(), states.end()), ny);
     } else {
       s.r = static_cast<int>(row.set_point_topic.size()) == ny ? row.set_point_topic
                                                                : Eigen::VectorXd();

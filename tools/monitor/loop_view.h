@@ -28,6 +28,8 @@ struct JoinedSample {
   bool in_ise = false;    ///< the sample went into its cycle's ISE
   Eigen::VectorXd y, r, d, u, u_dmc, u_network, delta_u_model, delta_u_disturbance,
       disturbance_estimate;
+  /// Per CV, the status's CvState code (0 GOOD, 1 PRED, 2 DROP, 3 SHED); empty: not known.
+  Eigen::VectorXd cv_state;
 };
 
 /// The ISE of one complete cycle.
@@ -74,6 +76,10 @@ struct LatestValues {
   std::vector<bool> network_output_at_bound;  ///< per MV (empty without a network)
   /// The learner's scales: per MV (output) and per disturbance (input); empty without one.
   Eigen::VectorXd network_output_scale, network_input_scale;
+  /// Per CV, its CvState code (ControllerStatus.cv_state; empty: not known), and the bad
+  /// readings the controller handled.
+  std::vector<std::uint8_t> cv_state;
+  std::uint64_t bad_reads = 0;
 };
 
 /// Joins the topics of one loop by sequence number and sums the ISE of each cycle with

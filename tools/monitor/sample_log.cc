@@ -45,7 +45,8 @@ CREATE TABLE controller_status(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL
   learning_warnings INTEGER NOT NULL DEFAULT 0,
   network_output_at_bound TEXT NOT NULL DEFAULT '[]',
   network_output_scale TEXT NOT NULL DEFAULT '[]',
-  network_input_scale TEXT NOT NULL DEFAULT '[]');
+  network_input_scale TEXT NOT NULL DEFAULT '[]',
+  cv_state TEXT NOT NULL DEFAULT '[]', bad_reads INTEGER NOT NULL DEFAULT 0);
 CREATE TABLE cycle_ise(rx INTEGER PRIMARY KEY, received_at REAL NOT NULL,
   loop_id TEXT NOT NULL, cycle INTEGER NOT NULL, first_seq INTEGER NOT NULL,
   samples INTEGER NOT NULL, ise TEXT NOT NULL, ise_total REAL, dud_rms TEXT NOT NULL);
@@ -86,7 +87,7 @@ struct SampleLog::Statements {
             db,
             "INSERT INTO controller_status VALUES "
             "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-            "?, ?, ?, ?)"),
+            "?, ?, ?, ?, ?, ?)"),
         cycle_ise(db, "INSERT INTO cycle_ise VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)") {}
   SqliteStatement begin, commit, meta, measurement, disturbance, set_point, control_action,
       controller_status, cycle_ise;
@@ -129,8 +130,9 @@ SampleLog::SampleLog(const std::string& path, const LogMeta& meta, const Recordi
     db_->Exec("BEGIN");
     if (!append) db_->Exec(kSchema);
     EnsureRunTable(*db_);
-    AddVersionThreeColumns(*db_);  // an older log appended to becomes version 4
+    AddVersionThreeColumns(*db_);  // an older log appended to becomes version 5
     AddVersionFourColumns(*db_);
+    AddVersionFiveColumns(*db_);
     statements_ = std::make_unique<Statements>(*db_);
     for (const auto& [key, value] : meta.ToRows()) {
       statements_->meta.Bind(1, key);
@@ -165,7 +167,7 @@ void SampleLog::CheckAppendable(SqliteDb& db, const LogMeta& meta) const {
                              e.what() + ")" + advice);
   }
   const std::string version = rows["schema_version"];
-  if (version != "1" && version != "2" && version != "3" &&
+  if (version != "1" && version != "2" && version != "3" && version != "4" &&
       version != std::to_string(kSampleLogSchemaVersion)) {
     throw std::runtime_error(path_ + " is a sample log of schema version " + version +
                              ", this build appends to versions 1 to " +
@@ -375,6 +377,9 @@ void SampleLog::WriteBatch(const std::vector<LogRecord>& batch) {
             q.Bind(27, EncodeVector(FlagsAsDoubles(item.network_output_at_bound())));
             q.Bind(28, EncodeVector(item.network_output_scale()));
             q.Bind(29, EncodeVector(item.network_input_scale()));
+            q.Bind(30, EncodeVector(std::vector<double>(item.cv_state().begin(),
+                                                        item.cv_state().end())));
+            q.Bind(31, AsInt64(item.bad_reads()));
             run(q);
           } else if constexpr (std::is_same_v<T, CycleRecord>) {
             SqliteStatement& q = s.cycle_ise;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "idl/cv_states.h"
 #include "idl/learning_warnings.h"
 
 namespace neurodmc::monitor {
@@ -90,7 +91,9 @@ void RenderLoop(std::ostringstream& out, const LoopSnapshot& loop, const ViewCon
   // What the plant did to the controls, and what the limits and the supervisor did.
   out << "  held " << n.held << "   overridden " << n.overridden << "   constrained "
       << n.constrained << "   qp failures " << n.qp_failures << "   guarded " << n.guarded
-      << "   rollbacks " << n.rollbacks << "\n";
+      << "   rollbacks " << n.rollbacks;
+  if (v.bad_reads > 0) out << "   bad CV reads " << v.bad_reads;
+  out << "\n";
   RenderWarnings(out, v, context);
   if (v.network_output_scale.size() > 0) {
     out << "  network scales: output " << Vector(v.network_output_scale)
@@ -98,13 +101,13 @@ void RenderLoop(std::ostringstream& out, const LoopSnapshot& loop, const ViewCon
   }
 
   out << "  " << Padded("CV", 14) << Padded("           y", 13) << Padded("           r", 13)
-      << "       r - y\n";
+      << "       r - y  state\n";
   const Eigen::Index ny = std::max(v.y.size(), v.r.size());
   for (Eigen::Index i = 0; i < ny; ++i) {
     const bool both = i < v.y.size() && i < v.r.size();
     out << "  " << Padded(NameOf(context.names.outputs, i, "y"), 14) << Cell(v.y, i) << " "
         << Cell(v.r, i) << " " << (both ? Number(v.r(i) - v.y(i)) : std::string(11, ' ') + "-")
-        << "\n";
+        << "  " << dds::CvStateName(v.cv_state, static_cast<std::size_t>(i)) << "\n";
   }
   out << "  " << Padded("MV", 14) << Padded("           U", 13) << Padded("   U_c (DMC)", 13)
       << Padded("  U_n (net)", 13) << "      |ΔU_d|\n";
