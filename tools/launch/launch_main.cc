@@ -55,6 +55,9 @@ int main(int argc, char** argv) {
                  "the plant keeps the previous control on this share of the samples (a fault on "
                  "purpose, seeded; see neurodmc-plant --help)")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--bad-reading", options.bad_readings,
+                 "the plant's CV reads NaN over samples [FROM, TO) (CV:FROM:TO; a fault on "
+                 "purpose, see neurodmc-plant --help); repeatable");
   app.add_flag("--no-readback", options.no_readback,
                "the plant sends no applied MVs (for a comparison)");
   app.add_flag("--realtime", options.realtime,

@@ -23,6 +23,7 @@ struct LaunchOptions {
   double timeout = 0.0;  ///< seconds for the whole run (0: from its length)
   /// Passed on to the plant: faults on purpose, and no readback (neurodmc-plant --help).
   double hold_controls = 0.0;
+  std::vector<std::string> bad_readings;  ///< --bad-reading CV:FROM:TO, each
   bool no_readback = false;
   /// The plant and the controller run with --realtime (SCHED_FIFO, memory locked).
   bool realtime = false;

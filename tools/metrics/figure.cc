@@ -42,8 +42,11 @@ bool RenderFigure(const Figure& figure, const std::string& folder) {
            << "plot ";
     for (std::size_t s = 0; s < panel.series.size(); ++s) {
       const Series& series = panel.series[s];
-      script << (s ? ", " : "") << Quote(series.csv) << " skip 1 using " << series.x_column << ":"
-             << series.y_column << " with lines lw 1.5 title " << Quote(series.label);
+      // An empty field (a sample without that value: a bad reading, a lost message) breaks
+      // the line, rather than a straight line drawn across the gap as if it were data.
+      script << (s ? ", " : "") << Quote(series.csv) << " skip 1 using " << series.x_column
+             << ":(valid(" << series.y_column << ") ? column(" << series.y_column
+             << ") : NaN) with lines lw 1.5 title " << Quote(series.label);
     }
     script << "\n";
   }

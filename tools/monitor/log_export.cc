@@ -1,5 +1,6 @@
 #include "tools/monitor/log_export.h"
 
+#include <cmath>
 #include <filesystem>
 #include <iterator>
 #include <map>
@@ -25,11 +26,12 @@ std::vector<std::string> NamesOr(const std::vector<std::string>& names, int n,
   return generic;
 }
 
-// n fields of v, or n empty fields when v has not n values.
+// n fields of v, or n empty fields when v has not n values; a non-finite value (a bad
+// reading) is an empty field too.
 void AppendFields(std::string& line, const Eigen::VectorXd& v, int n) {
   for (int i = 0; i < n; ++i) {
     line += ',';
-    if (v.size() == n) line += FormatExact(v(i));
+    if (v.size() == n && std::isfinite(v(i))) line += FormatExact(v(i));
   }
 }
 

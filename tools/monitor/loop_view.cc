@@ -8,12 +8,15 @@ namespace neurodmc::monitor {
 
 namespace {
 
-bool Valid(const std::vector<double>& values, int size) {
-  if (static_cast<int>(values.size()) != size) return false;
+bool AllFinite(const std::vector<double>& values) {
   for (double v : values) {
     if (!std::isfinite(v)) return false;
   }
   return true;
+}
+
+bool Valid(const std::vector<double>& values, int size) {
+  return static_cast<int>(values.size()) == size && AllFinite(values);
 }
 
 bool Passed(const std::optional<std::uint64_t>& max_seen, std::uint64_t k) {
@@ -60,17 +63,25 @@ void LoopView::Add(const neurodmc::Measurement& m) {
     max_any_measurement_ = k;
     ++counters_.samples;
   }
-  if (!Valid(m.values(), shape_.num_outputs)) {
+  if (static_cast<int>(m.values().size()) != shape_.num_outputs) {
     ++counters_.invalid_measurements;
     return;
   }
+  // A CV that reads NaN or infinity (a bad reading: the controller may predict it) leaves
+  // the others worth showing: the sample is joined, that CV empty and the sample out of the
+  // ISE, unless a finite measurement of the same sample comes.
+  const bool finite = AllFinite(m.values());
+  if (!finite) ++counters_.invalid_measurements;
   if (!latest_.sequence_number || k >= *latest_.sequence_number) {
     latest_.sequence_number = k;
     latest_.sample_time = m.sample_time();
     latest_.y = dds::FromWire(m.values());
   }
   Raise(max_measurement_, k);
-  if (Row* row = RowFor(k); row != nullptr && !row->measurement) row->measurement = m;
+  if (Row* row = RowFor(k);
+      row != nullptr && (!row->measurement || (finite && !AllFinite(row->measurement->values())))) {
+    row->measurement = m;
+  }
   Drain(false);
 }
 
@@ -184,7 +195,7 @@ void LoopView::Emit(std::uint64_t k, const Row& row) {
   const int ny = shape_.num_outputs;
   const int nu = shape_.num_inputs;
   const auto n = static_cast<std::uint64_t>(shape_.cycle_samples);
-  const bool in_ise = row.measurement && row.status &&
+  const bool in_ise = row.measurement && AllFinite(row.measurement->values()) && row.status &&
                       static_cast<int>(row.status->setpoint().size()) == ny &&
                       static_cast<int>(row.status->delta_u_disturbance().size()) == nu;
 

@@ -46,7 +46,9 @@ struct LoopCounters {
   /// Measurements with a sequence number above every earlier one: the plant's samples, not
   /// counting repeats (a lockstep plant re-offers an unanswered sample) or stragglers.
   std::uint64_t samples = 0;
-  std::uint64_t invalid_measurements = 0;  ///< wrong length or not finite: not joined
+  /// Wrong length (not joined) or not finite (joined with the bad CVs empty, out of the ISE,
+  /// unless a finite one of the same sample comes).
+  std::uint64_t invalid_measurements = 0;
   std::uint64_t stale = 0;                 ///< for a sample already joined (ignored)
   std::uint64_t joined = 0;                ///< samples handed on (JoinedSample)
   std::uint64_t in_ise = 0;                ///< joined samples that went into an ISE sum
