@@ -70,6 +70,8 @@ void FillControllerStatus(const LoopReport& report, neurodmc::ControllerStatus* 
   wire->network_output_at_bound(report.network_output_at_bound);
   wire->network_output_scale(report.network_output_scale);
   wire->network_input_scale(report.network_input_scale);
+  wire->drive_term(report.drive_term);
+  wire->took_over_at(report.took_over_at);
 }
 
 std::optional<LoopCommand> ToLoopCommand(const neurodmc::OperatorCommand& wire) {

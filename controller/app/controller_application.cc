@@ -113,8 +113,16 @@ void ControllerApplication::Serve() {
       if (at && (!wake_at || *at < *wake_at)) wake_at = *at;
     }
     if (wake_at) wake_at = std::max(*wake_at, now + kSilenceCheckInterval);
+    // A hot standby's takeover, at its deadline exactly (not held to the silence's interval).
+    takeover_armed_ = false;
+    if (const std::optional<Clock::time_point> at = TakeOverOverdue(now)) {
+      if (!wake_at || *at < *wake_at) wake_at = *at;
+    }
     lock.lock();
-    if (stop_requested_ || checkpoints_queued_ || samples_reached_ || silence_armed_) continue;
+    if (stop_requested_ || checkpoints_queued_ || samples_reached_ || silence_armed_ ||
+        takeover_armed_) {
+      continue;
+    }
     const Clock::rep last = last_measurement_.load();
     if (settings_.idle_exit_s > 0.0 && last != 0) {
       const Clock::time_point deadline = Clock::time_point(Clock::duration(last)) +
@@ -132,6 +140,22 @@ void ControllerApplication::Serve() {
       wake_.wait(lock);
     }
   }
+}
+
+std::optional<ControllerApplication::Clock::time_point> ControllerApplication::TakeOverOverdue(
+    Clock::time_point now) {
+  std::optional<Clock::time_point> next;
+  for (auto& loop : loops_) {
+    if (!loop->standby()) continue;
+    LoopReport& report = ThreadReport();
+    if (loop->TakeOverIfOverdue(now, &report)) {
+      port_.Publish(report);
+      continue;
+    }
+    const std::optional<Clock::time_point> at = loop->takeover_deadline();
+    if (at && (!next || *at < *next)) next = *at;
+  }
+  return next;
 }
 
 bool ControllerApplication::AllAnswered() const {
@@ -157,12 +181,20 @@ LoopInstance* ControllerApplication::Find(std::string_view loop_id) const {
 
 template <class Decide>
 void ControllerApplication::Answer(LoopInstance& loop, Decide&& decide) {
-  if (!loop.drives()) return;  // a standby, or another controller drives this loop
-  // Still listening for another controller of the loop (a plant re-offers its sample 0).
-  if (Listening()) return;
+  // A hot standby steps every sample (from the first, so that it stays in step with the
+  // primary), listening or not; a loop another controller drives answers nothing.
+  if (!loop.standby()) {
+    if (!loop.drives()) return;
+    // Still listening for another controller of the loop (a plant re-offers its sample 0).
+    if (Listening()) return;
+  }
   LoopReport& report = ThreadReport();
   if (!decide(&report)) return;
-  port_.Publish(report);
+  if (!report.follows) {
+    port_.Publish(report);
+  } else if (report.awaits_driver) {
+    Raise(&takeover_armed_);  // the thread in Run() watches the deadline
+  }
   loop.PrepareNextSample();
   if (report.checkpoint_due) {
     loop.QueueCheckpoint();
@@ -226,10 +258,11 @@ void ControllerApplication::OnRunEnded(std::string_view loop_id) {
   }
 }
 
-void ControllerApplication::OnOtherController(std::string_view loop_id, const std::string& other,
-                                              std::uint64_t other_samples, const std::string& own) {
+void ControllerApplication::OnOtherController(std::string_view loop_id,
+                                              const OtherControllerStatus& other,
+                                              const std::string& own) {
   LoopInstance* loop = Find(loop_id);
-  if (loop == nullptr || !loop->OnOtherController(other, other_samples, own)) return;
+  if (loop == nullptr || !loop->OnOtherController(other, own)) return;
   for (const auto& each : loops_) {
     if (each->drives() || each->standby()) return;
   }

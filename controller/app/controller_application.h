@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -75,8 +76,8 @@ class ControllerApplication : private ControllerPort::Receiver {
   void OnRunEnded(std::string_view loop_id) override;
   /// One controller per loop (LoopInstance::OnOtherController); when every loop has stopped
   /// driving, Run() returns.
-  void OnOtherController(std::string_view loop_id, const std::string& other,
-                         std::uint64_t other_samples, const std::string& own) override;
+  void OnOtherController(std::string_view loop_id, const OtherControllerStatus& other,
+                         const std::string& own) override;
 
   // Whether it still listens for another controller before it answers (--listen).
   bool Listening() const { return Clock::now().time_since_epoch().count() < listen_until_.load(); }
@@ -88,6 +89,9 @@ class ControllerApplication : private ControllerPort::Receiver {
   // Sets *flag (when given) and wakes the thread in Run().
   void Raise(bool* flag);
   void Serve();
+  // Hot standbys: each follower whose awaited answer is overdue at @p now takes over and its
+  // answer is published; returns the next deadline of those that still wait.
+  std::optional<Clock::time_point> TakeOverOverdue(Clock::time_point now);
   bool AllAnswered() const;
   void RunClock();
 
@@ -103,6 +107,7 @@ class ControllerApplication : private ControllerPort::Receiver {
   bool checkpoints_queued_ = false;
   bool samples_reached_ = false;
   bool silence_armed_ = false;  // a loop has a new moment to fall silent at (SilenceWatch)
+  bool takeover_armed_ = false;  // a hot standby awaits an answer of the primary
   bool clock_running_ = true;
   std::atomic<bool> refused_{false};
   std::atomic<Clock::rep> listen_until_{0};  // steady_clock ticks: no answer before

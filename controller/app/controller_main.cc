@@ -74,8 +74,14 @@ void AddOptions(CLI::App& app, Options* options) {
       ->capture_default_str();
   app.add_flag("--no-learning", loop.no_learning, "start with learning off");
   app.add_flag("--standby", loop.standby,
-               "run beside the controller that drives the loop, answering nothing (without it, "
-               "a second controller on a loop stops driving it and exits with code 4)");
+               "a hot standby: step every sample beside the controller that drives the loop, "
+               "publishing nothing, and take over (bumplessly) when its answer to a sample has "
+               "not come within --takeover-timeout (without it, a second controller on a loop "
+               "stops driving it and exits with code 4); triggered mode only");
+  app.add_option("--takeover-timeout", loop.takeover_timeout,
+                 "standby: seconds to wait for the primary's answer to a sample before taking "
+                 "over (default: half the plant's sample time / --time-scale)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--listen", options->application.listen_s,
                  "seconds to listen for another controller of the loop before driving it")
       ->check(CLI::NonNegativeNumber)
@@ -86,13 +92,15 @@ void AddOptions(CLI::App& app, Options* options) {
                  "stop when no measurement has come for this many seconds (0: never)");
   app.add_flag("--clocked", loop.clocked,
                "step on the controller's own period with the newest measurement and disturbance "
-               "(for plants that publish at their own rate, or from several processes)");
+               "(for plants that publish at their own rate, or from several processes)")
+      ->excludes("--standby");
   app.add_option("--period", loop.period,
                  "clocked: the period in wall-clock seconds (default: the plant's sample time / "
                  "--time-scale)")
       ->check(CLI::PositiveNumber);
   app.add_option("--time-scale", loop.time_scale,
-                 "clocked: plant seconds per wall-clock second (a simulated plant run faster)")
+                 "clocked and --standby: plant seconds per wall-clock second (a simulated plant run "
+                 "faster)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--max-age", loop.max_age,

@@ -7,6 +7,7 @@
 
 #include "controller/app/loop_command.h"
 #include "controller/app/loop_report.h"
+#include "controller/app/other_controller_status.h"
 
 namespace neurodmc::controller {
 
@@ -30,10 +31,10 @@ class ControllerPort {
     virtual void OnCommand(std::string_view loop_id, const LoopCommand& command) = 0;
     /// The plant of @p loop_id announced the end of its run (idl/README.md).
     virtual void OnRunEnded(std::string_view loop_id) = 0;
-    /// A status of @p loop_id from another controller: its writer @p other (an id that
-    /// orders writers), which had answered @p other_samples; @p own is this one's writer.
-    virtual void OnOtherController(std::string_view loop_id, const std::string& other,
-                                   std::uint64_t other_samples, const std::string& own) = 0;
+    /// A status of @p loop_id from another controller (@p other); @p own is this one's
+    /// status writer.
+    virtual void OnOtherController(std::string_view loop_id, const OtherControllerStatus& other,
+                                   const std::string& own) = 0;
   };
 
   virtual ~ControllerPort() = default;

@@ -43,8 +43,17 @@ void DdsControllerPort::Open(Receiver* receiver) {
   on_status.on_sample = [this, receiver](const neurodmc::ControllerStatus& s,
                                          const eprosima::fastdds::dds::SampleInfo& info) {
     if (info.publication_handle == own_status_writer_) return;
-    receiver->OnOtherController(View(s.loop_id()), dds::WriterId(info.publication_handle),
-                                s.samples(), own_writer_id_);
+    // One per thread, reused: a hot standby hears the primary's status every sample.
+    thread_local OtherControllerStatus other;
+    other.writer = dds::WriterId(info.publication_handle);
+    other.sequence_number = s.sequence_number();
+    other.samples = s.samples();
+    other.drive_term = s.drive_term();
+    other.accepted = s.accepted();
+    other.delta_u_model = s.delta_u_model();
+    other.delta_u_disturbance = s.delta_u_disturbance();
+    other.disturbance_estimate = s.disturbance_estimate();
+    receiver->OnOtherController(View(s.loop_id()), other, own_writer_id_);
   };
   try {
     status_reader_.emplace(participant_, std::move(on_status));

@@ -88,8 +88,17 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
                         scenario.learner.seed,
                         scenario.learner.initial_weight_scale,
                         options_.standby,
+                        {},
                         {}};
   for (const config::SignalInfo& mv : scenario.plant.inputs) settings.mv_names.push_back(mv.name);
+  // Half a sample: the standby's answer then still comes before the plant's next sample.
+  const double takeover_s = options_.takeover_timeout > 0.0
+                                ? options_.takeover_timeout
+                                : 0.5 * scenario.plant.sample_time *
+                                      process::SecondsPerTimeUnit(scenario.plant.time_unit) /
+                                      options_.time_scale;
+  settings.takeover_timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(takeover_s));
   ControllerNode node(std::move(controller), !options_.no_learning, scenario.operating_point,
                       config::ValidRangesOf(scenario.plant));
   if (memory) {

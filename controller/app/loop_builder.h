@@ -22,7 +22,10 @@ struct LoopOptions {
   double max_age = 0.0;                   ///< clocked: both age limits in s (0: two periods)
   double max_measurement_age = 0.0;       ///< clocked: overrides max_age for the measurement
   double max_disturbance_age = 0.0;       ///< clocked: overrides max_age for the disturbance
-  bool standby = false;                   ///< run beside the controller that drives the loops
+  bool standby = false;                   ///< a hot standby of the controller that drives
+  /// A hot standby's wait for the primary's answer, in wall-clock s (0: half the plant's
+  /// sample time / time_scale).
+  double takeover_timeout = 0.0;
 };
 
 /// Builds each loop from its scenario: everything that can be wrong fails here, before the

@@ -2,7 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
 #include <utility>
 
 #include "controller/app/controller_checkpoint.h"
@@ -27,10 +31,23 @@ void Assign(const Eigen::Ref<const Eigen::VectorXd>& values, std::vector<double>
 
 LoopInstance::LoopInstance(LoopSettings settings, ControllerNode node,
                            std::optional<ClockedInputs> clocked)
-    : settings_(std::move(settings)), node_(std::move(node)), drives_(!settings_.standby) {
+    : settings_(std::move(settings)),
+      node_(std::move(node)),
+      drives_(!settings_.standby),
+      follows_(settings_.standby),
+      watch_(settings_.takeover_timeout) {
   if (settings_.standby) {
-    spdlog::info("loop '{}': standby, it answers nothing (another controller drives the loop)",
-                 settings_.loop_id);
+    if (clocked) {
+      throw std::invalid_argument(
+          "loop '" + settings_.loop_id +
+          "': a hot standby (--standby) needs triggered mode: on its own clock it would step "
+          "other samples than the primary");
+    }
+    spdlog::info(
+        "loop '{}': hot standby: it steps every sample as the controller that drives the loop "
+        "does, publishes nothing, and takes over when an answer has not come within {:.3g} ms",
+        settings_.loop_id,
+        std::chrono::duration<double, std::milli>(settings_.takeover_timeout).count());
   }
   if (clocked) {
     mailbox_.emplace(std::move(*clocked));
@@ -87,6 +104,11 @@ bool LoopInstance::Answer(const NodeOutput& out, double compute_us, LoopReport* 
   ReportWatch(out, report);
   report->counters = node_.counters();
   report->checkpoint_due = false;
+  report->drive_term = term_;
+  report->took_over_at = took_over_at_;
+  report->follows = follows_.load();
+  report->awaits_driver = false;
+  if (report->follows) Follow(report);
   if (out.stepped) {
     ++since_checkpoint_;
     report->checkpoint_due =
@@ -144,6 +166,96 @@ void LoopInstance::ReportWatch(const NodeOutput& out, LoopReport* report) {
 }
 
 // Called with mutex_ held.
+void LoopInstance::Follow(LoopReport* report) {
+  if (report->accepted) {  // a step (not a re-offer answered again, nor a rejection)
+    // The step in a row, for the comparison with the driver's (capacity kept: no allocation).
+    own_values_.clear();
+    own_values_.insert(own_values_.end(), report->delta_u_model.begin(),
+                       report->delta_u_model.end());
+    own_values_.insert(own_values_.end(), report->delta_u_disturbance.begin(),
+                       report->delta_u_disturbance.end());
+    own_values_.insert(own_values_.end(), report->disturbance_estimate.begin(),
+                       report->disturbance_estimate.end());
+    own_step_ = report->sequence_number;
+    CompareSteps();
+  }
+  if (!report->publish_control) return;  // a status alone: the driver sends no control either
+  if (watch_.Await(report->sequence_number, Clock::now())) {
+    pending_ = *report;
+    report->awaits_driver = true;
+  }
+}
+
+// Called with mutex_ held.
+void LoopInstance::CompareSteps() {
+  if (!own_step_ || !driver_step_ || *own_step_ != *driver_step_) return;
+  const std::uint64_t sample = *own_step_;
+  own_step_.reset();  // once per sample
+  if (own_values_.size() != driver_values_.size()) {
+    follow_error_ = std::numeric_limits<double>::infinity();
+  } else {
+    for (std::size_t i = 0; i < own_values_.size(); ++i) {
+      const double difference = std::abs(own_values_[i] - driver_values_[i]);
+      follow_error_ = std::max(follow_error_, std::isnan(difference) ? std::numeric_limits<double>::infinity() : difference);
+    }
+  }
+  ++steps_compared_;
+  // Round-off of the wire's absolute values is far below this (kWireRoundOff in the tests).
+  if (!out_of_step_ && follow_error_ > 1e-9) {
+    out_of_step_ = true;
+    spdlog::warn(
+        "loop '{}': this standby is out of step with the controller that drives (its step at "
+        "sample {} differs by {:.3g} in ΔU_m, ΔU_d or d̂): a takeover would not be bumpless. "
+        "Start the standby with the primary, before the plant's first sample",
+        settings_.loop_id, sample, follow_error_);
+  }
+}
+
+bool LoopInstance::TakeOverIfOverdue(std::chrono::steady_clock::time_point now,
+                                     LoopReport* report) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!follows_.load() || !watch_.Overdue(now)) return false;
+  watch_.Clear();
+  term_ = driver_term_ + 1;
+  took_over_at_ = pending_.sequence_number;
+  *report = pending_;
+  report->follows = false;
+  report->awaits_driver = false;
+  report->checkpoint_due = false;  // asked for when it was computed
+  report->drive_term = term_;
+  report->took_over_at = took_over_at_;
+  drives_.store(true);
+  follows_.store(false);
+  spdlog::warn(
+      "loop '{}': took over from controller {} at sample {}: its answer did not come within "
+      "{:.3g} ms (drive term {}; {} steps compared, largest difference {:.3g})",
+      settings_.loop_id, driver_.empty() ? "?" : driver_, took_over_at_,
+      std::chrono::duration<double, std::milli>(settings_.takeover_timeout).count(), term_,
+      steps_compared_, follow_error_);
+  return true;
+}
+
+std::optional<std::chrono::steady_clock::time_point> LoopInstance::takeover_deadline() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return follows_.load() ? watch_.deadline() : std::nullopt;
+}
+
+std::uint32_t LoopInstance::drive_term() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return term_;
+}
+
+double LoopInstance::follow_error() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return follow_error_;
+}
+
+std::uint64_t LoopInstance::steps_compared() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return steps_compared_;
+}
+
+// Called with mutex_ held.
 bool LoopInstance::Stale(std::uint64_t sequence_number, bool measurement) {
   if (used_a_sample_ || !floor_ || sequence_number >= *floor_) return false;
   int& zero_offers = measurement ? zero_measurements_ : zero_disturbances_;
@@ -190,6 +302,7 @@ bool LoopInstance::OnMeasurement(std::uint64_t sequence_number, double sample_ti
   const std::optional<NodeOutput> out =
       node_.OnMeasurement(sequence_number, sample_time, values, applied_u);
   if (node_.new_runs() != runs) {
+    watch_.NewRun();
     spdlog::info(
         "loop '{}': sample 0 offered again after later samples: the plant restarted without "
         "ending its run; a new run (the network and the DMC's record stay)",
@@ -244,18 +357,58 @@ bool LoopInstance::OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values) {
   return node_.OnSetPoint(values);
 }
 
-bool LoopInstance::OnOtherController(const std::string& other, std::uint64_t other_samples,
+bool LoopInstance::OnOtherController(const OtherControllerStatus& status,
                                      const std::string& own) {
   std::lock_guard<std::mutex> lock(mutex_);
+  const std::string& other = status.writer;
+  const std::uint64_t other_samples = status.samples;
   const bool first_time = other_controllers_.insert(other).second;
-  if (settings_.standby) {
-    if (first_time) {
-      spdlog::info("loop '{}': standby beside controller {} ({} samples answered)",
-                   settings_.loop_id, other, other_samples);
+  if (follows_.load()) {
+    if (status.drive_term < driver_term_) return false;  // an old driver that stood down
+    driver_term_ = status.drive_term;
+    if (driver_ != other) {
+      spdlog::info("loop '{}': standby beside controller {} ({} samples answered, drive term {})",
+                   settings_.loop_id, other, other_samples, status.drive_term);
+      driver_ = other;
+    }
+    watch_.PrimaryAnswered(status.sequence_number);
+    if (status.accepted) {
+      driver_values_.clear();
+      driver_values_.insert(driver_values_.end(), status.delta_u_model.begin(),
+                            status.delta_u_model.end());
+      driver_values_.insert(driver_values_.end(), status.delta_u_disturbance.begin(),
+                            status.delta_u_disturbance.end());
+      driver_values_.insert(driver_values_.end(), status.disturbance_estimate.begin(),
+                            status.disturbance_estimate.end());
+      driver_step_ = status.sequence_number;
+      CompareSteps();
     }
     return false;
   }
   if (!drives_.load()) return false;
+  if (status.drive_term > term_) {
+    // A standby took over (this one stalled, or its answers came late): it drives now, and
+    // this one follows it, stepping the same inputs, ready to take over in its turn.
+    drives_.store(false);
+    follows_.store(true);
+    driver_term_ = status.drive_term;
+    driver_ = other;
+    watch_.Clear();
+    spdlog::warn(
+        "loop '{}': controller {} took over the loop (drive term {}, this one {}): this one "
+        "stands down and follows it as a hot standby",
+        settings_.loop_id, other, status.drive_term, term_);
+    return false;
+  }
+  if (status.drive_term < term_) {
+    if (first_time) {
+      spdlog::info(
+          "loop '{}': controller {} (drive term {}) still answers; this one took over at term "
+          "{} and goes on: it stands down when it hears this one",
+          settings_.loop_id, other, status.drive_term, term_);
+    }
+    return false;
+  }
   const bool yields = handled_ < other_samples || (handled_ == other_samples && own > other);
   if (yields) {
     drives_.store(false);
@@ -300,6 +453,9 @@ void LoopInstance::OnRunEnded() {
   silence_.Stop();
   std::lock_guard<std::mutex> lock(mutex_);
   node_.EndRun();
+  watch_.NewRun();
+  own_step_.reset();
+  driver_step_.reset();
   floor_.reset();  // the next run starts at sample 0
   zero_measurements_ = zero_disturbances_ = 0;
 }
@@ -398,6 +554,14 @@ void LoopInstance::SaveAtExit() {
   const NodeCounters& counters = node_.counters();
   spdlog::info("loop '{}': stopped after {} samples ({} rejected, {} held by the clock)",
                settings_.loop_id, counters.samples, counters.rejected, counters.late);
+  if (steps_compared_ > 0 || term_ > 0) {
+    spdlog::info(
+        "loop '{}': {} at exit (drive term {}{}); {} of the driver's steps compared with its own "
+        "as a standby, largest difference {:.3g}",
+        settings_.loop_id, follows_.load() ? "a standby" : "driving", term_,
+        term_ > 0 ? fmt::format(", took over at sample {}", took_over_at_) : std::string(),
+        steps_compared_, follow_error_);
+  }
   // Not in silence: what the learning watch and the supervisor saw over the whole run.
   const NeuralDmc& controller = node_.controller();
   if (counters.rollbacks > 0) {

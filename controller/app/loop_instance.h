@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <mutex>
 #include <optional>
@@ -12,7 +13,9 @@
 #include "controller/app/clocked_mailbox.h"
 #include "controller/app/loop_command.h"
 #include "controller/app/loop_report.h"
+#include "controller/app/other_controller_status.h"
 #include "controller/app/silence_watch.h"
+#include "controller/app/takeover_watch.h"
 #include "controller/clocked_inputs.h"
 #include "controller/controller_node.h"
 #include "learner/mlp.h"
@@ -32,10 +35,14 @@ struct LoopSettings {
   int checkpoint_every = 100;
   std::uint64_t reset_seed = 1;  ///< RESET_WEIGHTS re-initialises from this seed and scale
   double reset_scale = 0.01;
-  /// Runs beside the controller that drives the loop and never drives it (--standby).
+  /// A hot standby (--standby): follows the controller that drives the loop, stepping every
+  /// sample as it does and publishing nothing, and takes over when an answer of the primary
+  /// has not come within takeover_timeout (see LoopInstance).
   bool standby = false;
   /// The MVs' names, for the learning watch's log lines (empty: numbered from 1).
   std::vector<std::string> mv_names;
+  /// How long a hot standby waits for the primary's answer to a sample it has answered itself.
+  std::chrono::steady_clock::duration takeover_timeout = std::chrono::milliseconds(50);
 };
 
 /// One loop of a controller process: its ControllerNode (DMC + network), in triggered or
@@ -58,6 +65,15 @@ struct LoopSettings {
 /// Sample 0 offered twice below the floor (a measurement or a disturbance) is a new run (a
 /// plant re-offers it until answered, a history holds it once): the loop then forgets the
 /// old sequence (ControllerNode::EndRun) and keeps its memory.
+///
+/// Hot standby (triggered mode): a loop that follows steps every sample exactly as the
+/// controller that drives it (the same inputs in the same order: the same DMC state and
+/// weights), publishes nothing, and watches the driver's statuses (TakeoverWatch): when the
+/// driver's answer to a sample it has answered itself has not come within the takeover
+/// timeout, it takes over (TakeOverIfOverdue): it publishes its own answer to that sample and
+/// drives from then on, at the driver's drive_term + 1. A driving loop that hears a status of
+/// a greater term stands down and follows (an old primary that was only stalled). It compares
+/// each of the driver's steps with its own (ΔU_m, ΔU_d, d̂) and warns once when they differ.
 class LoopInstance {
  public:
   /// @p clocked: the inputs of clocked mode; none: triggered (one step per measurement).
@@ -85,15 +101,28 @@ class LoopInstance {
   void OnCommand(const LoopCommand& command);
   /// The plant ended its run (ControllerNode::EndRun).
   void OnRunEnded();
-  /// Another controller answers this loop (a status from writer @p other, @p other_samples
-  /// answered; @p own: this controller's writer). One controller per loop: the one that has
-  /// answered fewer samples (on a tie, the greater writer id) stops driving it; the other
-  /// says so once per writer. Returns true when this loop has just stopped driving.
-  bool OnOtherController(const std::string& other, std::uint64_t other_samples,
-                         const std::string& own);
-  /// Whether it answers its samples: not as a standby, nor once another controller drives.
+  /// Another controller answers this loop (its status @p other; @p own: this controller's
+  /// writer). One controller per loop: the greater drive_term drives, and a driving loop
+  /// that hears a greater one stands down and follows; at equal terms the one that has
+  /// answered fewer samples (on a tie, the greater writer id) stops driving; the other says
+  /// so once per writer. A loop that follows feeds its TakeoverWatch. Returns true when this
+  /// loop has just stopped driving without following (the process may exit).
+  bool OnOtherController(const OtherControllerStatus& other, const std::string& own);
+  /// Whether it answers its samples: not while it follows, nor once another controller drives.
   bool drives() const { return drives_.load(); }
-  bool standby() const { return settings_.standby; }
+  /// Whether it follows another controller as a hot standby (steps, publishes nothing).
+  bool standby() const { return follows_.load(); }
+  /// A follower whose awaited answer is overdue at @p now takes over: it drives from now on,
+  /// and @p report holds its answer to that sample, to publish. False otherwise.
+  bool TakeOverIfOverdue(std::chrono::steady_clock::time_point now, LoopReport* report);
+  /// When a follower's awaited answer becomes overdue; none while nothing is awaited.
+  std::optional<std::chrono::steady_clock::time_point> takeover_deadline() const;
+  /// The term this loop drives at (ControllerStatus.drive_term).
+  std::uint32_t drive_term() const;
+  /// The largest difference seen between the driver's step and this follower's (ΔU_m, ΔU_d,
+  /// d̂), and how many steps were compared.
+  double follow_error() const;
+  std::uint64_t steps_compared() const;
 
   /// A measurement offered while the application listens before it drives the loop (the
   /// sample is not used): raises the floor below which samples are stale (see above).
@@ -140,6 +169,10 @@ class LoopInstance {
             learner::Durability durability = learner::Durability::kSynced);
   // Whether sample @p sequence_number is below the floor (mutex_ held; see the class).
   bool Stale(std::uint64_t sequence_number, bool measurement);
+  // A follower's answer (mutex_ held): compared with the driver's, and awaited.
+  void Follow(LoopReport* report);
+  // Compares the driver's step and this follower's when both are of one sample (mutex_ held).
+  void CompareSteps();
   bool checkpoints() const {
     return !settings_.checkpoint.empty() && node_.controller().has_learner();
   }
@@ -155,7 +188,21 @@ class LoopInstance {
   std::uint64_t held_ticks_ = 0;  // clocked: ticks held in the current outage
   std::optional<std::uint64_t> last_command_;
   std::atomic<bool> drives_;
+  std::atomic<bool> follows_;
   std::set<std::string> other_controllers_;  // the writers already reported, under mutex_
+  // Hot standby, under mutex_ (see the class).
+  TakeoverWatch watch_;
+  LoopReport pending_;              // the follower's answer awaited
+  std::uint32_t term_ = 0;          // the term this loop drives at
+  std::uint32_t driver_term_ = 0;   // the greatest term heard from another controller
+  std::uint64_t took_over_at_ = 0;  // the first sample answered after taking over
+  std::string driver_;              // the writer of the driver heard last
+  // The newest step of each, for the comparison: sequence number, ΔU_m, ΔU_d, d̂ in a row.
+  std::optional<std::uint64_t> own_step_, driver_step_;
+  std::vector<double> own_values_, driver_values_;
+  double follow_error_ = 0.0;
+  std::uint64_t steps_compared_ = 0;
+  bool out_of_step_ = false;  // said once
   std::uint64_t handled_ = 0;
   int since_checkpoint_ = 0;
   bool checkpoint_asked_ = false;  // a periodic checkpoint is due, under mutex_

@@ -16,6 +16,10 @@ struct LoopReport {
   std::string_view loop_id;      ///< the loop's own id (lives as long as the loop)
   bool publish_control = false;  ///< false: the status alone (superseded, out of order)
   bool checkpoint_due = false;   ///< queue a checkpoint once the answer is published
+  /// A hot standby's answer: not published (the driver answers); when awaits_driver, the
+  /// standby waits for the driver's answer to this sample (LoopInstance::takeover_deadline).
+  bool follows = false;
+  bool awaits_driver = false;
   std::uint64_t handled = 0;     ///< answers of this loop so far, this one included
   std::uint64_t sequence_number = 0;
   double sample_time = 0.0;
@@ -36,6 +40,11 @@ struct LoopReport {
   std::vector<bool> network_output_at_bound;
   std::vector<double> network_output_scale, network_input_scale;
   NodeCounters counters;
+  /// Which controller drives (ControllerStatus.drive_term, took_over_at): 0 for the one that
+  /// drove from the start; a standby that took over, the term it replaced + 1, and the sample
+  /// of its first answer.
+  std::uint32_t drive_term = 0;
+  std::uint64_t took_over_at = 0;
 };
 
 }  // namespace neurodmc::controller

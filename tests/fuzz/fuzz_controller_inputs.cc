@@ -99,7 +99,7 @@ class Harness final : public controller::ControllerPort::Receiver {
     weights_may_change_ = command.kind == controller::LoopCommand::Kind::kResetWeights;
   }
   void OnRunEnded(std::string_view) override {}
-  void OnOtherController(std::string_view, const std::string&, std::uint64_t,
+  void OnOtherController(std::string_view, const controller::OtherControllerStatus&,
                          const std::string&) override {}
 
   void Tick() {

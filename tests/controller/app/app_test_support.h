@@ -38,6 +38,7 @@ struct TestLoopOptions {
   bool learning = true;
   std::optional<double> clocked_max_age_s;  // set: clocked, with this age limit
   bool standby = false;
+  std::chrono::milliseconds takeover_timeout{50};  // a standby's wait for the primary
 };
 inline TestLoopOptions Clocked(double max_age_s) {
   TestLoopOptions options;
@@ -58,11 +59,24 @@ inline std::unique_ptr<controller::LoopInstance> MakeTestLoop(const std::string&
   if (options.clocked_max_age_s) {
     clocked.emplace(2, 1, *options.clocked_max_age_s, *options.clocked_max_age_s);
   }
-  controller::LoopSettings settings{
-      loop_id, options.checkpoint, options.checkpoint_every, 1, 0.01, options.standby, {}};
+  controller::LoopSettings settings{loop_id, options.checkpoint, options.checkpoint_every, 1,
+                                    0.01,    options.standby,    {},
+                                    options.takeover_timeout};
   return std::make_unique<controller::LoopInstance>(
       std::move(settings), controller::ControllerNode(WoodBerryNeuralDmc(true), options.learning),
       std::move(clocked));
+}
+
+// A status of another controller of a loop, as the port hands it over.
+inline controller::OtherControllerStatus OtherStatus(std::string writer, std::uint64_t samples,
+                                                     std::uint64_t sequence_number = 0,
+                                                     std::uint32_t drive_term = 0) {
+  controller::OtherControllerStatus status;
+  status.writer = std::move(writer);
+  status.samples = samples;
+  status.sequence_number = sequence_number;
+  status.drive_term = drive_term;
+  return status;
 }
 
 // A report as published, with its loop id kept (the report's own points into the loop).

@@ -20,6 +20,7 @@ namespace {
 using namespace std::chrono_literals;
 using testing::FakePort;
 using testing::MakeTestLoop;
+using testing::OtherStatus;
 using testing::Published;
 using testing::SendPair;
 
@@ -73,31 +74,90 @@ TEST(ControllerApplicationTest, ASecondControllerOfALoopStopsDrivingItAndTheFirs
   SendPair(receiver, "a", 0);
   SendPair(receiver, "b", 0);
   ASSERT_EQ(running.port().published().size(), 2u);
-  receiver.OnOtherController("a", "ffff", 10, "0000");  // it has answered 10, we 1: we yield
+  receiver.OnOtherController("a", OtherStatus("ffff", 10), "0000");  // it has answered 10, we 1: we yield
   SendPair(receiver, "a", 1);
   EXPECT_EQ(PublishedFor(running, "a"), 1u) << "a loop another controller drives was answered";
-  receiver.OnOtherController("b", "0001", 0, "0000");  // a newcomer: it should yield, we go on
+  receiver.OnOtherController("b", OtherStatus("0001", 0), "0000");  // a newcomer: it should yield, we go on
   SendPair(receiver, "b", 1);
   EXPECT_EQ(PublishedFor(running, "b"), 2u);
   EXPECT_FALSE(running.Returned(0ms));
   EXPECT_FALSE(running.application().refused());
-  receiver.OnOtherController("b", "0002", 2, "0003");  // a tie: the greater id (ours) yields
+  receiver.OnOtherController("b", OtherStatus("0002", 2), "0003");  // a tie: the greater id (ours) yields
   ASSERT_TRUE(running.Returned());
   EXPECT_TRUE(running.application().refused());
 }
 
-TEST(ControllerApplicationTest, AStandbyAnswersNothingAndStaysBesideTheController) {
+// A hot standby steps every sample and publishes nothing while the primary's answers come;
+// its answers are the primary's own (the same loop, the same inputs).
+TEST(ControllerApplicationTest, AStandbyAnswersNothingWhileThePrimaryAnswers) {
   std::vector<std::unique_ptr<LoopInstance>> loops;
   testing::TestLoopOptions standby;
   standby.standby = true;
+  standby.takeover_timeout = 10s;  // never overdue here
   loops.push_back(MakeTestLoop("a", standby));
   Running running({}, std::move(loops));
   auto& receiver = running.receiver();
-  receiver.OnOtherController("a", "ffff", 10, "0000");
-  SendPair(receiver, "a", 0);
-  SendPair(receiver, "a", 1);
+  for (std::uint64_t k = 0; k < 5; ++k) {
+    SendPair(receiver, "a", k);
+    receiver.OnOtherController("a", OtherStatus("ffff", k + 1, k), "0000");
+  }
   EXPECT_EQ(running.port().published().size(), 0u);
+  EXPECT_TRUE(running.application().loop("a")->standby());
+  EXPECT_FALSE(running.application().loop("a")->drives());
+  EXPECT_EQ(running.application().loop("a")->handled(), 5u) << "a hot standby steps every sample";
   EXPECT_FALSE(running.Returned(0ms));
+  EXPECT_FALSE(running.application().refused());
+}
+
+// When the primary's answer to a sample does not come within the timeout, the standby
+// publishes its own answer to that sample and drives from then on, at term 1.
+TEST(ControllerApplicationTest, AStandbyTakesOverASampleThePrimaryLeavesUnanswered) {
+  std::vector<std::unique_ptr<LoopInstance>> loops;
+  testing::TestLoopOptions standby;
+  standby.standby = true;
+  standby.takeover_timeout = 20ms;
+  loops.push_back(MakeTestLoop("a", standby));
+  Running running({}, std::move(loops));
+  auto& receiver = running.receiver();
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    SendPair(receiver, "a", k);
+    receiver.OnOtherController("a", OtherStatus("ffff", k + 1, k), "0000");
+  }
+  SendPair(receiver, "a", 3);  // the primary is silent from here on
+  const std::optional<Published> taken = running.port().WaitFor([](const Published&) { return true; });
+  ASSERT_TRUE(taken) << "the standby did not take over";
+  const Published& first = *taken;
+  EXPECT_EQ(first.report.sequence_number, 3u);
+  EXPECT_EQ(first.report.drive_term, 1u);
+  EXPECT_EQ(first.report.took_over_at, 3u);
+  EXPECT_TRUE(first.report.publish_control);
+  EXPECT_TRUE(running.application().loop("a")->drives());
+  EXPECT_FALSE(running.application().loop("a")->standby());
+  SendPair(receiver, "a", 4);  // it drives: answered at once
+  ASSERT_EQ(running.port().published().size(), 2u);
+  EXPECT_EQ(running.port().published()[1].report.sequence_number, 4u);
+  EXPECT_EQ(running.port().published()[1].report.drive_term, 1u);
+  // The old primary comes back (its status of term 0): ignored, the standby goes on.
+  receiver.OnOtherController("a", OtherStatus("ffff", 100, 4), "0000");
+  EXPECT_TRUE(running.application().loop("a")->drives());
+}
+
+// An old primary that was only stalled hears the status of the standby that took over (a
+// greater term): it stands down and follows, answering nothing, not even at equal samples.
+TEST(ControllerApplicationTest, APrimaryStandsDownToAGreaterTermAndFollows) {
+  Running running({}, Loops({"a"}));
+  auto& receiver = running.receiver();
+  SendPair(receiver, "a", 0);
+  ASSERT_EQ(running.port().published().size(), 1u);
+  receiver.OnOtherController("a", OtherStatus("0001", 0, 1, 1), "ffff");
+  EXPECT_FALSE(running.application().loop("a")->drives());
+  EXPECT_TRUE(running.application().loop("a")->standby());
+  SendPair(receiver, "a", 1);
+  receiver.OnOtherController("a", OtherStatus("0001", 1, 1, 1), "ffff");
+  SendPair(receiver, "a", 2);
+  receiver.OnOtherController("a", OtherStatus("0001", 2, 2, 1), "ffff");
+  EXPECT_EQ(running.port().published().size(), 1u) << "it fought the controller that took over";
+  EXPECT_FALSE(running.Returned(0ms)) << "it follows: it does not exit";
   EXPECT_FALSE(running.application().refused());
 }
 

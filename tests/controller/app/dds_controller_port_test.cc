@@ -51,11 +51,11 @@ class Recorder : public ControllerPort::Receiver {
   void OnRunEnded(std::string_view loop_id) override {
     inbox.Push({"run ended", std::string(loop_id), 0, 0.0, {}, std::nullopt, {}});
   }
-  void OnOtherController(std::string_view loop_id, const std::string& other,
-                         std::uint64_t other_samples, const std::string& own) override {
-    inbox.Push({"other " + other + (other == own ? " (own!)" : ""),
+  void OnOtherController(std::string_view loop_id, const OtherControllerStatus& other,
+                         const std::string& own) override {
+    inbox.Push({"other " + other.writer + (other.writer == own ? " (own!)" : ""),
                 std::string(loop_id),
-                other_samples,
+                other.samples,
                 0.0,
                 {},
                 std::nullopt,
