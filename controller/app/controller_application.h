@@ -106,7 +106,7 @@ class ControllerApplication : private ControllerPort::Receiver {
   bool stop_requested_ = false;
   bool checkpoints_queued_ = false;
   bool samples_reached_ = false;
-  bool silence_armed_ = false;  // a loop has a new moment to fall silent at (SilenceWatch)
+  bool silence_armed_ = false;   // a loop has a new moment to fall silent at (SilenceWatch)
   bool takeover_armed_ = false;  // a hot standby awaits an answer of the primary
   bool clock_running_ = true;
   std::atomic<bool> refused_{false};

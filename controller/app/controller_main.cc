@@ -98,9 +98,10 @@ void AddOptions(CLI::App& app, Options* options) {
                  "clocked: the period in wall-clock seconds (default: the plant's sample time / "
                  "--time-scale)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--time-scale", loop.time_scale,
-                 "clocked and --standby: plant seconds per wall-clock second (a simulated plant run "
-                 "faster)")
+  app.add_option(
+         "--time-scale", loop.time_scale,
+         "clocked and --standby: plant seconds per wall-clock second (a simulated plant run "
+         "faster)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--max-age", loop.max_age,

@@ -196,7 +196,9 @@ void LoopInstance::CompareSteps() {
   } else {
     for (std::size_t i = 0; i < own_values_.size(); ++i) {
       const double difference = std::abs(own_values_[i] - driver_values_[i]);
-      follow_error_ = std::max(follow_error_, std::isnan(difference) ? std::numeric_limits<double>::infinity() : difference);
+      follow_error_ =
+          std::max(follow_error_,
+                   std::isnan(difference) ? std::numeric_limits<double>::infinity() : difference);
     }
   }
   ++steps_compared_;
@@ -357,8 +359,7 @@ bool LoopInstance::OnSetPoint(const Eigen::Ref<const Eigen::VectorXd>& values) {
   return node_.OnSetPoint(values);
 }
 
-bool LoopInstance::OnOtherController(const OtherControllerStatus& status,
-                                     const std::string& own) {
+bool LoopInstance::OnOtherController(const OtherControllerStatus& status, const std::string& own) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string& other = status.writer;
   const std::uint64_t other_samples = status.samples;

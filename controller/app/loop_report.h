@@ -20,7 +20,7 @@ struct LoopReport {
   /// standby waits for the driver's answer to this sample (LoopInstance::takeover_deadline).
   bool follows = false;
   bool awaits_driver = false;
-  std::uint64_t handled = 0;     ///< answers of this loop so far, this one included
+  std::uint64_t handled = 0;  ///< answers of this loop so far, this one included
   std::uint64_t sequence_number = 0;
   double sample_time = 0.0;
   // The control: absolute MVs, and U_c and U_n in deviations.

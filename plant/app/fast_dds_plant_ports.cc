@@ -22,10 +22,14 @@ dds::ReaderOptions<neurodmc::ControlAction> ControlOptions(const std::string& lo
     const RunTime arrival = std::chrono::steady_clock::now();  // first, before any other work
     if (!OfferControl(action, loop_id, mailbox, arrival)) return;
     if (controllers->Note(info.publication_handle)) {
-      spdlog::error(
-          "loop '{}': a second controller answers it (writers {} and {}): the plant applies "
-          "whichever control came last; stop one of them, or start it with --standby",
-          loop_id, dds::WriterId(*controllers->first()), dds::WriterId(info.publication_handle));
+      // A hot standby that takes over is a second writer too: the controllers' statuses
+      // (drive_term) tell the two apart, and the monitor says which; here, only a warning.
+      spdlog::warn(
+          "loop '{}': controls from a second controller (writers {} and {}, from sample {}): a "
+          "hot standby taking over, or two controllers on the loop (then stop one of them, or "
+          "start it with --standby); the first control of each sample is applied",
+          loop_id, dds::WriterId(*controllers->first()), dds::WriterId(info.publication_handle),
+          action.sequence_number());
     }
   };
   return options;

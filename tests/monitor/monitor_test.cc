@@ -60,6 +60,26 @@ TEST(MonitorTest, TakesOnlyItsLoopAndLogsEverySampleAndEveryCycle) {
   EXPECT_EQ(cycles[1].samples, 4);
 }
 
+// A hot standby that took over publishes a greater drive term: a takeover, not a second
+// controller; the old primary's later statuses (a smaller term) do not count as driving.
+TEST(MonitorTest, TellsATakeoverByAHotStandbyFromASecondController) {
+  Monitor monitor({"mine", false, SmallShape(4)}, nullptr);
+  monitor.Receive(testing::MakeMeasurement("mine", 0));
+  neurodmc::testing::LogCapture log;
+  monitor.NoteController("mine", "writer-a", 0, 0);
+  monitor.NoteController("mine", "writer-s", 1, 42);
+  EXPECT_EQ(monitor.Snapshot().loops.at(0).controllers, 1u);
+  EXPECT_TRUE(
+      log.Contains("loop 'mine': controller writer-s took over at sample 42 (drive term 1)"))
+      << log.text();
+  monitor.NoteController("mine", "writer-a", 0, 0);  // the old primary, before it stands down
+  EXPECT_EQ(monitor.Snapshot().loops.at(0).controllers, 1u);
+  EXPECT_FALSE(log.Contains("second controller")) << log.text();
+  monitor.NoteController("mine", "writer-x", 1, 0);  // a second one at the driving term
+  EXPECT_EQ(monitor.Snapshot().loops.at(0).controllers, 2u);
+  EXPECT_TRUE(log.Contains("a second controller publishes on it")) << log.text();
+}
+
 TEST(MonitorTest, SaysWhenASecondControllerPublishesOnItsLoopAndWhenTheRunEnds) {
   Monitor monitor({"mine", false, SmallShape(4)}, nullptr);
   monitor.Receive(testing::MakeMeasurement("mine", 0));

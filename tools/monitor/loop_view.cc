@@ -127,6 +127,8 @@ void LoopView::Add(const neurodmc::ControllerStatus& s) {
   latest_.network_output_scale = dds::FromWire(s.network_output_scale());
   latest_.network_input_scale = dds::FromWire(s.network_input_scale());
   latest_.readback = s.readback();
+  latest_.drive_term = s.drive_term();
+  latest_.took_over_at = s.took_over_at();
   latest_.have_status = true;
   latest_.r = dds::FromWire(s.setpoint());
   latest_.delta_u_disturbance = dds::FromWire(s.delta_u_disturbance());

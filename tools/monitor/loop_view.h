@@ -71,6 +71,10 @@ struct LatestValues {
   bool learning_paused = false;         ///< the learning supervisor rolled back and paused learning
   bool readback = false;                ///< the plant sends the applied MVs
   std::uint32_t learning_warnings = 0;  ///< the learning watch's warnings in force
+  /// Which controller drives: 0 the one that drove from the start; else a hot standby that
+  /// took over at sample took_over_at (ControllerStatus.drive_term).
+  std::uint32_t drive_term = 0;
+  std::uint64_t took_over_at = 0;
   std::vector<bool> network_output_at_bound;  ///< per MV (empty without a network)
   /// The learner's scales: per MV (output) and per disturbance (input); empty without one.
   Eigen::VectorXd network_output_scale, network_input_scale;

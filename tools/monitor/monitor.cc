@@ -53,13 +53,44 @@ void Monitor::RunEnded(const std::string& loop_id) {
   ended_.insert(loop_id);
 }
 
-void Monitor::NoteController(const std::string& loop_id, const std::string& writer) {
+namespace {
+
+std::uint32_t GreatestTerm(const std::map<std::string, std::uint32_t>& writers) {
+  std::uint32_t greatest = 0;
+  for (const auto& [writer, term] : writers) greatest = std::max(greatest, term);
+  return greatest;
+}
+
+std::size_t DrivingWriters(const std::map<std::string, std::uint32_t>& writers) {
+  const std::uint32_t greatest = GreatestTerm(writers);
+  return static_cast<std::size_t>(std::count_if(
+      writers.begin(), writers.end(), [&](const auto& each) { return each.second == greatest; }));
+}
+
+}  // namespace
+
+void Monitor::NoteController(const std::string& loop_id, const std::string& writer,
+                             std::uint32_t drive_term, std::uint64_t took_over_at) {
   if (!options_.all_loops && loop_id != options_.loop_id) return;
   std::lock_guard<std::mutex> lock(mutex_);
-  std::set<std::string>& writers = controllers_[loop_id];
-  if (!writers.insert(writer).second || writers.size() != 2) return;
-  spdlog::error("loop '{}': a second controller publishes on it (writers {} and {})", loop_id,
-                *writers.begin(), *writers.rbegin());
+  std::map<std::string, std::uint32_t>& writers = controllers_[loop_id];
+  const bool any_before = !writers.empty();
+  const std::uint32_t greatest_before = GreatestTerm(writers);
+  const std::size_t driving_before = DrivingWriters(writers);
+  auto [at, added] = writers.emplace(writer, drive_term);
+  if (!added && drive_term <= at->second) return;
+  at->second = std::max(at->second, drive_term);
+  if (any_before && drive_term > greatest_before) {
+    spdlog::warn(
+        "loop '{}': controller {} took over at sample {} (drive term {}): a hot standby drives "
+        "the loop now",
+        loop_id, writer, took_over_at, drive_term);
+    return;
+  }
+  if (driving_before == 1 && DrivingWriters(writers) == 2) {
+    spdlog::error("loop '{}': a second controller publishes on it (writers {} and {})", loop_id,
+                  writers.begin()->first, writers.rbegin()->first);
+  }
 }
 
 bool Monitor::AllRunsEnded() const {
@@ -106,7 +137,7 @@ MonitorSnapshot Monitor::Snapshot(std::size_t recent_cycles) const {
       loop.pending = view->pending();
       loop.run_ended = ended_.count(id) > 0;
       const auto writers = controllers_.find(id);
-      loop.controllers = writers == controllers_.end() ? 0 : writers->second.size();
+      loop.controllers = writers == controllers_.end() ? 0 : DrivingWriters(writers->second);
       snapshot.loops.push_back(std::move(loop));
     }
   }

@@ -32,7 +32,9 @@ struct LoopSnapshot {
   std::size_t cycles = 0;                  ///< complete cycles so far
   std::size_t pending = 0;                 ///< samples waiting for the rest of their topics
   bool run_ended = false;                  ///< its plant announced the end of its run
-  std::size_t controllers = 0;             ///< controllers seen publishing on it (one is right)
+  /// Controllers seen publishing on it at the greatest drive term (one is right: those of
+  /// a smaller term were replaced by a standby that took over).
+  std::size_t controllers = 0;
 };
 
 struct MonitorSnapshot {
@@ -61,9 +63,13 @@ class Monitor {
   /// The plant of @p loop_id announced the end of its run (it disposed its measurement
   /// instance). A later measurement of that loop (a new run) makes it run again.
   void RunEnded(const std::string& loop_id);
-  /// A controller's action or status of @p loop_id came from writer @p writer (any id that
-  /// tells writers apart). A second controller on a loop is logged, once.
-  void NoteController(const std::string& loop_id, const std::string& writer);
+  /// A controller's status of @p loop_id came from writer @p writer (any id that tells
+  /// writers apart), driving at @p drive_term (ControllerStatus.drive_term). A writer of a
+  /// greater term than any before is a hot standby that took over (logged once, at
+  /// @p took_over_at); a second writer at the greatest term is a second controller (logged
+  /// once).
+  void NoteController(const std::string& loop_id, const std::string& writer,
+                      std::uint32_t drive_term = 0, std::uint64_t took_over_at = 0);
   /// Whether a run has been seen and every loop with samples has ended its run.
   bool AllRunsEnded() const;
   /// The end of the run: every loop hands on its pending samples (and logs its last cycles).
@@ -96,7 +102,8 @@ class Monitor {
   std::map<std::string, std::unique_ptr<LoopView>> views_;
   std::map<std::string, std::uint64_t> last_measurement_;
   std::set<std::string> ended_;  // loops whose plant announced the end of its run
-  std::map<std::string, std::set<std::string>> controllers_;  // the writers of each loop
+  // The status writers of each loop, with the greatest drive term each published.
+  std::map<std::string, std::map<std::string, std::uint32_t>> controllers_;
   std::atomic<std::uint64_t> samples_{0};
 };
 

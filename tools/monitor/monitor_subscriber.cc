@@ -22,7 +22,8 @@ MonitorSubscriber::MonitorSubscriber(const dds::Participant& participant, Monito
   statuses.on_sample = [&monitor](const neurodmc::ControllerStatus& s,
                                   const eprosima::fastdds::dds::SampleInfo& info) {
     monitor.Receive(s);
-    monitor.NoteController(s.loop_id().to_string(), dds::WriterId(info.publication_handle));
+    monitor.NoteController(s.loop_id().to_string(), dds::WriterId(info.publication_handle),
+                           s.drive_term(), s.took_over_at());
   };
   status_.emplace(participant, std::move(statuses));
   control_action_.emplace(participant, OptionsFor<neurodmc::ControlAction>(monitor));

@@ -75,6 +75,12 @@ void RenderLoop(std::ostringstream& out, const LoopSnapshot& loop, const ViewCon
     out << "  " << (v.auto_mode ? "AUTO" : "MANUAL") << "  learning "
         << (v.learning ? (v.learning_paused ? "PAUSED (rolled back)" : "on") : "off")
         << "  readback " << (v.readback ? "yes" : "none");
+    if (v.drive_term > 0) {
+      out << "  DRIVEN BY STANDBY since sample " << v.took_over_at << " (term " << v.drive_term
+          << ")";
+    } else {
+      out << "  driven by the primary";
+    }
   }
   if (loop.run_ended) out << "  the plant ended its run";
   if (loop.controllers > 1) out << "  " << loop.controllers << " CONTROLLERS ON THIS LOOP";
@@ -157,6 +163,9 @@ std::string RenderProgressLine(const MonitorSnapshot& snapshot, const ViewContex
     out << " samples, " << loop.cycles << " cycles";
     if (loop.run_ended) out << ", run ended";
     if (loop.controllers > 1) out << ", " << loop.controllers << " CONTROLLERS";
+    if (loop.latest.drive_term > 0) {
+      out << ", standby drives since sample " << loop.latest.took_over_at;
+    }
     if (!loop.recent_cycles.empty()) {
       out << ", last ISE " << Vector(loop.recent_cycles.back().stats.ise);
     }

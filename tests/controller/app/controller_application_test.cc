@@ -74,15 +74,18 @@ TEST(ControllerApplicationTest, ASecondControllerOfALoopStopsDrivingItAndTheFirs
   SendPair(receiver, "a", 0);
   SendPair(receiver, "b", 0);
   ASSERT_EQ(running.port().published().size(), 2u);
-  receiver.OnOtherController("a", OtherStatus("ffff", 10), "0000");  // it has answered 10, we 1: we yield
+  receiver.OnOtherController("a", OtherStatus("ffff", 10),
+                             "0000");  // it has answered 10, we 1: we yield
   SendPair(receiver, "a", 1);
   EXPECT_EQ(PublishedFor(running, "a"), 1u) << "a loop another controller drives was answered";
-  receiver.OnOtherController("b", OtherStatus("0001", 0), "0000");  // a newcomer: it should yield, we go on
+  receiver.OnOtherController("b", OtherStatus("0001", 0),
+                             "0000");  // a newcomer: it should yield, we go on
   SendPair(receiver, "b", 1);
   EXPECT_EQ(PublishedFor(running, "b"), 2u);
   EXPECT_FALSE(running.Returned(0ms));
   EXPECT_FALSE(running.application().refused());
-  receiver.OnOtherController("b", OtherStatus("0002", 2), "0003");  // a tie: the greater id (ours) yields
+  receiver.OnOtherController("b", OtherStatus("0002", 2),
+                             "0003");  // a tie: the greater id (ours) yields
   ASSERT_TRUE(running.Returned());
   EXPECT_TRUE(running.application().refused());
 }
@@ -124,7 +127,8 @@ TEST(ControllerApplicationTest, AStandbyTakesOverASampleThePrimaryLeavesUnanswer
     receiver.OnOtherController("a", OtherStatus("ffff", k + 1, k), "0000");
   }
   SendPair(receiver, "a", 3);  // the primary is silent from here on
-  const std::optional<Published> taken = running.port().WaitFor([](const Published&) { return true; });
+  const std::optional<Published> taken =
+      running.port().WaitFor([](const Published&) { return true; });
   ASSERT_TRUE(taken) << "the standby did not take over";
   const Published& first = *taken;
   EXPECT_EQ(first.report.sequence_number, 3u);

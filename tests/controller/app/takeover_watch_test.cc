@@ -29,7 +29,7 @@ TEST(TakeoverWatchTest, ThePrimarysAnswerClearsTheWaitInEitherOrder) {
   watch.PrimaryAnswered(1);  // after the standby's own answer
   EXPECT_FALSE(watch.Overdue(kFirstOffer + 1s));
   EXPECT_FALSE(watch.deadline());
-  watch.PrimaryAnswered(2);                   // before it
+  watch.PrimaryAnswered(2);                        // before it
   EXPECT_FALSE(watch.Await(2, kFirstOffer + 1s));  // nothing to wait for
   EXPECT_FALSE(watch.Overdue(kFirstOffer + 2s));
 }

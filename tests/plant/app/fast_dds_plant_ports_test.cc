@@ -166,14 +166,16 @@ TEST(FastDdsPlantPortsTest, ASecondControllerAnsweringTheLoopIsReportedOnce) {
   ASSERT_TRUE(ports.WaitForAnswer(Sample(0), std::chrono::steady_clock::now() + 20s));
   ASSERT_TRUE(first.Send(loop, 1, {1.0, 2.0}));
   ASSERT_TRUE(ports.WaitForAnswer(Sample(1), std::chrono::steady_clock::now() + 20s));
-  EXPECT_FALSE(log.Contains("a second controller")) << "one controller's controls";
+  EXPECT_FALSE(log.Contains("second controller")) << "one controller's controls";
   ASSERT_TRUE(second.Send(loop, 2, {3.0, 4.0}));
   ASSERT_TRUE(second.Send(loop, 3, {3.0, 4.0}));
   ASSERT_TRUE(ports.WaitForAnswer(Sample(3), std::chrono::steady_clock::now() + 20s));
   const std::string text = log.text();
-  const std::size_t at = text.find("a second controller answers it (writers ");
+  const std::size_t at = text.find("controls from a second controller (writers ");
   ASSERT_NE(at, std::string::npos) << text;
-  EXPECT_EQ(text.find("a second controller", at + 1), std::string::npos) << "said once: " << text;
+  EXPECT_NE(text.find("from sample 2)", at), std::string::npos) << text;
+  EXPECT_EQ(text.find("second controller", text.find('\n', at)), std::string::npos)
+      << "said once: " << text;
 }
 
 }  // namespace
