@@ -18,8 +18,12 @@ void TakeoverWatch::PrimaryAnswered(std::uint64_t sequence_number) {
   if (!primary_answered_ || sequence_number > *primary_answered_) {
     primary_answered_ = sequence_number;
   }
-  // Its answer to the sample awaited, or to a later one (it went on without this one).
-  if (deadline_ && *primary_answered_ >= awaited_) deadline_.reset();
+  if (!deadline_) return;
+  if (*primary_answered_ >= awaited_) {
+    deadline_.reset();  // its answer to the sample awaited, or to a later one
+  } else {
+    deadline_ = awaited_at_ + timeout_;  // it answered an earlier one: the newest's time runs
+  }
 }
 
 bool TakeoverWatch::Await(std::uint64_t sequence_number, Clock::time_point now) {
@@ -29,7 +33,10 @@ bool TakeoverWatch::Await(std::uint64_t sequence_number, Clock::time_point now) 
   // first offer this standby saw.
   if (deadline_ && awaited_ == sequence_number) return true;
   awaited_ = sequence_number;
-  deadline_ = now + timeout_;
+  awaited_at_ = now;
+  // A later sample while an earlier one is awaited keeps the earlier deadline: the primary
+  // is late already, and a timeout longer than a period must not push it on for ever.
+  if (!deadline_) deadline_ = now + timeout_;
   return true;
 }
 

@@ -26,7 +26,8 @@ class TakeoverWatch {
   void PrimaryAnswered(std::uint64_t sequence_number);
   /// The standby has its own answer to sample @p sequence_number at @p now. Returns true when
   /// it must wait for the primary's (the deadline is armed), false when the primary answered
-  /// that sample or a later one already, or no primary has been heard yet.
+  /// that sample or a later one already, or no primary has been heard yet. While an earlier
+  /// sample is awaited its deadline stays; the answer taken over is then the newest.
   bool Await(std::uint64_t sequence_number, Clock::time_point now);
   /// Whether the answer awaited is overdue at @p now: the standby takes over.
   bool Overdue(Clock::time_point now) const { return deadline_ && now >= *deadline_; }
@@ -48,7 +49,8 @@ class TakeoverWatch {
   Clock::duration timeout_;
   std::optional<std::uint64_t> primary_answered_;
   bool heard_primary_ = false;
-  std::uint64_t awaited_ = 0;
+  std::uint64_t awaited_ = 0;       // the newest sample awaited
+  Clock::time_point awaited_at_{};  // when the standby had its own answer to it
   std::optional<Clock::time_point> deadline_;
 };
 

@@ -42,7 +42,7 @@ using Clock = std::chrono::steady_clock;
 
 // The loop as a reader of the test's own sees it: every control (its writer, when it came)
 // and every measurement's readback (the MVs the plant applied), in arrival order.
-class LoopTap {
+class StandbyLoopTap {
  public:
   struct Control {
     std::uint64_t sequence_number = 0;
@@ -56,7 +56,7 @@ class LoopTap {
     Clock::time_point at;
   };
 
-  LoopTap(int domain, const std::string& loop) : participant_(domain) {
+  StandbyLoopTap(int domain, const std::string& loop) : participant_(domain) {
     dds::ReaderOptions<neurodmc::ControlAction> on_control;
     on_control.on_sample = [this, loop](const neurodmc::ControlAction& c,
                                         const eprosima::fastdds::dds::SampleInfo& info) {
@@ -75,6 +75,8 @@ class LoopTap {
     };
     controls_reader_.emplace(participant_, std::move(on_control));
     measurements_reader_.emplace(participant_, std::move(on_measurement));
+    // The plant waits for as many disturbance readers as measurement readers.
+    disturbances_reader_.emplace(participant_, dds::ReaderOptions<neurodmc::Disturbance>());
   }
   std::vector<Control> controls() const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -105,22 +107,24 @@ class LoopTap {
   dds::Participant participant_;
   std::optional<dds::TypedReader<neurodmc::ControlAction>> controls_reader_;
   std::optional<dds::TypedReader<neurodmc::Measurement>> measurements_reader_;
+  std::optional<dds::TypedReader<neurodmc::Disturbance>> disturbances_reader_;
   mutable std::mutex mutex_;
   std::vector<Control> controls_;
   std::vector<Sample> samples_;
 };
 
 // The first readback of each sample (a re-offer repeats it), by sequence number.
-std::map<std::uint64_t, std::vector<double>> AppliedBySample(const LoopTap& tap) {
+std::map<std::uint64_t, std::vector<double>> StandbyAppliedBySample(const StandbyLoopTap& tap) {
   std::map<std::uint64_t, std::vector<double>> applied;
-  for (const LoopTap::Sample& s : tap.samples()) applied.emplace(s.sequence_number, s.applied_u);
+  for (const StandbyLoopTap::Sample& s : tap.samples())
+    applied.emplace(s.sequence_number, s.applied_u);
   return applied;
 }
 
 // The largest |difference| of the applied MVs of two runs over the samples both have.
-double LargestDifference(const std::map<std::uint64_t, std::vector<double>>& a,
-                         const std::map<std::uint64_t, std::vector<double>>& b,
-                         std::size_t* compared) {
+double LargestAppliedDifference(const std::map<std::uint64_t, std::vector<double>>& a,
+                                const std::map<std::uint64_t, std::vector<double>>& b,
+                                std::size_t* compared) {
   double worst = 0.0;
   *compared = 0;
   for (const auto& [k, u] : a) {
@@ -136,7 +140,7 @@ double LargestDifference(const std::map<std::uint64_t, std::vector<double>>& a,
 }
 
 // The number in a standby's exit line "... steps compared ..., largest difference X".
-std::optional<double> FollowError(const std::string& log) {
+std::optional<double> StandbyFollowError(const std::string& log) {
   const std::string text = ReadFile(log);
   const std::string key = "largest difference ";
   const std::size_t at = text.rfind(key);
@@ -152,16 +156,16 @@ struct Failover {
   double answer_ms = 0.0;
 };
 
-std::optional<Failover> FindFailover(const LoopTap& tap, const std::string& primary) {
-  const std::vector<LoopTap::Control> controls = tap.controls();
-  const std::vector<LoopTap::Sample> samples = tap.samples();
+std::optional<Failover> FindTakeover(const StandbyLoopTap& tap, const std::string& primary) {
+  const std::vector<StandbyLoopTap::Control> controls = tap.controls();
+  const std::vector<StandbyLoopTap::Sample> samples = tap.samples();
   std::optional<Failover> found;
-  for (const LoopTap::Control& c : controls) {
+  for (const StandbyLoopTap::Control& c : controls) {
     if (c.writer == primary) continue;
     Failover f;
     f.primary_last = tap.NewestOf(primary).value_or(0);
     f.standby_first = c.sequence_number;
-    for (const LoopTap::Sample& s : samples) {
+    for (const StandbyLoopTap::Sample& s : samples) {
       if (s.sequence_number == c.sequence_number) {
         f.answer_ms = std::chrono::duration<double, std::milli>(c.at - s.at).count();
         break;
@@ -173,7 +177,7 @@ std::optional<Failover> FindFailover(const LoopTap& tap, const std::string& prim
   return found;
 }
 
-struct Trial {
+struct FailoverTrial {
   std::uint64_t kill_at = 0;
   Failover failover;
   long unanswered = 0;  // samples between the primary's last answer and the standby's first
@@ -198,7 +202,7 @@ TEST(HotStandbyTest, TwentySeededKillsOfThePrimaryInLockstepAreTakenOverBumpless
   {
     const std::string loop = TestLoopId("hs-clean");
     const LoopCommand argv(domain, loop);
-    LoopTap tap(domain, loop);
+    StandbyLoopTap tap(domain, loop);
     process::ChildProcess controller(argv("neurodmc-controller"), folder + "/clean-controller.log");
     std::vector<std::string> args = plant_args;
     args.insert(args.end(), {"--wait-readers", "2"});
@@ -207,21 +211,21 @@ TEST(HotStandbyTest, TwentySeededKillsOfThePrimaryInLockstepAreTakenOverBumpless
     ASSERT_TRUE(code.has_value()) << ReadFile(folder + "/clean-plant.log");
     ASSERT_EQ(*code, 0) << ReadFile(folder + "/clean-plant.log");
     EXPECT_EQ(controller.Stop(), 0);
-    reference = AppliedBySample(tap);
+    reference = StandbyAppliedBySample(tap);
     ASSERT_EQ(reference.size(), static_cast<std::size_t>(kLockstepSamples));
   }
 
   std::mt19937_64 random(20261225);
   std::uniform_int_distribution<std::uint64_t> kill_sample(20, 250);
-  std::vector<Trial> trials;
+  std::vector<FailoverTrial> trials;
   for (int i = 0; i < 20; ++i) {
     SCOPED_TRACE("trial " + std::to_string(i));
-    Trial trial;
+    FailoverTrial trial;
     trial.kill_at = kill_sample(random);
     const std::string loop = TestLoopId("hs-" + std::to_string(i));
     const std::string prefix = folder + "/trial" + std::to_string(i);
     const LoopCommand argv(domain, loop);
-    LoopTap tap(domain, loop);
+    StandbyLoopTap tap(domain, loop);
     process::ChildProcess primary(argv("neurodmc-controller"), prefix + "-primary.log");
     process::ChildProcess standby(
         argv("neurodmc-controller", {"--standby", "--takeover-timeout", "0.02"}),
@@ -248,15 +252,15 @@ TEST(HotStandbyTest, TwentySeededKillsOfThePrimaryInLockstepAreTakenOverBumpless
     EXPECT_TRUE(FileContains(prefix + "-standby.log", "took over from controller"))
         << ReadFile(prefix + "-standby.log");
 
-    const std::optional<Failover> failover = FindFailover(tap, primary_writer);
+    const std::optional<Failover> failover = FindTakeover(tap, primary_writer);
     ASSERT_TRUE(failover) << "no control of the standby\n" << ReadFile(prefix + "-standby.log");
     trial.failover = *failover;
     trial.unanswered =
         static_cast<long>(failover->standby_first) - static_cast<long>(failover->primary_last) - 1;
-    const auto applied = AppliedBySample(tap);
+    const auto applied = StandbyAppliedBySample(tap);
     EXPECT_EQ(applied.size(), static_cast<std::size_t>(kLockstepSamples));
-    trial.bump = LargestDifference(applied, reference, &trial.compared);
-    trial.follow = FollowError(prefix + "-standby.log").value_or(INFINITY);
+    trial.bump = LargestAppliedDifference(applied, reference, &trial.compared);
+    trial.follow = StandbyFollowError(prefix + "-standby.log").value_or(INFINITY);
     // At most the sample the primary left unanswered is the standby's (its first may repeat
     // the primary's last, when the kill fell between the primary's control and its status).
     EXPECT_LE(trial.unanswered, 0) << "samples no controller answered";
@@ -275,7 +279,7 @@ TEST(HotStandbyTest, TwentySeededKillsOfThePrimaryInLockstepAreTakenOverBumpless
   double worst_bump = 0.0;
   long worst_unanswered = 0;
   for (std::size_t i = 0; i < trials.size(); ++i) {
-    const Trial& t = trials[i];
+    const FailoverTrial& t = trials[i];
     worst_bump = std::max(worst_bump, t.bump);
     worst_unanswered = std::max(worst_unanswered, std::max(0L, t.unanswered));
     std::cout << std::setw(5) << i << std::setw(9) << t.kill_at << std::setw(16)
@@ -302,7 +306,7 @@ TEST(HotStandbyTest, InRealTimeTheStandbyTakesOverWithinTwoSamples) {
     const std::string loop = TestLoopId("hs-rt-" + std::to_string(i));
     const std::string prefix = folder + "/trial" + std::to_string(i);
     const LoopCommand argv(domain, loop);
-    LoopTap tap(domain, loop);
+    StandbyLoopTap tap(domain, loop);
     // 20 ms a sample (3 min at ×9000); the standby waits half of it.
     process::ChildProcess primary(argv("neurodmc-controller"), prefix + "-primary.log");
     process::ChildProcess standby(
@@ -327,7 +331,7 @@ TEST(HotStandbyTest, InRealTimeTheStandbyTakesOverWithinTwoSamples) {
     ASSERT_TRUE(code.has_value()) << ReadFile(prefix + "-plant.log");
     EXPECT_EQ(*code, 0) << ReadFile(prefix + "-plant.log");
     EXPECT_EQ(standby.Stop(), 0) << ReadFile(prefix + "-standby.log");
-    const std::optional<Failover> failover = FindFailover(tap, primary_writer);
+    const std::optional<Failover> failover = FindTakeover(tap, primary_writer);
     ASSERT_TRUE(failover) << ReadFile(prefix + "-standby.log");
     // Stale samples at the takeover: from the first sample the primary left unanswered to
     // the standby's first answer, each sample whose control came after the next tick.
@@ -347,10 +351,10 @@ TEST(HotStandbyTest, InRealTimeTheStandbyTakesOverWithinTwoSamples) {
               << ", standby's first answer to sample " << failover->standby_first << " after "
               << failover->answer_ms << " ms, stale MVs held " << stale << " sample(s), the "
               << "standby's step difference while it followed "
-              << FollowError(prefix + "-standby.log").value_or(INFINITY) << "\n";
+              << StandbyFollowError(prefix + "-standby.log").value_or(INFINITY) << "\n";
     EXPECT_LE(stale, 2);
     EXPECT_LE(failover->standby_first, failover->primary_last + 2);
-    EXPECT_LE(FollowError(prefix + "-standby.log").value_or(INFINITY), kBumpBound);
+    EXPECT_LE(StandbyFollowError(prefix + "-standby.log").value_or(INFINITY), kBumpBound);
   }
 }
 
@@ -362,7 +366,7 @@ TEST(HotStandbyTest, AStalledPrimaryThatComesBackStandsDownAndDoesNotFight) {
   const int domain = TestDomain();
   const std::string loop = TestLoopId("hs-stall");
   const LoopCommand argv(domain, loop);
-  LoopTap tap(domain, loop);
+  StandbyLoopTap tap(domain, loop);
   process::ChildProcess primary(argv("neurodmc-controller"), folder + "/primary.log");
   process::ChildProcess standby(argv("neurodmc-controller", {"--standby", "--time-scale", "9000"}),
                                 folder + "/standby.log");
@@ -383,7 +387,7 @@ TEST(HotStandbyTest, AStalledPrimaryThatComesBackStandsDownAndDoesNotFight) {
   // The standby drives: 40 samples of its own (0.8 s), then the primary continues.
   ASSERT_TRUE(WaitUntil(
       [&] {
-        const auto failover = FindFailover(tap, primary_writer);
+        const auto failover = FindTakeover(tap, primary_writer);
         if (!failover) return false;
         for (const auto& c : tap.controls()) {
           if (c.writer != primary_writer && c.sequence_number >= failover->standby_first + 40) {
@@ -407,7 +411,7 @@ TEST(HotStandbyTest, AStalledPrimaryThatComesBackStandsDownAndDoesNotFight) {
 
   // Who answered each sample first (what the plant applied), and what the old primary sent
   // after it was continued.
-  const std::optional<Failover> failover = FindFailover(tap, primary_writer);
+  const std::optional<Failover> failover = FindTakeover(tap, primary_writer);
   ASSERT_TRUE(failover);
   std::map<std::uint64_t, std::string> first_answer;
   long old_primary_after = 0, old_primary_first = 0;

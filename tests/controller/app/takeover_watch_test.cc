@@ -62,6 +62,19 @@ TEST(TakeoverWatchTest, AReofferKeepsTheFirstDeadline) {
   EXPECT_EQ(watch.deadline(), kFirstOffer + 7ms);
 }
 
+TEST(TakeoverWatchTest, ALaterSampleDoesNotPushTheDeadlineOfAnEarlierOne) {
+  TakeoverWatch watch(30ms);  // longer than a period of 20 ms
+  watch.PrimaryAnswered(0);
+  ASSERT_TRUE(watch.Await(1, kFirstOffer));
+  ASSERT_TRUE(watch.Await(2, kFirstOffer + 20ms));
+  EXPECT_EQ(watch.awaited(), 2u);
+  EXPECT_EQ(watch.deadline(), kFirstOffer + 30ms) << "the primary is late on sample 1";
+  watch.PrimaryAnswered(1);  // late, but alive: sample 2's own time runs
+  EXPECT_EQ(watch.deadline(), kFirstOffer + 50ms);
+  watch.PrimaryAnswered(2);
+  EXPECT_FALSE(watch.deadline());
+}
+
 TEST(TakeoverWatchTest, ANewRunForgetsTheOldNumbering) {
   TakeoverWatch watch(2ms);
   watch.PrimaryAnswered(500);
