@@ -367,7 +367,10 @@ TEST(HotStandbyTest, AStalledPrimaryThatComesBackStandsDownAndDoesNotFight) {
   const std::string loop = TestLoopId("hs-stall");
   const LoopCommand argv(domain, loop);
   StandbyLoopTap tap(domain, loop);
-  process::ChildProcess primary(argv("neurodmc-controller"), folder + "/primary.log");
+  // The same timeout for both (half of the plant's 20 ms sample): the old primary follows
+  // with it once it stands down.
+  process::ChildProcess primary(argv("neurodmc-controller", {"--time-scale", "9000"}),
+                                folder + "/primary.log");
   process::ChildProcess standby(argv("neurodmc-controller", {"--standby", "--time-scale", "9000"}),
                                 folder + "/standby.log");
   ASSERT_TRUE(WaitUntil(
