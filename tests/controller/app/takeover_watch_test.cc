@@ -58,7 +58,8 @@ TEST(TakeoverWatchTest, AReofferKeepsTheFirstDeadline) {
   ASSERT_TRUE(watch.Await(1, kFirstOffer));
   ASSERT_TRUE(watch.Await(1, kFirstOffer + 1ms));  // the same sample offered again
   EXPECT_EQ(watch.deadline(), kFirstOffer + 2ms);
-  ASSERT_TRUE(watch.Await(2, kFirstOffer + 5ms));  // a later sample: its own deadline
+  watch.PrimaryAnswered(1);
+  ASSERT_TRUE(watch.Await(2, kFirstOffer + 5ms));  // the next sample: its own deadline
   EXPECT_EQ(watch.deadline(), kFirstOffer + 7ms);
 }
 
