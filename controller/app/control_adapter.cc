@@ -72,6 +72,8 @@ void FillControllerStatus(const LoopReport& report, neurodmc::ControllerStatus* 
   wire->network_input_scale(report.network_input_scale);
   wire->cv_state(report.cv_state);
   wire->bad_reads(report.bad_reads);
+  wire->drive_term(report.drive_term);
+  wire->took_over_at(report.took_over_at);
 }
 
 std::optional<LoopCommand> ToLoopCommand(const neurodmc::OperatorCommand& wire) {

@@ -140,6 +140,8 @@ void LoopView::Add(const neurodmc::ControllerStatus& s) {
   latest_.readback = s.readback();
   latest_.cv_state = s.cv_state();
   latest_.bad_reads = s.bad_reads();
+  latest_.drive_term = s.drive_term();
+  latest_.took_over_at = s.took_over_at();
   latest_.have_status = true;
   latest_.r = dds::FromWire(s.setpoint());
   latest_.delta_u_disturbance = dds::FromWire(s.delta_u_disturbance());
