@@ -56,6 +56,14 @@ std::optional<NodeOutput> ControllerNode::OnDisturbance(
     bad_disturbance_ = std::make_pair(sequence_number, why);
     return std::nullopt;
   }
+  // A disturbance older than one kept or used (overtaken on the way, or sent again late)
+  // would replace the newer one that its measurement is about to pair with. Sample 0 is
+  // kept: it may begin a restarted plant's new run (see OnMeasurement).
+  if (sequence_number != 0 &&
+      ((disturbance_sequence_ && sequence_number < *disturbance_sequence_) ||
+       (last_used_ && sequence_number < *last_used_))) {
+    return std::nullopt;
+  }
   if (!disturbances_known_) {
     point_.disturbances = values;  // bumpless: the first disturbance is the operating one
     disturbances_known_ = true;
@@ -237,6 +245,9 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   out.publish_control = true;
   out.step = &step_;
   out.u = &u_;
+  // Samples between the last one used and this never came (lost, or overtaken on the way).
+  const std::uint64_t skipped =
+      last_used_ && sequence_number > *last_used_ + 1 ? sequence_number - *last_used_ - 1 : 0;
   last_used_ = sequence_number;
   zero_offers_ = 0;
   if (setpoint_absolute_) {
@@ -250,6 +261,21 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   last_readback_ = ApplyReadback();
   out.readback = last_readback_;
   first_step_ = false;
+  if (skipped > 0) {
+    // The plant ran those samples on the MVs it held (no control was sent for them): the
+    // DMC's record passes them with no move, so that its prediction keeps the plant's time.
+    // Beyond the model horizon a free response with no move changes no more.
+    skipped_samples_ += skipped;
+    const std::uint64_t idle = std::min<std::uint64_t>(
+        skipped, static_cast<std::uint64_t>(controller_.dmc().model_horizon()));
+    for (std::uint64_t i = 0; i < idle; ++i) {
+      if (controller_.mutable_dmc().Idle(disturbance_) != DmcStatus::kOk) {
+        return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+      }
+    }
+    // ΔU_d of this sample answers samples the controller did not see: not a target.
+    last_move_trusted_ = false;
+  }
   if (!auto_) {
     // Manual: send the MVs held. With readback the DMC's record follows what the operator
     // applied (time passes in it with no move of its own): the return to auto is bumpless.

@@ -121,6 +121,10 @@ class ControllerNode {
   /// How many times a plant restarted without ending its run: sample 0 offered twice (its
   /// re-offer) after later samples were used begins a new run, as EndRun.
   std::uint64_t new_runs() const { return new_runs_; }
+  /// Samples that never reached the controller between two it used (lost or overtaken on
+  /// the way): the DMC's record passed them with the MVs held, and the sample after them
+  /// was not learned from. Since start; not part of the memory.
+  std::uint64_t skipped_samples() const { return skipped_samples_; }
   /// Clocked mode: a tick that cannot step (@p why: kMissing or kStale) holds the MVs.
   NodeOutput Hold(std::uint64_t sequence_number, double sample_time, Rejection why);
 
@@ -185,9 +189,10 @@ class ControllerNode {
   std::optional<std::pair<std::uint64_t, Rejection>> bad_disturbance_;
   double pending_sample_time_ = 0.0;
   std::optional<std::uint64_t> last_used_;
-  int zero_offers_ = 0;             // offers of sample 0 since a sample was used (a restart?)
-  std::uint64_t new_runs_ = 0;      // runs begun by a restarted plant (see OnMeasurement)
-  Eigen::VectorXd applied_;         // the readback kept for the step (absolute)
+  int zero_offers_ = 0;                // offers of sample 0 since a sample was used (a restart?)
+  std::uint64_t new_runs_ = 0;         // runs begun by a restarted plant (see OnMeasurement)
+  std::uint64_t skipped_samples_ = 0;  // see skipped_samples()
+  Eigen::VectorXd applied_;            // the readback kept for the step (absolute)
   Eigen::VectorXd correction_;      // applied − sent (preallocated: the step allocates nothing)
   Eigen::VectorXd candidate_;       // the absolute MVs a step computed, before the guard
   bool applied_known_ = false;      // the measurement being stepped carried readback

@@ -127,6 +127,8 @@ class Dmc {
   int num_outputs() const { return ny_; }
   int num_inputs() const { return nu_; }
   int num_disturbances() const { return nd_; }
+  /// The step-response coefficients kept: past it a move has settled.
+  int model_horizon() const { return horizon_; }
 
  private:
   void ApplyMove(const Eigen::VectorXd& delta_u);

@@ -396,8 +396,10 @@ void LoopInstance::SaveAtExit() {
   since_checkpoint_ = 0;
   if (checkpoints()) Save(settings_.checkpoint, "exit");
   const NodeCounters& counters = node_.counters();
-  spdlog::info("loop '{}': stopped after {} samples ({} rejected, {} held by the clock)",
-               settings_.loop_id, counters.samples, counters.rejected, counters.late);
+  spdlog::info(
+      "loop '{}': stopped after {} samples ({} rejected, {} held by the clock, {} never came)",
+      settings_.loop_id, counters.samples, counters.rejected, counters.late,
+      node_.skipped_samples());
   // Not in silence: what the learning watch and the supervisor saw over the whole run.
   const NeuralDmc& controller = node_.controller();
   if (counters.rollbacks > 0) {

@@ -33,6 +33,11 @@ void AddPlantRunOptions(CLI::App& app, PlantRunOptions* options) {
   app.add_option("--timeout", options->timeout, "lockstep: seconds to wait for a control")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--reoffer", options->reoffer,
+                 "publish an unanswered sample again after this many seconds (lockstep, and "
+                 "sample 0 in real time; shorter on a lossy network)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--discovery-timeout", options->discovery_timeout,
                  "seconds to wait for the controller (and monitor) to appear")
       ->check(CLI::PositiveNumber)

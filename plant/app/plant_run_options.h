@@ -24,6 +24,8 @@ struct PlantRunOptions {
   std::string pattern_csv;
   std::string plant_file;
   double timeout = 10.0;
+  /// An unanswered sample is published again this often (seconds).
+  double reoffer = 1.0;
   double discovery_timeout = 15.0;
   int wait_readers = 1;
   /// Then, until no new measurement reader has matched for this long (seconds).

@@ -82,6 +82,8 @@ int Run(const Options& options) {
   run_options.lockstep = options.lockstep;
   run_options.timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(options.timeout));
+  run_options.reoffer_every = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(options.reoffer));
   run_options.timeout_hint = fmt::format(" (is the controller running on domain {} for loop '{}'?)",
                                          options.common.domain, loop_id);
   run_options.readback = !options.no_readback;
