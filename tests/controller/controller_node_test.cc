@@ -158,6 +158,66 @@ TEST(ControllerNodeTest, ManualHoldsAndSetPointIsChecked) {
   EXPECT_GT(stepped->step->u.cwiseAbs().maxCoeff(), 0.0);  // it moves towards the set point
 }
 
+// A lossy network: samples 6 and 7 never reach the node (lost, or overtaken and dropped as
+// out of order). The plant ran them on the MVs it held, so the DMC's record passes them with
+// no move, as a node in manual does over samples it sees: both then plan sample 8 alike. The
+// sample after the gap is not learned from, and the gap is counted.
+TEST(ControllerNodeTest, SamplesThatNeverCameArePassedWithTheMvsHeldAndNotLearnedFrom) {
+  ControllerNode lossy(testing::WoodBerryNeuralDmc(true), true);
+  ControllerNode seen(testing::WoodBerryNeuralDmc(true), true);
+  const auto y = [](std::uint64_t k) {
+    return Eigen::Vector2d(0.05 * static_cast<double>(k), -0.02 * static_cast<double>(k));
+  };
+  const auto d = [](std::uint64_t k) {
+    return Eigen::VectorXd::Constant(1, 0.1 * static_cast<double>(k % 3));
+  };
+  Eigen::VectorXd sent = Eigen::VectorXd::Zero(2);  // the MVs in force before sample 0
+  for (std::uint64_t k = 0; k < 6; ++k) {
+    for (ControllerNode* node : {&lossy, &seen}) {
+      node->OnDisturbance(k, d(k));
+      const auto out = node->OnMeasurement(k, 3.0 * k, y(k), sent);
+      ASSERT_TRUE(out && out->stepped) << k;
+    }
+    sent = lossy.u();
+  }
+  seen.set_auto(false);
+  for (std::uint64_t k = 6; k < 8; ++k) {
+    seen.OnDisturbance(k, d(8));
+    ASSERT_TRUE(seen.OnMeasurement(k, 3.0 * k, y(k), sent)->publish_control);
+  }
+  seen.set_auto(true);
+  const std::vector<Eigen::MatrixXd> weights_before =
+      lossy.controller().learner().network().weights();
+  for (ControllerNode* node : {&lossy, &seen}) {
+    node->OnDisturbance(8, d(8));
+    ASSERT_TRUE(node->OnMeasurement(8, 24.0, y(8), sent)->stepped);
+  }
+  EXPECT_EQ(lossy.skipped_samples(), 2u);
+  EXPECT_EQ(seen.skipped_samples(), 0u);
+  const Eigen::VectorXd& a = lossy.controller().dmc().free_response();
+  const Eigen::VectorXd& b = seen.controller().dmc().free_response();
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + b.cwiseAbs().maxCoeff()));
+  EXPECT_EQ(lossy.controller().learner().network().weights(), weights_before);
+  // The next sample follows the one used: learned from again.
+  lossy.OnDisturbance(9, d(9));
+  ASSERT_TRUE(lossy.OnMeasurement(9, 27.0, y(9), lossy.u())->stepped);
+  EXPECT_NE(lossy.controller().learner().network().weights(), weights_before);
+}
+
+// A disturbance overtaken on the way arrives after a newer one: it must not replace it, or
+// the newer measurement would wait for a disturbance it already had.
+TEST(ControllerNodeTest, AnOvertakenDisturbanceDoesNotReplaceTheNewerOne) {
+  ControllerNode node = MakeNode();
+  node.OnDisturbance(4, kFixedD);
+  ASSERT_TRUE(node.OnMeasurement(4, 12.0, Eigen::Vector2d(0, 0))->stepped);
+  node.OnDisturbance(6, kFixedD);
+  EXPECT_FALSE(node.OnDisturbance(5, kFixedD).has_value());  // late, and older than 6
+  const auto out = node.OnMeasurement(6, 18.0, Eigen::Vector2d(0, 0));
+  ASSERT_TRUE(out.has_value());
+  EXPECT_TRUE(out->stepped);
+  EXPECT_EQ(node.skipped_samples(), 1u);
+}
+
 NeuralDmc MakeNeuralDmc() { return testing::WoodBerryNeuralDmc(false); }
 
 OperatingPoint WoodBerryPoint() {
