@@ -10,3 +10,12 @@ neurodmc_add_test(neurodmc_integration_test
 add_dependencies(neurodmc_integration_test neurodmc-controller neurodmc-plant neurodmc-launch
                  neurodmc-monitor
                  neurodmc-experiment)
+
+# A lossy network (neurodmc-relay) between the real plant and controller; the lockstep test
+# reads no clock.
+neurodmc_add_test(neurodmc_lossy_network_test
+  SOURCES lossy_network_test.cc
+  LIBS neurodmc_process nlohmann_json::nlohmann_json
+  LABEL integration
+  PARALLEL "LossyNetworkTest.Lockstep*")
+add_dependencies(neurodmc_lossy_network_test neurodmc-controller neurodmc-plant neurodmc-relay)

@@ -50,11 +50,12 @@ Relay::Relay(const RelayOptions& options)
           process::ToParticipantOptions(options.transport, "neurodmc-relay (controller side)")),
       measurements_(plant_side_, controller_side_, options.faults, kMeasurementStream,
                     [this](const neurodmc::Measurement& m) {
-                      last_sequence_.store(m.sequence_number());
+                      // Once: the measurement after the last one let through starts it.
                       const std::uint64_t seen = ++measurements_seen_;
-                      if (!options_.blackout_after || seen <= *options_.blackout_after) {
+                      if (!options_.blackout_after || seen != *options_.blackout_after + 1) {
                         return false;
                       }
+                      first_blacked_out_.store(m.sequence_number());
                       blackout_asked_.store(true);
                       return true;
                     }),
@@ -91,7 +92,7 @@ int Relay::Run() {
   spdlog::info("controller found on domain {}: relaying the plant's domain {} to it; faults: {}",
                options_.controller_domain, options_.plant_domain, Describe(options_.faults));
   while (!ShutdownSignal::WaitFor(kPoll)) {
-    if (!blackout_ && blackout_asked_.load()) {
+    if (!blackout_ && blackout_asked_.exchange(false)) {
       SetBlackout(true);
     } else if (blackout_ && options_.blackout_seconds > 0.0 &&
                std::chrono::steady_clock::now() - *blackout_started_ >=
@@ -106,7 +107,7 @@ void Relay::SetBlackout(bool on) {
   blackout_ = on;
   if (on) {
     blackout_started_ = std::chrono::steady_clock::now();
-    blackout_sequence_ = last_sequence_.load();
+    blackout_sequence_ = first_blacked_out_.load();
     ++blackouts_;
     spdlog::warn("blackout: forwarding nothing from measurement {} on{}", *blackout_sequence_,
                  options_.blackout_seconds > 0.0
@@ -121,7 +122,6 @@ void Relay::SetBlackout(bool on) {
   set_points_.SetBlackout(on);
   commands_.SetBlackout(on);
   statuses_.SetBlackout(on);
-  if (!on) blackout_asked_.store(false);
 }
 
 nlohmann::ordered_json Relay::Summary() const {

@@ -81,9 +81,9 @@ class Relay {
   std::atomic<bool> blackout_asked_{false};
   bool blackout_ = false;
   std::optional<std::chrono::steady_clock::time_point> blackout_started_;
-  std::optional<std::uint64_t> blackout_sequence_;  // the last measurement forwarded before
+  std::optional<std::uint64_t> blackout_sequence_;  // the first measurement not forwarded
   std::uint64_t blackouts_ = 0;
-  std::atomic<std::uint64_t> last_sequence_{0};
+  std::atomic<std::uint64_t> first_blacked_out_{0};  // the measurement that started it
   mutable std::mutex statuses_mutex_;
   std::map<std::string, LastStatus> last_status_;
 };
