@@ -82,6 +82,14 @@ std::optional<NodeOutput> ControllerNode::OnDisturbance(
     bad_disturbance_ = std::make_pair(sequence_number, why);
     return std::nullopt;
   }
+  // A disturbance older than one kept or used (overtaken on the way, or sent again late)
+  // would replace the newer one that its measurement is about to pair with. Sample 0 is
+  // kept: it may begin a restarted plant's new run (see OnMeasurement).
+  if (sequence_number != 0 &&
+      ((disturbance_sequence_ && sequence_number < *disturbance_sequence_) ||
+       (last_used_ && sequence_number < *last_used_))) {
+    return std::nullopt;
+  }
   if (!disturbances_known_) {
     point_.disturbances = values;  // bumpless: the first disturbance is the operating one
     disturbances_known_ = true;
@@ -269,6 +277,9 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   out.publish_control = true;
   out.step = &step_;
   out.u = &u_;
+  // Samples between the last one used and this never came (lost, or overtaken on the way).
+  const std::uint64_t skipped =
+      last_used_ && sequence_number > *last_used_ + 1 ? sequence_number - *last_used_ - 1 : 0;
   last_used_ = sequence_number;
   zero_offers_ = 0;
   if (setpoint_absolute_) {
@@ -282,6 +293,21 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   last_readback_ = ApplyReadback();
   out.readback = last_readback_;
   first_step_ = false;
+  if (skipped > 0) {
+    // The plant ran those samples on the MVs it held (no control was sent for them): the
+    // DMC's record passes them with no move, so that its prediction keeps the plant's time.
+    // Beyond the model horizon a free response with no move changes no more.
+    skipped_samples_ += skipped;
+    const std::uint64_t idle = std::min<std::uint64_t>(
+        skipped, static_cast<std::uint64_t>(controller_.dmc().model_horizon()));
+    for (std::uint64_t i = 0; i < idle; ++i) {
+      if (controller_.mutable_dmc().Idle(disturbance_) != DmcStatus::kOk) {
+        return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+      }
+    }
+    // ΔU_d of this sample answers samples the controller did not see: not a target.
+    last_move_trusted_ = false;
+  }
   if (health_.enabled()) health_.Update(bad_, measurement_);
   if (auto_ && health_.shed()) {
     // SHED (BAD_VALUES.md): the controller holds the MVs it sent, so time passes in the

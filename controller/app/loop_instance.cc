@@ -581,8 +581,10 @@ void LoopInstance::SaveAtExit() {
   since_checkpoint_ = 0;
   if (checkpoints()) Save(settings_.checkpoint, "exit");
   const NodeCounters& counters = node_.counters();
-  spdlog::info("loop '{}': stopped after {} samples ({} rejected, {} held by the clock)",
-               settings_.loop_id, counters.samples, counters.rejected, counters.late);
+  spdlog::info(
+      "loop '{}': stopped after {} samples ({} rejected, {} held by the clock, {} never came)",
+      settings_.loop_id, counters.samples, counters.rejected, counters.late,
+      node_.skipped_samples());
   if (steps_compared_ > 0 || term_ > 0) {
     spdlog::info(
         "loop '{}': {} at exit (drive term {}{}); {} of the driver's steps compared with its own "
