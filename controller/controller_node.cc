@@ -241,7 +241,8 @@ NodeOutput ControllerNode::StepOn(std::uint64_t sequence_number, double sample_t
   if (measurement.size() != ny_ || disturbance.size() != nd_) {
     return Reject(sequence_number, sample_time, Rejection::kWrongLength, true);
   }
-  if (!disturbance.allFinite()) return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
+  if (!disturbance.allFinite())
+    return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
   if (const std::optional<Rejection> why = JudgeOutputs(measurement)) {
     return Reject(sequence_number, sample_time, *why, true);
   }

@@ -190,7 +190,7 @@ class ControllerNode {
   CvHealth health_;
   Eigen::Array<bool, Eigen::Dynamic, 1> bad_;  // per CV of the measurement kept: no good reading
   Eigen::VectorXd target_deviation_;           // the set point before a return ramp
-  bool outputs_known_;  // not waiting for a capture
+  bool outputs_known_;                         // not waiting for a capture
   bool disturbances_known_;
   std::optional<Eigen::VectorXd> setpoint_absolute_;  // none yet: hold the operating point
   Eigen::VectorXd setpoint_;                          // absolute, as the last step used it

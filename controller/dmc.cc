@@ -106,10 +106,9 @@ void Dmc::SetLimitOrigin(const Eigen::Ref<const Eigen::VectorXd>& u_origin,
 }
 
 void Dmc::PrepareDroppedOutputs(OutputMask droppable) {
-  dropped_gains_ = DroppedOutputGains(dynamic_matrix_, tuning_.output_weights,
-                                      tuning_.move_suppression, tuning_.limits,
-                                      tuning_.prediction_horizon, tuning_.control_horizon,
-                                      droppable);
+  dropped_gains_ = DroppedOutputGains(
+      dynamic_matrix_, tuning_.output_weights, tuning_.move_suppression, tuning_.limits,
+      tuning_.prediction_horizon, tuning_.control_horizon, droppable);
 }
 
 bool Dmc::SetOutputStates(OutputMask predicted, OutputMask dropped) {
@@ -169,8 +168,8 @@ DmcStatus Dmc::Plan(const Eigen::Ref<const Eigen::VectorXd>& y,
   last_estimate_ = moves->disturbance_estimate;
   const DroppedOutputGains::Gains* reduced = dropped_ ? dropped_gains_.Find(dropped_) : nullptr;
   const auto& first_move_gain = reduced ? reduced->first_move : first_move_gain_;
-  const auto& summed_first_move_gain = reduced ? reduced->summed_first_move
-                                               : summed_first_move_gain_;
+  const auto& summed_first_move_gain =
+      reduced ? reduced->summed_first_move : summed_first_move_gain_;
   // Eqs. 10-11 without forming e_m and e_d: with e_m(i) = R − Ŷ*(k+i) and e_d(i) = −d̂(k)
   // for i = 1..P, K e_m = K_Σ R − K Ŷ*(k+1 … k+P) (a contiguous slice of the free response)
   // and K e_d = −K_Σ d̂(k).
@@ -200,7 +199,7 @@ void Dmc::Commit(const Eigen::Ref<const Eigen::VectorXd>& u_network,
   if (problem) {
     const ConstrainedMove solved =
         problem->Solve(error_total_, setpoint_, u_dmc_, u_network, u_network_before,
-                            unconstrained_first_, moves->delta_u_total);
+                       unconstrained_first_, moves->delta_u_total);
     moves->constrained = solved.constrained;
     moves->qp_failed = solved.fallback;
     // No limit active: K e itself (the problem's solution equals it to round-off).

@@ -9,10 +9,9 @@
 namespace neurodmc::controller {
 
 DroppedOutputGains::DroppedOutputGains(const Eigen::MatrixXd& dynamic_matrix,
-                                       const Eigen::VectorXd& gamma,
-                                       const Eigen::VectorXd& lambda, const MoveLimits& limits,
-                                       int prediction_horizon, int control_horizon,
-                                       OutputMask droppable)
+                                       const Eigen::VectorXd& gamma, const Eigen::VectorXd& lambda,
+                                       const MoveLimits& limits, int prediction_horizon,
+                                       int control_horizon, OutputMask droppable)
     : droppable_(droppable) {
   const int ny = static_cast<int>(gamma.size());
   const int nu = static_cast<int>(lambda.size());

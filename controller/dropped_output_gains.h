@@ -29,7 +29,7 @@ class DroppedOutputGains {
   struct Gains {
     OutputMask dropped = 0;
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> first_move;
-    Eigen::MatrixXd summed_first_move;             // K_Σ (nu × ny)
+    Eigen::MatrixXd summed_first_move;            // K_Σ (nu × ny)
     std::optional<ConstrainedMoves> constrained;  // with limits
   };
 
@@ -43,8 +43,8 @@ class DroppedOutputGains {
   /// @throws std::invalid_argument for more than kMaxDroppable CVs, a CV out of range, or a
   /// constrained problem that a drop leaves singular (give Λ > 0).
   DroppedOutputGains(const Eigen::MatrixXd& dynamic_matrix, const Eigen::VectorXd& gamma,
-                     const Eigen::VectorXd& lambda, const MoveLimits& limits, int prediction_horizon,
-                     int control_horizon, OutputMask droppable);
+                     const Eigen::VectorXd& lambda, const MoveLimits& limits,
+                     int prediction_horizon, int control_horizon, OutputMask droppable);
 
   /// The gains without the CVs of @p dropped; null when that subset was not prepared.
   /// Real-time safe.

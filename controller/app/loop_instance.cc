@@ -184,8 +184,7 @@ void LoopInstance::ReportCvStates(const NodeOutput& out, LoopReport* report) {
         "a critical CV bad past its budget: the controller holds the MVs"};
     const std::string name =
         i < settings_.cv_names.size() ? settings_.cv_names[i] : "CV " + std::to_string(i + 1);
-    const auto log_level =
-        state == CvState::kGood ? spdlog::level::info : spdlog::level::warn;
+    const auto log_level = state == CvState::kGood ? spdlog::level::info : spdlog::level::warn;
     spdlog::log(log_level, "loop '{}': {} {} → {} at sample {}: {}", settings_.loop_id, name,
                 ToString(reported_cv_states_[i]), ToString(state), out.sequence_number,
                 kMeaning[static_cast<int>(state)]);

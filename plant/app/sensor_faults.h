@@ -16,8 +16,7 @@ class SensorFaults {
   /// and the samples [FROM, TO) that read NaN.
   /// @throws config::ConfigError (naming --bad-reading) on a spec that does not parse, an
   /// unknown CV or FROM ≥ TO.
-  SensorFaults(const std::vector<std::string>& specs,
-               const std::vector<std::string>& output_names);
+  SensorFaults(const std::vector<std::string>& specs, const std::vector<std::string>& output_names);
 
   /// Makes the CVs that are bad at sample @p k read NaN. Real-time safe.
   void Apply(long k, Eigen::VectorXd* measurement) const;

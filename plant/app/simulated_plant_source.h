@@ -3,9 +3,9 @@
 #include <Eigen/Core>
 
 #include "plant/app/measurement_noise.h"
-#include "plant/app/sensor_faults.h"
 #include "plant/app/run_schedule.h"
 #include "plant/app/sample_source.h"
+#include "plant/app/sensor_faults.h"
 #include "plant/plant.h"
 
 namespace neurodmc::plant {

@@ -43,7 +43,7 @@ struct Sample {
 // 120 samples: the feed steps +0.3 at k = 10; x_B reads `reading(k)` (NaN, wild) in
 // [bad_from, bad_to), its true value otherwise.
 std::vector<Sample> RunLoop(ControllerNode& node, int bad_from, int bad_to, double wild,
-                        int cv = 1) {
+                            int cv = 1) {
   plant::TransferFunctionPlant plant(testing::WoodBerryPaper(), testing::kWoodBerrySampleTime);
   std::vector<Sample> samples;
   for (int k = 0; k < 120; ++k) {

@@ -41,13 +41,12 @@ TEST(DroppedOutputGainsTest, DroppingACvGivesTheGainOfTheDmcOfTheOtherCvAlone) {
     Dmc full(model, {40, 5, gamma, Eigen::Vector2d::Constant(lambda)});
     const DroppedOutputGains gains(full.dynamic_matrix(), gamma, Eigen::Vector2d::Constant(lambda),
                                    {}, 40, 5, 0b11);
-    EXPECT_EQ(gains.size(), 2u);                // {CV 1}, {CV 2}; not both
-    EXPECT_EQ(gains.Find(0b11), nullptr);       // nothing left to control: the node holds
+    EXPECT_EQ(gains.size(), 2u);           // {CV 1}, {CV 2}; not both
+    EXPECT_EQ(gains.Find(0b11), nullptr);  // nothing left to control: the node holds
     for (int dropped = 0; dropped < 2; ++dropped) {
       const int kept = 1 - dropped;
-      const Dmc alone(OnlyOutput(model, kept),
-                      {40, 5, Eigen::VectorXd::Constant(1, gamma[kept]),
-                       Eigen::Vector2d::Constant(lambda)});
+      const Dmc alone(OnlyOutput(model, kept), {40, 5, Eigen::VectorXd::Constant(1, gamma[kept]),
+                                                Eigen::Vector2d::Constant(lambda)});
       const DroppedOutputGains::Gains* reduced = gains.Find(OutputMask{1} << dropped);
       ASSERT_NE(reduced, nullptr);
       for (int i = 0; i < 40; ++i) {
@@ -75,9 +74,9 @@ TEST(DroppedOutputGainsTest, WithoutMoveSuppressionTheMinimumNormMoveIsTaken) {
 
 TEST(DroppedOutputGainsTest, RefusesMoreDroppableCvsThanItBuildsGainsFor) {
   const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(9, 9);
-  EXPECT_THROW(DroppedOutputGains(a, Eigen::VectorXd::Ones(9), Eigen::VectorXd::Ones(9), {}, 1, 1,
-                                  0x1ff),
-               std::invalid_argument);
+  EXPECT_THROW(
+      DroppedOutputGains(a, Eigen::VectorXd::Ones(9), Eigen::VectorXd::Ones(9), {}, 1, 1, 0x1ff),
+      std::invalid_argument);
   EXPECT_THROW(DroppedOutputGains(Eigen::MatrixXd::Identity(2, 2), Eigen::Vector2d(1, 1),
                                   Eigen::Vector2d(1, 1), {}, 1, 1, 0b100),
                std::invalid_argument);  // CV 3 of 2

@@ -30,8 +30,8 @@ TEST(BadValuesLoopTest, PredThenDropThenBackInControlOverDds) {
   LogDatabase db(folder + "/log.sqlite");
   ASSERT_TRUE(db.ok());
   // x_B's state per sample, from the statuses the monitor recorded.
-  const std::vector<std::string> states = db.Column(
-      "SELECT json_extract(cv_state, '$[1]') FROM controller_status ORDER BY seq");
+  const std::vector<std::string> states =
+      db.Column("SELECT json_extract(cv_state, '$[1]') FROM controller_status ORDER BY seq");
   ASSERT_GE(states.size(), 300u);
   for (std::size_t k = 0; k < states.size(); ++k) {
     const char* expected = k < 100 || k >= 120 ? "0" : k < 103 ? "1" : "2";

@@ -48,7 +48,8 @@ LaunchPlan MakeLaunchPlan(const LaunchOptions& options, const config::Scenario& 
   if (options.hold_controls > 0.0) {
     plant.insert(plant.end(), {"--hold-controls", std::to_string(options.hold_controls)});
   }
-  for (const std::string& bad : options.bad_readings) plant.insert(plant.end(), {"--bad-reading", bad});
+  for (const std::string& bad : options.bad_readings)
+    plant.insert(plant.end(), {"--bad-reading", bad});
   if (options.no_readback) plant.push_back("--no-readback");
   if (options.realtime) plant.push_back("--realtime");
   if (options.lockstep) {

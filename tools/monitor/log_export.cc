@@ -129,8 +129,8 @@ std::vector<std::string> DrawPlots(const std::string& folder, const std::string&
       // When a CV went bad: each CV's state under the trends (BAD_VALUES.md).
       metrics::Panel states{"CV state: 0 GOOD, 1 PRED, 2 DROP, 3 SHED", false, {}, -0.2, 3.2};
       for (int i = 0; i < col.ny; ++i) {
-        states.series.push_back({"trace.csv", col.time(), col.cv_state(i),
-                                 "state " + y[static_cast<std::size_t>(i)]});
+        states.series.push_back(
+            {"trace.csv", col.time(), col.cv_state(i), "state " + y[static_cast<std::size_t>(i)]});
       }
       cvs.panels.push_back(states);
     }
@@ -194,7 +194,8 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
   metrics::WriteTextFile(out.ise_csv, IseCsv(out.cycles, y));
   if (plots) {
     bool had_bad_cvs = false;
-    for (const JoinedSample& s : joined) had_bad_cvs = had_bad_cvs || (s.cv_state.array() != 0.0).any();
+    for (const JoinedSample& s : joined)
+      had_bad_cvs = had_bad_cvs || (s.cv_state.array() != 0.0).any();
     out.plots = DrawPlots(folder, loop_id, y, u, shape.num_disturbances, meta.time_unit,
                           !joined.empty(), had_bad_cvs, out.cycles);
   }

@@ -49,10 +49,10 @@ struct LoopCounters {
   /// Wrong length (not joined) or not finite (joined with the bad CVs empty, out of the ISE,
   /// unless a finite one of the same sample comes).
   std::uint64_t invalid_measurements = 0;
-  std::uint64_t stale = 0;                 ///< for a sample already joined (ignored)
-  std::uint64_t joined = 0;                ///< samples handed on (JoinedSample)
-  std::uint64_t in_ise = 0;                ///< joined samples that went into an ISE sum
-  std::uint64_t not_accepted = 0;          ///< statuses with accepted = false
+  std::uint64_t stale = 0;         ///< for a sample already joined (ignored)
+  std::uint64_t joined = 0;        ///< samples handed on (JoinedSample)
+  std::uint64_t in_ise = 0;        ///< joined samples that went into an ISE sum
+  std::uint64_t not_accepted = 0;  ///< statuses with accepted = false
   /// The controller's counters (ControllerStatus.rejected / .late / ...), summed over
   /// controller restarts (a counter that falls marks one): held and overridden from the
   /// readback, the limits' constrained and guarded, the supervisor's rollbacks.

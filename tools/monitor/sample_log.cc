@@ -377,8 +377,8 @@ void SampleLog::WriteBatch(const std::vector<LogRecord>& batch) {
             q.Bind(27, EncodeVector(FlagsAsDoubles(item.network_output_at_bound())));
             q.Bind(28, EncodeVector(item.network_output_scale()));
             q.Bind(29, EncodeVector(item.network_input_scale()));
-            q.Bind(30, EncodeVector(std::vector<double>(item.cv_state().begin(),
-                                                        item.cv_state().end())));
+            q.Bind(30, EncodeVector(
+                           std::vector<double>(item.cv_state().begin(), item.cv_state().end())));
             q.Bind(31, AsInt64(item.bad_reads()));
             run(q);
           } else if constexpr (std::is_same_v<T, CycleRecord>) {

@@ -60,8 +60,8 @@ inline std::unique_ptr<controller::LoopInstance> MakeTestLoop(const std::string&
     clocked.emplace(2, 1, *options.clocked_max_age_s, *options.clocked_max_age_s);
   }
   controller::LoopSettings settings{
-      loop_id, options.checkpoint, options.checkpoint_every, 1, 0.01, options.standby, {}, {},
-      options.takeover_timeout};
+      loop_id, options.checkpoint,      options.checkpoint_every, 1, 0.01, options.standby, {},
+      {},      options.takeover_timeout};
   return std::make_unique<controller::LoopInstance>(
       std::move(settings), controller::ControllerNode(WoodBerryNeuralDmc(true), options.learning),
       std::move(clocked));
