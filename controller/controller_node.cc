@@ -263,7 +263,7 @@ NodeOutput ControllerNode::StepOn(std::uint64_t sequence_number, double sample_t
   }
   disturbance_ = disturbance - point_.disturbances;
   KeepReadback(Eigen::VectorXd());  // clocked mode does not use readback (idl/README.md)
-  return Step(sequence_number, sample_time);
+  return Step(sequence_number, sample_time, /*clocked=*/true);
 }
 
 NodeOutput ControllerNode::Hold(std::uint64_t sequence_number, double sample_time, Rejection why) {
@@ -271,7 +271,7 @@ NodeOutput ControllerNode::Hold(std::uint64_t sequence_number, double sample_tim
   return Reject(sequence_number, sample_time, why, true);
 }
 
-NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_time) {
+NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_time, bool clocked) {
   NodeOutput out;
   out.sequence_number = sequence_number;
   out.sample_time = sample_time;
@@ -279,8 +279,9 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   out.step = &step_;
   out.u = &u_;
   // Samples between the last one used and this never came (lost, or overtaken on the way).
-  const std::uint64_t skipped =
-      last_used_ && sequence_number > *last_used_ + 1 ? sequence_number - *last_used_ - 1 : 0;
+  const std::uint64_t skipped = !clocked && last_used_ && sequence_number > *last_used_ + 1
+                                    ? sequence_number - *last_used_ - 1
+                                    : 0;
   last_used_ = sequence_number;
   zero_offers_ = 0;
   if (setpoint_absolute_) {

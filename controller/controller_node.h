@@ -166,7 +166,9 @@ class ControllerNode {
   void Restore(const NodeMemory& memory);
 
  private:
-  NodeOutput Step(std::uint64_t sequence_number, double sample_time);
+  // @p clocked: the sequence numbers are the measurement's, whatever the clock's period (a
+  // plant may publish many times a period), so a gap in them is no sample that never came.
+  NodeOutput Step(std::uint64_t sequence_number, double sample_time, bool clocked = false);
   // Keeps @p applied_u (or notes that there is none) for the step of this measurement.
   void KeepReadback(const Eigen::Ref<const Eigen::VectorXd>& applied_u);
   // Compares the kept readback with what was sent and corrects the DMC's record.

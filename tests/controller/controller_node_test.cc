@@ -315,3 +315,25 @@ TEST(ControllerNodeTest, PairingAndSteppingDoNotAllocate) {
 
 }  // namespace
 }  // namespace neurodmc::controller
+
+namespace neurodmc::controller {
+namespace {
+
+// Found by ClockedTest once samples that never came were passed in triggered mode: a clocked
+// loop's plant may publish ten times a period, so the measurements' sequence numbers jump
+// by ten from tick to tick. That is no gap: the steps equal those on consecutive numbers.
+TEST(ControllerNodeTest, AClockedTickOnAJumpingSequenceNumberIsNoGap) {
+  ControllerNode consecutive = MakeNode();
+  ControllerNode jumping = MakeNode();
+  for (std::uint64_t k = 0; k < 6; ++k) {
+    const Eigen::Vector2d y(0.1 * static_cast<double>(k), -0.05);
+    const NodeOutput a = consecutive.StepOn(k, 3.0 * k, y, kFixedD);
+    const NodeOutput b = jumping.StepOn(10 * k, 3.0 * k, y, kFixedD);
+    ASSERT_TRUE(a.stepped && b.stepped);
+    EXPECT_EQ(*a.u, *b.u) << k;
+  }
+  EXPECT_EQ(jumping.skipped_samples(), 0u);
+}
+
+}  // namespace
+}  // namespace neurodmc::controller

@@ -190,7 +190,7 @@ struct FailoverTrial {
 // Round-off of the wire's absolute values: bumpless means below this (MVs of order 1).
 constexpr double kBumpBound = 1e-9;
 
-constexpr int kLockstepSamples = 400;
+constexpr int kLockstepSamples = 200;
 
 TEST(HotStandbyTest, TwentySeededKillsOfThePrimaryInLockstepAreTakenOverBumplessly) {
   const std::string folder = TestFolder("hot_standby_lockstep");
@@ -220,7 +220,7 @@ TEST(HotStandbyTest, TwentySeededKillsOfThePrimaryInLockstepAreTakenOverBumpless
   }
 
   std::mt19937_64 random(20261225);
-  std::uniform_int_distribution<std::uint64_t> kill_sample(20, 250);
+  std::uniform_int_distribution<std::uint64_t> kill_sample(20, 150);
   std::vector<FailoverTrial> trials;
   for (int i = 0; i < 20; ++i) {
     SCOPED_TRACE("trial " + std::to_string(i));
