@@ -68,12 +68,26 @@ TEST_F(ShutdownSignalTest, SigtermAndSigintBecomeAStopRequestOnceInstalled) {
   }
 }
 
-// The threads of this process other than the calling one, if each is asleep (blocked).
+// Whether thread @p task (its /proc folder) blocks SIGTERM: the kernel never gives it a
+// process's SIGTERM then. A sanitizer's own background thread blocks every signal.
+bool BlocksSigterm(const std::filesystem::path& task) {
+  std::ifstream status(task / "status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("SigBlk:", 0) == 0) {
+      const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+      return (mask >> (SIGTERM - 1)) & 1ULL;
+    }
+  }
+  return false;
+}
+
+// The threads of this process other than the calling one that may receive SIGTERM, if each
+// is asleep (blocked).
 std::vector<pid_t> OtherThreadsIfAsleep() {
   std::vector<pid_t> threads;
   for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
     const pid_t tid = std::stoi(task.path().filename().string());
-    if (tid == static_cast<pid_t>(syscall(SYS_gettid))) continue;
+    if (tid == static_cast<pid_t>(syscall(SYS_gettid)) || BlocksSigterm(task.path())) continue;
     std::ifstream stat(task.path() / "stat");
     const std::string text((std::istreambuf_iterator<char>(stat)), {});
     const auto state = text.find(") ");  // the state follows the parenthesised name
