@@ -6,6 +6,7 @@ add_library(neurodmc_controller
   neural_dmc.cc
   move_limits.cc
   constrained_moves.cc
+  gain_problem.cc
   dropped_output_gains.cc
   cv_health.cc
   rejection.cc

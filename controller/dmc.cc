@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "controller/gain_problem.h"
+
 namespace neurodmc::controller {
 
 namespace {
@@ -52,18 +54,13 @@ Dmc::Dmc(StepResponseModel model, DmcTuning tuning)
 
   // Eq. 8 as the least-squares problem min ‖[ΓA; Λ] ΔU − [Γe; 0]‖, solved by
   // Householder QR: no normal equations, no explicit inverse.
-  const Eigen::VectorXd gamma = tuning_.output_weights.replicate(p, 1);
-  const Eigen::VectorXd lambda = tuning_.move_suppression.replicate(n, 1);
-  Eigen::MatrixXd stacked(p * ny_ + n * nu_, n * nu_);
-  stacked.topRows(p * ny_) = gamma.asDiagonal() * dynamic_matrix_;
-  stacked.bottomRows(n * nu_) = lambda.asDiagonal().toDenseMatrix();
-  Eigen::MatrixXd right = Eigen::MatrixXd::Zero(p * ny_ + n * nu_, p * ny_);
-  right.topRows(p * ny_) = gamma.asDiagonal().toDenseMatrix();
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(stacked);
+  const GainProblem problem =
+      MakeGainProblem(dynamic_matrix_, tuning_.output_weights, tuning_.move_suppression, p, n);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(problem.matrix);
   Require(qr.rank() == n * nu_, "[ΓA; Λ] is rank deficient (rank " + std::to_string(qr.rank()) +
                                     " < " + std::to_string(n * nu_) +
                                     "): an MV has no effect within P and Λ is 0");
-  gain_ = qr.solve(right);
+  gain_ = qr.solve(problem.right);
   first_move_gain_ = gain_.topRows(nu_);
   summed_first_move_gain_ = Eigen::MatrixXd::Zero(nu_, ny_);
   for (int i = 0; i < p; ++i) summed_first_move_gain_ += first_move_gain_.middleCols(i * ny_, ny_);

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "controller/gain_problem.h"
+
 namespace neurodmc::controller {
 
 DroppedOutputGains::DroppedOutputGains(const Eigen::MatrixXd& dynamic_matrix,
@@ -28,7 +30,6 @@ DroppedOutputGains::DroppedOutputGains(const Eigen::MatrixXd& dynamic_matrix,
                                 std::to_string(count));
   }
   const OutputMask all = ny == kMaxOutputs ? ~OutputMask{0} : (OutputMask{1} << ny) - 1;
-  const Eigen::VectorXd lambda_stacked = lambda.replicate(n, 1);
   // Every subset of `droppable`: the standard walk over the submasks of a mask.
   for (OutputMask subset = droppable; subset != 0; subset = (subset - 1) & droppable) {
     if (subset == all) continue;  // no CV left: the controller holds (BAD_VALUES.md)
@@ -36,15 +37,10 @@ DroppedOutputGains::DroppedOutputGains(const Eigen::MatrixXd& dynamic_matrix,
     for (int i = 0; i < ny; ++i) {
       if (subset & (OutputMask{1} << i)) kept[i] = 0.0;
     }
-    const Eigen::VectorXd gamma_stacked = kept.replicate(p, 1);
-    Eigen::MatrixXd stacked(p * ny + n * nu, n * nu);
-    stacked.topRows(p * ny) = gamma_stacked.asDiagonal() * dynamic_matrix;
-    stacked.bottomRows(n * nu) = lambda_stacked.asDiagonal().toDenseMatrix();
-    Eigen::MatrixXd right = Eigen::MatrixXd::Zero(p * ny + n * nu, p * ny);
-    right.topRows(p * ny) = gamma_stacked.asDiagonal().toDenseMatrix();
+    const GainProblem problem = MakeGainProblem(dynamic_matrix, kept, lambda, p, n);
     // Minimum norm: with Λ = 0 and fewer CVs left than MVs the moves are not unique.
-    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(stacked);
-    const Eigen::MatrixXd gain = cod.solve(right);
+    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(problem.matrix);
+    const Eigen::MatrixXd gain = cod.solve(problem.right);
     Gains gains;
     gains.dropped = subset;
     gains.first_move = gain.topRows(nu);
