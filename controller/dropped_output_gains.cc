@@ -49,11 +49,11 @@ DroppedOutputGains::DroppedOutputGains(const Eigen::MatrixXd& dynamic_matrix,
     if (!limits.empty()) {
       // A dropped CV's limits go with it: its prediction is no longer checked by readings.
       MoveLimits reduced = limits;
-      constexpr double kInfinity = std::numeric_limits<double>::infinity();
+      constexpr double kNoLimit = std::numeric_limits<double>::infinity();
       for (int i = 0; i < ny; ++i) {
         if (!(subset & (OutputMask{1} << i))) continue;
-        if (reduced.y_min.size() == ny) reduced.y_min[i] = -kInfinity;
-        if (reduced.y_max.size() == ny) reduced.y_max[i] = kInfinity;
+        if (reduced.y_min.size() == ny) reduced.y_min[i] = -kNoLimit;
+        if (reduced.y_max.size() == ny) reduced.y_max[i] = kNoLimit;
       }
       try {
         gains.constrained.emplace(dynamic_matrix, kept, lambda, reduced, ny, nu);
