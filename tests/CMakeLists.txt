@@ -68,9 +68,12 @@ function(neurodmc_add_test name)
     return()
   elseif(ARG_PARALLEL)
     # lockstep: no clock in the verdict, so they hold under a sanitizer's slowdown too
-    # (tools/test --threads runs them under ThreadSanitizer).
+    # (tools/test --threads runs them under ThreadSanitizer). One label, integration-lockstep,
+    # that both `-L integration` and `-L lockstep` select (ctest's -L is a regular
+    # expression): gtest_discover_tests passes a list of labels on as separate words, and
+    # set_tests_properties then took the second for a property's name (no test had it).
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "${ARG_PARALLEL}"
-      PROPERTIES ENVIRONMENT "${environment}" LABELS "${ARG_LABEL};lockstep")
+      PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL}-lockstep)
     gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST TEST_FILTER "-${ARG_PARALLEL}"
       PROPERTIES ENVIRONMENT "${environment}" LABELS ${ARG_LABEL} RESOURCE_LOCK neurodmc_realtime)
   else()
