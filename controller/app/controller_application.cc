@@ -105,6 +105,9 @@ void ControllerApplication::Serve() {
     // A silent loop is looked for here, not by a DDS deadline (SilenceWatch): at the earliest
     // moment a loop could have fallen silent, and no sooner than kSilenceCheckInterval.
     silence_armed_ = false;  // an arrival that arms a loop from here on is seen below
+    // The same for a hot standby's takeover deadline; under the lock (ThreadSanitizer found
+    // it cleared after the unlock, racing with Raise on the transport's thread).
+    takeover_armed_ = false;
     lock.unlock();
     const Clock::time_point now = Clock::now();
     std::optional<Clock::time_point> wake_at;
@@ -114,7 +117,6 @@ void ControllerApplication::Serve() {
     }
     if (wake_at) wake_at = std::max(*wake_at, now + kSilenceCheckInterval);
     // A hot standby's takeover, at its deadline exactly (not held to the silence's interval).
-    takeover_armed_ = false;
     if (const std::optional<Clock::time_point> at = TakeOverOverdue(now)) {
       if (!wake_at || *at < *wake_at) wake_at = *at;
     }

@@ -13,3 +13,13 @@
 #define NEURODMC_SANITIZER 1
 #endif
 #endif
+
+// NEURODMC_THREAD_SANITIZER: ThreadSanitizer alone (it changes how signals are delivered).
+#if defined(__SANITIZE_THREAD__)
+#define NEURODMC_THREAD_SANITIZER 1
+#endif
+#if defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define NEURODMC_THREAD_SANITIZER 1
+#endif
+#endif

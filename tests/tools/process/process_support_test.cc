@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "common/config_error.h"
+#include "tests/support/sanitizer.h"
 #include "tests/support/wait_until.h"
 
 namespace neurodmc::process {
@@ -100,6 +101,12 @@ std::vector<pid_t> OtherThreadsIfAsleep() {
 // The kernel gives a process's signal to any thread, the signal watcher included: blocked
 // in read() on its pipe, it must still turn the signal into a stop request.
 TEST_F(ShutdownSignalTest, ASignalLandingOnTheWatcherThreadStillStops) {
+#if defined(NEURODMC_THREAD_SANITIZER)
+  // ThreadSanitizer runs a signal's handler at the receiving thread's next intercepted call,
+  // not inside a blocking read(): the watcher, blocked reading the pipe its own handler
+  // writes to, then waits for ever. Without it the handler runs inside read().
+  GTEST_SKIP() << "ThreadSanitizer defers signal handlers out of blocking calls";
+#endif
   EXPECT_EXIT(
       {
         ShutdownSignal::Install();
