@@ -45,7 +45,8 @@ PlantRunner::PlantRunner(SampleSource& source, PlantPorts& ports, RunClock& cloc
       options_(std::move(options)),
       shape_(source.shape()),
       cost_(shape_.num_outputs, shape_.num_inputs, shape_.sample_time),
-      no_move_(Eigen::VectorXd::Zero(shape_.num_inputs)) {}
+      no_move_(Eigen::VectorXd::Zero(shape_.num_inputs)),
+      held_(Eigen::VectorXd::Zero(shape_.num_inputs)) {}
 
 const PlantRunResult& PlantRunner::Run() {
   while (Step() == PlantRunStatus::kRunning) {
@@ -109,8 +110,20 @@ PlantRunStatus PlantRunner::Step() {
     if (clock_.StopRequested()) return Finish(PlantRunStatus::kStopped);
   }
   in_force_ = result_.u;
-  const bool answered = ports_.TakeHeldControl(sample_.sequence_number, &result_.u);
-  if (!answered && !options_.lockstep && sample_.control_due) ++result_.late;
+  // A control that comes after its sample's tick is stale: applied at a later tick, it
+  // would be a move at a sample the controller's record does not have it at, and when no
+  // readback of that tick reaches the controller (its samples lost), nothing corrects the
+  // record. So a tick applies the control answering its sample (or, between the
+  // controller's samples, the last one that came in time), or holds the MVs in force.
+  const std::uint64_t fresh_from = stale_through_ ? *stale_through_ + 1 : 0;
+  const bool answered =
+      ports_.TakeHeldControl(sample_.control_due ? sample_.sequence_number : fresh_from, &held_);
+  if (answered) {
+    result_.u = held_;
+  } else if (sample_.control_due) {
+    if (!options_.lockstep) ++result_.late;
+    stale_through_ = sample_.sequence_number;
+  }
   if (options_.faults != nullptr) options_.faults->Apply(in_force_, &result_.u);
   AddToCost();
 

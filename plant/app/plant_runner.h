@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 #include <chrono>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,10 +76,11 @@ struct PlantRunResult {
 ///    timeout; real time starts its clock at the answer to sample 0;
 /// 4. in real time, wait for the sample's tick (an absolute schedule from that start, which
 ///    slips when the simulator itself published late, so that the controller always has a
-///    whole period); a due control that has not come by then is late, and the held one
-///    stays in force;
+///    whole period); a due control that has not come by then is late: the MVs in force
+///    stay, and it is stale when it comes (never applied at a later tick, where the
+///    controller's record of its moves does not have it);
 /// 5. the ISE of the sample (noise-free y against r, as the in-process experiments sum it);
-/// 6. apply the held control (the simulator advances), after the faults when there are;
+/// 6. apply the control (the simulator advances), after the faults when there are;
 ///    what was applied goes out with the next sample as its readback.
 /// However the run ends (done, stopped, failed), the ports announce its end.
 /// The ports and the clock are all it sees of the world.
@@ -111,6 +114,10 @@ class PlantRunner {
   PlantSample sample_;
   Eigen::VectorXd published_setpoint_;
   Eigen::VectorXd in_force_;  // the MVs applied until this sample
+  Eigen::VectorXd held_;      // the control held by the ports at this sample's tick
+  // The newest sample whose tick passed without its control: controls answering it or an
+  // older sample are stale (see Step()).
+  std::optional<std::uint64_t> stale_through_;
   RunTime start_{};
   long next_ = 0;
   PlantRunResult result_;

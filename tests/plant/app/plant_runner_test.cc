@@ -330,6 +330,34 @@ TEST(PlantRunnerTest, RealTimeCountsALateControlAndHoldsThePreviousOne) {
   }
 }
 
+// A control that comes after its sample's tick is stale, also when no control for a later
+// sample comes to replace it (lost, or its measurement lost on the way): applied at a later
+// tick it would be a move where the controller's record does not have it, and the readback
+// of that tick may never reach the controller. The MVs in force stay until a control comes
+// in time, and each sample's readback says so.
+TEST(PlantRunnerTest, AControlThatComesAfterItsTickIsNeverAppliedAtALaterTick) {
+  FakeClock clock;
+  FakeSource source(8, 0, 0.01);
+  // Sample 3 is answered 15 ms after it goes out (5 ms past its tick); 4 and 5 never.
+  FakePorts ports(clock, 2, [](std::uint64_t k, int) {
+    if (k == 4 || k == 5) return std::optional<Duration>();
+    return std::optional<Duration>(k == 3 ? 15ms : 5ms);
+  });
+  PlantRunner runner(source, ports, clock, RealTime());
+  const PlantRunResult& result = runner.Run();
+  ASSERT_EQ(result.status, PlantRunStatus::kDone);
+  EXPECT_EQ(result.late, 3);
+  ASSERT_EQ(source.applied.size(), 8u);
+  for (std::size_t k = 3; k <= 5; ++k) {
+    EXPECT_EQ(source.applied[k], Eigen::VectorXd::Constant(2, 102.0)) << "tick " << k;
+  }
+  EXPECT_EQ(source.applied[6], Eigen::VectorXd::Constant(2, 106.0));
+  const std::vector<Publication> samples = ports.Only(Publication::kSample);
+  ASSERT_EQ(samples.size(), 8u);
+  EXPECT_EQ(samples[5].applied_u, Eigen::VectorXd::Constant(2, 102.0));
+  EXPECT_EQ(samples[6].applied_u, Eigen::VectorXd::Constant(2, 102.0));
+}
+
 TEST(PlantRunnerTest, SamplesBetweenTheControllersSamplesAreNeverLate) {
   FakeClock clock;
   FakeSource source(6, 0, 0.01);
