@@ -16,6 +16,7 @@ add_library(neurodmc_controller
   step_response_identification.cc
   dense_qp_solver.cc
   network_effect.cc
+  hold_aware_gain.cc
 )
 neurodmc_expose_headers(neurodmc_controller FOLDER controller)
 target_link_libraries(neurodmc_controller PUBLIC Eigen3::Eigen neurodmc_learner neurodmc_common)

@@ -34,6 +34,7 @@ ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoi
       point_.disturbances.size() != nd_) {
     throw std::invalid_argument("the operating point does not fit the controller's sizes");
   }
+  controller_.mutable_dmc().PrepareControlLoss();
   if (!bad_values.empty()) {
     const OutputMask droppable = bad_values.Droppable();
     health_ = CvHealth(std::move(bad_values), ny_);
@@ -189,7 +190,10 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
     // depends only on how fast discovery was.
     return Reject(sequence_number, sample_time, Rejection::kDuplicate, true, /*counted=*/false);
   }
-  if (last_used_ && sequence_number < *last_used_) {
+  // Older than the last one used, or than the one waiting for its disturbance (overtaken on
+  // the way): it must not take the newer one's place.
+  if ((last_used_ && sequence_number < *last_used_) ||
+      (pending_measurement_ && sequence_number < *pending_measurement_)) {
     return Reject(sequence_number, sample_time, Rejection::kOutOfOrder, false);
   }
   if (values.size() != ny_) {
@@ -292,9 +296,11 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
     setpoint_deviation_.setZero();
   }
   out.setpoint = &setpoint_;
+  const bool sent_before = !first_step_;
   last_readback_ = ApplyReadback();
   out.readback = last_readback_;
   first_step_ = false;
+  if (sent_before) control_loss_.Add(last_readback_ == Readback::kHeld);
   if (skipped > 0) {
     // The plant ran those samples on the MVs it held (no control was sent for them): the
     // DMC's record passes them with no move, so that its prediction keeps the plant's time.
@@ -302,6 +308,7 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
     skipped_samples_ += skipped;
     const std::uint64_t idle = std::min<std::uint64_t>(
         skipped, static_cast<std::uint64_t>(controller_.dmc().model_horizon()));
+    for (std::uint64_t i = 0; i < idle; ++i) control_loss_.Add(true);
     for (std::uint64_t i = 0; i < idle; ++i) {
       if (controller_.mutable_dmc().Idle(disturbance_) != DmcStatus::kOk) {
         return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
@@ -353,6 +360,7 @@ NodeOutput ControllerNode::Step(std::uint64_t sequence_number, double sample_tim
   }
   // The limits are absolute; the point may have been captured since the last step.
   controller_.mutable_dmc().SetLimitOrigin(point_.inputs, point_.outputs);
+  controller_.mutable_dmc().SetControlLoss(control_loss_.share());
   if (controller_.Step(measurement_, disturbance_, setpoint_deviation_, learn, &step_) !=
       DmcStatus::kOk) {
     return Reject(sequence_number, sample_time, Rejection::kNonFinite, true);
@@ -411,6 +419,7 @@ NodeMemory ControllerNode::memory() const {
   memory.automatic = auto_;
   memory.learning = learning_;
   memory.counters = counters_;
+  memory.control_loss = control_loss_.share();
   return memory;
 }
 
@@ -449,6 +458,7 @@ void ControllerNode::Restore(const NodeMemory& memory) {
   auto_ = memory.automatic;
   learning_ = memory.learning;
   counters_ = memory.counters;
+  control_loss_.Restore(memory.control_loss);
   health_.Reset();
   pending_measurement_.reset();
   disturbance_sequence_.reset();

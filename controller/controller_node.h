@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "controller/control_loss_estimate.h"
 #include "controller/cv_health.h"
 #include "controller/neural_dmc.h"
 #include "controller/operating_point.h"
@@ -72,6 +73,9 @@ struct NodeMemory {
   bool automatic = true;
   bool learning = false;
   NodeCounters counters;
+  /// ControllerNode::control_loss() (not in the checkpoint file: a restarted controller
+  /// sees the loss again within about ControlLossEstimate::kSamples samples).
+  double control_loss = 0.0;
 };
 
 /// One loop's controller without the transport: pairs each measurement with the disturbance
@@ -130,6 +134,10 @@ class ControllerNode {
   /// the way): the DMC's record passed them with the MVs held, and the sample after them
   /// was not learned from. Since start; not part of the memory.
   std::uint64_t skipped_samples() const { return skipped_samples_; }
+  /// The share of samples whose control did not reach the plant in time, as seen so far
+  /// (samples that never came, readback that shows a control held): the DMC plans for it
+  /// (Dmc::SetControlLoss), so that a first move held over lost controls does not overshoot.
+  double control_loss() const { return control_loss_.share(); }
   /// Clocked mode: a tick that cannot step (@p why: kMissing or kStale) holds the MVs.
   NodeOutput Hold(std::uint64_t sequence_number, double sample_time, Rejection why);
 
@@ -208,6 +216,7 @@ class ControllerNode {
   int zero_offers_ = 0;                // offers of sample 0 since a sample was used (a restart?)
   std::uint64_t new_runs_ = 0;         // runs begun by a restarted plant (see OnMeasurement)
   std::uint64_t skipped_samples_ = 0;  // see skipped_samples()
+  ControlLossEstimate control_loss_;   // see control_loss()
   Eigen::VectorXd applied_;            // the readback kept for the step (absolute)
   Eigen::VectorXd correction_;      // applied − sent (preallocated: the step allocates nothing)
   Eigen::VectorXd candidate_;       // the absolute MVs a step computed, before the guard

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "controller/gain_problem.h"
+#include "controller/hold_aware_gain.h"
 
 namespace neurodmc::controller {
 
@@ -108,6 +109,27 @@ void Dmc::PrepareDroppedOutputs(OutputMask droppable) {
       tuning_.prediction_horizon, tuning_.control_horizon, droppable);
 }
 
+void Dmc::PrepareControlLoss() {
+  if (constrained_ || !loss_gains_.empty()) return;
+  const int p = tuning_.prediction_horizon;
+  for (double level : kControlLossLevels) {
+    LossGains gains;
+    gains.first_move = HoldAwareGain(model_, tuning_, level).topRows(nu_);
+    gains.summed_first_move = Eigen::MatrixXd::Zero(nu_, ny_);
+    for (int i = 0; i < p; ++i) {
+      gains.summed_first_move += gains.first_move.middleCols(i * ny_, ny_);
+    }
+    loss_gains_.push_back(std::move(gains));
+  }
+}
+
+void Dmc::SetControlLoss(double share) {
+  loss_level_ = -1;
+  for (std::size_t i = 0; i < loss_gains_.size(); ++i) {
+    if (share >= kControlLossLevels[i]) loss_level_ = static_cast<int>(i);
+  }
+}
+
 bool Dmc::SetOutputStates(OutputMask predicted, OutputMask dropped) {
   if (dropped != 0 && dropped_gains_.Find(dropped) == nullptr) return false;
   held_ = predicted | dropped;
@@ -164,9 +186,14 @@ DmcStatus Dmc::Plan(const Eigen::Ref<const Eigen::VectorXd>& y,
   }
   last_estimate_ = moves->disturbance_estimate;
   const DroppedOutputGains::Gains* reduced = dropped_ ? dropped_gains_.Find(dropped_) : nullptr;
-  const auto& first_move_gain = reduced ? reduced->first_move : first_move_gain_;
-  const auto& summed_first_move_gain =
-      reduced ? reduced->summed_first_move : summed_first_move_gain_;
+  const LossGains* lossy =
+      loss_level_ >= 0 ? &loss_gains_[static_cast<std::size_t>(loss_level_)] : nullptr;
+  const auto& first_move_gain = reduced ? reduced->first_move
+                                : lossy ? lossy->first_move
+                                        : first_move_gain_;
+  const auto& summed_first_move_gain = reduced ? reduced->summed_first_move
+                                       : lossy ? lossy->summed_first_move
+                                               : summed_first_move_gain_;
   // Eqs. 10-11 without forming e_m and e_d: with e_m(i) = R − Ŷ*(k+i) and e_d(i) = −d̂(k)
   // for i = 1..P, K e_m = K_Σ R − K Ŷ*(k+1 … k+P) (a contiguous slice of the free response)
   // and K e_d = −K_Σ d̂(k).

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
+#include <vector>
 
 #include "controller/constrained_moves.h"
 #include "controller/dropped_output_gains.h"
@@ -119,6 +121,20 @@ class Dmc {
   /// that has no good reading.
   const Eigen::VectorXd& last_disturbance_estimate() const { return last_estimate_; }
 
+  /// A path that loses controls (tools/relay/README.md): builds the first
+  /// moves of HoldAwareGain for each of kControlLossLevels (allocates). Without limits only:
+  /// the constrained problem plans as it did.
+  void PrepareControlLoss();
+  /// For the next Plan: the share of samples whose control is expected not to reach the
+  /// plant in time. The prepared level at or below it plans the moves; below the first, or
+  /// unprepared, the plain K (Eq. 8). Real-time safe.
+  void SetControlLoss(double share);
+  /// The loss level the next Plan plans for (0: the plain K).
+  double control_loss_level() const {
+    return loss_level_ < 0 ? 0.0 : kControlLossLevels[static_cast<std::size_t>(loss_level_)];
+  }
+  static constexpr std::array<double, 6> kControlLossLevels{0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+
   /// A DmcMoves with every vector sized for this controller.
   DmcMoves MakeMoves() const;
 
@@ -176,6 +192,14 @@ class Dmc {
   OutputMask held_ = 0;
   OutputMask dropped_ = 0;
   Eigen::VectorXd last_estimate_;
+  // A lossy path: per level of kControlLossLevels, HoldAwareGain's first moves and their
+  // column-block sum; the level the next Plan uses (−1: the plain K).
+  struct LossGains {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> first_move;
+    Eigen::MatrixXd summed_first_move;
+  };
+  std::vector<LossGains> loss_gains_;
+  int loss_level_ = -1;
 };
 
 }  // namespace neurodmc::controller

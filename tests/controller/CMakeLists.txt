@@ -3,6 +3,7 @@ neurodmc_add_test(neurodmc_controller_test
           controller_node_test.cc clocked_inputs_test.cc readback_test.cc node_memory_test.cc
           constrained_dmc_test.cc control_guard_test.cc network_effect_test.cc
           dropped_output_gains_test.cc cv_health_test.cc bad_values_test.cc
+          hold_aware_gain_test.cc
   LIBS neurodmc_controller neurodmc_modeling neurodmc_test_support)
 # The step-test core (controller/step_test_plan, step_response_identification) against
 # analytic truths; the simulation of a test runs an in-process plant.

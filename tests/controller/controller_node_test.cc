@@ -218,6 +218,24 @@ TEST(ControllerNodeTest, AnOvertakenDisturbanceDoesNotReplaceTheNewerOne) {
   EXPECT_EQ(node.skipped_samples(), 1u);
 }
 
+// A measurement overtaken on the way arrives while a newer one waits for its disturbance:
+// it is out of order, and the newer one still steps when its disturbance comes.
+TEST(ControllerNodeTest, AnOvertakenMeasurementDoesNotSupersedeTheNewerOneWaiting) {
+  ControllerNode node = MakeNode();
+  node.OnDisturbance(4, kFixedD);
+  ASSERT_TRUE(node.OnMeasurement(4, 12.0, Eigen::Vector2d(0, 0))->stepped);
+  EXPECT_FALSE(node.OnMeasurement(6, 18.0, Eigen::Vector2d(0, 0)).has_value());  // waits
+  const auto late = node.OnMeasurement(5, 15.0, Eigen::Vector2d(0, 0));
+  ASSERT_TRUE(late.has_value());
+  EXPECT_EQ(late->rejection, Rejection::kOutOfOrder);
+  EXPECT_EQ(late->sequence_number, 5u);
+  EXPECT_FALSE(late->publish_control);
+  const auto out = node.OnDisturbance(6, kFixedD);
+  ASSERT_TRUE(out.has_value());
+  EXPECT_TRUE(out->stepped);
+  EXPECT_EQ(out->sequence_number, 6u);
+}
+
 NeuralDmc MakeNeuralDmc() { return testing::WoodBerryNeuralDmc(false); }
 
 OperatingPoint WoodBerryPoint() {

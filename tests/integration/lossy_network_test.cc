@@ -6,8 +6,9 @@
 //   loop's to round-off, with the faults counted on both sides (the relay's counters, the
 //   controller's rejected duplicates and out-of-order samples).
 // - Real time: nothing is waited for, so a sample lost on the way is a sample the controller
-//   never sees and a control lost is one the plant never applies: the loop must stay finite
-//   and bounded, within a stated factor of the clean run's ISE.
+//   never sees and a control lost is one the plant never applies (about half of the samples
+//   with the faults above): the DMC plans for the loss it sees, and the loop stays stable,
+//   within a stated factor of the clean run's ISE in every cycle.
 // - A blackout (the relay forwards nothing): the controller reports the silent plant within
 //   two sample periods, and the plant counts the controls that did not come.
 // The ISE figures of every run go to the test's output.
@@ -32,14 +33,6 @@ using namespace std::chrono_literals;
 const std::vector<std::string> kLossy{"--loss",          "0.1",  "--duplicate",         "0.05",
                                       "--reorder",       "0.05", "--delay-probability", "0.05",
                                       "--delay-samples", "2"};
-// In real time each sample's three messages must all come through for the plant to get its
-// control on time: with the shares above that is about half of them, and the DMC of the
-// paper's tuning diverged in some runs (see the report). With the same loss and fewer of the
-// other faults a quarter to a third of the samples still go without a control.
-const std::vector<std::string> kLossyRealTime{
-    "--loss",          "0.1",  "--duplicate",         "0.02",
-    "--reorder",       "0.02", "--delay-probability", "0.02",
-    "--delay-samples", "2"};
 
 struct LoopRun {
   int plant_exit = -1;
@@ -166,14 +159,15 @@ TEST(LossyNetworkTest, LockstepThroughALossyRelayLearnsExactlyAsTheDirectLoop) {
 }
 
 TEST(LossyNetworkTest, RealTimeThroughALossyRelayStaysBoundedAndCountsWhatHappened) {
-  const int cycles = 3;
+  // Four cycles: the fourth is where the plain DMC diverged with these faults (below).
+  const int cycles = 4;
   // 3-min samples at ×18000: 10 ms each.
   const std::vector<std::string> real_time{"--time-scale", "18000", "--cycles",
                                            std::to_string(cycles)};
   const std::vector<std::string> clean;
   const LoopRun relayed = RunLoop("rt_clean", 0, &clean, real_time, 120s);
   ASSERT_EQ(relayed.plant_exit, 0) << Logs(relayed);
-  const LoopRun lossy = RunLoop("rt_lossy", 2, &kLossyRealTime, real_time, 120s);
+  const LoopRun lossy = RunLoop("rt_lossy", 2, &kLossy, real_time, 120s);
   ASSERT_EQ(lossy.plant_exit, 0) << Logs(lossy);
 
   const std::vector<double> clean_totals = CycleTotals(relayed.plant);
@@ -185,10 +179,15 @@ TEST(LossyNetworkTest, RealTimeThroughALossyRelayStaysBoundedAndCountsWhatHappen
             << "controller's last status: " << lossy.relay["last_controller_status"].dump() << "\n";
   ASSERT_EQ(lossy_totals.size(), static_cast<std::size_t>(cycles));
   ASSERT_EQ(clean_totals.size(), static_cast<std::size_t>(cycles));
-  for (double total : lossy_totals) EXPECT_TRUE(std::isfinite(total));
-  // Bounded: measured 2-12 × the clean run per cycle (a third of the samples without a
-  // control on time); a loop gone unstable grows by orders of magnitude within a cycle.
-  EXPECT_LE(lossy_totals.back(), 30.0 * clean_totals.back());
+  // Each sample's three messages must all come through for the plant to get its control on
+  // time: about half of them do not. Stable, and within a stated factor of the clean run in
+  // every cycle: measured 55.2 → 24.1 → 67.6 → 62.7 against 11.2 → 4.3 → 3.9 → 4.0 (5-17 ×;
+  // 66.3 → 15.1 → 40.1 → 46.7 with --seed 2). Before the DMC planned for the loss it sees
+  // (idl/README.md), the same faults made the loop ring in the fourth cycle: 3043, 760 ×.
+  for (std::size_t c = 0; c < lossy_totals.size(); ++c) {
+    EXPECT_TRUE(std::isfinite(lossy_totals[c]));
+    EXPECT_LE(lossy_totals[c], 30.0 * clean_totals[c]) << "cycle " << c + 1;
+  }
   for (double w : lossy.weights) EXPECT_TRUE(std::isfinite(w));
   ExpectEveryFaultOnEveryControlPath(lossy.relay);
   // The plant counted the controls that did not come in time, and the controller the
