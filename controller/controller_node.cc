@@ -17,6 +17,7 @@ ControllerNode::ControllerNode(NeuralDmc controller, bool learning, OperatingPoi
                  : std::move(point)),
       ranges_(std::move(ranges)),
       bad_(Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(ny_, false)),
+      judged_(Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(ny_, false)),
       target_deviation_(Eigen::VectorXd::Zero(ny_)),
       outputs_known_(!point_.capture_outputs),
       disturbances_known_(!point_.capture_disturbances),
@@ -49,8 +50,8 @@ std::optional<Rejection> ControllerNode::JudgeOutputs(
   for (int i = 0; i < ny_; ++i) {
     const double v = values[i];
     const bool finite = std::isfinite(v);
-    bad_[i] = !finite || (ranged && (v < ranges_.output_min[i] || v > ranges_.output_max[i]));
-    if (!bad_[i]) continue;
+    judged_[i] = !finite || (ranged && (v < ranges_.output_min[i] || v > ranges_.output_max[i]));
+    if (!judged_[i]) continue;
     const Rejection why = finite ? Rejection::kOutOfRange : Rejection::kNonFinite;
     // A reading the policy does not handle rejects the sample, as does one from which the
     // operating point was to be captured; a NaN is reported before a range.
@@ -216,6 +217,7 @@ std::optional<NodeOutput> ControllerNode::OnMeasurement(
     outputs_known_ = true;
   }
   measurement_ = values - point_.outputs;
+  bad_ = judged_;  // kept with the measurement: a rejected one does not touch a waiting one
   for (int i = 0; i < ny_; ++i) {
     if (bad_[i]) measurement_[i] = 0.0;  // predicted instead (BAD_VALUES.md)
   }
@@ -262,6 +264,7 @@ NodeOutput ControllerNode::StepOn(std::uint64_t sequence_number, double sample_t
     disturbances_known_ = true;
   }
   measurement_ = measurement - point_.outputs;
+  bad_ = judged_;  // kept with the measurement: a rejected one does not touch a waiting one
   for (int i = 0; i < ny_; ++i) {
     if (bad_[i]) measurement_[i] = 0.0;  // predicted instead (BAD_VALUES.md)
   }

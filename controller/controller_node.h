@@ -181,7 +181,7 @@ class ControllerNode {
   void KeepReadback(const Eigen::Ref<const Eigen::VectorXd>& applied_u);
   // Compares the kept readback with what was sent and corrects the DMC's record.
   Readback ApplyReadback();
-  // Marks in bad_ the CVs of @p values without a good reading; returns the rejection when
+  // Marks in judged_ the CVs of @p values without a good reading; returns the rejection when
   // one of them is not handled by the bad-value policy (or the operating point is still to
   // be captured from this reading).
   std::optional<Rejection> JudgeOutputs(const Eigen::Ref<const Eigen::VectorXd>& values);
@@ -198,9 +198,10 @@ class ControllerNode {
   OperatingPoint point_;
   ValidRanges ranges_;
   CvHealth health_;
-  Eigen::Array<bool, Eigen::Dynamic, 1> bad_;  // per CV of the measurement kept: no good reading
-  Eigen::VectorXd target_deviation_;           // the set point before a return ramp
-  bool outputs_known_;                         // not waiting for a capture
+  Eigen::Array<bool, Eigen::Dynamic, 1> bad_;     // per CV of the measurement kept: no good reading
+  Eigen::Array<bool, Eigen::Dynamic, 1> judged_;  // the same for the measurement being judged
+  Eigen::VectorXd target_deviation_;              // the set point before a return ramp
+  bool outputs_known_;                            // not waiting for a capture
   bool disturbances_known_;
   std::optional<Eigen::VectorXd> setpoint_absolute_;  // none yet: hold the operating point
   Eigen::VectorXd setpoint_;                          // absolute, as the last step used it

@@ -131,6 +131,23 @@ TEST(BadValuesTest, ACvThePolicyLeavesOutStillRejectsTheSample) {
   EXPECT_EQ(node.cv_health().bad_reads(), 0u);
 }
 
+// A measurement rejected while an earlier one waits for its disturbance must leave the
+// waiting one's bad CVs as they were (they were judged apart, then kept with it).
+TEST(BadValuesTest, ARejectedMeasurementLeavesTheWaitingOnesBadCvs) {
+  ControllerNode node(testing::WoodBerryNeuralDmc(true), true, {}, Ranges(), XbPolicy());
+  const Eigen::VectorXd d = Eigen::VectorXd::Zero(1);
+  node.OnDisturbance(0, d);
+  ASSERT_TRUE(node.OnMeasurement(0, 0.0, Eigen::Vector2d(0.1, 0.2))->stepped);
+  EXPECT_FALSE(node.OnMeasurement(1, 3.0, Eigen::Vector2d(0.1, kNan)).has_value());  // waits
+  const auto rejected = node.OnMeasurement(2, 6.0, Eigen::Vector2d(kNan, 0.2));      // x_D: none
+  ASSERT_TRUE(rejected.has_value());
+  EXPECT_EQ(rejected->rejection, Rejection::kNonFinite);
+  const auto stepped = node.OnDisturbance(1, d);
+  ASSERT_TRUE(stepped && stepped->stepped);
+  EXPECT_EQ(node.cv_health().state(1), CvState::kPredicted);
+  EXPECT_EQ(node.cv_health().state(0), CvState::kGood);
+}
+
 TEST(BadValuesTest, BadReadsDoNotAllocate) {
   if (!testing::MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   ControllerNode node(testing::WoodBerryNeuralDmc(true), true, {}, Ranges(), XbPolicy(true, 2));
