@@ -54,6 +54,14 @@ class AnsweredSamples {
     std::lock_guard<std::mutex> lock(mutex_);
     return sequence_numbers_.size();
   }
+  // The arrival of the first answer to sample @p sequence_number from arrival @p from on.
+  std::optional<std::size_t> FirstSince(std::size_t from, std::uint64_t sequence_number) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t i = from; i < sequence_numbers_.size(); ++i) {
+      if (sequence_numbers_[i] == sequence_number) return i;
+    }
+    return std::nullopt;
+  }
   // The largest sequence number answered from arrival @p from on (none before any).
   std::optional<std::uint64_t> LargestSince(std::size_t from) const {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -170,14 +178,18 @@ TEST(KillAnywhereTest, ThirtyKillsOfARandomProcessAtARandomMomentAreEachSurvived
       const std::uint64_t last = answered.LargestSince(run_start).value_or(0);
       trial.lost = static_cast<long>(last) - static_cast<long>(*resumed);
       EXPECT_LE(trial.lost, 0) << "a sample was answered after the checkpoint it resumed from";
-    } else if (which == 1) {
-      run_start = answered.count();
     }
     // Whatever was restarted, the loop goes on: new samples are answered.
     const std::size_t resumed_at = answered.count();
     ASSERT_TRUE(WaitUntil([&] { return answered.count() >= resumed_at + 5; }, 30s))
         << "no answer after the restart of the " << trial.victim << "\n"
         << logs();
+    if (which == 1) {
+      // The plant's new run begins with the answer to its sample 0: the old run's last
+      // answers can still reach this reader after the restart (seen in CI, 54 samples past
+      // the new run's on a loaded machine), and one writer's answers arrive in order.
+      run_start = answered.FirstSince(resumed_at, 0).value_or(resumed_at);
+    }
     if (which == 1 && last_at_kill > 0) {
       // Its sample 0 came after later ones: the controller took it for a new run.
       EXPECT_GT(Occurrences(ReadFile(log_of(0)), kNewRunLine), new_runs_before) << logs();
