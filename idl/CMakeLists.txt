@@ -54,11 +54,12 @@ add_library(neurodmc_idl
   participant.cc
   participant_id.cc
   qos.cc
+  security_files.cc
   typed_reader.cc
   typed_writer.cc
 )
 neurodmc_expose_headers(neurodmc_idl FOLDER idl
-  HEADERS participant.h participant_id.h qos.h typed_reader.h typed_writer.h types.h wire_vector.h
+  HEADERS participant.h participant_id.h qos.h security_files.h typed_reader.h typed_writer.h types.h wire_vector.h
           writer_id.h learning_warnings.h cv_states.h guarded_type_support.h)
 target_include_directories(neurodmc_idl PUBLIC $<BUILD_INTERFACE:${neurodmc_idl_generated_dir}>)
 target_link_libraries(neurodmc_idl PUBLIC fastrtps fastcdr neurodmc_topics Eigen3::Eigen)

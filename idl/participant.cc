@@ -129,6 +129,7 @@ ParticipantCore::ParticipantCore(int domain_id, const ParticipantOptions& option
     qos.wire_protocol().participant_id = FreshParticipantId(domain_id);
   }
   if (!options.discovery_server.empty()) UseDiscoveryServer(options.discovery_server, &qos);
+  if (!options.security.empty()) UseSecurity(options.security, &qos);
 
   {
     // Whether a new participant starts enabled is the factory's (process-wide) setting:
@@ -147,7 +148,12 @@ ParticipantCore::ParticipantCore(int domain_id, const ParticipantOptions& option
   if (!participant_) {
     throw std::runtime_error("Fast DDS could not create a participant on domain " +
                              std::to_string(domain_id) + " with profile '" + options.profile +
-                             "' from " + qos_file_ + " (see the Fast DDS log above)");
+                             "' from " + qos_file_ +
+                             (options.security.empty()
+                                  ? std::string()
+                                  : " with the DDS Security identity " +
+                                        options.security.certificate) +
+                             " (see the Fast DDS log above)");
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   if (publisher_ == nullptr) {

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "idl/qos.h"
+#include "idl/security_files.h"
 
 namespace neurodmc::dds {
 
@@ -38,6 +39,10 @@ struct ParticipantOptions {
   /// endpoint locks taken in opposite orders, eProsima/Fast-DDS#3496); creating them all
   /// first and then enabling closes that window.
   bool enable_later = false;
+  /// DDS Security: this participant's identity and permissions; empty: unsecured. The files
+  /// are the caller's to check first (tools/keystore), since Fast DDS reports any fault in
+  /// them only as "could not create a participant".
+  SecurityFiles security;
 };
 
 namespace detail {

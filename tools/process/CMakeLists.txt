@@ -7,4 +7,4 @@ target_link_libraries(neurodmc_process PUBLIC CLI11::CLI11 spdlog::spdlog neurod
 # --qos, --udp, --discovery-server → Participant options (the shells that talk DDS).
 add_library(neurodmc_transport transport_options.cc)
 neurodmc_expose_headers(neurodmc_transport FOLDER tools/process HEADERS transport_options.h)
-target_link_libraries(neurodmc_transport PUBLIC neurodmc_process neurodmc_idl)
+target_link_libraries(neurodmc_transport PUBLIC neurodmc_process neurodmc_idl PRIVATE neurodmc_keystore)

@@ -2,6 +2,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/keystore/enclave_check.h"
+#include "tools/keystore/enclave_layout.h"
+
 namespace neurodmc::process {
 
 void AddTransportOptions(CLI::App& app, TransportOptions* options) {
@@ -11,6 +14,11 @@ void AddTransportOptions(CLI::App& app, TransportOptions* options) {
   app.add_option("--discovery-server", options->discovery_server,
                  "discover peers through the Fast DDS Discovery Server at ADDRESS:PORT "
                  "instead of multicast");
+  app.add_option("--security", options->security,
+                 "DDS Security: this process's enclave folder KEYSTORE/NAME, made by "
+                 "neurodmc-keystore add (authenticated, access-controlled and encrypted; "
+                 "peers must be secured by the same keystore's CA)")
+      ->envname("NEURODMC_SECURITY");
 }
 
 dds::ParticipantOptions ToParticipantOptions(const TransportOptions& options,
@@ -22,6 +30,13 @@ dds::ParticipantOptions ToParticipantOptions(const TransportOptions& options,
   participant.discovery_server = options.discovery_server;
   // Every process creates all its readers and writers first, then enables the participant.
   participant.enable_later = true;
+  if (!options.security.empty()) {
+    keystore::RequireValidEnclave(options.security);
+    const keystore::EnclavePaths paths = keystore::EnclavePathsIn(options.security);
+    participant.security = {paths.identity_ca.string(),    paths.certificate.string(),
+                            paths.private_key.string(),    paths.permissions_ca.string(),
+                            paths.governance.string(),     paths.permissions.string()};
+  }
   return participant;
 }
 
