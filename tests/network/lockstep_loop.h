@@ -18,13 +18,17 @@
 
 namespace neurodmc::testing {
 
-// Where each process runs: an argv prefix (e.g. `ip netns exec NAME`; empty: here), and the
-// arguments every process gets on top of the loop's (e.g. --udp, --discovery-server).
+// Where each process runs: an argv prefix (e.g. `ip netns exec NAME`; empty: here), the
+// arguments every process gets on top of the loop's (e.g. --udp, --discovery-server), and
+// those of one process alone (e.g. its --security identity).
 struct LoopPlacement {
   std::vector<std::string> plant;
   std::vector<std::string> controller;
   std::vector<std::string> monitor;
   std::vector<std::string> transport;
+  std::vector<std::string> plant_args;
+  std::vector<std::string> controller_args;
+  std::vector<std::string> monitor_args;
 };
 
 // What a run left: the exit codes, the monitor's summary, and every log for messages.
@@ -57,8 +61,9 @@ inline LoopResult RunLockstepLoop(
   const LoopCommand command(domain, loop_id);
   const int cycle_samples = 300;  // wood_berry.yaml: 15 h cycles of 3 min
   const std::string ready = folder + "/monitor.ready";
-  auto with_transport = [&](std::vector<std::string> args) {
+  auto with_transport = [&](std::vector<std::string> args, const std::vector<std::string>& own) {
     args.insert(args.end(), where.transport.begin(), where.transport.end());
+    args.insert(args.end(), own.begin(), own.end());
     return args;
   };
   LoopResult result;
@@ -69,14 +74,16 @@ inline LoopResult RunLockstepLoop(
   process::ChildProcess monitor(
       Placed(where.monitor,
              command("neurodmc-monitor",
-                     with_transport({"--db", folder + "/log.sqlite", "--out", folder + "/plots",
-                                     "--samples", std::to_string(cycles * cycle_samples),
-                                     "--cycle-samples", std::to_string(cycle_samples),
-                                     "--ready-file", ready, "--view", "none"}))),
+                     with_transport(
+                         {"--db", folder + "/log.sqlite", "--out", folder + "/plots", "--samples",
+                          std::to_string(cycles * cycle_samples), "--cycle-samples",
+                          std::to_string(cycle_samples), "--ready-file", ready, "--view", "none"},
+                         where.monitor_args))),
       folder + "/monitor.log");
   process::ChildProcess controller(
       Placed(where.controller, command("neurodmc-controller",
-                                       with_transport({"--checkpoint", folder + "/weights.txt"}))),
+                                       with_transport({"--checkpoint", folder + "/weights.txt"},
+                                                      where.controller_args))),
       folder + "/controller.log");
   if (check_started) {
     check_started("neurodmc-monitor", monitor);
@@ -96,7 +103,8 @@ inline LoopResult RunLockstepLoop(
   process::ChildProcess plant(
       Placed(where.plant, command("neurodmc-plant",
                                   with_transport({"--lockstep", "--cycles", std::to_string(cycles),
-                                                  "--wait-readers", "2"}))),
+                                                  "--wait-readers", "2"},
+                                                 where.plant_args))),
       folder + "/plant.log");
   if (check_started) check_started("neurodmc-plant", plant);
   result.plant_exit = plant.Wait(120s);

@@ -19,7 +19,8 @@ neurodmc_expose_headers(neurodmc_bench_dds FOLDER tools/bench
   HEADERS udp_qos_file.h bench_peer_end.h echo_peer.h loop_bench.h minimal_ping_pong.h
           scale_bench.h recorded_rows.h)
 target_link_libraries(neurodmc_bench_dds PUBLIC neurodmc_bench_support neurodmc_plant_dds
-                      neurodmc_plant_app neurodmc_process neurodmc_monitor)
+                      neurodmc_plant_app neurodmc_process neurodmc_monitor neurodmc_transport
+                      neurodmc_keystore)
 
 add_executable(neurodmc-bench-echo echo_peer_main.cc)
 target_link_libraries(neurodmc-bench-echo PRIVATE neurodmc_bench_dds)

@@ -4,10 +4,23 @@
 
 namespace neurodmc::bench {
 
+namespace {
+
+dds::ParticipantOptions EndOptions(const std::string& qos, const dds::SecurityFiles& security) {
+  dds::ParticipantOptions options;
+  options.qos_file = qos;
+  options.name = "neurodmc-bench-loop";
+  options.security = security;
+  return options;
+}
+
+}  // namespace
+
 BenchPeerEnd::BenchPeerEnd(int domain, const std::string& qos, const std::string& loop_id,
-                           Eigen::VectorXd initial_u, bool status_reader)
+                           Eigen::VectorXd initial_u, bool status_reader,
+                           const dds::SecurityFiles& security)
     : loop_id_(loop_id),
-      participant_(domain, {qos, dds::kParticipantProfile, "neurodmc-bench-loop", ""}),
+      participant_(domain, EndOptions(qos, security)),
       ports_(participant_, loop_id, std::move(initial_u)) {
   if (status_reader) {
     dds::ReaderOptions<neurodmc::ControllerStatus> on_status;

@@ -26,8 +26,10 @@ class BenchPeerEnd {
   /// the first answer, as long as the peer's answers are. @p status_reader: also subscribe
   /// to the peer's statuses.
   /// @throws std::runtime_error when Fast DDS refuses an entity.
+  /// @p security: this end's DDS Security identity (empty: unsecured).
   BenchPeerEnd(int domain, const std::string& qos, const std::string& loop_id,
-               Eigen::VectorXd initial_u, bool status_reader);
+               Eigen::VectorXd initial_u, bool status_reader,
+               const dds::SecurityFiles& security = {});
 
   plant::FastDdsPlantPorts& ports() { return ports_; }
 

@@ -27,8 +27,10 @@
 #include "tools/bench/udp_qos_file.h"
 #include "tools/config/plant_file.h"
 #include "tools/config/plant_scenario.h"
+#include "tools/keystore/throwaway_keystore.h"
 #include "tools/process/child_process.h"
 #include "tools/process/process_support.h"
+#include "tools/process/transport_options.h"
 
 namespace neurodmc::bench {
 
@@ -103,10 +105,12 @@ int LoopBench::Run(nlohmann::json* out) {
   const int domain =
       options_.domain >= 0 ? options_.domain : 10 + 2 * static_cast<int>(getpid() % 100);
   const int loop_domain = domain, echo_domain = domain + 1, minimal_domain = domain + 2;
-  if (minimal_domain > dds::kMaxDomainId) {
+  const int secured_domain = domain + 3;
+  if (secured_domain > dds::kMaxDomainId) {
     throw std::runtime_error(
-        "--domain must leave room for the echo's and the minimal ping-pong's domains (at most " +
-        std::to_string(dds::kMaxDomainId - 2) + ")");
+        "--domain must leave room for the echo's, the minimal ping-pong's and the secured "
+        "loop's domains (at most " +
+        std::to_string(dds::kMaxDomainId - 3) + ")");
   }
   const std::string loop_id = "bench-" + std::to_string(getpid());
   const std::string bin = SelfDirectory();
@@ -149,6 +153,19 @@ int LoopBench::Run(nlohmann::json* out) {
       options_.child_log_level};
   if (options_.echo_status) echo_argv.push_back("--status");
   for (const std::string& a : options_.controller_args) controller_argv.push_back(a);
+  // The secured loop: the same controller, with an identity, on a domain of its own.
+  std::optional<keystore::ThrowawayKeystore> keys;
+  std::vector<std::string> secured_argv;
+  dds::SecurityFiles plant_identity;
+  if (options_.secure) {
+    keys.emplace(std::filesystem::temp_directory_path() /
+                     ("neurodmc-bench-loop-" + std::to_string(getpid()) + "-keystore"),
+                 std::vector<keystore::Identity>{{"controller", "controller"}, {"plant", "plant"}});
+    plant_identity = process::CheckedSecurityFiles(keys->Enclave("plant"));
+    secured_argv = controller_argv;
+    secured_argv[2] = std::to_string(secured_domain);  // after "--domain"
+    secured_argv.insert(secured_argv.end(), {"--security", keys->Enclave("controller")});
+  }
 
   const BenchCpus cpus = options_.pin ? PinForBench() : BenchCpus{};
   if (options_.pin) {
@@ -165,6 +182,8 @@ int LoopBench::Run(nlohmann::json* out) {
   process::ChildProcess controller(controller_argv, child_options);
   process::ChildProcess echo(echo_argv, child_options);
   process::ChildProcess pong(pong_argv, child_options);
+  std::optional<process::ChildProcess> secured;
+  if (options_.secure) secured.emplace(secured_argv, child_options);
   spdlog::info("started the controller (pid {}), the echo (pid {}) and the minimal pong (pid {})",
                controller.pid(), echo.pid(), pong.pid());
   std::optional<BenchPeerEnd> loop_end, echo_end;
@@ -174,12 +193,38 @@ int LoopBench::Run(nlohmann::json* out) {
                    options_.status_reader && options_.echo_status);
   std::optional<MinimalPingPong> ping;
   ping.emplace(minimal_domain, MinimalPingPong::Side::kPing);
+  std::optional<BenchPeerEnd> secured_end;
+  if (secured) {
+    secured_end.emplace(secured_domain, qos, loop_id, steady.inputs, options_.status_reader,
+                        plant_identity);
+  }
+  // Discovery: from the start of the peers to each end's match (secured: the handshakes).
+  const Clock::time_point discovery_started = Clock::now();
+  std::optional<double> loop_discovery_s, secured_discovery_s;
 
   spdlog::info("waiting for the controller (domain {}) and the echo (domain {})", loop_domain,
                echo_domain);
   const Clock::time_point discovery_deadline =
       Clock::now() + FromSeconds(options_.discovery_timeout);
-  while (!(loop_end->Matched(true) && echo_end->Matched(false) && ping->Matched())) {
+  const auto seconds_since = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  const auto secured_matched = [&] { return !secured_end || secured_end->Matched(true); };
+  while (true) {
+    if (!loop_discovery_s && loop_end->Matched(true)) {
+      loop_discovery_s = seconds_since(discovery_started);
+    }
+    if (!secured_discovery_s && secured_end && secured_end->Matched(true)) {
+      secured_discovery_s = seconds_since(discovery_started);
+    }
+    if (loop_end->Matched(true) && echo_end->Matched(false) && ping->Matched() &&
+        secured_matched()) {
+      break;
+    }
+    if (secured && secured->Finished()) {
+      spdlog::error("the secured controller ended during discovery: {}", Describe(*secured));
+      return kExitFailure;
+    }
     if (controller.Finished() || echo.Finished() || pong.Finished()) {
       spdlog::error("a peer ended during discovery: controller {}, echo {}, minimal pong {}",
                     Describe(controller), Describe(echo), Describe(pong));
@@ -188,9 +233,9 @@ int LoopBench::Run(nlohmann::json* out) {
     if (Clock::now() > discovery_deadline || process::ShutdownSignal::requested()) {
       spdlog::error(
           "discovery incomplete after {} s (controller matched: {}, echo matched: {}, minimal "
-          "pong matched: {})",
+          "pong matched: {}, secured controller matched: {})",
           options_.discovery_timeout, loop_end->Matched(true), echo_end->Matched(false),
-          ping->Matched());
+          ping->Matched(), secured_matched());
       return kExitTimeout;
     }
     process::ShutdownSignal::WaitFor(std::chrono::milliseconds(10));
@@ -215,6 +260,20 @@ int LoopBench::Run(nlohmann::json* out) {
   EchoSource echo_source(loop.runner().sample(), first, total, plant->sample_time());
   run_options.timeout_hint = " (the echo)";
   Series bare(echo_source, *echo_end, clock, run_options, options_.samples);
+  // The secured loop runs the same plant under the same pattern as the unsecured one.
+  // Its own plant and schedule: a plant's state is its series'.
+  auto secured_plant = config::MakePlant(scenario.plant);
+  plant::RunSchedule secured_schedule(scenario, plant::PatternKind::kTraining);
+  std::optional<plant::SimulatedPlantSource> secured_source;
+  std::optional<Series> secured_loop;
+  if (secured_end) {
+    secured_source.emplace(*secured_plant, secured_schedule,
+                           plant::SteadyState{steady.outputs, steady.inputs, steady.disturbances},
+                           plant::SimulatedRun{total, 1, 0.0});
+    run_options.timeout_hint = " (the secured controller)";
+    secured_loop.emplace(*secured_source, *secured_end, clock, run_options, options_.samples);
+  }
+  const auto secured_sample = [&](bool record) { return !secured_loop || secured_loop->Sample(record); };
   std::vector<double> minimal_rtt_us;
   minimal_rtt_us.reserve(static_cast<std::size_t>(options_.samples));
   std::uint64_t ping_number = 0;
@@ -238,7 +297,9 @@ int LoopBench::Run(nlohmann::json* out) {
   };
   spdlog::info("warm-up: {} samples each", options_.warmup);
   for (long i = 0; i < options_.warmup; ++i) {
-    if (!minimal(false) || !bare.Sample(false) || !loop.Sample(false)) return failed();
+    if (!minimal(false) || !bare.Sample(false) || !loop.Sample(false) || !secured_sample(false)) {
+      return failed();
+    }
   }
   spdlog::info("measuring {} samples each, alternating in blocks of {}", options_.samples,
                options_.block);
@@ -257,6 +318,9 @@ int LoopBench::Run(nlohmann::json* out) {
     }
     for (long i = 0; i < block; ++i) {
       if (!loop.Sample(true)) return failed();
+    }
+    for (long i = 0; i < block; ++i) {
+      if (!secured_sample(true)) return failed();
     }
     if (static_cast<long>(loop.rtt_us().size()) >= next_report) {
       spdlog::info("{}/{} samples", loop.rtt_us().size(), options_.samples);
@@ -287,17 +351,20 @@ int LoopBench::Run(nlohmann::json* out) {
       return kExitFailure;
     }
   }
+  secured_loop.reset();
+  secured_end.reset();
   loop_end.reset();
   echo_end.reset();
   ping.reset();
+  const int secured_code = secured ? secured->Stop(std::chrono::seconds(5)) : 0;
   const int controller_code = controller.Stop(std::chrono::seconds(5));
   const int echo_code = echo.Stop(std::chrono::seconds(5));
   const int pong_code = pong.Stop(std::chrono::seconds(5));
-  if (controller_code != 0 || echo_code != 0 || pong_code != 0) {
+  if (controller_code != 0 || echo_code != 0 || pong_code != 0 || secured_code != 0) {
     spdlog::error(
         "a peer did not exit cleanly: controller exit code {}, echo exit code {}, minimal pong "
-        "exit code {}",
-        controller_code, echo_code, pong_code);
+        "exit code {}, secured controller exit code {}",
+        controller_code, echo_code, pong_code, secured_code);
     return kExitFailure;
   }
 
@@ -315,6 +382,17 @@ int LoopBench::Run(nlohmann::json* out) {
       round3(o["loop_rtt_us"]["p50"].get<double>() / o["minimal_rtt_us"]["p50"].get<double>());
   o["ratio_p99_vs_minimal"] =
       round3(o["loop_rtt_us"]["p99"].get<double>() / o["minimal_rtt_us"]["p99"].get<double>());
+  if (secured_loop) {
+    // Security's cost: the secured loop against the same loop unsecured, in the same blocks.
+    o["secured_loop_rtt_us"] = RoundTripSummary(secured_loop->rtt_us());
+    o["secured_ratio_p50"] = round3(o["secured_loop_rtt_us"]["p50"].get<double>() /
+                                    o["loop_rtt_us"]["p50"].get<double>());
+    o["secured_ratio_p99"] = round3(o["secured_loop_rtt_us"]["p99"].get<double>() /
+                                    o["loop_rtt_us"]["p99"].get<double>());
+  }
+  const auto round2 = [](double v) { return std::round(v * 100.0) / 100.0; };
+  o["discovery_s"] = {{"loop", round2(loop_discovery_s.value_or(-1.0))}};
+  if (secured_discovery_s) o["discovery_s"]["secured_loop"] = round2(*secured_discovery_s);
   o["samples"] = options_.samples;
   o["warmup"] = options_.warmup;
   o["block"] = options_.block;
@@ -328,6 +406,7 @@ int LoopBench::Run(nlohmann::json* out) {
   o["scenario"] = options_.config;
   if (!options_.controller_args.empty()) o["controller_args"] = options_.controller_args;
   o["domains"] = {{"loop", loop_domain}, {"echo", echo_domain}, {"minimal", minimal_domain}};
+  if (secured) o["domains"]["secured_loop"] = secured_domain;
   o["elapsed_s"] = std::round(elapsed * 100.0) / 100.0;
   o["peer_usage"] = peer_usage;
   return kExitOk;

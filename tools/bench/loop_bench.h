@@ -23,6 +23,9 @@ struct LoopBenchOptions {
   std::vector<std::string> controller_args;
   std::string echo;  ///< the binary (empty: next to this one)
   std::string child_log_level = "warn";
+  /// Also a secured loop (DDS Security, a throwaway keystore): a second controller on a
+  /// domain of its own, with identities for it and for this end, driven in the same blocks.
+  bool secure = false;
 };
 
 /// The closed-loop round trip over DDS against a bare DDS ping-pong. This process is the

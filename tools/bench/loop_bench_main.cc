@@ -77,6 +77,10 @@ int main(int argc, char** argv) {
   app.add_flag("--pin,!--no-pin", options.pin,
                "pin this process to one CPU and both peers to another, so that both get the same "
                "placement (default: on, when 2 CPUs are allowed)");
+  app.add_flag("--secure", options.secure,
+               "also time a secured loop (DDS Security, a throwaway keystore): a second "
+               "controller with an identity, driven in the same blocks, and report its round "
+               "trips against the unsecured loop's and both discovery times");
   app.add_option("--timeout", options.timeout, "seconds to wait for one answer")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -6,4 +6,4 @@ target_link_libraries(neurodmc_launch PUBLIC neurodmc_process neurodmc_config
                       PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(neurodmc-launch launch_main.cc)
-target_link_libraries(neurodmc-launch PRIVATE neurodmc_launch)
+target_link_libraries(neurodmc-launch PRIVATE neurodmc_launch neurodmc_keystore)

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "tools/config/scenario.h"
+#include "tools/keystore/throwaway_keystore.h"
 #include "tools/launch/launch_plan.h"
 #include "tools/launch/launch_supervisor.h"
 #include "tools/process/process_support.h"
@@ -63,6 +64,9 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", options.realtime,
                "the plant and the controller run with real-time scheduling (SCHED_FIFO, memory "
                "locked; a warning and normal scheduling where the system refuses)");
+  app.add_flag("--secure", options.secure,
+               "run the loop under DDS Security: a throwaway keystore in OUT/keystore with one "
+               "identity per process (authenticated, access-controlled, encrypted)");
   if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   if (options.scenario.empty()) {
     std::cerr << "neurodmc-launch: a scenario is required: neurodmc-launch SCENARIO.yaml (or "
@@ -83,6 +87,12 @@ int main(int argc, char** argv) {
       const std::string previous = plan.weights + ".previous";
       std::filesystem::rename(plan.weights, previous);
       std::cout << "the previous launch's checkpoint is now " << previous << "\n";
+    }
+    if (!plan.keystore.empty()) {
+      neurodmc::keystore::MakeFreshKeystore(
+          plan.keystore, {{"plant", "plant"}, {"controller", "controller"}, {"monitor", "monitor"}});
+      std::cout << "DDS Security: a throwaway keystore in " << plan.keystore
+                << " (one identity per process)\n";
     }
     neurodmc::launch::LaunchSupervisor supervisor(
         std::move(plan), neurodmc::process::ShutdownSignal::WaitFor, std::cout, std::cerr);

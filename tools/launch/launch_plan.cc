@@ -26,23 +26,33 @@ LaunchPlan MakeLaunchPlan(const LaunchOptions& options, const config::Scenario& 
   plan.controller_log = (out / "controller.log").string();
   plan.plant_log = (out / "plant.log").string();
 
+  if (options.secure) {
+    plan.keystore = (out / "keystore").string();
+    plan.plant_enclave = (out / "keystore" / "plant").string();
+    plan.controller_enclave = (out / "keystore" / "controller").string();
+    plan.monitor_enclave = (out / "keystore" / "monitor").string();
+  }
+
   const std::vector<std::string> common{"--domain",  std::to_string(plan.domain),
                                         "--loop-id", options.loop_id,
                                         "--config",  fs::absolute(options.scenario).string()};
-  auto command = [&](const std::string& binary, const std::vector<std::string>& extra) {
+  auto command = [&](const std::string& binary, const std::vector<std::string>& extra,
+                     const std::string& enclave) {
     std::vector<std::string> argv{(fs::path(binary_dir) / binary).string()};
     argv.insert(argv.end(), common.begin(), common.end());
     argv.insert(argv.end(), extra.begin(), extra.end());
+    if (!enclave.empty()) argv.insert(argv.end(), {"--security", enclave});
     return argv;
   };
   plan.monitor = command("neurodmc-monitor",
                          {"--db", (out / "log.sqlite").string(), "--out", (out / "plots").string(),
                           "--samples", std::to_string(plan.samples), "--cycle-samples",
-                          std::to_string(plan.cycle_samples), "--ready-file", plan.ready_file});
+                          std::to_string(plan.cycle_samples), "--ready-file", plan.ready_file},
+                         plan.monitor_enclave);
   std::vector<std::string> controller{"--kind", options.kind, "--checkpoint", plan.weights};
   if (!options.weights.empty()) controller.insert(controller.end(), {"--weights", options.weights});
   if (options.realtime) controller.push_back("--realtime");
-  plan.controller = command("neurodmc-controller", controller);
+  plan.controller = command("neurodmc-controller", controller, plan.controller_enclave);
   std::vector<std::string> plant{
       "--cycles", std::to_string(plan.cycles), "--pattern", options.pattern, "--wait-readers", "2"};
   if (options.hold_controls > 0.0) {
@@ -57,7 +67,7 @@ LaunchPlan MakeLaunchPlan(const LaunchOptions& options, const config::Scenario& 
   } else {
     plant.insert(plant.end(), {"--time-scale", std::to_string(options.time_scale)});
   }
-  plan.plant = command("neurodmc-plant", plant);
+  plan.plant = command("neurodmc-plant", plant, plan.plant_enclave);
 
   // The run's length bounds every wait: its wall-clock duration plus discovery and slack.
   const double period = scenario.plant.sample_time *
@@ -73,7 +83,9 @@ std::string Headline(const LaunchPlan& plan) {
          " cycles of " + std::to_string(plan.cycle_samples) + " samples, " +
          (plan.lockstep ? std::string("lockstep")
                         : "real time ×" + std::to_string(static_cast<long>(plan.time_scale))) +
-         ", domain " + std::to_string(plan.domain) + ", results in " + plan.out;
+         ", domain " + std::to_string(plan.domain) +
+         (plan.keystore.empty() ? std::string() : ", secured (DDS Security)") + ", results in " +
+         plan.out;
 }
 
 std::string ResultsText(const LaunchPlan& plan) {

@@ -27,6 +27,8 @@ struct LaunchOptions {
   bool no_readback = false;
   /// The plant and the controller run with --realtime (SCHED_FIFO, memory locked).
   bool realtime = false;
+  /// DDS Security: a throwaway keystore in out/keystore, one identity per process.
+  bool secure = false;
 };
 
 /// What one launch runs: a domain of its own, the run's length, the command line of each
@@ -44,6 +46,10 @@ struct LaunchPlan {
   std::string weights;     ///< the controller's checkpoint, out/weights.txt
   std::string ready_file;  ///< the monitor writes it once the controller reaches it
   std::string controller_log, plant_log;
+  /// --secure: the keystore to make before the processes start, and each one's enclave in
+  /// it (empty: unsecured).
+  std::string keystore;
+  std::string plant_enclave, controller_enclave, monitor_enclave;
   std::vector<std::string> monitor, controller, plant;  ///< argv of each process
   double discovery_seconds = 30.0;  ///< for the monitor and the controller to meet
   double run_seconds = 0.0;         ///< for the plant's run: its wall-clock length plus slack

@@ -30,14 +30,15 @@ dds::ParticipantOptions ToParticipantOptions(const TransportOptions& options,
   participant.discovery_server = options.discovery_server;
   // Every process creates all its readers and writers first, then enables the participant.
   participant.enable_later = true;
-  if (!options.security.empty()) {
-    keystore::RequireValidEnclave(options.security);
-    const keystore::EnclavePaths paths = keystore::EnclavePathsIn(options.security);
-    participant.security = {paths.identity_ca.string(),    paths.certificate.string(),
-                            paths.private_key.string(),    paths.permissions_ca.string(),
-                            paths.governance.string(),     paths.permissions.string()};
-  }
+  if (!options.security.empty()) participant.security = CheckedSecurityFiles(options.security);
   return participant;
+}
+
+dds::SecurityFiles CheckedSecurityFiles(const std::string& enclave) {
+  keystore::RequireValidEnclave(enclave);
+  const keystore::EnclavePaths paths = keystore::EnclavePathsIn(enclave);
+  return {paths.identity_ca.string(),    paths.certificate.string(), paths.private_key.string(),
+          paths.permissions_ca.string(), paths.governance.string(),  paths.permissions.string()};
 }
 
 }  // namespace neurodmc::process

@@ -116,5 +116,27 @@ TEST(LaunchPlanTest, SaysWhatItRunsAndWhereTheResultsAre) {
             "weights:  /results/run/weights.txt\nprocesses: /results/run/{plant,controller}.log\n");
 }
 
+TEST(LaunchPlanTest, SecuredGivesEachProcessItsOwnIdentityInAThrowawayKeystore) {
+  LaunchOptions options = Options();
+  options.secure = true;
+  const LaunchPlan plan = MakeLaunchPlan(options, SmallScenario(), "/opt/bin", 1234);
+  EXPECT_EQ(plan.keystore, "/results/run/keystore");
+  auto security_of = [](const Argv& argv) {
+    for (std::size_t i = 0; i + 1 < argv.size(); ++i) {
+      if (argv[i] == "--security") return argv[i + 1];
+    }
+    return std::string("(none)");
+  };
+  EXPECT_EQ(security_of(plan.plant), "/results/run/keystore/plant");
+  EXPECT_EQ(security_of(plan.controller), "/results/run/keystore/controller");
+  EXPECT_EQ(security_of(plan.monitor), "/results/run/keystore/monitor");
+  EXPECT_NE(Headline(plan).find("secured"), std::string::npos) << Headline(plan);
+
+  const LaunchPlan open = MakeLaunchPlan(Options(), SmallScenario(), "/opt/bin", 1234);
+  EXPECT_TRUE(open.keystore.empty());
+  EXPECT_EQ(security_of(open.plant), "(none)");
+  EXPECT_EQ(security_of(open.monitor), "(none)");
+}
+
 }  // namespace
 }  // namespace neurodmc::launch
