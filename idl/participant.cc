@@ -9,11 +9,14 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantFactoryQos.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
 #include <mutex>
 #include <stdexcept>
+#include <vector>
 
 #include "idl/participant_id.h"
 
@@ -108,7 +111,7 @@ void ParticipantCore::ParticipantDeleter::operator()(fdds::DomainParticipant* p)
 }
 
 ParticipantCore::ParticipantCore(int domain_id, const ParticipantOptions& options)
-    : domain_id_(domain_id) {
+    : domain_id_(domain_id), permissions_(options.security.permissions) {
   if (domain_id < 0 || domain_id > kMaxDomainId) {
     throw std::runtime_error("DDS domain id " + std::to_string(domain_id) +
                              " is out of range: it must be in 0.." + std::to_string(kMaxDomainId));
@@ -146,14 +149,13 @@ ParticipantCore::ParticipantCore(int domain_id, const ParticipantOptions& option
     factory->set_qos(factory_qos);
   }
   if (!participant_) {
-    throw std::runtime_error("Fast DDS could not create a participant on domain " +
-                             std::to_string(domain_id) + " with profile '" + options.profile +
-                             "' from " + qos_file_ +
-                             (options.security.empty()
-                                  ? std::string()
-                                  : " with the DDS Security identity " +
-                                        options.security.certificate) +
-                             " (see the Fast DDS log above)");
+    throw std::runtime_error(
+        "Fast DDS could not create a participant on domain " + std::to_string(domain_id) +
+        " with profile '" + options.profile + "' from " + qos_file_ +
+        (options.security.empty()
+             ? std::string()
+             : " with the DDS Security identity " + options.security.certificate) +
+        " (see the Fast DDS log above)");
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   if (publisher_ == nullptr) {
@@ -177,6 +179,33 @@ void ParticipantCore::Enable() {
     throw std::runtime_error("Fast DDS could not enable the participant on domain " +
                              std::to_string(domain_id_));
   }
+  // Enabling the participant does not report an endpoint that failed to enable: the one
+  // DDS Security's access control refused stays disabled, and each of its writes would
+  // fail. Refuse the start instead, naming the topic.
+  std::vector<fdds::DataWriter*> writers;
+  publisher_->get_datawriters(writers);
+  for (const fdds::DataWriter* writer : writers) {
+    if (!writer->is_enabled()) {
+      throw std::runtime_error("Fast DDS could not enable the writer of topic '" +
+                               writer->get_topic()->get_name() + "'" + SecurityHint(true) +
+                               " (see the Fast DDS log above)");
+    }
+  }
+  std::vector<fdds::DataReader*> readers;
+  subscriber_->get_datareaders(readers);
+  for (const fdds::DataReader* reader : readers) {
+    if (!reader->is_enabled()) {
+      throw std::runtime_error("Fast DDS could not enable the reader of topic '" +
+                               reader->get_topicdescription()->get_name() + "'" +
+                               SecurityHint(false) + " (see the Fast DDS log above)");
+    }
+  }
+}
+
+std::string ParticipantCore::SecurityHint(bool writer) const {
+  if (permissions_.empty()) return {};
+  return std::string(": a secured participant, whose permissions (") + permissions_ +
+         ") may not allow it to " + (writer ? "publish" : "read") + " that topic";
 }
 
 fdds::Topic* ParticipantCore::AcquireTopic(const std::string& topic_name,

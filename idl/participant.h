@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 
 #include "idl/qos.h"
@@ -79,6 +80,12 @@ class ParticipantCore {
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   int domain_id() const { return domain_id_; }
   const std::string& qos_file() const { return qos_file_; }
+  /// The signed permissions of a secured participant; empty: unsecured.
+  const std::string& permissions() const { return permissions_; }
+  /// For the error of an endpoint Fast DDS refused: on a secured participant, that its
+  /// permissions may not allow it (DDS Security's access control is the likely cause);
+  /// empty on an unsecured one.
+  std::string SecurityHint(bool writer) const;
 
  private:
   struct ParticipantDeleter {
@@ -91,6 +98,7 @@ class ParticipantCore {
 
   int domain_id_;
   std::string qos_file_;
+  std::string permissions_;
   // Owns everything: the deleter removes the contained entities, then the participant, so
   // a constructor that throws half-way leaves nothing behind.
   std::unique_ptr<eprosima::fastdds::dds::DomainParticipant, ParticipantDeleter> participant_;

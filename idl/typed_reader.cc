@@ -73,7 +73,8 @@ ReaderBase::ReaderBase(std::shared_ptr<ParticipantCore> core, const std::string&
   if (reader_ == nullptr) {
     core_->ReleaseTopic(topic_);
     throw std::runtime_error("Fast DDS could not create a reader on topic '" + topic_name +
-                             "' with profile '" + profile + "' (see the Fast DDS log above)");
+                             "' with profile '" + profile + "'" + core_->SecurityHint(false) +
+                             " (see the Fast DDS log above)");
   }
 }
 

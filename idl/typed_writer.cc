@@ -61,7 +61,8 @@ WriterBase::WriterBase(std::shared_ptr<ParticipantCore> core, const std::string&
   if (writer_ == nullptr) {
     core_->ReleaseTopic(topic_);
     throw std::runtime_error("Fast DDS could not create a writer on topic '" + topic_name +
-                             "' with profile '" + profile + "' (see the Fast DDS log above)");
+                             "' with profile '" + profile + "'" + core_->SecurityHint(true) +
+                             " (see the Fast DDS log above)");
   }
 }
 
