@@ -66,6 +66,12 @@ WriterBase::WriterBase(std::shared_ptr<ParticipantCore> core, const std::string&
   }
 }
 
+eprosima::fastrtps::rtps::InstanceHandle_t WriterBase::PublicationHandle() const {
+  eprosima::fastrtps::rtps::GUID_t guid = writer_->guid();
+  guid.guidPrefix = core_->participant()->guid().guidPrefix;
+  return eprosima::fastrtps::rtps::InstanceHandle_t(guid);
+}
+
 WriterBase::~WriterBase() {
   core_->publisher()->delete_datawriter(writer_);
   core_->ReleaseTopic(topic_);

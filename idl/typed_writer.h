@@ -79,6 +79,7 @@ class WriterBase {
  protected:
   bool WriteUntyped(const void* sample);
   bool DisposeUntyped(const void* sample);
+  eprosima::fastrtps::rtps::InstanceHandle_t PublicationHandle() const;
 
   std::shared_ptr<ParticipantCore> core_;
   std::unique_ptr<WriterListener> listener_;  // outlives writer_ (deleted after it)
@@ -144,6 +145,13 @@ class TypedWriter : private detail::WriterBase {
   const std::string& type_name() const { return topic_->get_type_name(); }
   /// The Fast DDS writer, for what this layer does not cover.
   eprosima::fastdds::dds::DataWriter* native() const { return writer_; }
+  /// The handle a reader sees for this writer (SampleInfo::publication_handle), once the
+  /// participant is enabled. Not native()->get_instance_handle(): DDS Security gives the
+  /// participant a new GUID prefix (from its certificate) when it is enabled, and a writer
+  /// made before that keeps the old prefix in its own handle.
+  eprosima::fastrtps::rtps::InstanceHandle_t publication_handle() const {
+    return PublicationHandle();
+  }
 };
 
 }  // namespace neurodmc::dds

@@ -12,9 +12,7 @@ namespace neurodmc::controller {
 DdsControllerPort::DdsControllerPort(dds::Participant& participant)
     : participant_(participant),
       control_writer_(participant),
-      status_writer_(participant),
-      own_status_writer_(status_writer_.native()->get_instance_handle()),
-      own_writer_id_(dds::WriterId(own_status_writer_)) {}
+      status_writer_(participant) {}
 
 void DdsControllerPort::Open(Receiver* receiver) {
   using dds::ReaderOptions;
@@ -42,6 +40,8 @@ void DdsControllerPort::Open(Receiver* receiver) {
   ReaderOptions<neurodmc::ControllerStatus> on_status;
   on_status.on_sample = [this, receiver](const neurodmc::ControllerStatus& s,
                                          const eprosima::fastdds::dds::SampleInfo& info) {
+    // Before that, no status of ours exists, and another's is heard again next sample.
+    if (!own_known_.load(std::memory_order_acquire)) return;
     if (info.publication_handle == own_status_writer_) return;
     // One per thread, reused: a hot standby hears the primary's status every sample.
     thread_local OtherControllerStatus other;
@@ -62,6 +62,10 @@ void DdsControllerPort::Open(Receiver* receiver) {
     setpoint_reader_.emplace(participant_, std::move(on_setpoint));
     command_reader_.emplace(participant_, std::move(on_command));
     participant_.Enable();
+    // Its handle after Enable: DDS Security changes the participant's GUID prefix there.
+    own_status_writer_ = status_writer_.publication_handle();
+    own_writer_id_ = dds::WriterId(own_status_writer_);
+    own_known_.store(true, std::memory_order_release);
   } catch (...) {
     Close();
     throw;

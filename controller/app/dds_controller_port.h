@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <optional>
 #include <string>
@@ -37,8 +38,12 @@ class DdsControllerPort final : public ControllerPort {
   dds::Participant& participant_;
   dds::TypedWriter<neurodmc::ControlAction> control_writer_;
   dds::TypedWriter<neurodmc::ControllerStatus> status_writer_;
-  const eprosima::fastrtps::rtps::InstanceHandle_t own_status_writer_;
-  const std::string own_writer_id_;
+  // Our status writer as readers see it, known once the participant is enabled (DDS
+  // Security changes its GUID prefix there): written in Open, then own_known_ is set
+  // (release); the status listener reads them only after it sees own_known_ (acquire).
+  eprosima::fastrtps::rtps::InstanceHandle_t own_status_writer_;
+  std::string own_writer_id_;
+  std::atomic<bool> own_known_{false};
   std::optional<dds::TypedReader<neurodmc::ControllerStatus>> status_reader_;
   std::optional<dds::TypedReader<neurodmc::Measurement>> measurement_reader_;
   std::optional<dds::TypedReader<neurodmc::Disturbance>> disturbance_reader_;
