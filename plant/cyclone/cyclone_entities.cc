@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "plant/cyclone/cyclone_security.h"
+
 namespace neurodmc::cyclone {
 namespace {
 
@@ -18,12 +20,31 @@ dds_duration_t ToDuration(std::chrono::nanoseconds duration) {
   return std::max<dds_duration_t>(0, duration.count());
 }
 
+dds_entity_t CreateParticipant(int domain, const std::string& enclave) {
+  const auto id = static_cast<dds_domainid_t>(domain);
+  const std::string where = "on domain " + std::to_string(domain);
+  if (enclave.empty()) {
+    return Check(dds_create_participant(id, nullptr, nullptr), "a participant " + where);
+  }
+  const Qos qos = SecureParticipantQos(enclave);
+  const dds_entity_t participant = dds_create_participant(id, qos.get(), nullptr);
+  if (participant < 0) {
+    // Cyclone's return code says only "error"; its security plugins log the reason first.
+    throw std::runtime_error(
+        "Cyclone DDS: cannot create a secured participant " + where +
+        " from the security enclave " + enclave + " (" + dds_strretcode(participant) +
+        "): DDS Security refused its files (the reason is in the line logged above): a "
+        "certificate not of its identity CA, permissions not signed by its permissions CA or "
+        "not for the certificate's subject, or a governance or permissions that Cyclone cannot "
+        "parse (it refuses domain ids above 230) or that do not cover this domain");
+  }
+  return participant;
+}
+
 }  // namespace
 
-Participant::Participant(int domain)
-    : participant_(
-          Check(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr),
-                "a participant on domain " + std::to_string(domain))) {}
+Participant::Participant(int domain, const std::string& enclave)
+    : participant_(CreateParticipant(domain, enclave)) {}
 
 Participant::~Participant() { dds_delete(participant_); }
 

@@ -19,8 +19,11 @@ namespace neurodmc::cyclone {
 /// A Cyclone DDS domain participant; deleting it deletes every entity made from it.
 class Participant {
  public:
-  /// @throws std::runtime_error when Cyclone cannot create it (e.g. a bad CYCLONEDDS_URI).
-  explicit Participant(int domain);
+  /// With DDS Security when @p enclave (a keystore enclave folder, cyclone_security.h) is
+  /// not empty; only secured peers of the same CA then see it.
+  /// @throws std::runtime_error when Cyclone cannot create it (e.g. a bad CYCLONEDDS_URI),
+  ///         or naming the enclave (and the file) when a secured one cannot be made.
+  explicit Participant(int domain, const std::string& enclave = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

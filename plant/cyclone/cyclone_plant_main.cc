@@ -40,6 +40,7 @@ using neurodmc::process::kExitTimeout;
 
 struct Options : neurodmc::plant::PlantRunOptions {
   std::string summary;
+  std::string security;  // a keystore enclave folder; empty: no DDS Security
 };
 
 nlohmann::json ToJson(const Eigen::VectorXd& v) {
@@ -57,13 +58,14 @@ int Run(const Options& options) {
   const neurodmc::plant::RunTime started = clock.Now();
   // Before the participant: its threads (the control path) inherit the scheduling.
   neurodmc::process::EnterRealTime(options.real_time, "cyclone-plant");
-  neurodmc::cyclone::Participant participant(options.common.domain);
+  neurodmc::cyclone::Participant participant(options.common.domain, options.security);
   neurodmc::cyclone::CyclonePlantPorts ports(participant, loop_id, setup.plant->num_outputs(),
                                              setup.plant->num_disturbances(), setup.steady.inputs);
 
   // Samples written before discovery are lost: wait for the controller (and the monitor).
-  spdlog::info("{} on Cyclone DDS ({}): waiting for {} reader(s) and a controller on domain {}",
+  spdlog::info("{} on Cyclone DDS ({}{}): waiting for {} reader(s) and a controller on domain {}",
                setup.plant_file.name, options.lockstep ? "lockstep" : "real time",
+               options.security.empty() ? "" : ", secured by " + options.security,
                options.wait_readers, options.common.domain);
   if (!ports.WaitForPeers(started + neurodmc::FromSeconds(options.discovery_timeout),
                           options.wait_readers)) {
@@ -111,6 +113,7 @@ int Run(const Options& options) {
     const neurodmc::plant::PlantSample& last = runner.sample();
     const nlohmann::json summary = {{"plant", setup.plant_file.name},
                                     {"dds", "cyclone"},
+                                    {"secured", !options.security.empty()},
                                     {"samples", result.applied},
                                     {"cycle_samples", setup.schedule->cycle_samples()},
                                     {"ise_per_cycle", ise_per_cycle},
@@ -143,6 +146,11 @@ int main(int argc, char** argv) {
   app.add_option(
       "--summary", options.summary,
       "write the run's figures (ISE per cycle, final CVs, discovery time) to this JSON file");
+  app.add_option("--security", options.security,
+                 "DDS Security (authentication, access control, encryption) from this "
+                 "neurodmc-keystore enclave folder; only secured peers of the same CA see the "
+                 "plant")
+      ->envname("NEURODMC_SECURITY");
   if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   return neurodmc::process::RunProcess("neurodmc-cyclone-plant", [&] {
     neurodmc::process::SetUpLogging("cyclone-plant", options.common.log_level);
