@@ -7,9 +7,13 @@ neurodmc_add_test(neurodmc_cyclone_test
   SOURCES cyclone_plant_test.cc cyclone_control_reader_test.cc
   LIBS neurodmc_cyclone neurodmc_config neurodmc_process nlohmann_json::nlohmann_json
   LABEL integration
-  PARALLEL "CyclonePlantTest.Lockstep*:CyclonePlantTest.Unknown*:CyclonePlantTest.NoController*")
+  PARALLEL "CyclonePlantTest.Lockstep*:CyclonePlantTest.SecuredLockstep*:CyclonePlantTest.Unknown*:CyclonePlantTest.NoController*")
 add_dependencies(neurodmc_cyclone_test neurodmc-cyclone-plant neurodmc-controller neurodmc-monitor
                  neurodmc-experiment)
+# The secured loop's keystore (tools/keystore).
+if(TARGET neurodmc-keystore)
+  add_dependencies(neurodmc_cyclone_test neurodmc-keystore)
+endif()
 
 # The Cyclone ports against a fake controller in this process (no other process).
 neurodmc_add_test(neurodmc_cyclone_ports_test

@@ -2,7 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "plant/cyclone/cyclone_entities.h"
 #include "tests/integration/process_test_support.h"
 #include "tests/support/test_domain.h"
 
@@ -17,22 +21,60 @@ int ExitCode(process::ChildProcess& child, std::chrono::seconds timeout) {
   return code ? *code : child.Stop();
 }
 
-TEST(CyclonePlantTest, LockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess) {
-  const int cycles = 4;
+// An unsecured Cyclone participant on a loop's domain that keeps what it hears of the loop:
+// the measurements and disturbances of the plant, and the controls of the controller.
+class Outsider {
+ public:
+  Outsider(int domain, std::string loop_id)
+      : loop_id_(std::move(loop_id)),
+        participant_(domain),
+        measurements_(participant_),
+        disturbances_(participant_),
+        controls_(participant_) {}
+  // The samples of the loop received (and not yet counted) since the last call. Each reader
+  // keeps up to 1024 per loop.
+  long TakePlantSamples() { return TakeOfLoop(measurements_) + TakeOfLoop(disturbances_); }
+  long TakeControls() { return TakeOfLoop(controls_); }
+
+ private:
+  template <class T>
+  long TakeOfLoop(cyclone::Reader<T>& reader) {
+    long taken = 0;
+    reader.Take([&](const T& sample) { taken += loop_id_ == sample.loop_id; });
+    return taken;
+  }
+
+  std::string loop_id_;
+  cyclone::Participant participant_;
+  cyclone::Reader<neurodmc_Measurement> measurements_;
+  cyclone::Reader<neurodmc_Disturbance> disturbances_;
+  cyclone::Reader<neurodmc_ControlAction> controls_;
+};
+
+// Runs neurodmc-controller (Fast DDS) and neurodmc-cyclone-plant in lockstep for `cycles`
+// cycles of 300 samples, each with its extra arguments, and checks what the loop must show
+// however it is transported: every sample answered, none late or malformed, one controller,
+// and the ISE of each cycle the in-process wb-train's, learning and ending at the set points. The
+// plant's summary is left in folder/summary.json.
+void ExpectLockstepLoopLearnsExactlyAsInProcess(const std::string& folder,
+                                                const LoopCommand& command, int cycles,
+                                                std::vector<std::string> controller_args,
+                                                std::vector<std::string> plant_args) {
   const int samples = cycles * 300;  // 900-min cycles of 3-min samples
-  const std::string folder = TestFolder("cyclone_lockstep");
-  const LoopCommand command(TestDomain(), TestLoopId("cyclone"));
-  process::ChildProcess controller(
-      command("neurodmc-controller",
-              {"--samples", std::to_string(samples), "--checkpoint-every", "0"}),
-      folder + "/controller.log");
-  process::ChildProcess plant(
-      command("neurodmc-cyclone-plant", {"--lockstep", "--cycles", std::to_string(cycles),
-                                         "--summary", folder + "/summary.json"}),
-      folder + "/plant.log");
+  controller_args.insert(controller_args.end(),
+                         {"--samples", std::to_string(samples), "--checkpoint-every", "0"});
+  plant_args.insert(plant_args.end(), {"--lockstep", "--cycles", std::to_string(cycles),
+                                       "--summary", folder + "/summary.json"});
+  process::ChildProcess controller(command("neurodmc-controller", controller_args),
+                                   folder + "/controller.log");
+  process::ChildProcess plant(command("neurodmc-cyclone-plant", plant_args), folder + "/plant.log");
   ASSERT_EQ(ExitCode(plant, 120s), 0) << ReadFile(folder + "/plant.log");
   ASSERT_EQ(ExitCode(controller, 30s), 0) << ReadFile(folder + "/controller.log");
-  EXPECT_TRUE(FileContains(folder + "/controller.log", "stopped after 1200 samples (0 rejected"))
+  EXPECT_TRUE(FileContains(folder + "/controller.log",
+                           "stopped after " + std::to_string(samples) + " samples (0 rejected"))
+      << ReadFile(folder + "/controller.log");
+  // It is the loop's only controller: it must know its own statuses for its own.
+  EXPECT_FALSE(FileContains(folder + "/controller.log", "another controller"))
       << ReadFile(folder + "/controller.log");
 
   const nlohmann::json run = ReadJson(folder + "/summary.json");
@@ -57,7 +99,8 @@ TEST(CyclonePlantTest, LockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess
           << "cycle " << c + 1 << " CV " << i;
     }
   }
-  // Learning on the repeated pattern: the last cycle costs well under half the first.
+  // Learning on the repeated pattern: the last cycle costs well under half the first (in
+  // process 0.39 of it after 2 cycles, 0.26 after 4).
   EXPECT_LT(CycleTotal(ise[cycles - 1]), 0.5 * CycleTotal(ise[0])) << ise.dump();
 
   // The CVs end at their set points (x_D 96.25, x_B 0.5 mol%): within 0.02 mol%, against
@@ -69,6 +112,48 @@ TEST(CyclonePlantTest, LockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess
   for (std::size_t i = 0; i < y.size(); ++i) {
     EXPECT_NEAR(y[i].get<double>(), r[i].get<double>(), 0.02) << "CV " << i;
   }
+}
+
+TEST(CyclonePlantTest, LockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess) {
+  const int domain = TestDomain();
+  const std::string loop_id = TestLoopId("cyclone");
+  // What the secured test's outsider must not get, it gets here: the check can fail.
+  Outsider outsider(domain, loop_id);
+  // The outsider's readers are the plant's second: wait for the controller's too.
+  ExpectLockstepLoopLearnsExactlyAsInProcess(
+      TestFolder("cyclone_lockstep"), LoopCommand(domain, loop_id), 4, {}, {"--wait-readers", "2"});
+  EXPECT_GT(outsider.TakePlantSamples(), 0);
+  EXPECT_GT(outsider.TakeControls(), 0);
+}
+
+// The same loop under DDS Security (authentication, access control, encryption of
+// discovery, liveliness and data), from a keystore of one CA: the plant on Cyclone's security
+// plugins and the controller on Fast DDS's agree on the handshake, the keys and the
+// protection, and a participant without security hears nothing of the loop.
+TEST(CyclonePlantTest, SecuredLockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess) {
+  const std::string folder = TestFolder("cyclone_secured");
+  const std::string keystore = folder + "/keystore";
+  const std::vector<std::vector<std::string>> keystore_steps = {
+      {"init", keystore},
+      {"add", keystore, "plant", "--role", "plant"},
+      {"add", keystore, "controller", "--role", "controller"}};
+  for (const auto& step : keystore_steps) {
+    std::vector<std::string> argv{Binary("neurodmc-keystore")};
+    argv.insert(argv.end(), step.begin(), step.end());
+    process::ChildProcess tool(argv, folder + "/keystore.log");
+    ASSERT_EQ(ExitCode(tool, 60s), 0) << step[0] << ":\n" << ReadFile(folder + "/keystore.log");
+  }
+  const int domain = TestDomain();
+  const std::string loop_id = TestLoopId("cyclone-secured");
+  Outsider outsider(domain, loop_id);
+  // Two cycles: the handshakes and the encryption, not the learning, are what is new here.
+  ExpectLockstepLoopLearnsExactlyAsInProcess(folder, LoopCommand(domain, loop_id), 2,
+                                             {"--security", keystore + "/controller"},
+                                             {"--security", keystore + "/plant"});
+  EXPECT_EQ(ReadJson(folder + "/summary.json").value("secured", false), true)
+      << ReadFile(folder + "/plant.log");
+  EXPECT_EQ(outsider.TakePlantSamples(), 0);
+  EXPECT_EQ(outsider.TakeControls(), 0);
 }
 
 // A second Fast DDS reader of the Cyclone plant's topics: the monitor joins the Cyclone
