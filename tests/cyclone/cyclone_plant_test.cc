@@ -1,7 +1,9 @@
 // neurodmc-cyclone-plant (Cyclone DDS) in closed loop with neurodmc-controller (Fast DDS).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -224,6 +226,49 @@ TEST(CyclonePlantTest, RealTimeLoopWithFastDdsControllerLearns) {
   // shared machine can disturb one cycle, so the better of the two counts.
   EXPECT_LT(std::min(CycleTotal(ise[1]), CycleTotal(ise[2])), 0.5 * CycleTotal(ise[0]))
       << ise.dump();
+}
+
+// An enclave folder with every file a secured participant reads, each holding `text`,
+// but `left_out`.
+std::string FakeEnclave(const std::string& folder, const std::string& text,
+                        const std::string& left_out = "") {
+  std::filesystem::create_directories(folder);
+  for (const char* file : {"identity_ca.cert.pem", "cert.pem", "key.pem", "permissions_ca.cert.pem",
+                           "governance.p7s", "permissions.p7s"}) {
+    if (file != left_out) std::ofstream(folder + "/" + file) << text;
+  }
+  return folder;
+}
+
+TEST(CyclonePlantTest, AMissingEnclaveFileIsRefusedByNameBeforeAnyDdsEntity) {
+  const std::string folder = TestFolder("cyclone_no_permissions");
+  const std::string enclave = FakeEnclave(folder + "/plant", "x", "permissions.p7s");
+  process::ChildProcess plant(LoopCommand(TestDomain(), TestLoopId("nokey"))(
+                                  "neurodmc-cyclone-plant", {"--lockstep", "--security", enclave}),
+                              folder + "/plant.log");
+  EXPECT_EQ(ExitCode(plant, 30s), 1);
+  const std::string log = ReadFile(folder + "/plant.log");
+  EXPECT_NE(log.find("security enclave " + enclave + ": permissions.p7s is missing"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("waiting for"), std::string::npos) << log;  // failed before DDS
+}
+
+// NEURODMC_SECURITY as --security; files that are there but that DDS Security cannot use.
+TEST(CyclonePlantTest, AnEnclaveCycloneRefusesIsNamedInTheError) {
+  const std::string folder = TestFolder("cyclone_bad_enclave");
+  const std::string enclave = FakeEnclave(folder + "/plant", "not a certificate\n");
+  // The child inherits it; this process starts no thread of its own meanwhile.
+  ASSERT_EQ(setenv("NEURODMC_SECURITY", enclave.c_str(), 1), 0);
+  process::ChildProcess plant(
+      LoopCommand(TestDomain(), TestLoopId("badkey"))("neurodmc-cyclone-plant", {"--lockstep"}),
+      folder + "/plant.log");
+  unsetenv("NEURODMC_SECURITY");
+  EXPECT_EQ(ExitCode(plant, 30s), 1);
+  const std::string log = ReadFile(folder + "/plant.log");
+  EXPECT_NE(log.find("cannot create a secured participant on domain"), std::string::npos) << log;
+  EXPECT_NE(log.find("from the security enclave " + enclave), std::string::npos) << log;
+  EXPECT_EQ(log.find("waiting for"), std::string::npos) << log;
 }
 
 TEST(CyclonePlantTest, UnknownPatternIsAConfigErrorBeforeAnyDdsEntity) {
