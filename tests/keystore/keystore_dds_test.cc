@@ -1,0 +1,118 @@
+// The keystore's files as Fast DDS itself takes them: a participant made with an enclave's
+// dds.sec.* properties exists, its role's endpoints can be created and others cannot, and
+// the subject-order mistake that CheckEnclave names is one Fast DDS refuses.
+
+#include <gtest/gtest.h>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <memory>
+
+#include "control_actionPubSubTypes.h"
+#include "idl/topics.h"
+#include "measurementPubSubTypes.h"
+#include "tests/keystore/keystore_fixture.h"
+#include "tests/support/test_domain.h"
+#include "tools/keystore/dds_security_properties.h"
+#include "tools/keystore/enclave_layout.h"
+#include "tools/keystore/permissions_xml.h"
+#include "tools/keystore/roles.h"
+
+namespace neurodmc::keystore::testing {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+struct ParticipantDeleter {
+  void operator()(fdds::DomainParticipant* participant) const {
+    if (participant == nullptr) return;
+    participant->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+};
+using ParticipantPtr = std::unique_ptr<fdds::DomainParticipant, ParticipantDeleter>;
+
+ParticipantPtr SecuredParticipant(const fs::path& enclave) {
+  fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+  qos.name("keystore-test");
+  for (const auto& [name, value] : DdsSecurityProperties(enclave)) {
+    qos.properties().properties().emplace_back(name, value);
+  }
+  return ParticipantPtr(fdds::DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<fdds::DomainId_t>(neurodmc::testing::TestDomain()), qos));
+}
+
+// Whether a writer (or a reader) of @p topic can be created on @p participant.
+template <class PubSubType>
+bool CanCreate(fdds::DomainParticipant* participant, const char* topic_name, bool writer) {
+  fdds::TypeSupport type(new PubSubType());
+  if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) return false;
+  fdds::Topic* topic = participant->find_topic(topic_name, fdds::Duration_t(0, 0));
+  if (topic == nullptr) {
+    topic = participant->create_topic(topic_name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  }
+  if (topic == nullptr) return false;
+  if (writer) {
+    fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    return publisher != nullptr &&
+           publisher->create_datawriter(topic, fdds::DATAWRITER_QOS_DEFAULT) != nullptr;
+  }
+  fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  return subscriber != nullptr &&
+         subscriber->create_datareader(topic, fdds::DATAREADER_QOS_DEFAULT) != nullptr;
+}
+
+using KeystoreDdsTest = KeystoreTest;
+
+TEST_F(KeystoreDdsTest, AMonitorMayReadControlActionsButNotWriteThem) {
+  const fs::path enclave = Add("monitor1", "monitor");
+  ASSERT_TRUE(CheckEnclave(enclave).empty()) << Describe(CheckEnclave(enclave));
+  const ParticipantPtr participant = SecuredParticipant(enclave);
+  ASSERT_NE(participant, nullptr) << "Fast DDS refused a good enclave";
+  EXPECT_TRUE(CanCreate<neurodmc::ControlActionPubSubType>(participant.get(),
+                                                          dds::kControlActionTopic, false));
+  EXPECT_FALSE(CanCreate<neurodmc::ControlActionPubSubType>(participant.get(),
+                                                           dds::kControlActionTopic, true));
+}
+
+TEST_F(KeystoreDdsTest, APlantMayWriteMeasurementsButNotControlActions) {
+  const ParticipantPtr participant = SecuredParticipant(Add("plant1", "plant"));
+  ASSERT_NE(participant, nullptr) << "Fast DDS refused a good enclave";
+  EXPECT_TRUE(CanCreate<neurodmc::MeasurementPubSubType>(participant.get(), dds::kMeasurementTopic,
+                                                        true));
+  EXPECT_FALSE(CanCreate<neurodmc::ControlActionPubSubType>(participant.get(),
+                                                           dds::kControlActionTopic, true));
+}
+
+TEST_F(KeystoreDdsTest, ASubjectInAnotherOrderIsRefusedByFastDdsAndNamedByTheCheck) {
+  const fs::path enclave = Add("plant1", "plant");
+  const auto now = std::chrono::system_clock::now();
+  const std::string permissions = PermissionsXml("plant1", "O=neurodmc,OU=plant,CN=plant1",
+                                                 {now - kDay, now + kDay}, *FindRole("plant"));
+  WritePublic(EnclavePathsIn(enclave).permissions_xml, permissions);
+  WritePublic(EnclavePathsIn(enclave).permissions, SignWithKeystoreCa(keystore_, permissions));
+  EXPECT_TRUE(HasProblem(CheckEnclave(enclave), kPermissionsFile, "another order"));
+  EXPECT_EQ(SecuredParticipant(enclave), nullptr);
+}
+
+TEST_F(KeystoreDdsTest, ACertificateOfAnotherCaIsRefusedByFastDds) {
+  const fs::path enclave = Add("plant1", "plant");
+  IdentityOptions same;
+  same.name = "plant1";
+  same.role = "plant";
+  const EnclavePaths foreign = EnclavePathsIn(AddIdentity(OtherKeystore(), same));
+  fs::copy_file(foreign.certificate, EnclavePathsIn(enclave).certificate,
+                fs::copy_options::overwrite_existing);
+  fs::copy_file(foreign.private_key, EnclavePathsIn(enclave).private_key,
+                fs::copy_options::overwrite_existing);
+  EXPECT_TRUE(HasProblem(CheckEnclave(enclave), kCertificateFile, "another CA"));
+  EXPECT_EQ(SecuredParticipant(enclave), nullptr);
+}
+
+}  // namespace
+}  // namespace neurodmc::keystore::testing

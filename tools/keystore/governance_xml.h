@@ -1,0 +1,20 @@
+#pragma once
+
+// The domain governance every neurodmc keystore signs (OMG DDS Security 1.1 schema, as
+// Fast DDS 2.9 reads it): on domains 0..232 only authenticated participants with
+// permissions join; discovery, liveliness and every topic's metadata and data are
+// encrypted; every topic's readers and writers need a grant.
+
+#include <string>
+
+namespace neurodmc::keystore {
+
+/// The domains that the governance and the permissions cover: all of DDS's (Fast DDS
+/// allows 0..232).
+inline constexpr int kFirstSecuredDomain = 0;
+inline constexpr int kLastSecuredDomain = 232;
+
+/// The governance document (XML text).
+std::string GovernanceXml();
+
+}  // namespace neurodmc::keystore
