@@ -7,13 +7,17 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <memory>
 
 #include "control_actionPubSubTypes.h"
 #include "idl/topics.h"
+#include "measurement.h"
 #include "measurementPubSubTypes.h"
 #include "tests/keystore/keystore_fixture.h"
 #include "tests/support/test_domain.h"
@@ -52,7 +56,7 @@ template <class PubSubType>
 bool CanCreate(fdds::DomainParticipant* participant, const char* topic_name, bool writer) {
   fdds::TypeSupport type(new PubSubType());
   if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) return false;
-  fdds::Topic* topic = participant->find_topic(topic_name, fdds::Duration_t(0, 0));
+  auto* topic = dynamic_cast<fdds::Topic*>(participant->lookup_topicdescription(topic_name));
   if (topic == nullptr) {
     topic = participant->create_topic(topic_name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   }
@@ -87,6 +91,47 @@ TEST_F(KeystoreDdsTest, APlantMayWriteMeasurementsButNotControlActions) {
                                                         true));
   EXPECT_FALSE(CanCreate<neurodmc::ControlActionPubSubType>(participant.get(),
                                                            dds::kControlActionTopic, true));
+}
+
+// The whole handshake (authentication, permissions exchange, keys) with this governance:
+// a plant's measurement reaches a monitor.
+TEST_F(KeystoreDdsTest, APlantsMeasurementReachesAMonitor) {
+  const ParticipantPtr plant = SecuredParticipant(Add("plant1", "plant"));
+  const ParticipantPtr monitor = SecuredParticipant(Add("monitor1", "monitor"));
+  ASSERT_NE(plant, nullptr);
+  ASSERT_NE(monitor, nullptr);
+  fdds::TypeSupport plant_type(new neurodmc::MeasurementPubSubType());
+  fdds::TypeSupport monitor_type(new neurodmc::MeasurementPubSubType());
+  ASSERT_EQ(plant_type.register_type(plant.get()), ReturnCode_t::RETCODE_OK);
+  ASSERT_EQ(monitor_type.register_type(monitor.get()), ReturnCode_t::RETCODE_OK);
+  fdds::Topic* plant_topic = plant->create_topic(dds::kMeasurementTopic,
+                                                 plant_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* monitor_topic = monitor->create_topic(
+      dds::kMeasurementTopic, monitor_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  ASSERT_NE(plant_topic, nullptr);
+  ASSERT_NE(monitor_topic, nullptr);
+  fdds::DataWriter* writer = plant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT)
+                                 ->create_datawriter(plant_topic, fdds::DATAWRITER_QOS_DEFAULT);
+  fdds::DataReader* reader = monitor->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT)
+                                 ->create_datareader(monitor_topic, fdds::DATAREADER_QOS_DEFAULT);
+  ASSERT_NE(writer, nullptr);
+  ASSERT_NE(reader, nullptr);
+
+  neurodmc::Measurement sent;
+  sent.loop_id(neurodmc::testing::TestLoopId("keystore"));
+  sent.sequence_number(7);
+  // The reader is best-effort: write until one arrives, each wait bounded (20 s in all).
+  bool received = false;
+  for (int attempt = 0; attempt < 100 && !received; ++attempt) {
+    ASSERT_TRUE(writer->write(&sent));
+    received = reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 200000000));
+  }
+  ASSERT_TRUE(received) << "no measurement crossed the secured domain";
+  neurodmc::Measurement taken;
+  fdds::SampleInfo info;
+  ASSERT_EQ(reader->take_next_sample(&taken, &info), ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(taken.loop_id().to_string(), sent.loop_id().to_string());
+  EXPECT_EQ(taken.sequence_number(), 7u);
 }
 
 TEST_F(KeystoreDdsTest, ASubjectInAnotherOrderIsRefusedByFastDdsAndNamedByTheCheck) {

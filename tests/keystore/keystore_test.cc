@@ -3,6 +3,9 @@
 #include "tools/keystore/keystore.h"
 
 #include <gtest/gtest.h>
+#include <openssl/x509v3.h>
+
+#include <algorithm>
 
 #include "tests/keystore/keystore_fixture.h"
 #include "tools/keystore/certificate.h"
@@ -48,7 +51,10 @@ TEST_F(KeystoreCreationTest, TheSignedGovernanceIsTheGovernance) {
   const X509Ptr ca = LoadCertificate(EnclavePathsIn(enclave).permissions_ca);
   const SmimeVerdict verdict = VerifySmime(ReadTextFile(EnclavePathsIn(enclave).governance), ca.get());
   ASSERT_EQ(verdict.status, SmimeVerdict::Status::kOk) << verdict.detail;
-  EXPECT_EQ(verdict.content, GovernanceXml());
+  // S/MIME signs the text in its canonical form, with CRLF line ends.
+  std::string content = verdict.content;
+  content.erase(std::remove(content.begin(), content.end(), '\r'), content.end());
+  EXPECT_EQ(content, GovernanceXml());
   EXPECT_EQ(ReadTextFile(KeystorePathsIn(keystore_).governance_xml), GovernanceXml());
   for (const char* setting :
        {"<min>0</min>", "<max>232</max>",

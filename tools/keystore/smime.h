@@ -23,7 +23,7 @@ struct SmimeVerdict {
     kRefused,          ///< anything else PKCS7_verify refuses (an expired CA, a key usage)
   };
   Status status = Status::kUnreadable;
-  std::string content;  ///< the signed text (kOk only), as Fast DDS reads it
+  std::string content;  ///< the signed text (kOk only) as Fast DDS reads it: CRLF line ends
   std::string detail;   ///< why, for a person
 };
 
