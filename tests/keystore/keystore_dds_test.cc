@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "control_actionPubSubTypes.h"
+#include "idl/participant.h"
 #include "idl/topics.h"
 #include "measurement.h"
 #include "measurementPubSubTypes.h"
@@ -25,6 +26,17 @@
 #include "tools/keystore/enclave_layout.h"
 #include "tools/keystore/permissions_xml.h"
 #include "tools/keystore/roles.h"
+
+// GCC says ASan with __SANITIZE_ADDRESS__, Clang with __has_feature(address_sanitizer).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define KEYSTORE_TEST_ADDRESS_SANITIZER 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(KEYSTORE_TEST_ADDRESS_SANITIZER)
+#include <sanitizer/lsan_interface.h>
+#define KEYSTORE_TEST_LEAK_SANITIZER 1
+#endif
 
 namespace neurodmc::keystore::testing {
 namespace {
@@ -49,6 +61,16 @@ ParticipantPtr SecuredParticipant(const fs::path& enclave) {
   }
   return ParticipantPtr(fdds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<fdds::DomainId_t>(neurodmc::testing::TestDomain()), qos));
+}
+
+// A participant that Fast DDS is expected to refuse after authenticating it. Fast DDS 2.9
+// then leaks the local identity handle (PKIDH::get_identity_handle's): the library's, not
+// ours to free, so LeakSanitizer looks away during this one call.
+ParticipantPtr RefusedParticipant(const fs::path& enclave) {
+#if defined(KEYSTORE_TEST_LEAK_SANITIZER)
+  const __lsan::ScopedDisabler leaks_of_fast_dds;
+#endif
+  return SecuredParticipant(enclave);
 }
 
 // Whether a writer (or a reader) of @p topic can be created on @p participant.
@@ -121,10 +143,13 @@ TEST_F(KeystoreDdsTest, APlantsMeasurementReachesAMonitor) {
   sent.loop_id(neurodmc::testing::TestLoopId("keystore"));
   sent.sequence_number(7);
   // The reader is best-effort: write until one arrives, each wait bounded (20 s in all).
+  // (ToDdsDuration also links idl/participant.cc, whose ASan options skip Fast DDS's own
+  // new-delete mismatch when a writer is deleted.)
   bool received = false;
   for (int attempt = 0; attempt < 100 && !received; ++attempt) {
     ASSERT_TRUE(writer->write(&sent));
-    received = reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 200000000));
+    received = reader->wait_for_unread_message(
+        neurodmc::dds::detail::ToDdsDuration(std::chrono::milliseconds(200)));
   }
   ASSERT_TRUE(received) << "no measurement crossed the secured domain";
   neurodmc::Measurement taken;
@@ -142,7 +167,7 @@ TEST_F(KeystoreDdsTest, ASubjectInAnotherOrderIsRefusedByFastDdsAndNamedByTheChe
   WritePublic(EnclavePathsIn(enclave).permissions_xml, permissions);
   WritePublic(EnclavePathsIn(enclave).permissions, SignWithKeystoreCa(keystore_, permissions));
   EXPECT_TRUE(HasProblem(CheckEnclave(enclave), kPermissionsFile, "another order"));
-  EXPECT_EQ(SecuredParticipant(enclave), nullptr);
+  EXPECT_EQ(RefusedParticipant(enclave), nullptr);
 }
 
 TEST_F(KeystoreDdsTest, ACertificateOfAnotherCaIsRefusedByFastDds) {
