@@ -86,8 +86,8 @@ TEST_F(EnclaveCheckTest, AnExpiredCertificateIsNamedWithItsDate) {
   const auto now = std::chrono::system_clock::now();
   options.validity = {now - 10 * kDay, now - kDay};
   const std::vector<EnclaveProblem> problems = CheckEnclave(AddIdentity(keystore_, options));
-  EXPECT_TRUE(HasProblem(problems, kCertificateFile,
-                         "expired on " + FormatUtc(options.validity.not_after)))
+  EXPECT_TRUE(
+      HasProblem(problems, kCertificateFile, "expired on " + FormatUtc(options.validity.not_after)))
       << Describe(problems);
   EXPECT_TRUE(HasProblem(problems, kPermissionsFile, "expired on")) << Describe(problems);
 }
@@ -179,8 +179,8 @@ TEST_F(EnclaveCheckTest, ASubjectOfAnotherIdentityIsNamed) {
   const fs::path enclave = Add("plant1", "plant");
   const EnclavePaths paths = EnclavePathsIn(enclave);
   const auto now = std::chrono::system_clock::now();
-  const std::string permissions = PermissionsXml(
-      "plant2", "CN=plant2,OU=plant,O=neurodmc", {now - kDay, now + kDay}, *FindRole("plant"));
+  const std::string permissions = PermissionsXml("plant2", "CN=plant2,OU=plant,O=neurodmc",
+                                                 {now - kDay, now + kDay}, *FindRole("plant"));
   WritePublic(paths.permissions_xml, permissions);
   WritePublic(paths.permissions, SignWithKeystoreCa(keystore_, permissions));
   const std::vector<EnclaveProblem> problems = CheckEnclave(enclave);

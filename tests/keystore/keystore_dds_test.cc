@@ -101,18 +101,18 @@ TEST_F(KeystoreDdsTest, AMonitorMayReadControlActionsButNotWriteThem) {
   const ParticipantPtr participant = SecuredParticipant(enclave);
   ASSERT_NE(participant, nullptr) << "Fast DDS refused a good enclave";
   EXPECT_TRUE(CanCreate<neurodmc::ControlActionPubSubType>(participant.get(),
-                                                          dds::kControlActionTopic, false));
+                                                           dds::kControlActionTopic, false));
   EXPECT_FALSE(CanCreate<neurodmc::ControlActionPubSubType>(participant.get(),
-                                                           dds::kControlActionTopic, true));
+                                                            dds::kControlActionTopic, true));
 }
 
 TEST_F(KeystoreDdsTest, APlantMayWriteMeasurementsButNotControlActions) {
   const ParticipantPtr participant = SecuredParticipant(Add("plant1", "plant"));
   ASSERT_NE(participant, nullptr) << "Fast DDS refused a good enclave";
-  EXPECT_TRUE(CanCreate<neurodmc::MeasurementPubSubType>(participant.get(), dds::kMeasurementTopic,
-                                                        true));
+  EXPECT_TRUE(
+      CanCreate<neurodmc::MeasurementPubSubType>(participant.get(), dds::kMeasurementTopic, true));
   EXPECT_FALSE(CanCreate<neurodmc::ControlActionPubSubType>(participant.get(),
-                                                           dds::kControlActionTopic, true));
+                                                            dds::kControlActionTopic, true));
 }
 
 // The whole handshake (authentication, permissions exchange, keys) with this governance:
@@ -126,8 +126,8 @@ TEST_F(KeystoreDdsTest, APlantsMeasurementReachesAMonitor) {
   fdds::TypeSupport monitor_type(new neurodmc::MeasurementPubSubType());
   ASSERT_EQ(plant_type.register_type(plant.get()), ReturnCode_t::RETCODE_OK);
   ASSERT_EQ(monitor_type.register_type(monitor.get()), ReturnCode_t::RETCODE_OK);
-  fdds::Topic* plant_topic = plant->create_topic(dds::kMeasurementTopic,
-                                                 plant_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* plant_topic = plant->create_topic(dds::kMeasurementTopic, plant_type.get_type_name(),
+                                                 fdds::TOPIC_QOS_DEFAULT);
   fdds::Topic* monitor_topic = monitor->create_topic(
       dds::kMeasurementTopic, monitor_type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   ASSERT_NE(plant_topic, nullptr);

@@ -60,7 +60,8 @@ inline bool HasProblem(const std::vector<EnclaveProblem>& problems, const std::s
 /// The problems as text, for a failing assertion's message.
 inline std::string Describe(const std::vector<EnclaveProblem>& problems) {
   std::string text;
-  for (const EnclaveProblem& problem : problems) text += problem.file + ": " + problem.reason + "\n";
+  for (const EnclaveProblem& problem : problems)
+    text += problem.file + ": " + problem.reason + "\n";
   return text.empty() ? "no problem" : text;
 }
 

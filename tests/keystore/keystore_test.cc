@@ -49,7 +49,8 @@ TEST_F(KeystoreCreationTest, TheCaIsAnEcP256CaWithSha256) {
 TEST_F(KeystoreCreationTest, TheSignedGovernanceIsTheGovernance) {
   const fs::path enclave = Add("plant1", "plant");
   const X509Ptr ca = LoadCertificate(EnclavePathsIn(enclave).permissions_ca);
-  const SmimeVerdict verdict = VerifySmime(ReadTextFile(EnclavePathsIn(enclave).governance), ca.get());
+  const SmimeVerdict verdict =
+      VerifySmime(ReadTextFile(EnclavePathsIn(enclave).governance), ca.get());
   ASSERT_EQ(verdict.status, SmimeVerdict::Status::kOk) << verdict.detail;
   // S/MIME signs the text in its canonical form, with CRLF line ends.
   std::string content = verdict.content;
@@ -155,11 +156,13 @@ TEST_F(KeystoreCreationTest, TheIdentityIsSignedByTheCaWithItsSubjectAndValidity
   using std::chrono::seconds;
   EXPECT_EQ(std::chrono::duration_cast<seconds>(NotAfter(certificate.get()).time_since_epoch()),
             std::chrono::duration_cast<seconds>(options.validity.not_after.time_since_epoch()));
-  EXPECT_EQ(ReadTextFile(paths.identity_ca), ReadTextFile(KeystorePathsIn(keystore_).ca_certificate));
+  EXPECT_EQ(ReadTextFile(paths.identity_ca),
+            ReadTextFile(KeystorePathsIn(keystore_).ca_certificate));
   EXPECT_EQ(ReadTextFile(paths.permissions_ca), ReadTextFile(paths.identity_ca));
   const std::string permissions = ReadTextFile(paths.permissions_xml);
-  EXPECT_NE(permissions.find("<not_after>" + XmlDateTime(options.validity.not_after) + "</not_after>"),
-            std::string::npos)
+  EXPECT_NE(
+      permissions.find("<not_after>" + XmlDateTime(options.validity.not_after) + "</not_after>"),
+      std::string::npos)
       << permissions;
 }
 

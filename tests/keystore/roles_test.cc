@@ -14,9 +14,9 @@ namespace neurodmc::keystore {
 namespace {
 
 TEST(RolesTest, EveryRoleUsesOnlyTheContractsTopics) {
-  const std::set<std::string> topics = {
-      dds::kMeasurementTopic,      dds::kDisturbanceTopic, dds::kControlActionTopic,
-      dds::kControllerStatusTopic, dds::kSetPointTopic,    dds::kOperatorCommandTopic};
+  const std::set<std::string> topics = {dds::kMeasurementTopic,   dds::kDisturbanceTopic,
+                                        dds::kControlActionTopic, dds::kControllerStatusTopic,
+                                        dds::kSetPointTopic,      dds::kOperatorCommandTopic};
   ASSERT_EQ(Roles().size(), 6u);
   for (const Role& role : Roles()) {
     for (const std::string& topic : role.publish) EXPECT_EQ(topics.count(topic), 1u) << topic;

@@ -99,7 +99,8 @@ X509Ptr IssueCertificate(const CertificateRequest& request) {
   if (request.issuer != nullptr) {
     AddExtension(certificate.get(), issuer, NID_authority_key_identifier, "keyid:always");
   }
-  if (X509_sign(certificate.get(), issuer_key, EVP_sha256()) <= 0) Fail("cannot sign a certificate");
+  if (X509_sign(certificate.get(), issuer_key, EVP_sha256()) <= 0)
+    Fail("cannot sign a certificate");
   return certificate;
 }
 
@@ -112,9 +113,13 @@ std::string SubjectRfc2253(const X509* certificate) {
   return BioText(out.get());
 }
 
-TimePoint NotBefore(const X509* certificate) { return FromAsn1Time(X509_get0_notBefore(certificate)); }
+TimePoint NotBefore(const X509* certificate) {
+  return FromAsn1Time(X509_get0_notBefore(certificate));
+}
 
-TimePoint NotAfter(const X509* certificate) { return FromAsn1Time(X509_get0_notAfter(certificate)); }
+TimePoint NotAfter(const X509* certificate) {
+  return FromAsn1Time(X509_get0_notAfter(certificate));
+}
 
 std::string SubjectField(const X509* certificate, const char* field) {
   const X509_NAME* name = X509_get_subject_name(certificate);
@@ -138,7 +143,8 @@ std::string CertificatePem(const X509* certificate) {
 
 std::string PrivateKeyPem(const EVP_PKEY* key) {
   BioPtr out(BIO_new(BIO_s_mem()));
-  if (!out || PEM_write_bio_PrivateKey(out.get(), key, nullptr, nullptr, 0, nullptr, nullptr) != 1) {
+  if (!out ||
+      PEM_write_bio_PrivateKey(out.get(), key, nullptr, nullptr, 0, nullptr, nullptr) != 1) {
     Fail("cannot write a private key");
   }
   return BioText(out.get());

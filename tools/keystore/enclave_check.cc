@@ -195,8 +195,8 @@ class Inspection {
     }
     if (certificate != nullptr && X509_check_private_key(certificate, key.get()) != 1) {
       ERR_clear_error();
-      Problem(kPrivateKeyFile, std::string("does not match ") + kCertificateFile +
-                                   " (the key of another identity)");
+      Problem(kPrivateKeyFile,
+              std::string("does not match ") + kCertificateFile + " (the key of another identity)");
     }
   }
 
@@ -224,8 +224,9 @@ class Inspection {
     }
     if (root == nullptr || std::string(root->Name()) != "dds" ||
         root->FirstChildElement("domain_access_rules") == nullptr) {
-      Problem(kGovernanceFile, "signed, but not a governance document "
-                               "(<dds><domain_access_rules>)");
+      Problem(kGovernanceFile,
+              "signed, but not a governance document "
+              "(<dds><domain_access_rules>)");
     }
   }
 
@@ -276,19 +277,21 @@ class Inspection {
     }
     const std::optional<Role> role = RoleOfGrants(grant.publish, grant.subscribe);
     if (!role) {
-      Problem(kPermissionsFile, "its grants (publish: " + Join(grant.publish) + "; subscribe: " +
-                                    Join(grant.subscribe) + ") are no role's (" + RoleNames(", ") +
-                                    ")");
+      Problem(kPermissionsFile, "its grants (publish: " + Join(grant.publish) +
+                                    "; subscribe: " + Join(grant.subscribe) + ") are no role's (" +
+                                    RoleNames(", ") + ")");
     } else {
       report_.role = role->name;
-      const std::string unit = certificate != nullptr ? SubjectField(certificate, "OU") : role->name;
+      const std::string unit =
+          certificate != nullptr ? SubjectField(certificate, "OU") : role->name;
       if (unit != role->name) {
         Problem(kPermissionsFile, std::string("grants the topics of role ") + role->name +
                                       ", but the certificate is OU=" + unit);
       }
     }
     if (const std::string* readable = Text(kPermissionsXmlFile);
-        readable != nullptr && WithoutCarriageReturns(*readable) != WithoutCarriageReturns(*content)) {
+        readable != nullptr &&
+        WithoutCarriageReturns(*readable) != WithoutCarriageReturns(*content)) {
       Problem(kPermissionsXmlFile, std::string("differs from what ") + kPermissionsFile +
                                        " signs (Fast DDS reads only the signed one)");
     }

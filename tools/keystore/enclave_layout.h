@@ -37,12 +37,13 @@ struct KeystorePaths {
 
 /// The files of one enclave, as the dds.sec.* properties name them.
 struct EnclavePaths {
-  std::filesystem::path identity_ca;     ///< dds.sec.auth.builtin.PKI-DH.identity_ca
-  std::filesystem::path certificate;     ///< dds.sec.auth.builtin.PKI-DH.identity_certificate
-  std::filesystem::path private_key;     ///< dds.sec.auth.builtin.PKI-DH.private_key
-  std::filesystem::path permissions_ca;  ///< dds.sec.access.builtin.Access-Permissions.permissions_ca
-  std::filesystem::path governance;      ///< dds.sec.access.builtin.Access-Permissions.governance
-  std::filesystem::path permissions;     ///< dds.sec.access.builtin.Access-Permissions.permissions
+  std::filesystem::path identity_ca;  ///< dds.sec.auth.builtin.PKI-DH.identity_ca
+  std::filesystem::path certificate;  ///< dds.sec.auth.builtin.PKI-DH.identity_certificate
+  std::filesystem::path private_key;  ///< dds.sec.auth.builtin.PKI-DH.private_key
+  std::filesystem::path
+      permissions_ca;                 ///< dds.sec.access.builtin.Access-Permissions.permissions_ca
+  std::filesystem::path governance;   ///< dds.sec.access.builtin.Access-Permissions.governance
+  std::filesystem::path permissions;  ///< dds.sec.access.builtin.Access-Permissions.permissions
   std::filesystem::path permissions_xml;  ///< the readable copy (not read by DDS)
 };
 

@@ -13,9 +13,11 @@ std::string GovernanceXml() {
     <domain_rule>
       <domains>
         <id_range>
-          <min>)" + std::to_string(kFirstSecuredDomain) +
+          <min>)" +
+         std::to_string(kFirstSecuredDomain) +
          R"(</min>
-          <max>)" + std::to_string(kLastSecuredDomain) +
+          <max>)" +
+         std::to_string(kLastSecuredDomain) +
          R"(</max>
         </id_range>
       </domains>

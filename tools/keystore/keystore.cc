@@ -54,10 +54,12 @@ const char* const kLoopNarrowingRefusal =
 
 void RequireEnclaveName(const std::string& name) {
   const bool characters_ok =
-      !name.empty() && name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
-                                              "0123456789_.-") == std::string::npos;
+      !name.empty() && name.find_first_not_of(
+                           "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                           "0123456789_.-") == std::string::npos;
   if (!characters_ok) {
-    throw KeystoreRefusal("'" + name + "' is not an enclave name: use letters, digits, '_', '.' "
+    throw KeystoreRefusal("'" + name +
+                          "' is not an enclave name: use letters, digits, '_', '.' "
                           "and '-' only");
   }
   // The keystore's own folders, and names that are not a folder of their own.
@@ -108,13 +110,14 @@ fs::path AddIdentity(const fs::path& keystore, const IdentityOptions& options) {
   RequireEnclaveName(options.name);
   const std::optional<Role> role = FindRole(options.role);
   if (!role) {
-    throw KeystoreRefusal((options.role.empty() ? "a role is required"
-                                                : "unknown role '" + options.role + "'") +
-                          " (--role " + RoleNames() + ")");
+    throw KeystoreRefusal(
+        (options.role.empty() ? "a role is required" : "unknown role '" + options.role + "'") +
+        " (--role " + RoleNames() + ")");
   }
   const fs::path enclave = keystore / options.name;
   if (fs::exists(enclave) && !options.force) {
-    throw KeystoreRefusal(enclave.string() + " exists: not overwritten (--force replaces its "
+    throw KeystoreRefusal(enclave.string() +
+                          " exists: not overwritten (--force replaces its "
                           "key, certificate and permissions)");
   }
   const Ca ca = LoadCa(keystore);
@@ -135,8 +138,8 @@ fs::path AddIdentity(const fs::path& keystore, const IdentityOptions& options) {
   request.issuer = ca.certificate.get();
   request.issuer_key = ca.key.get();
   const X509Ptr certificate = IssueCertificate(request);
-  const std::string permissions = PermissionsXml(
-      options.name, SubjectRfc2253(certificate.get()), options.validity, *role);
+  const std::string permissions =
+      PermissionsXml(options.name, SubjectRfc2253(certificate.get()), options.validity, *role);
 
   // Written into a folder beside it, then renamed into place.
   const fs::path staging = keystore / ("." + options.name + ".new-" + std::to_string(getpid()));
@@ -150,11 +153,11 @@ fs::path AddIdentity(const fs::path& keystore, const IdentityOptions& options) {
     WriteTextFile(paths.certificate, CertificatePem(certificate.get()), kPublicFileMode);
     WriteTextFile(paths.identity_ca, ca_pem, kPublicFileMode);
     WriteTextFile(paths.permissions_ca, ca_pem, kPublicFileMode);
-    WriteTextFile(paths.governance,
-                  SignSmime(governance, ca.certificate.get(), ca.key.get()), kPublicFileMode);
+    WriteTextFile(paths.governance, SignSmime(governance, ca.certificate.get(), ca.key.get()),
+                  kPublicFileMode);
     WriteTextFile(paths.permissions_xml, permissions, kPublicFileMode);
-    WriteTextFile(paths.permissions,
-                  SignSmime(permissions, ca.certificate.get(), ca.key.get()), kPublicFileMode);
+    WriteTextFile(paths.permissions, SignSmime(permissions, ca.certificate.get(), ca.key.get()),
+                  kPublicFileMode);
     if (fs::exists(enclave)) fs::remove_all(enclave);
     fs::rename(staging, enclave);
   } catch (...) {

@@ -15,12 +15,23 @@ std::string Escaped(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -59,33 +70,36 @@ void AddTopics(const tinyxml2::XMLElement* rule, const char* kind, std::vector<s
 
 std::string PermissionsXml(const std::string& grant_name, const std::string& subject,
                            const Validity& validity, const Role& role) {
-  return R"(<?xml version="1.0" encoding="utf-8"?>
-<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
-     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-Security/20170801/omg_shared_ca_permissions.xsd">
-  <permissions>
-    <!-- role )" + std::string(role.name) +
-         R"( (neurodmc-keystore): its topics by name; loops share them, keyed by loop_id -->
-    <grant name=")" + Escaped(grant_name) + R"(">
-      <subject_name>)" + Escaped(subject) + R"(</subject_name>
-      <validity>
-        <!-- UTC -->
-        <not_before>)" + XmlDateTime(validity.not_before) + R"(</not_before>
-        <not_after>)" + XmlDateTime(validity.not_after) + R"(</not_after>
-      </validity>
-      <allow_rule>
-        <domains>
-          <id_range>
-            <min>)" + std::to_string(kFirstSecuredDomain) + R"(</min>
-            <max>)" + std::to_string(kLastSecuredDomain) + R"(</max>
-          </id_range>
-        </domains>
-)" + Criteria("publish", role.publish) + Criteria("subscribe", role.subscribe) +
-         R"(      </allow_rule>
-      <default>DENY</default>
-    </grant>
-  </permissions>
-</dds>
-)";
+  std::string xml;
+  const auto line = [&xml](const std::string& text) { xml += text + "\n"; };
+  line(R"(<?xml version="1.0" encoding="utf-8"?>)");
+  line(R"(<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance")");
+  line(
+      R"(     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-Security/20170801/omg_shared_ca_permissions.xsd">)");
+  line("  <permissions>");
+  line(std::string("    <!-- role ") + role.name +
+       " (neurodmc-keystore): its topics by name; loops share them, keyed by loop_id -->");
+  line("    <grant name=\"" + Escaped(grant_name) + "\">");
+  line("      <subject_name>" + Escaped(subject) + "</subject_name>");
+  line("      <validity>");
+  line("        <!-- UTC -->");
+  line("        <not_before>" + XmlDateTime(validity.not_before) + "</not_before>");
+  line("        <not_after>" + XmlDateTime(validity.not_after) + "</not_after>");
+  line("      </validity>");
+  line("      <allow_rule>");
+  line("        <domains>");
+  line("          <id_range>");
+  line("            <min>" + std::to_string(kFirstSecuredDomain) + "</min>");
+  line("            <max>" + std::to_string(kLastSecuredDomain) + "</max>");
+  line("          </id_range>");
+  line("        </domains>");
+  xml += Criteria("publish", role.publish) + Criteria("subscribe", role.subscribe);
+  line("      </allow_rule>");
+  line("      <default>DENY</default>");
+  line("    </grant>");
+  line("  </permissions>");
+  line("</dds>");
+  return xml;
 }
 
 PermissionsGrant ParsePermissions(const std::string& xml) {

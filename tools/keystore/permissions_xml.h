@@ -23,7 +23,7 @@ struct PermissionsGrant {
   std::string subject_name;
   std::string not_before;  ///< as written
   std::string not_after;
-  std::vector<std::string> publish;    ///< topics of every allow rule
+  std::vector<std::string> publish;  ///< topics of every allow rule
   std::vector<std::string> subscribe;
   std::string default_action;  ///< "DENY" or "ALLOW"
   int grant_count = 0;

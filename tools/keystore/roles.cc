@@ -25,7 +25,7 @@ std::vector<std::string> Sorted(std::vector<std::string> items) {
 }  // namespace
 
 const std::vector<Role>& Roles() {
-  static const std::vector<Role> roles = {
+  static const std::vector<Role> kRoles = {
       {"plant",
        "neurodmc-plant",
        {dds::kMeasurementTopic, dds::kDisturbanceTopic, dds::kSetPointTopic},
@@ -54,7 +54,7 @@ const std::vector<Role>& Roles() {
        {dds::kMeasurementTopic, dds::kDisturbanceTopic, dds::kSetPointTopic},
        {dds::kControlActionTopic, dds::kControllerStatusTopic}},
   };
-  return roles;
+  return kRoles;
 }
 
 std::optional<Role> FindRole(const std::string& name) {

@@ -51,8 +51,8 @@ bool PrintReport(const fs::path& enclave) {
                 report.problems.size() == 1 ? "" : "s");
     return false;
   }
-  std::printf("OK %s: %s, role %s, expires %s\n", enclave.string().c_str(),
-              report.subject.c_str(), report.role.c_str(), report.expires.c_str());
+  std::printf("OK %s: %s, role %s, expires %s\n", enclave.string().c_str(), report.subject.c_str(),
+              report.role.c_str(), report.expires.c_str());
   return true;
 }
 
@@ -99,9 +99,10 @@ int Check(const Options& options) {
     }
   }
   if (enclaves.empty()) {
-    std::printf("%s: a keystore without enclaves (add one: neurodmc-keystore add %s NAME --role "
-                "ROLE)\n",
-                dir.string().c_str(), dir.string().c_str());
+    std::printf(
+        "%s: a keystore without enclaves (add one: neurodmc-keystore add %s NAME --role "
+        "ROLE)\n",
+        dir.string().c_str(), dir.string().c_str());
     return kExitProblems;
   }
   std::sort(enclaves.begin(), enclaves.end());
@@ -132,8 +133,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
 
   CLI::App* add = app.add_subcommand(
-      "add", "create the enclave DIR/NAME: a key, a certificate CN=NAME,OU=ROLE,O=neurodmc "
-             "and the signed permissions of ROLE");
+      "add",
+      "create the enclave DIR/NAME: a key, a certificate CN=NAME,OU=ROLE,O=neurodmc "
+      "and the signed permissions of ROLE");
   add->add_option("DIR", options.dir, "the keystore folder (made by init)")->required();
   add->add_option("NAME", options.name, "the enclave's name: letters, digits, _ . -")->required();
   add->add_option("--role", options.role, "what the process may do: " + keystore::RoleNames());
@@ -147,8 +149,9 @@ int main(int argc, char** argv) {
                   "loops share the topics, keyed by loop_id)");
 
   CLI::App* check = app.add_subcommand(
-      "check", "check the enclave DIR/NAME (or the enclave folder DIR, or every enclave of "
-               "the keystore DIR) as Fast DDS will use it; prints FILE: reason per problem");
+      "check",
+      "check the enclave DIR/NAME (or the enclave folder DIR, or every enclave of "
+      "the keystore DIR) as Fast DDS will use it; prints FILE: reason per problem");
   check->add_option("DIR", options.dir, "the keystore folder, or an enclave folder")->required();
   check->add_option("NAME", options.name, "the enclave's name");
 
