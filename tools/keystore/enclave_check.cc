@@ -161,12 +161,15 @@ class Inspection {
       case X509_V_ERR_CERT_SIGNATURE_FAILURE:
       case X509_V_ERR_DEPTH_ZERO_SELF_SIGNED_CERT:
       case X509_V_ERR_SELF_SIGNED_CERT_IN_CHAIN: {
-        BioPtr issuer(BIO_new(BIO_s_mem()));
-        X509_NAME_print_ex(issuer.get(), X509_get_issuer_name(certificate), 0,
+        BioPtr issuer_name(BIO_new(BIO_s_mem()));
+        X509_NAME_print_ex(issuer_name.get(), X509_get_issuer_name(certificate), 0,
                            XN_FLAG_RFC2253 & ~ASN1_STRFLGS_ESC_MSB);
-        Problem(kCertificateFile, "signed by another CA: its issuer is '" + BioText(issuer.get()) +
-                                      "', not the CA of " + kIdentityCaFile + " ('" +
-                                      SubjectRfc2253(ca) + "' with its own key)");
+        const std::string issuer = BioText(issuer_name.get());
+        const std::string identity_ca = SubjectRfc2253(ca);
+        Problem(kCertificateFile,
+                "signed by another CA: its issuer is '" + issuer + "', the CA of " +
+                    kIdentityCaFile + " is '" + identity_ca + "'" +
+                    (issuer == identity_ca ? " (the same name, but another key)" : ""));
         return;
       }
       default:

@@ -1,7 +1,10 @@
 #include "tools/keystore/keystore.h"
 
+#include <openssl/rand.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <stdexcept>
 #include <system_error>
 
 #include "tools/keystore/certificate.h"
@@ -37,6 +40,17 @@ Ca LoadCa(const fs::path& keystore) {
 void CreateFolder(const fs::path& folder, fs::perms mode) {
   fs::create_directories(folder);
   fs::permissions(folder, mode);
+}
+
+// "2026-12-25 3f09a1c4": today (UTC) and 32 random bits.
+std::string CaId() {
+  unsigned char random[4];
+  if (RAND_bytes(random, sizeof random) != 1) {
+    throw std::runtime_error("no random bytes for the CA's name: " + OpenSslErrors());
+  }
+  char hex[9];
+  std::snprintf(hex, sizeof hex, "%02x%02x%02x%02x", random[0], random[1], random[2], random[3]);
+  return XmlDateTime(std::chrono::system_clock::now()).substr(0, 10) + " " + hex;
 }
 
 void RemoveQuietly(const fs::path& folder) {
@@ -80,10 +94,9 @@ void CreateKeystore(const fs::path& keystore, const KeystoreOptions& options) {
   }
   EvpPkeyPtr key = GenerateEcKey();
   CertificateRequest request;
-  // A CA of its own name for each keystore, so a person reading "signed by another CA"
-  // sees which.
-  request.subject = {{"O", kOrganization},
-                     {"CN", "neurodmc keystore CA " + XmlDateTime(options.validity.not_before)}};
+  // A CA of its own name for each keystore, so that a person reading "signed by another CA"
+  // sees which: its creation date and a random id.
+  request.subject = {{"O", kOrganization}, {"CN", "neurodmc CA " + CaId()}};
   request.key = key.get();
   request.validity = options.validity;
   request.is_ca = true;
