@@ -58,6 +58,10 @@ neurodmc_include_probe(process_to_config neurodmc_process tools/config/config_no
 neurodmc_include_probe(metrics_to_controller neurodmc_metrics controller/dmc.h forbidden)
 neurodmc_include_probe(plant_config_to_controller neurodmc_plant_config controller/dmc.h forbidden)
 neurodmc_include_probe(config_uses_controller neurodmc_config controller/dmc.h allowed)
+# The keystore knows no DDS: processes of either vendor check their enclave with it.
+neurodmc_include_probe(keystore_uses_keystore neurodmc_keystore tools/keystore/enclave_check.h
+                       allowed)
+neurodmc_include_probe(keystore_to_idl neurodmc_keystore idl/participant.h forbidden)
 
 # What the binaries link: the plant processes carry no controller or learner code. The
 # controller binary is the control: it must have them, or the check proves nothing.
