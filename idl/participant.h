@@ -43,7 +43,7 @@ struct ParticipantOptions {
   /// DDS Security: this participant's identity and permissions; empty: unsecured. The files
   /// are the caller's to check first (tools/keystore), since Fast DDS reports any fault in
   /// them only as "could not create a participant".
-  SecurityFiles security;
+  SecurityFiles security = {};
 };
 
 namespace detail {

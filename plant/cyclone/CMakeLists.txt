@@ -24,8 +24,8 @@ idlc_generate(TARGET neurodmc_cyclone_idl FILES
 # idlc_generate's INTERFACE library hands its .c files to every target that links it; this
 # library compiles them once and passes on only the headers.
 add_library(neurodmc_cyclone cyclone_entities.cc cyclone_qos.cc cyclone_security.cc)
-target_link_libraries(neurodmc_cyclone PRIVATE neurodmc_cyclone_idl PUBLIC CycloneDDS::ddsc
-                      Eigen3::Eigen neurodmc_topics)
+target_link_libraries(neurodmc_cyclone PRIVATE neurodmc_cyclone_idl neurodmc_keystore
+                      PUBLIC CycloneDDS::ddsc Eigen3::Eigen neurodmc_topics)
 neurodmc_expose_headers(neurodmc_cyclone FOLDER plant/cyclone
   HEADERS cyclone_entities.h cyclone_qos.h cyclone_security.h cyclone_types.h cyclone_wire.h)
 

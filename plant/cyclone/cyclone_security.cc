@@ -3,8 +3,10 @@
 #include <dds/dds.h>
 
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
+
+#include "tools/keystore/enclave_check.h"
+#include "tools/keystore/enclave_layout.h"
 
 namespace neurodmc::cyclone {
 namespace {
@@ -20,52 +22,25 @@ constexpr const char* kAccessLibrary = nullptr;
 constexpr const char* kCryptoLibrary = nullptr;
 #endif
 
-// The files of an enclave that a participant reads (the keystore also leaves permissions.xml,
-// a readable copy of permissions.p7s).
-constexpr const char* kIdentityCa = "identity_ca.cert.pem";
-constexpr const char* kCertificate = "cert.pem";
-constexpr const char* kPrivateKey = "key.pem";
-constexpr const char* kPermissionsCa = "permissions_ca.cert.pem";
-constexpr const char* kGovernance = "governance.p7s";
-constexpr const char* kPermissions = "permissions.p7s";
-
 std::filesystem::path AbsoluteEnclave(const std::string& enclave) {
   return std::filesystem::absolute(std::filesystem::path(enclave)).lexically_normal();
 }
 
-std::string FileUri(const std::filesystem::path& enclave, const char* file) {
-  return "file:" + (enclave / file).string();
-}
+std::string FileUri(const std::filesystem::path& file) { return "file:" + file.string(); }
 
 }  // namespace
 
 bool SecurityAvailable() { return kAuthLibrary != nullptr; }
-
-void RequireEnclaveFiles(const std::string& enclave) {
-  const std::filesystem::path folder = AbsoluteEnclave(enclave);
-  std::error_code error;
-  if (!std::filesystem::is_directory(folder, error)) {
-    throw std::runtime_error("security enclave " + folder.string() + " is not a folder");
-  }
-  for (const char* file :
-       {kIdentityCa, kCertificate, kPrivateKey, kPermissionsCa, kGovernance, kPermissions}) {
-    const std::filesystem::path path = folder / file;
-    std::ifstream in(path, std::ios::binary);
-    if (!std::filesystem::is_regular_file(path, error) || !in || in.peek() == EOF) {
-      throw std::runtime_error("security enclave " + folder.string() + ": " + file +
-                               " is missing, empty or unreadable");
-    }
-  }
-}
 
 Qos SecureParticipantQos(const std::string& enclave) {
   if (!SecurityAvailable()) {
     throw std::runtime_error(
         "--security: the Cyclone DDS this was built with has no DDS Security plugins");
   }
-  // Until the keystore's own check (keystore::RequireValidEnclave) replaces this one.
-  RequireEnclaveFiles(enclave);
-  const std::filesystem::path folder = AbsoluteEnclave(enclave);
+  // Cyclone itself does not even check that key.pem belongs to cert.pem: a wrong one comes
+  // up and silently matches no one.
+  keystore::RequireValidEnclave(enclave);
+  const keystore::EnclavePaths files = keystore::EnclavePathsIn(AbsoluteEnclave(enclave));
   Qos qos;
   const auto set = [&](const char* name, const std::string& value) {
     dds_qset_prop(qos.get(), name, value.c_str());
@@ -73,15 +48,15 @@ Qos SecureParticipantQos(const std::string& enclave) {
   set("dds.sec.auth.library.path", kAuthLibrary);
   set("dds.sec.auth.library.init", "init_authentication");
   set("dds.sec.auth.library.finalize", "finalize_authentication");
-  set("dds.sec.auth.identity_ca", FileUri(folder, kIdentityCa));
-  set("dds.sec.auth.identity_certificate", FileUri(folder, kCertificate));
-  set("dds.sec.auth.private_key", FileUri(folder, kPrivateKey));
+  set("dds.sec.auth.identity_ca", FileUri(files.identity_ca));
+  set("dds.sec.auth.identity_certificate", FileUri(files.certificate));
+  set("dds.sec.auth.private_key", FileUri(files.private_key));
   set("dds.sec.access.library.path", kAccessLibrary);
   set("dds.sec.access.library.init", "init_access_control");
   set("dds.sec.access.library.finalize", "finalize_access_control");
-  set("dds.sec.access.permissions_ca", FileUri(folder, kPermissionsCa));
-  set("dds.sec.access.governance", FileUri(folder, kGovernance));
-  set("dds.sec.access.permissions", FileUri(folder, kPermissions));
+  set("dds.sec.access.permissions_ca", FileUri(files.permissions_ca));
+  set("dds.sec.access.governance", FileUri(files.governance));
+  set("dds.sec.access.permissions", FileUri(files.permissions));
   set("dds.sec.crypto.library.path", kCryptoLibrary);
   set("dds.sec.crypto.library.init", "init_crypto");
   set("dds.sec.crypto.library.finalize", "finalize_crypto");

@@ -15,14 +15,12 @@ namespace neurodmc::cyclone {
 /// Whether this build's Cyclone DDS ships the security plugins.
 bool SecurityAvailable();
 
-/// Checks that every file a participant needs from @p enclave is there and readable.
-/// @throws std::runtime_error naming the enclave and the first file that is not.
-void RequireEnclaveFiles(const std::string& enclave);
-
 /// The participant QoS that makes a secured participant from @p enclave's files: the
 /// three plugins, the identity CA, certificate and key, the permissions CA, the signed
 /// governance and permissions, as file: URIs with absolute paths.
-/// @throws std::runtime_error when security is not available, or as RequireEnclaveFiles.
+/// @throws std::runtime_error when security is not available, or naming each file of the
+///         enclave that is missing, expired, wrongly signed or not this identity's
+///         (keystore::RequireValidEnclave).
 Qos SecureParticipantQos(const std::string& enclave);
 
 }  // namespace neurodmc::cyclone

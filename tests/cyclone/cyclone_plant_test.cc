@@ -248,14 +248,14 @@ TEST(CyclonePlantTest, AMissingEnclaveFileIsRefusedByNameBeforeAnyDdsEntity) {
                               folder + "/plant.log");
   EXPECT_EQ(ExitCode(plant, 30s), 1);
   const std::string log = ReadFile(folder + "/plant.log");
-  EXPECT_NE(log.find("security enclave " + enclave + ": permissions.p7s is missing"),
-            std::string::npos)
-      << log;
+  EXPECT_NE(log.find("security enclave " + enclave + ": "), std::string::npos) << log;
+  EXPECT_NE(log.find("permissions.p7s: missing"), std::string::npos) << log;
   EXPECT_EQ(log.find("waiting for"), std::string::npos) << log;  // failed before DDS
 }
 
-// NEURODMC_SECURITY as --security; files that are there but that DDS Security cannot use.
-TEST(CyclonePlantTest, AnEnclaveCycloneRefusesIsNamedInTheError) {
+// NEURODMC_SECURITY as --security; files that are there but that DDS Security cannot use:
+// refused by the keystore's check, by file, before Cyclone is asked.
+TEST(CyclonePlantTest, AnEnclaveOfUnusableFilesIsRefusedByName) {
   const std::string folder = TestFolder("cyclone_bad_enclave");
   const std::string enclave = FakeEnclave(folder + "/plant", "not a certificate\n");
   // The child inherits it; this process starts no thread of its own meanwhile.
@@ -266,8 +266,8 @@ TEST(CyclonePlantTest, AnEnclaveCycloneRefusesIsNamedInTheError) {
   unsetenv("NEURODMC_SECURITY");
   EXPECT_EQ(ExitCode(plant, 30s), 1);
   const std::string log = ReadFile(folder + "/plant.log");
-  EXPECT_NE(log.find("cannot create a secured participant on domain"), std::string::npos) << log;
-  EXPECT_NE(log.find("from the security enclave " + enclave), std::string::npos) << log;
+  EXPECT_NE(log.find("security enclave " + enclave + ": "), std::string::npos) << log;
+  EXPECT_NE(log.find("cert.pem: "), std::string::npos) << log;
   EXPECT_EQ(log.find("waiting for"), std::string::npos) << log;
 }
 

@@ -58,7 +58,7 @@ TEST_F(KeystoreCreationTest, TheSignedGovernanceIsTheGovernance) {
   EXPECT_EQ(content, GovernanceXml());
   EXPECT_EQ(ReadTextFile(KeystorePathsIn(keystore_).governance_xml), GovernanceXml());
   for (const char* setting :
-       {"<min>0</min>", "<max>232</max>",
+       {"<min>0</min>", "<max>230</max>",
         "<allow_unauthenticated_participants>false</allow_unauthenticated_participants>",
         "<enable_join_access_control>true</enable_join_access_control>",
         "<discovery_protection_kind>ENCRYPT</discovery_protection_kind>",

@@ -17,7 +17,7 @@ TEST(RolesTest, EveryRoleUsesOnlyTheContractsTopics) {
   const std::set<std::string> topics = {dds::kMeasurementTopic,   dds::kDisturbanceTopic,
                                         dds::kControlActionTopic, dds::kControllerStatusTopic,
                                         dds::kSetPointTopic,      dds::kOperatorCommandTopic};
-  ASSERT_EQ(Roles().size(), 6u);
+  ASSERT_EQ(Roles().size(), 7u);
   for (const Role& role : Roles()) {
     for (const std::string& topic : role.publish) EXPECT_EQ(topics.count(topic), 1u) << topic;
     for (const std::string& topic : role.subscribe) EXPECT_EQ(topics.count(topic), 1u) << topic;
@@ -44,7 +44,7 @@ TEST(RolesTest, TheTableNamesEveryRoleAndTopic) {
   const std::string table = RoleTable();
   for (const Role& role : Roles()) EXPECT_NE(table.find(role.name), std::string::npos);
   EXPECT_NE(table.find(dds::kOperatorCommandTopic), std::string::npos);
-  EXPECT_EQ(RoleNames(), "plant|controller|monitor|operator|steptest|replay");
+  EXPECT_EQ(RoleNames(), "plant|controller|monitor|operator|steptest|replay|relay");
 }
 
 }  // namespace

@@ -97,7 +97,7 @@ Refusal StartWith(const std::string& folder, const std::string& binary,
 
 void CopyEnclave(const fs::path& from, const fs::path& to) {
   fs::create_directories(to);
-  fs::copy(from, to, fs::copy_options::overwrite_existing);
+  fs::copy(from, to, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
 }
 
 TEST(IdentityTest, AProcessRefusesABadIdentityNamingTheFileAndTheReason) {
@@ -142,7 +142,8 @@ TEST(IdentityTest, AProcessRefusesABadIdentityNamingTheFileAndTheReason) {
     const Refusal refusal = StartWith(folder, c.binary, c.enclave.string(), c.by_environment);
     ASSERT_TRUE(refusal.exit_code.has_value()) << "it did not refuse to start\n" << refusal.log;
     EXPECT_NE(*refusal.exit_code, 0) << refusal.log;
-    EXPECT_NE(refusal.log.find((c.enclave / c.file).string()), std::string::npos) << refusal.log;
+    EXPECT_NE(refusal.log.find(c.enclave.string()), std::string::npos) << refusal.log;
+    EXPECT_NE(refusal.log.find(c.file + ": "), std::string::npos) << refusal.log;
     EXPECT_NE(refusal.log.find(c.reason), std::string::npos) << refusal.log;
     // Refused before Fast DDS was asked: its generic error never shows.
     EXPECT_EQ(refusal.log.find("could not create a participant"), std::string::npos)

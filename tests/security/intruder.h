@@ -4,6 +4,7 @@
 // counts what it hears, and (when told to) keeps publishing controls, set points and
 // operator commands for the loop, as an attacker on the plant network would.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -35,14 +36,18 @@ class Intruder {
         }()),
         measurements_(participant_, Counting<neurodmc::Measurement>()),
         disturbances_(participant_, Counting<neurodmc::Disturbance>()),
-        controls_(participant_, Counting<neurodmc::ControlAction>()),
-        statuses_(participant_, Counting<neurodmc::ControllerStatus>()),
-        set_points_(participant_, Counting<neurodmc::SetPoint>()) {
-    if (!inject) return;
-    control_writer_.emplace(participant_);
-    set_point_writer_.emplace(participant_);
-    command_writer_.emplace(participant_);
-    injector_ = std::thread([this] { Inject(); });
+        statuses_(participant_, Counting<neurodmc::ControllerStatus>()) {
+    // A reader of the topics it writes would hear itself: it listens to those only when
+    // it does not write.
+    if (inject) {
+      control_writer_.emplace(participant_);
+      set_point_writer_.emplace(participant_);
+      command_writer_.emplace(participant_);
+    } else {
+      controls_.emplace(participant_, Counting<neurodmc::ControlAction>());
+      set_points_.emplace(participant_, Counting<neurodmc::SetPoint>());
+    }
+    worker_ = std::thread([this] { Run(); });
   }
   ~Intruder() {
     {
@@ -50,27 +55,32 @@ class Intruder {
       stop_ = true;
     }
     stopped_.notify_all();
-    if (injector_.joinable()) injector_.join();
+    if (worker_.joinable()) worker_.join();
   }
   Intruder(const Intruder&) = delete;
   Intruder& operator=(const Intruder&) = delete;
 
-  // Every sample of any loop it received, on the five topics the loop's processes publish.
+  // Every sample of any loop it received, on the topics the loop's processes publish (but
+  // those it writes itself).
   long heard() const { return heard_; }
-  // The secured endpoints its readers and writers were paired with (0: none would talk).
-  int matched() const {
+  // The most endpoints its readers and writers were paired with at once while it ran (0:
+  // no secured one would talk to it).
+  int peak_matched() const { return peak_matched_; }
+  // The samples it wrote (injecting).
+  long injected() const { return injected_; }
+
+ private:
+  int Matched() const {
     int n = measurements_.matched_writers() + disturbances_.matched_writers() +
-            controls_.matched_writers() + statuses_.matched_writers() +
-            set_points_.matched_writers();
+            statuses_.matched_writers();
+    if (controls_) n += controls_->matched_writers() + set_points_->matched_writers();
     if (control_writer_) {
       n += control_writer_->matched_readers() + set_point_writer_->matched_readers() +
            command_writer_->matched_readers();
     }
     return n;
   }
-  long injected() const { return injected_; }
 
- private:
   template <class T>
   dds::ReaderOptions<T> Counting() {
     dds::ReaderOptions<T> options;
@@ -78,11 +88,18 @@ class Intruder {
     return options;
   }
 
-  // A control far from any the controller would send, for the samples ahead; a set point
-  // far off; learning off, manual and a reset: each would change the run's numbers.
-  void Inject() {
+  // Every 5 ms: notes its matches, and (injecting) writes a control far from any the
+  // controller would send, for the samples ahead, a set point far off, and learning off,
+  // manual or a reset: each would change the run's numbers.
+  void Run() {
     std::unique_lock<std::mutex> lock(mutex_);
     for (unsigned long long k = 0; !stop_; ++k) {
+      peak_matched_ = std::max(peak_matched_.load(), Matched());
+      // A pace, not a wait for an event: the attack goes on until the test ends it.
+      if (!control_writer_) {
+        stopped_.wait_for(lock, std::chrono::milliseconds(5), [this] { return stop_; });
+        continue;
+      }
       neurodmc::ControlAction control;
       control.loop_id(loop_id_);
       control.sequence_number(k);
@@ -110,18 +127,19 @@ class Intruder {
   dds::Participant participant_;
   std::atomic<long> heard_{0};
   std::atomic<long> injected_{0};
+  std::atomic<int> peak_matched_{0};
   dds::TypedReader<neurodmc::Measurement> measurements_;
   dds::TypedReader<neurodmc::Disturbance> disturbances_;
-  dds::TypedReader<neurodmc::ControlAction> controls_;
   dds::TypedReader<neurodmc::ControllerStatus> statuses_;
-  dds::TypedReader<neurodmc::SetPoint> set_points_;
+  std::optional<dds::TypedReader<neurodmc::ControlAction>> controls_;
+  std::optional<dds::TypedReader<neurodmc::SetPoint>> set_points_;
   std::optional<dds::TypedWriter<neurodmc::ControlAction>> control_writer_;
   std::optional<dds::TypedWriter<neurodmc::SetPoint>> set_point_writer_;
   std::optional<dds::TypedWriter<neurodmc::OperatorCommand>> command_writer_;
   std::mutex mutex_;
   std::condition_variable stopped_;
   bool stop_ = false;  // guarded by mutex_
-  std::thread injector_;
+  std::thread worker_;
 };
 
 }  // namespace neurodmc::testing

@@ -77,7 +77,7 @@ CapturedRun RunCaptured(const std::string& folder, LoopPlacement where, int cycl
     Intruder listener(domain, loop_id, /*inject=*/false);
     run.loop = RunLockstepLoop(folder, domain, loop_id, cycles, where);
     run.intruder_heard = listener.heard();
-    run.intruder_matched = listener.matched();
+    run.intruder_matched = listener.peak_matched();
   }
   run.capture = capture.Stop();
   run.capture_report = capture.Report();
@@ -145,7 +145,7 @@ TEST(SecuredLoopTest, AnUnsecuredParticipantCannotInjectControlsSetPointsOrComma
     Intruder attacker(domain, loop, /*inject=*/true);
     run = RunLockstepLoop(folder, domain, loop, cycles, where);
     injected = attacker.injected();
-    matched = attacker.matched();
+    matched = attacker.peak_matched();
     heard = attacker.heard();
   }
   // Every written control, set point and command (LEARNING_OFF, MANUAL, RESET_WEIGHTS) would
@@ -167,12 +167,15 @@ TEST(SecuredLoopTest, UnsecuredTheSameAttackerChangesTheRun) {
   const int domain = TestDomain();
   LoopResult run;
   int matched = 0;
+  long heard = 0;
   {
     Intruder attacker(domain, loop, /*inject=*/true);
     run = RunLockstepLoop(folder, domain, loop, cycles, LoopPlacement{});
-    matched = attacker.matched();
+    matched = attacker.peak_matched();
+    heard = attacker.heard();
   }
   EXPECT_GT(matched, 0);
+  EXPECT_GT(heard, 0);
   EXPECT_GT(InjectedSamplesLogged(folder + "/log.sqlite"), 0)
       << "the attacker's samples reached no one: the secured test would not see them\n"
       << run.logs;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,6 +27,7 @@ inline int RunKeystore(const std::vector<std::string>& args, const std::string& 
 // KEYSTORE = @p folder/keystore with one identity per (name, role); returns KEYSTORE.
 inline std::string MakeTestKeystore(const std::string& folder,
                                     const std::vector<std::pair<std::string, std::string>>& ids) {
+  std::filesystem::create_directories(folder);
   const std::string keystore = folder + "/keystore";
   const std::string log = folder + "/keystore.log";
   EXPECT_EQ(RunKeystore({"init", keystore}, log), 0) << ReadFile(log);

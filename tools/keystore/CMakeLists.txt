@@ -18,6 +18,7 @@ add_library(neurodmc_keystore
   keystore.cc
   enclave_check.cc
   dds_security_properties.cc
+  throwaway_keystore.cc
 )
 neurodmc_expose_headers(neurodmc_keystore FOLDER tools/keystore)
 target_link_libraries(neurodmc_keystore PUBLIC OpenSSL::Crypto PRIVATE neurodmc_topics tinyxml2::tinyxml2)

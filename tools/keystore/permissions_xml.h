@@ -2,7 +2,7 @@
 
 // One process's permissions document (OMG DDS Security 1.1 schema, as Fast DDS 2.9 reads
 // it): one grant for the certificate's subject, valid as long as the certificate, on
-// domains 0..232, allowing its role's topics by name and denying everything else. And the
+// domains 0..230, allowing its role's topics by name and denying everything else. And the
 // reading back of such a document, for `check`.
 
 #include <string>

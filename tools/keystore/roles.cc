@@ -53,6 +53,14 @@ const std::vector<Role>& Roles() {
        "neurodmc-replay",
        {dds::kMeasurementTopic, dds::kDisturbanceTopic, dds::kSetPointTopic},
        {dds::kControlActionTopic, dds::kControllerStatusTopic}},
+      // It forwards every topic both ways between the loop's processes, faults and all:
+      // an identity for a test bench, never for a plant's network.
+      {"relay",
+       "neurodmc-relay, on a test bench",
+       {dds::kMeasurementTopic, dds::kDisturbanceTopic, dds::kControlActionTopic,
+        dds::kControllerStatusTopic, dds::kSetPointTopic, dds::kOperatorCommandTopic},
+       {dds::kMeasurementTopic, dds::kDisturbanceTopic, dds::kControlActionTopic,
+        dds::kControllerStatusTopic, dds::kSetPointTopic, dds::kOperatorCommandTopic}},
   };
   return kRoles;
 }
