@@ -7,7 +7,7 @@ neurodmc_add_test(neurodmc_cyclone_test
   SOURCES cyclone_plant_test.cc cyclone_control_reader_test.cc
   LIBS neurodmc_cyclone neurodmc_config neurodmc_process nlohmann_json::nlohmann_json
   LABEL integration
-  PARALLEL "CyclonePlantTest.Lockstep*:CyclonePlantTest.SecuredLockstep*:CyclonePlantTest.*Enclave*:CyclonePlantTest.Unknown*:CyclonePlantTest.NoController*")
+  PARALLEL "CyclonePlantTest.Lockstep*:CyclonePlantTest.Secured*:CyclonePlantTest.*Enclave*:CyclonePlantTest.Unknown*:CyclonePlantTest.NoController*")
 add_dependencies(neurodmc_cyclone_test neurodmc-cyclone-plant neurodmc-controller neurodmc-monitor
                  neurodmc-experiment)
 # The secured loop's keystore (tools/keystore).

@@ -132,19 +132,28 @@ TEST(CyclonePlantTest, LockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess
 // discovery, liveliness and data), from a keystore of one CA: the plant on Cyclone's security
 // plugins and the controller on Fast DDS's agree on the handshake, the keys and the
 // protection, and a participant without security hears nothing of the loop.
-TEST(CyclonePlantTest, SecuredLockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess) {
-  const std::string folder = TestFolder("cyclone_secured");
+// A keystore with a plant and a controller identity, each added with its own flags.
+std::string MakeKeystore(const std::string& folder, const std::vector<std::string>& plant_flags,
+                         const std::vector<std::string>& controller_flags) {
   const std::string keystore = folder + "/keystore";
-  const std::vector<std::vector<std::string>> keystore_steps = {
-      {"init", keystore},
-      {"add", keystore, "plant", "--role", "plant"},
-      {"add", keystore, "controller", "--role", "controller"}};
-  for (const auto& step : keystore_steps) {
+  std::vector<std::string> plant = {"add", keystore, "plant", "--role", "plant"};
+  plant.insert(plant.end(), plant_flags.begin(), plant_flags.end());
+  std::vector<std::string> controller = {"add", keystore, "controller", "--role", "controller"};
+  controller.insert(controller.end(), controller_flags.begin(), controller_flags.end());
+  for (const auto& step : {std::vector<std::string>{"init", keystore}, plant, controller}) {
     std::vector<std::string> argv{Binary("neurodmc-keystore")};
     argv.insert(argv.end(), step.begin(), step.end());
     process::ChildProcess tool(argv, folder + "/keystore.log");
-    ASSERT_EQ(ExitCode(tool, 60s), 0) << step[0] << ":\n" << ReadFile(folder + "/keystore.log");
+    EXPECT_EQ(ExitCode(tool, 60s), 0) << step[0] << ":\n" << ReadFile(folder + "/keystore.log");
   }
+  return keystore;
+}
+
+TEST(CyclonePlantTest, SecuredLockstepLoopWithFastDdsControllerLearnsExactlyAsInProcess) {
+  const std::string folder = TestFolder("cyclone_secured");
+  // --cyclone: the plant requests the handshakes (see the test below).
+  const std::string keystore = MakeKeystore(folder, {"--cyclone"}, {});
+  ASSERT_FALSE(HasFailure());
   const int domain = TestDomain();
   const std::string loop_id = TestLoopId("cyclone-secured");
   Outsider outsider(domain, loop_id);
@@ -156,6 +165,27 @@ TEST(CyclonePlantTest, SecuredLockstepLoopWithFastDdsControllerLearnsExactlyAsIn
       << ReadFile(folder + "/plant.log");
   EXPECT_EQ(outsider.TakePlantSamples(), 0);
   EXPECT_EQ(outsider.TakeControls(), 0);
+}
+
+// Why the Cyclone identity needs --cyclone (tools/keystore/handshake_order.h): given the
+// lower GUID instead, the Fast DDS controller requests the handshake with DH+MODP-2048-256,
+// whose public key Cyclone 0.10 cannot read, and the loop never forms.
+TEST(CyclonePlantTest, SecuredHandshakeRequestedByFastDdsFailsInCyclone) {
+  const std::string folder = TestFolder("cyclone_secured_wrong_order");
+  const std::string keystore = MakeKeystore(folder, {}, {"--cyclone"});
+  ASSERT_FALSE(HasFailure());
+  const LoopCommand command(TestDomain(), TestLoopId("cyclone-order"));
+  process::ChildProcess controller(
+      command("neurodmc-controller", {"--security", keystore + "/controller"}),
+      folder + "/controller.log");
+  process::ChildProcess plant(
+      command("neurodmc-cyclone-plant",
+              {"--lockstep", "--cycles", "1", "--security", keystore + "/plant"}),
+      folder + "/plant.log");
+  EXPECT_EQ(ExitCode(plant, 60s), 3) << ReadFile(folder + "/plant.log");  // no controller
+  EXPECT_TRUE(FileContains(folder + "/plant.log", "Failed to convert octet sequence to ASN1"))
+      << ReadFile(folder + "/plant.log");
+  controller.Stop();
 }
 
 // A second Fast DDS reader of the Cyclone plant's topics: the monitor joins the Cyclone

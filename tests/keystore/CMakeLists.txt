@@ -2,7 +2,7 @@
 # DDS; the files as Fast DDS takes them (participants in this process); the binary's
 # commands and exit codes.
 neurodmc_add_test(neurodmc_keystore_test
-  SOURCES roles_test.cc keystore_test.cc enclave_check_test.cc
+  SOURCES roles_test.cc keystore_test.cc enclave_check_test.cc handshake_order_test.cc
   LIBS neurodmc_keystore neurodmc_topics)
 
 neurodmc_add_test(neurodmc_keystore_dds_test

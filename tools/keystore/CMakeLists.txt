@@ -11,6 +11,7 @@ add_library(neurodmc_keystore
   text_file.cc
   validity.cc
   certificate.cc
+  handshake_order.cc
   smime.cc
   roles.cc
   governance_xml.cc

@@ -59,6 +59,16 @@ EvpPkeyPtr GenerateEcKey() {
   return key;
 }
 
+void AddNameEntries(const NameEntries& entries, X509_NAME* name) {
+  for (const auto& [field, value] : entries) {
+    if (X509_NAME_add_entry_by_txt(name, field.c_str(), MBSTRING_UTF8,
+                                   reinterpret_cast<const unsigned char*>(value.c_str()), -1, -1,
+                                   0) != 1) {
+      Fail("cannot put " + field + "=" + value + " in a certificate's subject");
+    }
+  }
+}
+
 X509Ptr IssueCertificate(const CertificateRequest& request) {
   if (request.key == nullptr) throw std::invalid_argument("IssueCertificate: no key");
   if ((request.issuer == nullptr) != (request.issuer_key == nullptr)) {
@@ -69,14 +79,7 @@ X509Ptr IssueCertificate(const CertificateRequest& request) {
     Fail("cannot make a certificate");
   }
   SetRandomSerial(certificate.get());
-  X509_NAME* subject = X509_get_subject_name(certificate.get());
-  for (const auto& [field, value] : request.subject) {
-    if (X509_NAME_add_entry_by_txt(subject, field.c_str(), MBSTRING_UTF8,
-                                   reinterpret_cast<const unsigned char*>(value.c_str()), -1, -1,
-                                   0) != 1) {
-      Fail("cannot put " + field + "=" + value + " in a certificate's subject");
-    }
-  }
+  AddNameEntries(request.subject, X509_get_subject_name(certificate.get()));
   X509* issuer = request.issuer != nullptr ? request.issuer : certificate.get();
   EVP_PKEY* issuer_key = request.issuer_key != nullptr ? request.issuer_key : request.key;
   if (X509_set_issuer_name(certificate.get(), X509_get_subject_name(issuer)) != 1 ||

@@ -17,6 +17,10 @@ namespace neurodmc::keystore {
 /// {"OU", "plant"}, {"CN", "plant1"}} prints in RFC 2253 as "CN=plant1,OU=plant,O=neurodmc".
 using NameEntries = std::vector<std::pair<std::string, std::string>>;
 
+/// Adds @p entries to @p name, in order, as UTF-8: how every subject of the keystore is
+/// written. @throws std::runtime_error.
+void AddNameEntries(const NameEntries& entries, X509_NAME* name);
+
 /// A new EC key on prime256v1. @throws std::runtime_error.
 EvpPkeyPtr GenerateEcKey();
 

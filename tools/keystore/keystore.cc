@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "tools/keystore/certificate.h"
+#include "tools/keystore/handshake_order.h"
 #include "tools/keystore/enclave_layout.h"
 #include "tools/keystore/governance_xml.h"
 #include "tools/keystore/keystore_refusal.h"
@@ -145,7 +146,8 @@ fs::path AddIdentity(const fs::path& keystore, const IdentityOptions& options) {
 
   EvpPkeyPtr key = GenerateEcKey();
   CertificateRequest request;
-  request.subject = {{"O", kOrganization}, {"OU", role->name}, {"CN", options.name}};
+  request.subject = OrderedSubject({{"O", kOrganization}, {"OU", role->name}, {"CN", options.name}},
+                                   options.cyclone);
   request.key = key.get();
   request.validity = options.validity;
   request.issuer = ca.certificate.get();

@@ -25,6 +25,10 @@ struct IdentityOptions {
   std::string role;  ///< a role of roles.h
   Validity validity = ValidityFromNow(365);
   bool force = false;  ///< replace an existing enclave of that name
+  /// For a Cyclone DDS participant: its subject makes it request every handshake with the
+  /// Fast DDS participants, the only order in which the two vendors' handshakes complete
+  /// (handshake_order.h).
+  bool cyclone = false;
   /// A loop to narrow the permissions to: always refused (kLoopNarrowingRefusal), since
   /// DDS Security cannot grant by key.
   std::string loop;

@@ -38,6 +38,7 @@ struct Options {
   int ca_days = 3650;
   int identity_days = 365;
   bool force = false;
+  bool cyclone = false;
 };
 
 // Prints one enclave's report; true if it has no problem.
@@ -74,6 +75,7 @@ int Add(const Options& options) {
   identity.role = options.role;
   identity.validity = keystore::ValidityFromNow(options.identity_days);
   identity.force = options.force;
+  identity.cyclone = options.cyclone;
   identity.loop = options.loop;
   const fs::path enclave = keystore::AddIdentity(options.dir, identity);
   std::printf("created %s: copy this folder to the device of the %s process\n",
@@ -144,6 +146,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 36500))
       ->capture_default_str();
   add->add_flag("--force", options.force, "replace an existing enclave of that NAME");
+  add->add_flag("--cyclone", options.cyclone,
+                "an identity for a Cyclone DDS participant (neurodmc-cyclone-plant): its "
+                "subject makes it start every handshake with the Fast DDS participants, the "
+                "one order in which the two vendors' handshakes complete");
   add->add_option("--loop", options.loop,
                   "refused: permissions cannot be narrowed to a loop (they grant by topic, and "
                   "loops share the topics, keyed by loop_id)");
