@@ -26,9 +26,11 @@ LoopPlacement Secured(const std::string& keystore) {
   return where;
 }
 
-std::string MakeLoopKeystore(const std::string& folder) {
+std::string MakeLoopKeystore(const std::string& folder,
+                             const std::vector<std::string>& init_flags = {}) {
   return MakeTestKeystore(
-      folder, {{"plant", "plant"}, {"controller", "controller"}, {"monitor", "monitor"}});
+      folder, {{"plant", "plant"}, {"controller", "controller"}, {"monitor", "monitor"}},
+      init_flags);
 }
 
 // The 8-byte encodings of every CV value the monitor logged: what a reader of the wire
@@ -129,6 +131,24 @@ TEST(SecuredLoopTest, LearnsAsUnsecuredAndPutsNoPlaintextOnTheWire) {
   std::cout << "capture: " << open.capture.size() << " bytes unsecured, " << secure.capture.size()
             << " bytes secured; " << CountFound(open.capture, open_values) << "/"
             << open_values.size() << " CV values found unsecured, 0 secured\n";
+}
+
+// The faster governance (init --protection payload: submessages in the clear, payloads
+// encrypted) still shows neither the loop id (the key travels as its MD5 hash) nor a value.
+TEST(SecuredLoopTest, PayloadProtectionPutsNoPlaintextOnTheWireEither) {
+  const int cycles = 2;  // ExpectEqualsInProcess checks that learning lowered the ISE
+  const std::string folder = TestFolder("secured_loop_payload");
+  const std::string loop = TestLoopId("payload-loop");
+  const CapturedRun run = RunCaptured(
+      folder, Secured(MakeLoopKeystore(folder, {"--protection", "payload"})), cycles, loop);
+  ExpectEqualsInProcess(run.loop, folder, cycles);
+  const std::vector<std::string> values = EncodedMeasurements(folder + "/log.sqlite");
+  ASSERT_EQ(values.size(), cycles * 300u * 2);
+  EXPECT_GT(run.capture.size(), 100000u) << run.capture_report;
+  EXPECT_EQ(run.capture.find(loop), std::string::npos) << "the loop id is in plaintext";
+  EXPECT_EQ(CountFound(run.capture, values), 0) << "CV values in plaintext on the wire";
+  EXPECT_EQ(run.intruder_heard, 0);
+  EXPECT_EQ(run.intruder_matched, 0);
 }
 
 TEST(SecuredLoopTest, AnUnsecuredParticipantCannotInjectControlsSetPointsOrCommands) {

@@ -24,13 +24,17 @@ inline int RunKeystore(const std::vector<std::string>& args, const std::string& 
   return code ? *code : (keystore.Stop(), -1);
 }
 
-// KEYSTORE = @p folder/keystore with one identity per (name, role); returns KEYSTORE.
+// KEYSTORE = @p folder/keystore with one identity per (name, role), made by `init` with
+// @p init_flags; returns KEYSTORE.
 inline std::string MakeTestKeystore(const std::string& folder,
-                                    const std::vector<std::pair<std::string, std::string>>& ids) {
+                                    const std::vector<std::pair<std::string, std::string>>& ids,
+                                    const std::vector<std::string>& init_flags = {}) {
   std::filesystem::create_directories(folder);
   const std::string keystore = folder + "/keystore";
   const std::string log = folder + "/keystore.log";
-  EXPECT_EQ(RunKeystore({"init", keystore}, log), 0) << ReadFile(log);
+  std::vector<std::string> init = {"init", keystore};
+  init.insert(init.end(), init_flags.begin(), init_flags.end());
+  EXPECT_EQ(RunKeystore(init, log), 0) << ReadFile(log);
   for (const auto& [name, role] : ids) {
     EXPECT_EQ(RunKeystore({"add", keystore, name, "--role", role}, log), 0) << ReadFile(log);
   }

@@ -160,7 +160,8 @@ int LoopBench::Run(nlohmann::json* out) {
   if (options_.secure) {
     keys.emplace(std::filesystem::temp_directory_path() /
                      ("neurodmc-bench-loop-" + std::to_string(getpid()) + "-keystore"),
-                 std::vector<keystore::Identity>{{"controller", "controller"}, {"plant", "plant"}});
+                 std::vector<keystore::Identity>{{"controller", "controller"}, {"plant", "plant"}},
+                 keystore::ParseProtection(options_.protection));
     plant_identity = process::CheckedSecurityFiles(keys->Enclave("plant"));
     secured_argv = controller_argv;
     secured_argv[2] = std::to_string(secured_domain);  // after "--domain"
@@ -351,6 +352,8 @@ int LoopBench::Run(nlohmann::json* out) {
       return kExitFailure;
     }
   }
+  const std::vector<double> secured_rtt_us =
+      secured_loop ? secured_loop->rtt_us() : std::vector<double>();
   secured_loop.reset();
   secured_end.reset();
   loop_end.reset();
@@ -382,9 +385,9 @@ int LoopBench::Run(nlohmann::json* out) {
       round3(o["loop_rtt_us"]["p50"].get<double>() / o["minimal_rtt_us"]["p50"].get<double>());
   o["ratio_p99_vs_minimal"] =
       round3(o["loop_rtt_us"]["p99"].get<double>() / o["minimal_rtt_us"]["p99"].get<double>());
-  if (secured_loop) {
+  if (secured) {
     // Security's cost: the secured loop against the same loop unsecured, in the same blocks.
-    o["secured_loop_rtt_us"] = RoundTripSummary(secured_loop->rtt_us());
+    o["secured_loop_rtt_us"] = RoundTripSummary(secured_rtt_us);
     o["secured_ratio_p50"] = round3(o["secured_loop_rtt_us"]["p50"].get<double>() /
                                     o["loop_rtt_us"]["p50"].get<double>());
     o["secured_ratio_p99"] = round3(o["secured_loop_rtt_us"]["p99"].get<double>() /
@@ -406,7 +409,10 @@ int LoopBench::Run(nlohmann::json* out) {
   o["scenario"] = options_.config;
   if (!options_.controller_args.empty()) o["controller_args"] = options_.controller_args;
   o["domains"] = {{"loop", loop_domain}, {"echo", echo_domain}, {"minimal", minimal_domain}};
-  if (secured) o["domains"]["secured_loop"] = secured_domain;
+  if (secured) {
+    o["domains"]["secured_loop"] = secured_domain;
+    o["secured_protection"] = options_.protection;
+  }
   o["elapsed_s"] = std::round(elapsed * 100.0) / 100.0;
   o["peer_usage"] = peer_usage;
   return kExitOk;

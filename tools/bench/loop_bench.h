@@ -26,6 +26,7 @@ struct LoopBenchOptions {
   /// Also a secured loop (DDS Security, a throwaway keystore): a second controller on a
   /// domain of its own, with identities for it and for this end, driven in the same blocks.
   bool secure = false;
+  std::string protection = "full";  ///< the secured loop's governance: full or payload
 };
 
 /// The closed-loop round trip over DDS against a bare DDS ping-pong. This process is the

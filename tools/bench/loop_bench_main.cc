@@ -81,6 +81,11 @@ int main(int argc, char** argv) {
                "also time a secured loop (DDS Security, a throwaway keystore): a second "
                "controller with an identity, driven in the same blocks, and report its round "
                "trips against the unsecured loop's and both discovery times");
+  app.add_option("--protection", options.protection,
+                 "with --secure: full (submessages and payloads encrypted) or payload "
+                 "(payloads only; see neurodmc-keystore init --help)")
+      ->check(CLI::IsMember({"full", "payload"}))
+      ->capture_default_str();
   app.add_option("--timeout", options.timeout, "seconds to wait for one answer")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -109,7 +109,7 @@ void CreateKeystore(const fs::path& keystore, const KeystoreOptions& options) {
                    fs::perms::others_read | fs::perms::others_exec);
   WriteTextFile(paths.ca_private_key, PrivateKeyPem(key.get()), kPrivateFileMode);
   WriteTextFile(paths.ca_certificate, CertificatePem(certificate.get()), kPublicFileMode);
-  WriteTextFile(paths.governance_xml, GovernanceXml(), kPublicFileMode);
+  WriteTextFile(paths.governance_xml, GovernanceXml(options.protection), kPublicFileMode);
 }
 
 std::string SignWithKeystoreCa(const fs::path& keystore, const std::string& text) {

@@ -7,12 +7,14 @@
 #include <filesystem>
 #include <string>
 
+#include "tools/keystore/governance_xml.h"
 #include "tools/keystore/validity.h"
 
 namespace neurodmc::keystore {
 
 struct KeystoreOptions {
   Validity validity = ValidityFromNow(3650);  ///< the CA's
+  Protection protection = Protection::kFull;  ///< what the governance encrypts
 };
 
 /// Creates the CA (private/ca.key.pem, public/ca.cert.pem) and governance.xml in

@@ -8,22 +8,25 @@
 namespace neurodmc::keystore {
 
 void MakeFreshKeystore(const std::filesystem::path& keystore,
-                       const std::vector<Identity>& identities) {
+                       const std::vector<Identity>& identities, Protection protection) {
   std::error_code ignored;
   std::filesystem::remove_all(keystore, ignored);
-  CreateKeystore(keystore);
+  KeystoreOptions options;
+  options.protection = protection;
+  CreateKeystore(keystore, options);
   for (const Identity& identity : identities) {
-    IdentityOptions options;
-    options.name = identity.name;
-    options.role = identity.role;
-    AddIdentity(keystore, options);
+    IdentityOptions identity_options;
+    identity_options.name = identity.name;
+    identity_options.role = identity.role;
+    AddIdentity(keystore, identity_options);
   }
 }
 
 ThrowawayKeystore::ThrowawayKeystore(std::filesystem::path keystore,
-                                     const std::vector<Identity>& identities)
+                                     const std::vector<Identity>& identities,
+                                     Protection protection)
     : keystore_(std::move(keystore)) {
-  MakeFreshKeystore(keystore_, identities);
+  MakeFreshKeystore(keystore_, identities, protection);
 }
 
 ThrowawayKeystore::~ThrowawayKeystore() {

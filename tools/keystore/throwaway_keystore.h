@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "tools/keystore/governance_xml.h"
+
 namespace neurodmc::keystore {
 
 /// One identity of a keystore made in one go: its enclave name and its role.
@@ -17,12 +19,14 @@ struct Identity {
 /// site's, which neurodmc-keystore init refuses to overwrite.
 /// @throws std::runtime_error when a file cannot be written or a role is unknown.
 void MakeFreshKeystore(const std::filesystem::path& keystore,
-                       const std::vector<Identity>& identities);
+                       const std::vector<Identity>& identities,
+                       Protection protection = Protection::kFull);
 
 /// A keystore that lives as long as this object (MakeFreshKeystore, then removed).
 class ThrowawayKeystore {
  public:
-  ThrowawayKeystore(std::filesystem::path keystore, const std::vector<Identity>& identities);
+  ThrowawayKeystore(std::filesystem::path keystore, const std::vector<Identity>& identities,
+                    Protection protection = Protection::kFull);
   ~ThrowawayKeystore();
   ThrowawayKeystore(const ThrowawayKeystore&) = delete;
   ThrowawayKeystore& operator=(const ThrowawayKeystore&) = delete;

@@ -1,5 +1,7 @@
 #include "tools/process/transport_options.h"
 
+#include <spdlog/spdlog.h>
+
 #include <CLI/CLI.hpp>
 
 #include "tools/keystore/enclave_check.h"
@@ -36,6 +38,9 @@ dds::ParticipantOptions ToParticipantOptions(const TransportOptions& options,
 
 dds::SecurityFiles CheckedSecurityFiles(const std::string& enclave) {
   keystore::RequireValidEnclave(enclave);
+  const keystore::EnclaveReport identity = keystore::InspectEnclave(enclave);
+  spdlog::info("DDS Security: {} (role {}, valid until {}) from {}", identity.subject,
+               identity.role, identity.expires, enclave);
   const keystore::EnclavePaths paths = keystore::EnclavePathsIn(enclave);
   return {paths.identity_ca.string(),    paths.certificate.string(), paths.private_key.string(),
           paths.permissions_ca.string(), paths.governance.string(),  paths.permissions.string()};

@@ -39,6 +39,7 @@ struct Options {
   int identity_days = 365;
   bool force = false;
   bool cyclone = false;
+  std::string protection = "full";
 };
 
 // Prints one enclave's report; true if it has no problem.
@@ -60,6 +61,7 @@ bool PrintReport(const fs::path& enclave) {
 int Init(const Options& options) {
   keystore::KeystoreOptions settings;
   settings.validity = keystore::ValidityFromNow(options.ca_days);
+  settings.protection = keystore::ParseProtection(options.protection);
   keystore::CreateKeystore(options.dir, settings);
   std::printf(
       "created the CA of %s (expires %s) and its governance; the CA's key is %s (keep it "
@@ -132,6 +134,12 @@ int main(int argc, char** argv) {
   init->add_option("DIR", options.dir, "the keystore folder")->required();
   init->add_option("--days", options.ca_days, "the CA's validity in days")
       ->check(CLI::Range(1, 36500))
+      ->capture_default_str();
+  init->add_option("--protection", options.protection,
+                   "full: every topic's submessages and payloads encrypted (any vendor can "
+                   "join); payload: payloads only, a faster round trip, Fast DDS processes "
+                   "only (a Cyclone DDS reader gets no data from a Fast DDS writer)")
+      ->check(CLI::IsMember({"full", "payload"}))
       ->capture_default_str();
 
   CLI::App* add = app.add_subcommand(
