@@ -24,7 +24,7 @@ set_target_properties(neurodmc_mixing_tank_example_test PROPERTIES
 target_compile_definitions(neurodmc_mixing_tank_example_test PRIVATE
   NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NEURODMC_BINARY_DIR="${CMAKE_BINARY_DIR}"
   MIXING_TANK_PLANT="${mixing_tank_build}/mixing-tank-plant")
-add_dependencies(neurodmc_mixing_tank_example_test neurodmc-controller)
+add_dependencies(neurodmc_mixing_tank_example_test neurodmc-controller neurodmc-keystore)
 # One ctest test for the whole binary (its few cases run one after the other).
 add_test(NAME mixing_tank_example COMMAND neurodmc_mixing_tank_example_test)
 set_tests_properties(mixing_tank_example PROPERTIES

@@ -29,23 +29,50 @@ struct PlantRun {
   std::string log;
 };
 
+// A keystore in @p folder with a plant and a controller identity; returns its folder.
+std::string MakeKeystore(const std::string& folder) {
+  const std::string keystore = folder + "/keystore";
+  for (const std::vector<std::string>& step :
+       {std::vector<std::string>{"init", keystore},
+        std::vector<std::string>{"add", keystore, "tank", "--role", "plant"},
+        std::vector<std::string>{"add", keystore, "controller", "--role", "controller"}}) {
+    std::vector<std::string> argv{Binary("neurodmc-keystore")};
+    argv.insert(argv.end(), step.begin(), step.end());
+    process::ChildProcess tool(argv, folder + "/keystore.log");
+    const auto code = tool.Wait(60s);
+    EXPECT_EQ(code, 0) << ReadFile(folder + "/keystore.log");
+  }
+  return keystore;
+}
+
 // The example plant on `domain`, alone (open loop) or against a neurodmc-controller of
-// `kind` (dmc or neural) started beside it and ended by PID.
+// `kind` (dmc or neural) started beside it and ended by PID; `secured`: both with an
+// identity of a keystore made for the run (DDS Security).
 PlantRun RunPlant(const std::string& name, int domain, const std::vector<std::string>& extra,
-                  const std::string& controller_kind = "") {
+                  const std::string& controller_kind = "", bool secured = false) {
   const std::string folder = TestFolder(name);
   const std::string loop = TestLoopId(name);
+  const std::string keystore = secured ? MakeKeystore(folder) : std::string();
   std::optional<process::ChildProcess> controller;
   if (!controller_kind.empty()) {
-    controller.emplace(
-        std::vector<std::string>{Binary("neurodmc-controller"), "--config", Scenario(), "--domain",
-                                 std::to_string(domain), "--loop-id", loop, "--kind",
-                                 controller_kind, "--idle-exit", "30"},
-        folder + "/controller.log");
+    std::vector<std::string> argv{Binary("neurodmc-controller"),
+                                  "--config",
+                                  Scenario(),
+                                  "--domain",
+                                  std::to_string(domain),
+                                  "--loop-id",
+                                  loop,
+                                  "--kind",
+                                  controller_kind,
+                                  "--idle-exit",
+                                  "30"};
+    if (secured) argv.insert(argv.end(), {"--security", keystore + "/controller"});
+    controller.emplace(argv, folder + "/controller.log");
   }
   std::vector<std::string> argv{
       MIXING_TANK_PLANT,       "--domain", std::to_string(domain), "--loop-id", loop, "--summary",
       folder + "/summary.json"};
+  if (secured) argv.insert(argv.end(), {"--security", keystore + "/tank"});
   argv.insert(argv.end(), extra.begin(), extra.end());
   process::ChildProcess plant(argv, folder + "/plant.log");
   PlantRun run;
@@ -90,9 +117,11 @@ TEST(MixingTankExampleTest, ControllerHoldsTheSetPointsAndLearningReducesTheIse)
   ASSERT_EQ(open_loop.exit_code, 0) << open_loop.log;
   ASSERT_EQ(open_loop.summary["ise_per_cycle"].size(), 1u) << open_loop.summary;
   // DMC alone (feedback only, the same error cycle after cycle) on a domain of its own,
-  // beside the neural loop: both mostly wait on their periods.
+  // beside the neural loop: both mostly wait on their periods. This one is secured: the
+  // example follows the contract's security section with nothing of ours linked.
   std::future<PlantRun> dmc_run = std::async(std::launch::async, [] {
-    return RunPlant("dmc", TestDomain(1), {"--cycles", "2", "--time-scale", "3000"}, "dmc");
+    return RunPlant("dmc", TestDomain(1), {"--cycles", "2", "--time-scale", "3000"}, "dmc",
+                    /*secured=*/true);
   });
   const PlantRun neural =
       RunPlant("neural", TestDomain(2),
@@ -100,6 +129,7 @@ TEST(MixingTankExampleTest, ControllerHoldsTheSetPointsAndLearningReducesTheIse)
   const PlantRun dmc = dmc_run.get();
   ASSERT_EQ(dmc.exit_code, 0) << dmc.log;
   ASSERT_EQ(dmc.summary["ise_per_cycle"].size(), 2u) << dmc.summary;
+  EXPECT_NE(dmc.log.find("DDS Security: CN=controller"), std::string::npos) << dmc.log;
   ASSERT_EQ(neural.exit_code, 0) << neural.log;
   ASSERT_EQ(neural.summary["ise_per_cycle"].size(), static_cast<std::size_t>(cycles))
       << neural.summary;

@@ -3,11 +3,13 @@
 #include <fastcdr/exceptions/Exception.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <filesystem>
 #include <stdexcept>
 
 #include "control_actionPubSubTypes.h"
@@ -21,6 +23,25 @@ namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
+
+// DDS Security as the contract's table gives it (neurodmc idl/README.md, "Security"): the
+// builtin plugins and the enclave's six files, as file:// URIs with absolute paths.
+void UseSecurity(const std::string& enclave, fdds::DomainParticipantQos* qos) {
+  const std::string folder = std::filesystem::absolute(enclave).lexically_normal().string();
+  const auto file = [&](const char* name) { return "file://" + folder + "/" + name; };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  auto& properties = qos->properties().properties();
+  properties.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  properties.emplace_back(auth + "identity_ca", file("identity_ca.cert.pem"));
+  properties.emplace_back(auth + "identity_certificate", file("cert.pem"));
+  properties.emplace_back(auth + "private_key", file("key.pem"));
+  properties.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  properties.emplace_back(access + "permissions_ca", file("permissions_ca.cert.pem"));
+  properties.emplace_back(access + "governance", file("governance.p7s"));
+  properties.emplace_back(access + "permissions", file("permissions.p7s"));
+  properties.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
 
 // The contract's names (neurodmc idl/README.md). The type names are those fastddsgen
 // registers: "neurodmc::Measurement" and so on.
@@ -88,7 +109,8 @@ void ControlListener::on_data_available(fdds::DataReader* reader) {
 }
 
 TankEndpoints::TankEndpoints(int domain, const std::string& qos_file,
-                             const std::string& participant_profile, const std::string& loop_id,
+                             const std::string& participant_profile,
+                             const std::string& security_enclave, const std::string& loop_id,
                              std::function<void(const neurodmc::ControlAction&)> on_control)
     : control_listener_(loop_id, std::move(on_control)) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -96,10 +118,19 @@ TankEndpoints::TankEndpoints(int domain, const std::string& qos_file,
     throw std::runtime_error("cannot load the QoS profiles of " + qos_file);
   }
   try {
-    participant_ = factory->create_participant_with_profile(domain, participant_profile);
+    fdds::DomainParticipantQos qos;
+    if (factory->get_participant_qos_from_profile(participant_profile, qos) !=
+        ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("no participant profile " + participant_profile + " in " + qos_file);
+    }
+    if (!security_enclave.empty()) UseSecurity(security_enclave, &qos);
+    participant_ = factory->create_participant(domain, qos);
     if (!participant_) {
       throw std::runtime_error("cannot create a participant on domain " + std::to_string(domain) +
-                               " with the profile " + participant_profile);
+                               " with the profile " + participant_profile +
+                               (security_enclave.empty()
+                                    ? std::string()
+                                    : " and the security enclave " + security_enclave));
     }
     fdds::Topic* measurement = MakeTopic(participant_, kMeasurementTopic,
                                          fdds::TypeSupport(new neurodmc::MeasurementPubSubType()));

@@ -69,10 +69,11 @@ class ControlListener : public eprosima::fastdds::dds::DataReaderListener {
 
 class TankEndpoints {
  public:
-  // Loads the QoS profile file and creates every entity. Throws std::runtime_error naming
-  // what failed; what was created is deleted again.
+  // Loads the QoS profile file and creates every entity; with a `security_enclave` folder,
+  // a participant secured by its files. Throws std::runtime_error naming what failed; what
+  // was created is deleted again.
   TankEndpoints(int domain, const std::string& qos_file, const std::string& participant_profile,
-                const std::string& loop_id,
+                const std::string& security_enclave, const std::string& loop_id,
                 std::function<void(const neurodmc::ControlAction&)> on_control);
   ~TankEndpoints();
   TankEndpoints(const TankEndpoints&) = delete;

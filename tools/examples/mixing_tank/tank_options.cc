@@ -14,6 +14,11 @@ void AddTankOptions(CLI::App& app, TankOptions& options) {
       ->check(CLI::ExistingFile)
       ->capture_default_str();
   app.add_flag("--udp", options.udp, "UDPv4 only (no shared-memory segments)");
+  app.add_option("--security", options.security,
+                 "DDS Security: the enclave folder KEYSTORE/NAME that neurodmc-keystore add "
+                 "made for this plant (role plant)")
+      ->envname("NEURODMC_SECURITY")
+      ->check(CLI::ExistingDirectory);
   auto* scale = app.add_option("--time-scale", options.time_scale,
                                "plant minutes run this many times faster than the wall clock")
                     ->check(CLI::PositiveNumber)

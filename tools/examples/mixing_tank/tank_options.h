@@ -15,6 +15,7 @@ struct TankOptions {
   std::string loop_id = "mixing-tank";
   std::string qos_file = MIXING_TANK_DEFAULT_QOS_FILE;  // the installed neurodmc profiles
   bool udp = false;
+  std::string security;  // a DDS Security enclave folder (neurodmc-keystore add); empty: none
   double time_scale = 1.0;
   double period_s = 0.0;  // 0: from --time-scale
   int cycles = 0;

@@ -53,7 +53,8 @@ int RunTank(const TankOptions& options, const std::atomic<bool>& stop) {
   ControlHold hold({operating_point.hot_flow, operating_point.cold_flow});
   TankEndpoints endpoints(options.domain, options.qos_file,
                           options.udp ? "neurodmc_participant_udp" : "neurodmc_participant",
-                          options.loop_id, [&](const neurodmc::ControlAction& action) {
+                          options.security, options.loop_id,
+                          [&](const neurodmc::ControlAction& action) {
                             hold.Put(action.sequence_number(), action.u());
                           });
 
