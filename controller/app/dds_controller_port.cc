@@ -10,9 +10,7 @@
 
 namespace neurodmc::controller {
 DdsControllerPort::DdsControllerPort(dds::Participant& participant)
-    : participant_(participant),
-      control_writer_(participant),
-      status_writer_(participant) {}
+    : participant_(participant), control_writer_(participant), status_writer_(participant) {}
 
 void DdsControllerPort::Open(Receiver* receiver) {
   using dds::ReaderOptions;

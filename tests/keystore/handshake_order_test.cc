@@ -21,9 +21,8 @@ unsigned char CertificateSubjectDigestFirstByte(const fs::path& enclave) {
   const X509Ptr certificate = LoadCertificate(EnclavePathsIn(enclave).certificate);
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
-  EXPECT_EQ(X509_NAME_digest(X509_get_subject_name(certificate.get()), EVP_sha256(), digest,
-                             &length),
-            1);
+  EXPECT_EQ(
+      X509_NAME_digest(X509_get_subject_name(certificate.get()), EVP_sha256(), digest, &length), 1);
   return digest[0];
 }
 

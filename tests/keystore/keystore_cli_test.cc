@@ -91,7 +91,8 @@ TEST_F(KeystoreCliTest, BadNamesAndRolesAreRefused) {
   EXPECT_EQ(Run("add " + keystore_ + " 'a/b' --role plant").exit_code, 2);
   const CommandResult role = Run("add " + keystore_ + " plant1 --role boss");
   EXPECT_EQ(role.exit_code, 2) << role.output;
-  EXPECT_TRUE(Contains(role, "plant|controller|monitor|operator|steptest|replay|relay")) << role.output;
+  EXPECT_TRUE(Contains(role, "plant|controller|monitor|operator|steptest|replay|relay"))
+      << role.output;
   EXPECT_EQ(Run("add " + keystore_ + " plant1").exit_code, 2);
   EXPECT_EQ(Run("frobnicate").exit_code, 2);
 }

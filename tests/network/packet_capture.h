@@ -43,9 +43,9 @@ class PacketCapture {
     child_.emplace(std::vector<std::string>{tcpdump, "-i", "lo", "-n", "-U", "-s", "0", "-w",
                                             pcap_path_, DomainPortFilter(domain)},
                    log_path_);
-    ready_ = WaitUntil(
-        [&] { return FileContains(log_path_, "listening on") || child_->Finished(); },
-        std::chrono::seconds(20));
+    ready_ =
+        WaitUntil([&] { return FileContains(log_path_, "listening on") || child_->Finished(); },
+                  std::chrono::seconds(20));
     ready_ = ready_ && !child_->Finished();
     if (!ready_) why_not_ = "tcpdump did not start capturing:\n" + ReadFile(log_path_);
   }

@@ -58,8 +58,7 @@ TEST(IdentityTest, EachRoleMayCreateOnlyTheEndpointsItsPermissionsAllow) {
       << monitor_control;
   EXPECT_NE(monitor_control.find(monitor + "/permissions.p7s"), std::string::npos)
       << monitor_control;
-  const std::string monitor_command =
-      RefusalOfWriter<neurodmc::OperatorCommand>(domain, monitor);
+  const std::string monitor_command = RefusalOfWriter<neurodmc::OperatorCommand>(domain, monitor);
   EXPECT_NE(monitor_command.find("writer of topic 'neurodmc/operator_command'"), std::string::npos)
       << monitor_command;
   const std::string plant_control = RefusalOfWriter<neurodmc::ControlAction>(domain, plant);
@@ -79,12 +78,12 @@ struct Refusal {
   std::optional<int> exit_code;
   std::string log;
 };
-Refusal StartWith(const std::string& folder, const std::string& binary,
-                  const std::string& enclave, bool by_environment) {
+Refusal StartWith(const std::string& folder, const std::string& binary, const std::string& enclave,
+                  bool by_environment) {
   const LoopCommand command(TestDomain(), TestLoopId("refused"));
-  std::vector<std::string> argv = command(binary, by_environment ? std::vector<std::string>{}
-                                                                 : std::vector<std::string>{
-                                                                       "--security", enclave});
+  std::vector<std::string> argv =
+      command(binary, by_environment ? std::vector<std::string>{}
+                                     : std::vector<std::string>{"--security", enclave});
   if (by_environment) argv.insert(argv.begin(), {"/usr/bin/env", "NEURODMC_SECURITY=" + enclave});
   const std::string log = folder + "/" + binary + ".log";
   process::ChildProcess child(argv, log);
@@ -102,7 +101,8 @@ void CopyEnclave(const fs::path& from, const fs::path& to) {
 
 TEST(IdentityTest, AProcessRefusesABadIdentityNamingTheFileAndTheReason) {
   const std::string folder = TestFolder("identity_refusals");
-  const std::string keystore = MakeTestKeystore(folder, {{"plant", "plant"}, {"monitor", "monitor"}});
+  const std::string keystore =
+      MakeTestKeystore(folder, {{"plant", "plant"}, {"monitor", "monitor"}});
   // A certificate of another keystore's CA, in an enclave of this one.
   const std::string other = MakeTestKeystore(folder + "/other", {{"plant", "plant"}});
   const fs::path foreign = fs::path(keystore) / "foreign-plant";
@@ -146,8 +146,7 @@ TEST(IdentityTest, AProcessRefusesABadIdentityNamingTheFileAndTheReason) {
     EXPECT_NE(refusal.log.find(c.file + ": "), std::string::npos) << refusal.log;
     EXPECT_NE(refusal.log.find(c.reason), std::string::npos) << refusal.log;
     // Refused before Fast DDS was asked: its generic error never shows.
-    EXPECT_EQ(refusal.log.find("could not create a participant"), std::string::npos)
-        << refusal.log;
+    EXPECT_EQ(refusal.log.find("could not create a participant"), std::string::npos) << refusal.log;
   }
 }
 

@@ -29,11 +29,12 @@ class Intruder {
 
   Intruder(int domain, std::string loop_id, bool inject)
       : loop_id_(std::move(loop_id)),
-        participant_(domain, [] {
-          dds::ParticipantOptions options;
-          options.profile = dds::kParticipantUdpProfile;
-          return options;
-        }()),
+        participant_(domain,
+                     [] {
+                       dds::ParticipantOptions options;
+                       options.profile = dds::kParticipantUdpProfile;
+                       return options;
+                     }()),
         measurements_(participant_, Counting<neurodmc::Measurement>()),
         disturbances_(participant_, Counting<neurodmc::Disturbance>()),
         statuses_(participant_, Counting<neurodmc::ControllerStatus>()) {

@@ -57,10 +57,10 @@ long InjectedSamplesLogged(const std::string& db) {
 
 struct CapturedRun {
   LoopResult loop;
-  std::string capture;        // the pcap bytes
-  long intruder_heard = 0;    // samples an unsecured participant received
-  int intruder_matched = 0;   // secured endpoints it was paired with
-  std::string capture_report; // tcpdump's log
+  std::string capture;         // the pcap bytes
+  long intruder_heard = 0;     // samples an unsecured participant received
+  int intruder_matched = 0;    // secured endpoints it was paired with
+  std::string capture_report;  // tcpdump's log
 };
 
 // One lockstep run over UDP (what a capture on loopback can see), captured, with an
@@ -117,8 +117,7 @@ TEST(SecuredLoopTest, LearnsAsUnsecuredAndPutsNoPlaintextOnTheWire) {
   EXPECT_GE(open.intruder_heard, cycles * 300L) << "the negative control heard nothing";
 
   // Secured: neither the loop id nor any CV value, and the stranger is paired with nothing.
-  const std::vector<std::string> secure_values =
-      EncodedMeasurements(secure_folder + "/log.sqlite");
+  const std::vector<std::string> secure_values = EncodedMeasurements(secure_folder + "/log.sqlite");
   ASSERT_EQ(secure_values.size(), cycles * 300u * 2);
   EXPECT_GT(secure.capture.size(), open.capture.size() / 2)
       << "the secured loop's packets were not captured\n"

@@ -274,7 +274,9 @@ int LoopBench::Run(nlohmann::json* out) {
     run_options.timeout_hint = " (the secured controller)";
     secured_loop.emplace(*secured_source, *secured_end, clock, run_options, options_.samples);
   }
-  const auto secured_sample = [&](bool record) { return !secured_loop || secured_loop->Sample(record); };
+  const auto secured_sample = [&](bool record) {
+    return !secured_loop || secured_loop->Sample(record);
+  };
   std::vector<double> minimal_rtt_us;
   minimal_rtt_us.reserve(static_cast<std::size_t>(options_.samples));
   std::uint64_t ping_number = 0;

@@ -8,9 +8,9 @@
 #include <system_error>
 
 #include "tools/keystore/certificate.h"
-#include "tools/keystore/handshake_order.h"
 #include "tools/keystore/enclave_layout.h"
 #include "tools/keystore/governance_xml.h"
+#include "tools/keystore/handshake_order.h"
 #include "tools/keystore/keystore_refusal.h"
 #include "tools/keystore/permissions_xml.h"
 #include "tools/keystore/roles.h"

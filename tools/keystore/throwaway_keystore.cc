@@ -23,8 +23,7 @@ void MakeFreshKeystore(const std::filesystem::path& keystore,
 }
 
 ThrowawayKeystore::ThrowawayKeystore(std::filesystem::path keystore,
-                                     const std::vector<Identity>& identities,
-                                     Protection protection)
+                                     const std::vector<Identity>& identities, Protection protection)
     : keystore_(std::move(keystore)) {
   MakeFreshKeystore(keystore_, identities, protection);
 }

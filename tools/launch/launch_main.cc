@@ -90,7 +90,8 @@ int main(int argc, char** argv) {
     }
     if (!plan.keystore.empty()) {
       neurodmc::keystore::MakeFreshKeystore(
-          plan.keystore, {{"plant", "plant"}, {"controller", "controller"}, {"monitor", "monitor"}});
+          plan.keystore,
+          {{"plant", "plant"}, {"controller", "controller"}, {"monitor", "monitor"}});
       std::cout << "DDS Security: a throwaway keystore in " << plan.keystore
                 << " (one identity per process)\n";
     }

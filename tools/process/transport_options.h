@@ -23,13 +23,12 @@ void AddTransportOptions(CLI::App& app, TransportOptions* options);
 /// @throws std::runtime_error naming the file and what is wrong with it when --security's
 ///         enclave is not a valid one (before Fast DDS, whose own message says only that it
 ///         could not create the participant).
-dds::ParticipantOptions ToParticipantOptions(
-    const TransportOptions& options, const std::string& name);
+dds::ParticipantOptions ToParticipantOptions(const TransportOptions& options,
+                                             const std::string& name);
 
 /// The DDS Security files of the enclave folder @p enclave (KEYSTORE/NAME), once checked.
 /// @throws std::runtime_error naming each file that is missing, unreadable, expired, wrongly
 ///         signed or not this identity's.
 dds::SecurityFiles CheckedSecurityFiles(const std::string& enclave);
-
 
 }  // namespace neurodmc::process
