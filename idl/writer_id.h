@@ -3,22 +3,29 @@
 #include <fastdds/rtps/common/InstanceHandle.h>
 
 #include <cstddef>
-#include <cstdio>
 #include <string>
 
 namespace neurodmc::dds {
 
 /// A DataWriter's GUID, as a reader sees it (SampleInfo::publication_handle) or as the writer
-/// has it (DataWriter::get_instance_handle()), in 32 hex digits: one id per writer, which
-/// orders writers as their GUIDs. Allocates: not for a per-sample path.
+/// has it (TypedWriter::publication_handle()), in 32 hex digits: one id per writer, which
+/// orders writers as their GUIDs. Written into @p id, whose capacity is reused: after the
+/// first call on a string, no allocation (the per-sample path of a hot standby, which hears
+/// the primary's status every sample).
+inline void FormatWriterId(const eprosima::fastrtps::rtps::InstanceHandle_t& handle,
+                           std::string* id) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  id->resize(32);
+  for (std::size_t i = 0; i < 16; ++i) {  // the 12-octet GUID prefix, then the entity id
+    (*id)[2 * i] = kDigits[handle.value[i] >> 4];
+    (*id)[2 * i + 1] = kDigits[handle.value[i] & 0x0f];
+  }
+}
+
+/// FormatWriterId into a new string. Allocates: not for a per-sample path.
 inline std::string WriterId(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) {
   std::string id;
-  id.reserve(32);
-  char digits[3];
-  for (std::size_t i = 0; i < 16; ++i) {  // the 12-octet GUID prefix, then the entity id
-    std::snprintf(digits, sizeof digits, "%02x", static_cast<unsigned>(handle.value[i]));
-    id += digits;
-  }
+  FormatWriterId(handle, &id);
   return id;
 }
 

@@ -43,7 +43,7 @@ void DdsControllerPort::Open(Receiver* receiver) {
     if (info.publication_handle == own_status_writer_) return;
     // One per thread, reused: a hot standby hears the primary's status every sample.
     thread_local OtherControllerStatus other;
-    other.writer = dds::WriterId(info.publication_handle);
+    dds::FormatWriterId(info.publication_handle, &other.writer);
     other.sequence_number = s.sequence_number();
     other.samples = s.samples();
     other.drive_term = s.drive_term();

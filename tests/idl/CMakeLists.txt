@@ -7,8 +7,8 @@ set_target_properties(neurodmc_idl_test_writer PROPERTIES
 
 neurodmc_add_test(neurodmc_idl_test
   SOURCES types_test.cc qos_test.cc participant_test.cc participant_id_test.cc
-          typed_writer_reader_test.cc
-  LIBS neurodmc_idl)
+          typed_writer_reader_test.cc writer_id_test.cc
+  LIBS neurodmc_idl neurodmc_test_support)
 add_dependencies(neurodmc_idl_test neurodmc_idl_test_writer)
 target_compile_definitions(neurodmc_idl_test PRIVATE
   NEURODMC_IDL_TEST_WRITER="$<TARGET_FILE:neurodmc_idl_test_writer>")
