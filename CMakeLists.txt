@@ -18,6 +18,11 @@ option(NEURODMC_UNITY_BUILD "Compile each target's sources in batches" ON)
 set(CMAKE_UNITY_BUILD ${NEURODMC_UNITY_BUILD})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
+# Position-independent code everywhere: the Python module (tools/python) is a shared object
+# that links the static core and tool libraries. On x86-64 -fPIC costs the executables
+# nothing measurable (Debian's GCC already builds them as PIE).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -1,4 +1,5 @@
-add_library(neurodmc_experiment closed_loop.cc experiments.cc parallel_jobs.cc progress.cc)
+add_library(neurodmc_experiment closed_loop.cc experiments.cc experiment_catalog.cc parallel_jobs.cc
+            progress.cc)
 neurodmc_expose_headers(neurodmc_experiment FOLDER tools/experiment)
 target_link_libraries(neurodmc_experiment PUBLIC neurodmc_config neurodmc_metrics
                       nlohmann_json::nlohmann_json Threads::Threads)

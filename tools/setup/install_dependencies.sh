@@ -10,6 +10,7 @@ NEURODMC_PACKAGES=(
   nlohmann-json3-dev libsqlite3-dev libbenchmark-dev libgtest-dev gnuplot-nox fonts-dejavu-core
   fastddsgen libfastrtps-dev libfastcdr-dev fastdds-tools cyclonedds-dev cyclonedds-tools iproute2
   libssl-dev openssl libtinyxml2-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
   "$@"
 )
 

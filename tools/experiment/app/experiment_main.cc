@@ -17,7 +17,7 @@
 #include <thread>
 
 #include "tools/config/config_node.h"
-#include "tools/experiment/experiments.h"
+#include "tools/experiment/experiment_catalog.h"
 #include "tools/experiment/parallel_jobs.h"
 #include "tools/metrics/atomic_file.h"
 #include "tools/process/process_support.h"
@@ -26,32 +26,9 @@ namespace {
 
 using neurodmc::config::Scenario;
 using neurodmc::experiment::ExperimentContext;
+using neurodmc::experiment::ExperimentEntry;
 using neurodmc::experiment::ExperimentResult;
-
-struct ExperimentEntry {
-  std::string command;   // the subcommand, e.g. wb-train
-  std::string key;       // the summary.json key, e.g. wb_train
-  std::string scenario;  // the default scenario file
-  std::function<ExperimentResult(const ExperimentContext&)> run;
-  std::function<long(const Scenario&)> units;
-};
-
-const std::vector<ExperimentEntry>& Experiments() {
-  namespace e = neurodmc::experiment;
-  static const std::vector<ExperimentEntry> kEntries{
-      {"wb-train", "wb_train", "wood_berry.yaml", e::RunTraining, e::TrainingUnits},
-      {"wb-generalize", "wb_generalize", "wood_berry.yaml", e::RunGeneralization,
-       e::GeneralizationUnits},
-      {"wb-fault", "wb_fault", "wood_berry.yaml", e::RunFault, e::FaultUnits},
-      {"wb-mismatch", "wb_mismatch", "wood_berry.yaml", e::RunMismatch, e::MismatchUnits},
-      {"wb-random", "wb_random", "wood_berry.yaml", e::RunRandom, e::RandomUnits},
-      {"wo", "wo", "williams_otto.yaml", e::RunWilliamsOtto, e::TrainingUnits},
-      // The paper's ±5 kg/s of F_b, with F_a ≥ 0 and a rate limit (controller/LIMITS.md).
-      {"wo-paper-range", "wo_paper_range", "williams_otto_paper_range.yaml", e::RunWilliamsOtto,
-       e::TrainingUnits},
-  };
-  return kEntries;
-}
+using neurodmc::experiment::Experiments;
 
 std::string ScenarioFolder() {
   if (const char* dir = std::getenv("NEURODMC_SCENARIO_DIR")) return dir;
@@ -140,10 +117,7 @@ int main(int argc, char** argv) {
           scenario_path.empty() ? ScenarioFolder() + "/" + entry->scenario : scenario_path;
       if (!scenarios.count(path)) {
         Scenario scenario = neurodmc::config::LoadScenario(path);
-        if (cycles > 0) {
-          scenario.training.cycles = cycles;
-          if (scenario.random) scenario.random->cycles = cycles;
-        }
+        if (cycles > 0) neurodmc::experiment::OverrideCycles(cycles, &scenario);
         if (!disturbance_csv.empty()) {
           patterns[path] = neurodmc::plant::ReadPatternCsv(
               disturbance_csv, scenario.plant.sample_time, scenario.plant.num_disturbances(),

@@ -1,0 +1,40 @@
+# The Python module `neurodmc` (pybind11, Debian's pybind11-dev): the core and the in-process
+# experiments with numpy arrays in and out. It lands in build/python/, the folder to put on
+# PYTHONPATH. Not in the sanitizer trees: a Python interpreter does not load an ASan/TSan
+# module without the runtime preloaded.
+unset(NEURODMC_PYTHON_EXECUTABLE CACHE)  # set below once the interpreter is known to fit
+if(NEURODMC_SANITIZE OR NEURODMC_THREAD_SANITIZE)
+  return()
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG)
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "neurodmc: no Python module (install pybind11-dev and python3-dev)")
+  return()
+endif()
+
+# The module's own header (bindings.h), exposed like every library's; the module itself is a
+# shared object that no target links, so this small interface carries its include root.
+add_library(neurodmc_python_bindings INTERFACE)
+neurodmc_expose_headers(neurodmc_python_bindings FOLDER tools/python)
+target_link_libraries(neurodmc_python_bindings INTERFACE pybind11::headers Python3::Module)
+
+# NO_EXTRAS: no LTO (the static libraries are not LTO objects; it only lengthened the link).
+pybind11_add_module(neurodmc_python MODULE NO_EXTRAS module.cc plant.cc step_response_model.cc dmc.cc mlp.cc
+                    run_scenario.cc)
+target_link_libraries(neurodmc_python PRIVATE neurodmc_python_bindings neurodmc_experiment)
+set_target_properties(neurodmc_python PROPERTIES OUTPUT_NAME neurodmc UNITY_BUILD OFF
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+set(NEURODMC_PYTHON_MODULE_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL
+    "the folder that holds the neurodmc Python module")
+# The tests need numpy and pytest in the interpreter found (Debian's python3-numpy and
+# python3-pytest are in /usr's python3; another python3 first on PATH may lack them).
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest"
+                RESULT_VARIABLE python_test_modules_missing OUTPUT_QUIET ERROR_QUIET)
+if(python_test_modules_missing)
+  message(WARNING "neurodmc: ${Python3_EXECUTABLE} has no numpy or pytest: the Python tests "
+                  "are not registered (pass -DPython3_EXECUTABLE=<Debian's python3>)")
+  return()
+endif()
+set(NEURODMC_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL
+    "the interpreter the module is built for (tests/python runs pytest with it)")
