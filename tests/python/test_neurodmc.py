@@ -20,41 +20,42 @@ WILLIAMS_OTTO_PLANT = str(SOURCE / "plant/models/williams_otto.yaml")
 WOOD_BERRY_1973_GAINS = np.array([[12.8, -18.9], [6.6, -19.4]])
 WOOD_BERRY_PAPER_GAINS = np.array([[12.8, -18.9], [6.6, -19.8]])
 WOOD_BERRY_FEED_GAINS = np.array([[3.8], [4.9]])
-CYCLES = 2  # enough to see learning change the ISE, cheap enough for every test run
+# (experiment, scenario, cycles): enough cycles to see learning change the ISE, few enough
+# for every test run.
+RUNS = [("wb_train", "wood_berry.yaml", 2), ("wo", "williams_otto.yaml", 1)]
 
 
-@pytest.fixture(scope="module")
-def cli_run(tmp_path_factory):
-    """neurodmc-experiment wb-train on the same scenario and cycles, as a subprocess."""
+@pytest.fixture(scope="module", params=RUNS, ids=[run[0] for run in RUNS])
+def runs(request, tmp_path_factory):
+    """The experiment from neurodmc-experiment (a subprocess) and from Python, same inputs."""
+    experiment, scenario, cycles = request.param
+    scenario = str(SOURCE / "tools/scenarios" / scenario)
     out = tmp_path_factory.mktemp("cli")
     subprocess.run(
-        [str(BINARY / "bin/neurodmc-experiment"), "wb-train", "--scenario", WOOD_BERRY,
-         "--cycles", str(CYCLES), "--no-plots", "--quiet", "--out", str(out)],
+        [str(BINARY / "bin/neurodmc-experiment"), experiment.replace("_", "-"), "--scenario",
+         scenario, "--cycles", str(cycles), "--no-plots", "--quiet", "--out", str(out)],
         check=True, timeout=120, stdout=subprocess.DEVNULL)
-    summary = json.loads((out / "summary.json").read_text())["experiments"]["wb_train"]
-    return out / "wb_train", summary
+    summary = json.loads((out / "summary.json").read_text())["experiments"][experiment]
+    python = neurodmc.run_scenario(scenario, experiment, cycles=cycles,
+                                   out=str(tmp_path_factory.mktemp("python")))
+    return {"cycles": cycles, "cli_folder": out / experiment, "cli_summary": summary,
+            "python": python}
 
 
-@pytest.fixture(scope="module")
-def python_run(tmp_path_factory):
-    return neurodmc.run_scenario(WOOD_BERRY, "wb_train", cycles=CYCLES,
-                                 out=str(tmp_path_factory.mktemp("python")))
-
-
-def test_ise_per_cycle_equals_the_cli(cli_run, python_run):
-    _, summary = cli_run
-    assert python_run["ise_per_cycle"].shape == (CYCLES, 2)
-    np.testing.assert_allclose(python_run["ise_per_cycle"], summary["ise_per_cycle"],
+def test_ise_per_cycle_equals_the_cli(runs):
+    python, summary = runs["python"], runs["cli_summary"]
+    assert python["ise_per_cycle"].shape == (runs["cycles"], 2)
+    np.testing.assert_allclose(python["ise_per_cycle"], summary["ise_per_cycle"], rtol=1e-12,
+                               atol=0)
+    np.testing.assert_allclose(python["summary"]["dmc_alone_ise"], summary["dmc_alone_ise"],
                                rtol=1e-12, atol=0)
-    np.testing.assert_allclose(python_run["summary"]["dmc_alone_ise"], summary["dmc_alone_ise"],
-                               rtol=1e-12, atol=0)
-    # Learning did something: the second cycle is not the first.
-    assert not np.array_equal(python_run["ise_per_cycle"][0], python_run["ise_per_cycle"][1])
+    if runs["cycles"] > 1:  # learning did something: the second cycle is not the first
+        assert not np.array_equal(python["ise_per_cycle"][0], python["ise_per_cycle"][1])
 
 
-def test_time_series_equal_the_cli_csv(cli_run, python_run):
-    folder, _ = cli_run
-    series = python_run["time_series"]["nn_last_cycle"]
+def test_time_series_equal_the_cli_csv(runs):
+    folder = runs["cli_folder"]
+    series = runs["python"]["time_series"]["nn_last_cycle"]
     with open(folder / "nn_last_cycle.csv") as f:
         header = f.readline().strip().split(",")
     table = np.loadtxt(folder / "nn_last_cycle.csv", delimiter=",", skiprows=1)

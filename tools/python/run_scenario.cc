@@ -117,7 +117,7 @@ void BindRunScenario(py::module_& module) {
       "with plots its PNGs) into out/<experiment> (out: a new temporary folder when None).\n"
       "Returns a dict: name, folder, summary (its summary.json object), ise_per_cycle "
       "(cycles × ny array, or None when the experiment has none) and time_series "
-      "({csv stem: {column: array}}, e.g. time_series['nn_last_cycle']['y:X_D']).");
+      "({csv stem: {column: array}}, e.g. time_series['nn_last_cycle']['y:x_D']).");
 }
 
 }  // namespace neurodmc::python
