@@ -9,7 +9,7 @@ neurodmc_add_test(neurodmc_config_test
   SOURCES config_test.cc key_schema_test.cc file_schemas_test.cc
   LIBS neurodmc_config)
 neurodmc_add_test(neurodmc_experiment_test
-  SOURCES paper_claims_test.cc parallel_jobs_test.cc
+  SOURCES paper_claims_test.cc parallel_jobs_test.cc experiment_catalog_test.cc
   LIBS neurodmc_experiment)
 # The defaults over 150 cycles, and the learning supervisor in the in-process loop
 # (Wood-Berry at η = 1 and at the default η): long numerical runs.
