@@ -26,6 +26,10 @@ TEST(LiveSetupTest, TakesTheShapeAndTheNamesFromTheScenario) {
   EXPECT_EQ(meta.names.outputs, (std::vector<std::string>{"x_d", "x_b"}));
   EXPECT_EQ(meta.names.inputs, (std::vector<std::string>{"R", "S"}));
   EXPECT_EQ(meta.names.disturbances, (std::vector<std::string>{"F"}));
+  // The plant file's units, for the plots' axes.
+  EXPECT_EQ(meta.units.outputs, (std::vector<std::string>{"mol%", "mol%"}));
+  EXPECT_EQ(meta.units.inputs, (std::vector<std::string>{"lb/min", "lb/min"}));
+  EXPECT_EQ(meta.units.disturbances, (std::vector<std::string>{"lb/min"}));
   EXPECT_EQ(meta.domain, 7);
   EXPECT_EQ(meta.loop_id, "north");
   EXPECT_FALSE(meta.all_loops);

@@ -43,10 +43,13 @@ nlohmann::json ReadJson(const std::string& path) {
 }
 
 // Records `samples` samples of each loop (sample 3's action missing) and returns the
-// cycles the live monitor computed for the first loop.
+// cycles the live monitor computed for the first loop. Without units: as a log written
+// before the units were recorded.
 std::vector<CycleResult> Record(const std::string& path, const std::vector<std::string>& loops,
-                                bool all_loops, std::uint64_t samples) {
-  SampleLog log(path, SmallMeta(loops[0], all_loops));
+                                bool all_loops, std::uint64_t samples, bool with_units = true) {
+  LogMeta meta = SmallMeta(loops[0], all_loops);
+  if (!with_units) meta.units = {};
+  SampleLog log(path, meta);
   Monitor monitor({loops[0], all_loops, SmallShape(4)}, &log);
   for (const std::string& loop : loops) monitor.Receive(MakeSetPoint(loop, 0.0, 0.5, 0.25));
   for (std::uint64_t k = 0; k < samples; ++k) {
@@ -189,6 +192,133 @@ TEST(LogExportTest, DrawsThePlotsWhenGnuplotIsThere) {
   for (const char* png : {"cvs.png", "mvs.png", "ise_per_cycle.png"}) {
     EXPECT_GT(std::filesystem::file_size(folder + "/out/" + png), 1000u) << png;
   }
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A gnuplot script written by RenderFigure, cut into its panels: each from its "set ylabel"
+// line to its "plot" line.
+std::vector<std::string> Panels(const std::string& script) {
+  std::vector<std::string> panels;
+  std::size_t at = script.find("set ylabel ");
+  while (at != std::string::npos) {
+    const std::size_t next = script.find("set ylabel ", at + 1);
+    panels.push_back(script.substr(at, next == std::string::npos ? next : next - at));
+    at = next;
+  }
+  return panels;
+}
+
+bool Has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// The scripts are written whether gnuplot is there or not, so these tests need no gnuplot.
+TEST(LogExportTest, PlotsCarryTheUnitsAndPutTheDeviationsAndTheDisturbanceOnPanelsOfTheirOwn) {
+  const std::string folder = TestFolder("plot_scripts");
+  Record(folder + "/loop.sqlite", {"loop-a"}, false, 12);
+  ExportOptions options;
+  options.out_dir = folder + "/out";
+  ExportSampleLog(folder + "/loop.sqlite", options);
+
+  const std::string cvs_script = ReadText(folder + "/out/cvs.png.gp");
+  EXPECT_TRUE(Has(cvs_script, "set xlabel 'time [min]'")) << cvs_script;
+  const auto cvs = Panels(cvs_script);
+  // x_d, x_b, their states (x_b was predicted in sample 4), then the disturbance F.
+  ASSERT_EQ(cvs.size(), 4u) << cvs_script;
+  EXPECT_TRUE(Has(cvs[0], "set ylabel 'x_d [mol%]'")) << cvs[0];
+  EXPECT_TRUE(Has(cvs[1], "set ylabel 'x_b [mol%]'")) << cvs[1];
+  EXPECT_TRUE(Has(cvs[2], "set ylabel 'CV state")) << cvs[2];
+  EXPECT_TRUE(Has(cvs[3], "set ylabel 'F [lb/min]'")) << cvs[3];
+  EXPECT_TRUE(Has(cvs[3], "using 2:(valid(7) ? column(7)")) << cvs[3];  // trace.csv's d:F
+
+  // Per MV: the absolute U alone, then its deviations U_c and U_n.
+  const auto mvs = Panels(ReadText(folder + "/out/mvs.png.gp"));
+  ASSERT_EQ(mvs.size(), 4u);
+  EXPECT_TRUE(Has(mvs[0], "set ylabel 'R [lb/min]'")) << mvs[0];
+  EXPECT_TRUE(Has(mvs[0], "title 'U'")) << mvs[0];
+  EXPECT_FALSE(Has(mvs[0], "U_c")) << mvs[0];
+  EXPECT_FALSE(Has(mvs[0], "U_n")) << mvs[0];
+  EXPECT_TRUE(Has(mvs[1], "set ylabel 'R deviation [lb/min]'")) << mvs[1];
+  EXPECT_TRUE(Has(mvs[1], "title 'U_c (DMC)'")) << mvs[1];
+  EXPECT_TRUE(Has(mvs[1], "title 'U_n (network)'")) << mvs[1];
+  EXPECT_FALSE(Has(mvs[1], "title 'U'")) << mvs[1];
+  EXPECT_TRUE(Has(mvs[2], "set ylabel 'S [lb/min]'")) << mvs[2];
+  EXPECT_TRUE(Has(mvs[3], "set ylabel 'S deviation [lb/min]'")) << mvs[3];
+
+  // ISE = T · Σ e²: the CV's unit squared times the time unit; no reference, no such line.
+  const std::string ise_script = ReadText(folder + "/out/ise_per_cycle.png.gp");
+  const auto ise = Panels(ise_script);
+  ASSERT_EQ(ise.size(), 2u);
+  EXPECT_TRUE(Has(ise[0], "set ylabel 'ISE x_d [(mol%)^2 min]'")) << ise[0];
+  EXPECT_FALSE(Has(ise_script, "DMC alone")) << ise_script;
+  EXPECT_FALSE(std::filesystem::exists(folder + "/out/ise_dmc_alone.csv"));
+}
+
+TEST(LogExportTest, ALogWithoutUnitsGetsTheNamesAlone) {
+  const std::string folder = TestFolder("plot_no_units");
+  Record(folder + "/loop.sqlite", {"loop-a"}, false, 8, /*with_units=*/false);
+  ExportOptions options;
+  options.out_dir = folder + "/out";
+  ExportSampleLog(folder + "/loop.sqlite", options);
+  const auto cvs = Panels(ReadText(folder + "/out/cvs.png.gp"));
+  ASSERT_EQ(cvs.size(), 4u);
+  EXPECT_TRUE(Has(cvs[0], "set ylabel 'x_d'\n")) << cvs[0];
+  EXPECT_TRUE(Has(cvs[3], "set ylabel 'F'\n")) << cvs[3];
+}
+
+TEST(LogExportTest, ADmcAloneSummaryIsTheReferenceLineOfTheIsePlot) {
+  const std::string folder = TestFolder("plot_reference");
+  Record(folder + "/loop.sqlite", {"loop-a"}, false, 12);
+  // As a DMC-alone run's export of several loops writes it: the loop of the same id is taken.
+  const std::string reference = folder + "/dmc_alone_summary.json";
+  {
+    std::ofstream out(reference);
+    out << R"({"loops": [{"loop_id": "other", "cycles": [1], "ise_per_cycle": [[9, 9]]},
+                         {"loop_id": "loop-a", "cycles": [1, 2, 3],
+                          "ise_per_cycle": [[0.5, 0.25], [0.5, 0.125], [0.5, 0.0625]]}]})";
+  }
+  ExportOptions options;
+  options.out_dir = folder + "/out";
+  options.dmc_alone_summary = reference;
+  const ExportResult result = ExportSampleLog(folder + "/loop.sqlite", options);
+  EXPECT_EQ(result.loops[0].summary["dmc_alone_summary"], reference);
+
+  const auto csv = ReadLines(folder + "/out/ise_dmc_alone.csv");
+  EXPECT_EQ(csv, (std::vector<std::string>{"cycle,ise:x_d,ise:x_b", "1,0.5,0.25", "2,0.5,0.125",
+                                           "3,0.5,0.0625"}));
+  const auto ise = Panels(ReadText(folder + "/out/ise_per_cycle.png.gp"));
+  ASSERT_EQ(ise.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    const std::string& panel = ise[static_cast<std::size_t>(i)];
+    const std::string column = std::to_string(2 + i);
+    EXPECT_TRUE(Has(panel, "'ise_dmc_alone.csv' skip 1 using 1:(valid(" + column + ")")) << panel;
+    EXPECT_TRUE(Has(panel, "title 'DMC alone'")) << panel;
+    EXPECT_TRUE(Has(panel, "'ise_per_cycle.csv' skip 1 using 1:(valid(" + std::to_string(3 + i)))
+        << panel;
+  }
+}
+
+TEST(LogExportTest, ADmcAloneSummaryOfAnotherShapeIsRefused) {
+  const std::string folder = TestFolder("plot_bad_reference");
+  Record(folder + "/loop.sqlite", {"loop-a"}, false, 8);
+  const std::string reference = folder + "/three_cvs.json";
+  {
+    std::ofstream out(reference);
+    out << R"({"loop_id": "loop-a", "cycles": [1], "ise_per_cycle": [[1, 2, 3]]})";
+  }
+  ExportOptions options;
+  options.out_dir = folder + "/out";
+  options.plots = false;
+  options.dmc_alone_summary = reference;
+  EXPECT_THROW(ExportSampleLog(folder + "/loop.sqlite", options), std::runtime_error);
+  options.dmc_alone_summary = folder + "/missing.json";
+  EXPECT_THROW(ExportSampleLog(folder + "/loop.sqlite", options), std::runtime_error);
 }
 
 TEST(LogExportTest, SafeFileNames) {

@@ -46,6 +46,7 @@ inline LogMeta SmallMeta(const std::string& loop_id, bool all_loops = false) {
   meta.all_loops = all_loops;
   meta.shape = SmallShape();
   meta.names = {{"x_d", "x_b"}, {"R", "S"}, {"F"}};
+  meta.units = {{"mol%", "mol%"}, {"lb/min", "lb/min"}, {"lb/min"}};
   meta.time_unit = "min";
   meta.config = "scenario.yaml";
   meta.started_at = NowIso8601();

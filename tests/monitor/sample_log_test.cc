@@ -83,6 +83,7 @@ TEST(SampleLogTest, ReadsBackEverySampleExactlyInArrivalOrder) {
   EXPECT_EQ(contents.meta.loop_id, "loop-a");
   EXPECT_EQ(contents.meta.shape.cycle_samples, 4);
   EXPECT_EQ(contents.meta.names.outputs, (std::vector<std::string>{"x_d", "x_b"}));
+  EXPECT_EQ(contents.meta.units.inputs, (std::vector<std::string>{"lb/min", "lb/min"}));
   EXPECT_EQ(contents.meta_rows.count("finished_at"), 1u);
   ASSERT_EQ(contents.records.size(), items.size());
   for (std::size_t i = 0; i + 1 < items.size(); ++i) {

@@ -9,6 +9,7 @@
 #include "tools/config/operating_point_reader.h"
 #include "tools/experiment/closed_loop.h"
 #include "tools/metrics/atomic_file.h"
+#include "tools/metrics/axis_label.h"
 #include "tools/metrics/csv_file.h"
 #include "tools/metrics/figure.h"
 
@@ -133,14 +134,38 @@ std::string FormatIse(const Eigen::VectorXd& ise) {
   return out.str();
 }
 
-// Panels of each CV over several traces written to CSV files in the folder.
+// The plant file's units, in the order of NamesOf.
+metrics::SignalNames UnitsOf(const config::PlantFile& plant) {
+  metrics::SignalNames units;
+  for (const auto& s : plant.outputs) units.outputs.push_back(s.unit);
+  for (const auto& s : plant.inputs) units.inputs.push_back(s.unit);
+  for (const auto& s : plant.disturbances) units.disturbances.push_back(s.unit);
+  return units;
+}
+
+// "time in the cycle [min]".
+std::string TimeLabel(const config::PlantFile& plant) {
+  return metrics::WithUnit("time in the cycle", plant.time_unit);
+}
+
+// "ISE x_D [(mol%)^2 min]".
+std::string IseLabel(const config::PlantFile& plant, int i) {
+  return metrics::WithUnit(
+      "ISE " + plant.outputs[static_cast<std::size_t>(i)].name,
+      metrics::IseUnit(plant.outputs[static_cast<std::size_t>(i)].unit, plant.time_unit));
+}
+
+// Panels of each CV over several traces written to CSV files in the folder, then (with
+// @p with_disturbance) a panel per disturbance, each axis with the plant file's unit.
 metrics::Figure OutputsFigure(const std::string& png, const std::string& title,
-                              const metrics::SignalNames& names,
+                              const config::PlantFile& plant,
                               const std::vector<std::pair<std::string, std::string>>& csv_and_label,
                               const metrics::TraceColumns& columns, bool with_disturbance) {
-  metrics::Figure figure{png, title, "time in the cycle", {}};
+  const metrics::SignalNames names = NamesOf(plant);
+  const metrics::SignalNames units = UnitsOf(plant);
+  metrics::Figure figure{png, title, TimeLabel(plant), {}};
   for (std::size_t i = 0; i < names.outputs.size(); ++i) {
-    metrics::Panel panel{"Δ" + names.outputs[i], false, {}};
+    metrics::Panel panel{metrics::WithUnit("Δ" + names.outputs[i], units.outputs[i]), false, {}};
     for (const auto& [csv, label] : csv_and_label) {
       panel.series.push_back({csv, columns.time(), columns.y(static_cast<int>(i)), label});
     }
@@ -149,12 +174,13 @@ metrics::Figure OutputsFigure(const std::string& png, const std::string& title,
     figure.panels.push_back(panel);
   }
   if (with_disturbance) {
-    metrics::Panel panel{"disturbance", false, {}};
     for (std::size_t j = 0; j < names.disturbances.size(); ++j) {
-      panel.series.push_back({csv_and_label.front().first, columns.time(),
-                              columns.d(static_cast<int>(j)), "Δ" + names.disturbances[j]});
+      figure.panels.push_back(
+          {metrics::WithUnit("Δ" + names.disturbances[j], units.disturbances[j]),
+           false,
+           {{csv_and_label.front().first, columns.time(), columns.d(static_cast<int>(j)),
+             "disturbance"}}});
     }
-    figure.panels.push_back(panel);
   }
   return figure;
 }
@@ -235,7 +261,7 @@ TrainedAgainstBaselines TrainAgainstBaselines(const ExperimentContext& c, const 
   const int ny = s.plant.num_outputs();
   metrics::Figure figure{ise_png, ise_title, "training cycle", {}};
   for (int i = 0; i < ny; ++i) {
-    figure.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)],
+    figure.panels.push_back({IseLabel(s.plant, i),
                              true,
                              {{"ise_per_cycle.csv", 1, 2 + i, "DMC + NN (learning)"},
                               {"ise_per_cycle.csv", 1, 2 + ny + i, "DMC alone"},
@@ -273,25 +299,26 @@ ExperimentResult RunTraining(const ExperimentContext& c) {
 
   metrics::Figure fig6{"fig6_delta_u_disturbance.png",
                        "Fig. 6: ΔU_d before vs after learning",
-                       "time in the cycle",
+                       TimeLabel(s.plant),
                        {}};
   metrics::Figure fig7{
-      "fig7_uc_vs_un.png", "Fig. 7: U_c vs U_n after learning", "time in the cycle", {}};
+      "fig7_uc_vs_un.png", "Fig. 7: U_c vs U_n after learning", TimeLabel(s.plant), {}};
   for (int j = 0; j < s.plant.num_inputs(); ++j) {
     const std::string mv = names.inputs[static_cast<std::size_t>(j)];
+    const std::string unit = s.plant.inputs[static_cast<std::size_t>(j)].unit;
     fig6.panels.push_back(
-        {"ΔU_d " + mv,
+        {metrics::WithUnit("ΔU_d " + mv, unit),
          false,
          {{"nn_first_cycle.csv", 1, columns.delta_u_disturbance(j), "before (cycle 1)"},
           {"nn_last_cycle.csv", 1, columns.delta_u_disturbance(j), "after (last cycle)"}}});
-    fig7.panels.push_back({mv,
+    fig7.panels.push_back({metrics::WithUnit(mv + " deviation", unit),
                            false,
                            {{"nn_last_cycle.csv", 1, columns.u_dmc(j), "U_c (DMC)"},
                             {"nn_last_cycle.csv", 1, columns.u_network(j), "U_n (network)"}}});
   }
   MaybeRender(c, fig6);
   MaybeRender(c, fig7);
-  MaybeRender(c, OutputsFigure("outputs.png", "CVs on the training pattern", names,
+  MaybeRender(c, OutputsFigure("outputs.png", "CVs on the training pattern", s.plant,
                                {{"dmc_alone.csv", "DMC alone"},
                                 {"nn_first_cycle.csv", "DMC + NN, cycle 1"},
                                 {"nn_last_cycle.csv", "DMC + NN, last cycle"}},
@@ -357,7 +384,7 @@ ExperimentResult RunGeneralization(const ExperimentContext& c) {
   MaybeRender(
       c, OutputsFigure(
              "fig8ab_generalization.png",
-             "Figs. 8a-b: an unseen pattern, DMC alone vs the trained network", names,
+             "Figs. 8a-b: an unseen pattern, DMC alone vs the trained network", s.plant,
              {{"fig8a_dmc_alone.csv", "DMC alone"}, {"fig8b_trained_nn.csv", "trained DMC + NN"}},
              ColumnsOf(s), true));
   json summary;
@@ -409,11 +436,12 @@ ExperimentResult RunFault(const ExperimentContext& c) {
   metrics::WriteTraceCsv(dmc_trace, names, folder + "/dmc_alone.csv");
   metrics::WriteTraceCsv(nn_trace, names, folder + "/trained_nn.csv");
   metrics::WriteTraceCsv(damaged_trace, names, folder + "/fig8c_damaged_nn.csv");
-  MaybeRender(c, OutputsFigure("fig8c_fault.png", "Fig. 8c: half of the weights set to zero", names,
-                               {{"dmc_alone.csv", "DMC alone"},
-                                {"trained_nn.csv", "trained DMC + NN"},
-                                {"fig8c_damaged_nn.csv", "damaged DMC + NN (first seed)"}},
-                               ColumnsOf(s), false));
+  MaybeRender(c,
+              OutputsFigure("fig8c_fault.png", "Fig. 8c: half of the weights set to zero", s.plant,
+                            {{"dmc_alone.csv", "DMC alone"},
+                             {"trained_nn.csv", "trained DMC + NN"},
+                             {"fig8c_damaged_nn.csv", "damaged DMC + NN (first seed)"}},
+                            ColumnsOf(s), false));
   json summary;
   summary["dmc_alone_ise"] = ToJson(dmc_alone.ise);
   summary["nn_ise"] = ToJson(nn.ise);
@@ -457,7 +485,7 @@ ExperimentResult RunMismatch(const ExperimentContext& c) {
   metrics::WriteTraceCsv(ff_trace, names, folder + "/fig8f_ffdmc.csv");
   MaybeRender(
       c, OutputsFigure("fig8def_mismatch.png",
-                       "Figs. 8d-f: process/model mismatch (plant Eq. 15, model Eq. 14)", names,
+                       "Figs. 8d-f: process/model mismatch (plant Eq. 15, model Eq. 14)", s.plant,
                        {{"fig8d_dmc_alone.csv", "DMC alone"},
                         {"fig8e_trained_nn.csv", "trained DMC + NN"},
                         {"fig8f_ffdmc.csv", "feedforward DMC"}},
@@ -511,7 +539,7 @@ ExperimentResult RunRandom(const ExperimentContext& c) {
   metrics::Figure fig9{
       "fig9_random_patterns.png", "Fig. 9: ISE per 320-min cycle of random steps", "cycle", {}};
   for (int i = 0; i < ny; ++i) {
-    fig9.panels.push_back({"ISE " + names.outputs[static_cast<std::size_t>(i)],
+    fig9.panels.push_back({IseLabel(s.plant, i),
                            true,
                            {{"ise_per_cycle.csv", 1, 2 + i, "DMC + NN (learning)"},
                             {"ise_per_cycle.csv", 1, 2 + ny + i, "DMC alone"}}});
@@ -553,7 +581,7 @@ ExperimentResult RunWilliamsOtto(const ExperimentContext& c) {
 
   MaybeRender(
       c, OutputsFigure("fig10_williams_otto.png",
-                       "Fig. 10: Williams-Otto, DMC vs feedforward DMC vs trained network", names,
+                       "Fig. 10: Williams-Otto, DMC vs feedforward DMC vs trained network", s.plant,
                        {{"dmc_alone.csv", "DMC alone"},
                         {"ffdmc.csv", "feedforward DMC"},
                         {"nn_last_cycle.csv", "trained DMC + NN"}},

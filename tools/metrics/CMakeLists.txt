@@ -7,6 +7,7 @@ add_library(neurodmc_metrics
   atomic_file.cc
   csv_file.cc
   figure.cc
+  axis_label.cc
 )
 neurodmc_expose_headers(neurodmc_metrics FOLDER tools/metrics)
 target_link_libraries(neurodmc_metrics PUBLIC Eigen3::Eigen)

@@ -16,6 +16,7 @@ add_library(neurodmc_monitor
   loop_view.cc
   monitor.cc
   monitor_subscriber.cc
+  dmc_alone_reference.cc
   log_export.cc
   terminal_view.cc
   live_setup.cc

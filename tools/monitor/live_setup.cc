@@ -25,6 +25,9 @@ LiveSetup MakeLiveSetup(const config::PlantScenario& scenario, const LiveRequest
   for (const auto& s : scenario.plant.outputs) meta.names.outputs.push_back(s.name);
   for (const auto& s : scenario.plant.inputs) meta.names.inputs.push_back(s.name);
   for (const auto& s : scenario.plant.disturbances) meta.names.disturbances.push_back(s.name);
+  for (const auto& s : scenario.plant.outputs) meta.units.outputs.push_back(s.unit);
+  for (const auto& s : scenario.plant.inputs) meta.units.inputs.push_back(s.unit);
+  for (const auto& s : scenario.plant.disturbances) meta.units.disturbances.push_back(s.unit);
   meta.domain = request.domain;
   meta.loop_id = request.all_loops ? std::string() : request.loop_id;
   meta.all_loops = request.all_loops;

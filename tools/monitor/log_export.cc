@@ -7,7 +7,9 @@
 #include <sstream>
 
 #include "tools/metrics/atomic_file.h"
+#include "tools/metrics/axis_label.h"
 #include "tools/metrics/figure.h"
+#include "tools/monitor/dmc_alone_reference.h"
 #include "tools/monitor/log_reader.h"
 #include "tools/monitor/vector_text.h"
 
@@ -41,6 +43,7 @@ struct Columns {
   int time() const { return 2; }
   int y(int i) const { return 3 + i; }
   int r(int i) const { return 3 + ny + i; }
+  int d(int i) const { return 3 + 2 * ny + i; }
   int u(int i) const { return 3 + 2 * ny + nd + i; }
   int u_dmc(int i) const { return u(0) + nu + i; }
   int u_network(int i) const { return u(0) + 2 * nu + i; }
@@ -106,53 +109,97 @@ Json ToJson(const Eigen::VectorXd& v) {
   return array;
 }
 
-std::vector<std::string> DrawPlots(const std::string& folder, const std::string& loop_id,
-                                   const std::vector<std::string>& y,
-                                   const std::vector<std::string>& u, int nd,
-                                   const std::string& time_unit, bool have_samples,
-                                   bool had_bad_cvs, const std::vector<CycleResult>& cycles) {
+std::string ReferenceCsv(const std::vector<ReferenceCycle>& cycles,
+                         const std::vector<std::string>& y) {
+  std::string text = "cycle";
+  for (const std::string& name : y) text += ",ise:" + name;
+  text += "\n";
+  for (const ReferenceCycle& c : cycles) {
+    text += std::to_string(c.cycle);
+    for (Eigen::Index i = 0; i < c.ise.size(); ++i) text += "," + FormatExact(c.ise(i));
+    text += "\n";
+  }
+  return text;
+}
+
+// What the plots show, besides the samples.
+struct PlotInputs {
+  std::string loop_id;
+  std::vector<std::string> y, u, d;
+  metrics::SignalNames units;
+  std::string time_unit;
+  bool have_samples = false;
+  bool had_bad_cvs = false;
+  std::vector<CycleResult> cycles;
+  bool have_reference = false;  ///< ise_dmc_alone.csv was written
+  bool reference_positive = true;
+};
+
+std::vector<std::string> DrawPlots(const std::string& folder, const PlotInputs& in) {
+  using metrics::IseUnit;
+  using metrics::UnitOf;
+  using metrics::WithUnit;
   std::vector<std::string> drawn;
-  const Columns col{static_cast<int>(y.size()), static_cast<int>(u.size()), nd};
-  const std::string xlabel = time_unit.empty() ? "time" : "time [" + time_unit + "]";
+  const auto& y = in.y;
+  const auto& u = in.u;
+  const Columns col{static_cast<int>(y.size()), static_cast<int>(u.size()),
+                    static_cast<int>(in.d.size())};
+  const std::string xlabel = WithUnit("time", in.time_unit);
   auto draw = [&](const metrics::Figure& figure) {
     if (metrics::RenderFigure(figure, folder)) drawn.push_back(folder + "/" + figure.png);
   };
-  if (have_samples) {
-    metrics::Figure cvs{"cvs.png", loop_id + ": CVs against set points", xlabel, {}};
+  auto at = [](const std::vector<std::string>& names, int i) -> const std::string& {
+    return names[static_cast<std::size_t>(i)];
+  };
+  if (in.have_samples) {
+    metrics::Figure cvs{
+        "cvs.png", in.loop_id + ": CVs against set points, disturbances under them", xlabel, {}};
     for (int i = 0; i < col.ny; ++i) {
-      cvs.panels.push_back({y[static_cast<std::size_t>(i)],
+      cvs.panels.push_back({WithUnit(at(y, i), UnitOf(in.units.outputs, i)),
                             false,
                             {{"trace.csv", col.time(), col.y(i), "y"},
                              {"trace.csv", col.time(), col.r(i), "set point r"}}});
     }
-    if (had_bad_cvs) {
+    if (in.had_bad_cvs) {
       // When a CV went bad: each CV's state under the trends (BAD_VALUES.md).
       metrics::Panel states{"CV state: 0 GOOD, 1 PRED, 2 DROP, 3 SHED", false, {}, -0.2, 3.2};
       for (int i = 0; i < col.ny; ++i) {
-        states.series.push_back(
-            {"trace.csv", col.time(), col.cv_state(i), "state " + y[static_cast<std::size_t>(i)]});
+        states.series.push_back({"trace.csv", col.time(), col.cv_state(i), "state " + at(y, i)});
       }
       cvs.panels.push_back(states);
     }
-    draw(cvs);
-    metrics::Figure mvs{"mvs.png", loop_id + ": MVs, U = U_c + U_n", xlabel, {}};
-    for (int i = 0; i < col.nu; ++i) {
-      mvs.panels.push_back({u[static_cast<std::size_t>(i)],
+    // The disturbances the CVs answer, on the same time axis.
+    for (int i = 0; i < col.nd; ++i) {
+      cvs.panels.push_back({WithUnit(at(in.d, i), UnitOf(in.units.disturbances, i)),
                             false,
-                            {{"trace.csv", col.time(), col.u(i), "U"},
-                             {"trace.csv", col.time(), col.u_dmc(i), "U_c (DMC)"},
+                            {{"trace.csv", col.time(), col.d(i), "disturbance d"}}});
+    }
+    draw(cvs);
+    // The absolute U (the operating point's MVs and more) and its deviations U_c and U_n
+    // (about 0) on panels of their own: on one axis the deviations would be flat lines.
+    metrics::Figure mvs{"mvs.png", in.loop_id + ": MVs, U = U_op + U_c + U_n", xlabel, {}};
+    for (int i = 0; i < col.nu; ++i) {
+      const std::string unit = UnitOf(in.units.inputs, i);
+      mvs.panels.push_back(
+          {WithUnit(at(u, i), unit), false, {{"trace.csv", col.time(), col.u(i), "U"}}});
+      mvs.panels.push_back({WithUnit(at(u, i) + " deviation", unit),
+                            false,
+                            {{"trace.csv", col.time(), col.u_dmc(i), "U_c (DMC)"},
                              {"trace.csv", col.time(), col.u_network(i), "U_n (network)"}}});
     }
     draw(mvs);
   }
-  if (!cycles.empty()) {
-    bool positive = true;
-    for (const CycleResult& c : cycles) positive = positive && (c.stats.ise.array() > 0.0).all();
-    metrics::Figure ise{"ise_per_cycle.png", loop_id + ": ISE per cycle", "cycle", {}};
+  if (!in.cycles.empty()) {
+    bool positive = in.reference_positive;
+    for (const CycleResult& c : in.cycles) positive = positive && (c.stats.ise.array() > 0.0).all();
+    metrics::Figure ise{"ise_per_cycle.png", in.loop_id + ": ISE per cycle", "cycle", {}};
     for (int i = 0; i < col.ny; ++i) {
-      ise.panels.push_back({"ISE " + y[static_cast<std::size_t>(i)],
-                            positive,
-                            {{"ise_per_cycle.csv", 1, 3 + i, "ISE"}}});
+      metrics::Panel panel{
+          WithUnit("ISE " + at(y, i), IseUnit(UnitOf(in.units.outputs, i), in.time_unit)),
+          positive,
+          {{"ise_per_cycle.csv", 1, 3 + i, "ISE"}}};
+      if (in.have_reference) panel.series.push_back({"ise_dmc_alone.csv", 1, 2 + i, "DMC alone"});
+      ise.panels.push_back(panel);
     }
     draw(ise);
   }
@@ -161,7 +208,7 @@ std::vector<std::string> DrawPlots(const std::string& folder, const std::string&
 
 LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& contents,
                       const LoopShape& shape, const std::string& loop_id, const std::string& folder,
-                      bool plots) {
+                      const ExportOptions& options) {
   std::vector<JoinedSample> joined;
   LoopView view(shape, [&](const JoinedSample& s) { joined.push_back(s); });
   std::string scratch;
@@ -192,12 +239,20 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
   out.cycles = view.cycles();
   metrics::WriteTextFile(out.trace_csv, TraceCsv(joined, y, u, d));
   metrics::WriteTextFile(out.ise_csv, IseCsv(out.cycles, y));
-  if (plots) {
-    bool had_bad_cvs = false;
+  PlotInputs plot{loop_id, y, u, d, meta.units, meta.time_unit, !joined.empty(), false, out.cycles};
+  if (!options.dmc_alone_summary.empty()) {
+    const std::vector<ReferenceCycle> reference =
+        ReadDmcAloneReference(options.dmc_alone_summary, loop_id, shape.num_outputs);
+    metrics::WriteTextFile(folder + "/ise_dmc_alone.csv", ReferenceCsv(reference, y));
+    plot.have_reference = !reference.empty();
+    for (const ReferenceCycle& c : reference) {
+      plot.reference_positive = plot.reference_positive && (c.ise.array() > 0.0).all();
+    }
+  }
+  if (options.plots) {
     for (const JoinedSample& s : joined)
-      had_bad_cvs = had_bad_cvs || (s.cv_state.array() != 0.0).any();
-    out.plots = DrawPlots(folder, loop_id, y, u, shape.num_disturbances, meta.time_unit,
-                          !joined.empty(), had_bad_cvs, out.cycles);
+      plot.had_bad_cvs = plot.had_bad_cvs || (s.cv_state.array() != 0.0).any();
+    out.plots = DrawPlots(folder, plot);
   }
 
   const LoopCounters& n = view.counters();
@@ -254,6 +309,7 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
   s["db"] = db_path;
   s["trace_csv"] = out.trace_csv;
   s["ise_csv"] = out.ise_csv;
+  s["dmc_alone_summary"] = options.dmc_alone_summary;
   metrics::WriteTextFile(out.summary_json, s.dump(2) + "\n");
   return out;
 }
@@ -282,7 +338,7 @@ ExportResult ExportSampleLog(const std::string& db_path, const ExportOptions& op
   result.summary_json = options.out_dir + "/summary.json";
   if (one_loop || !contents.meta.all_loops) {
     const std::string loop_id = one_loop ? options.loop_id : contents.meta.loop_id;
-    LoopExport loop = ExportLoop(db_path, contents, shape, loop_id, options.out_dir, options.plots);
+    LoopExport loop = ExportLoop(db_path, contents, shape, loop_id, options.out_dir, options);
     result.loops.push_back(std::move(loop));
     return result;  // its summary is out_dir/summary.json already
   }
@@ -291,7 +347,7 @@ ExportResult ExportSampleLog(const std::string& db_path, const ExportOptions& op
   all["loops"] = Json::array();
   for (const std::string& loop_id : contents.LoopIds()) {
     LoopExport loop = ExportLoop(db_path, contents, shape, loop_id,
-                                 options.out_dir + "/" + SafeFileName(loop_id), options.plots);
+                                 options.out_dir + "/" + SafeFileName(loop_id), options);
     all["loops"].push_back(loop.summary);
     result.loops.push_back(std::move(loop));
   }

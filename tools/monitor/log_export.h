@@ -18,6 +18,10 @@ struct ExportOptions {
   bool plots = true;
   /// The run to export (log_runs.h); 0: the last one.
   int run = 0;
+  /// A DMC-alone run's summary.json (an export of a `--kind dmc` loop on the same scenario
+  /// and pattern): its ISE per cycle is drawn on ise_per_cycle.png as the reference. Empty:
+  /// no reference line.
+  std::string dmc_alone_summary;
 };
 
 /// What was written for one loop.
@@ -44,7 +48,12 @@ struct ExportResult {
 ///                      sample in sequence order; numbers exact (shortest round-trip text), an
 ///                      empty field where a topic did not arrive
 ///   ise_per_cycle.csv  cycle, first_seq, ise:* (per CV), total
-///   cvs.png, mvs.png, ise_per_cycle.png   (gnuplot; skipped with a warning if it fails)
+///   ise_dmc_alone.csv  cycle, ise:* of the DMC-alone reference (with dmc_alone_summary only)
+///   cvs.png            a panel per CV (y and r), then a panel per disturbance
+///   mvs.png            per MV a panel of the absolute U, then one of its deviations U_c, U_n
+///   ise_per_cycle.png  a panel per CV, with the DMC-alone line when given
+///                      (the PNGs by gnuplot, skipped with a warning if it fails; every axis
+///                      carries the plant file's unit when the log recorded it)
 ///   summary.json       {"loop_id", "domain", "samples" (LoopCounters::samples),
 ///                      "measurements" (all, repeats included), "rejected",
 ///                      "late", "held", "overridden", "constrained", "qp_failures",
@@ -59,9 +68,11 @@ struct ExportResult {
 ///                      1-based numbers of the complete cycles), "ise_per_cycle" ([per CV] for
 ///                      each of them), "ise_total_per_cycle", "finished" (the run was closed
 ///                      cleanly), "run" (its id), "runs" (how many the log holds), "db",
-///                      "trace_csv", "ise_csv"}
+///                      "trace_csv", "ise_csv", "dmc_alone_summary" (the reference's path, or
+///                      empty)}
 /// and out_dir/summary.json: the loop's summary, or {"loops": [...]} with several loops.
-/// @throws std::runtime_error when the log cannot be read or a file cannot be written.
+/// @throws std::runtime_error when the log cannot be read, a file cannot be written, or the
+///         DMC-alone summary cannot be read or has another number of CVs.
 ExportResult ExportSampleLog(const std::string& db_path, const ExportOptions& options);
 
 /// A loop id as a file name: characters other than [A-Za-z0-9._-] become '_'.

@@ -25,6 +25,9 @@ std::map<std::string, std::string> LogMeta::ToRows() const {
       {"outputs", nlohmann::json(names.outputs).dump()},
       {"inputs", nlohmann::json(names.inputs).dump()},
       {"disturbances", nlohmann::json(names.disturbances).dump()},
+      {"output_units", nlohmann::json(units.outputs).dump()},
+      {"input_units", nlohmann::json(units.inputs).dump()},
+      {"disturbance_units", nlohmann::json(units.disturbances).dump()},
       {"time_unit", time_unit},
       {"config", config},
       {"started_at", started_at},
@@ -70,6 +73,13 @@ LogMeta LogMeta::FromRows(const std::map<std::string, std::string>& rows) {
   meta.names.outputs = get_names("outputs");
   meta.names.inputs = get_names("inputs");
   meta.names.disturbances = get_names("disturbances");
+  // The units came later than version 5 without changing what it reads: optional.
+  auto get_units = [&](const std::string& key) {
+    return rows.count(key) ? get_names(key) : std::vector<std::string>();
+  };
+  meta.units.outputs = get_units("output_units");
+  meta.units.inputs = get_units("input_units");
+  meta.units.disturbances = get_units("disturbance_units");
   meta.time_unit = get("time_unit");
   meta.config = get("config");
   meta.started_at = get("started_at");

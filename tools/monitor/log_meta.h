@@ -16,6 +16,9 @@ struct LogMeta {
   bool all_loops = false;  ///< every loop id of the domain was recorded
   LoopShape shape;
   metrics::SignalNames names;
+  /// Each signal's unit from the plant file, in the order of `names` (for the plots' axes);
+  /// empty lists in a log written before units were recorded.
+  metrics::SignalNames units;
   std::string time_unit;
   std::string config;      ///< the scenario file, as given
   std::string started_at;  ///< ISO 8601, UTC

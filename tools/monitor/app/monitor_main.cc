@@ -56,6 +56,7 @@ struct Options {
   bool loop_id_given = false;
   bool overwrite = false;
   int run = 0;
+  std::string dmc_alone_summary;
   std::string command;  // as it was started, for the log's run table
 };
 
@@ -66,6 +67,7 @@ int RunExport(const Options& options) {
   e.cycle_samples = options.cycle_samples;
   e.plots = !options.no_plots;
   e.run = options.run;
+  e.dmc_alone_summary = options.dmc_alone_summary;
   std::cout << monitor::ExportReport(monitor::ExportSampleLog(options.export_db, e),
                                      options.export_db)
             << std::flush;
@@ -122,6 +124,7 @@ int RunLive(const Options& options) {
   e.out_dir = setup.out;
   e.plots = !options.no_plots;
   e.run = log.run().id;
+  e.dmc_alone_summary = options.dmc_alone_summary;
   const monitor::ExportResult result = monitor::ExportSampleLog(setup.db, e);
   monitor::CheckReplayAgainstLive(result, hub);
   std::cout << monitor::ExportReport(result, setup.db) << std::flush;
@@ -168,6 +171,10 @@ int main(int argc, char** argv) {
                  "with --export: the run of the log to export (1, 2, …; default: the last)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--no-plots", options.no_plots, "write the CSV and summary only");
+  app.add_option("--dmc-alone-summary", options.dmc_alone_summary,
+                 "the summary.json of a DMC-alone run (--kind dmc) on the same scenario and "
+                 "pattern: its ISE per cycle is the reference line on ise_per_cycle.png")
+      ->check(CLI::ExistingFile);
   app.add_option("--linger", options.linger,
                  "with --samples: seconds to wait for the statuses and actions of the last "
                  "samples")
