@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
   app.add_option("--kind", options.kind, "neural, dmc or ffdmc")->capture_default_str();
   app.add_option("--weights", options.weights, "start the network from this weight file")
       ->check(CLI::ExistingFile);
+  app.add_option("--dmc-alone-summary", options.dmc_alone_summary,
+                 "a DMC-alone run's plots/summary.json (a launch with --kind dmc, the same "
+                 "scenario and pattern): the reference line of the monitor's ISE plot")
+      ->check(CLI::ExistingFile);
   app.add_option("--out", options.out, "folder for the log, plots and weights")
       ->capture_default_str();
   app.add_option("--timeout", options.timeout,

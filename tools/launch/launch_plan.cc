@@ -44,11 +44,21 @@ LaunchPlan MakeLaunchPlan(const LaunchOptions& options, const config::Scenario& 
     if (!enclave.empty()) argv.insert(argv.end(), {"--security", enclave});
     return argv;
   };
-  plan.monitor = command("neurodmc-monitor",
-                         {"--db", (out / "log.sqlite").string(), "--out", (out / "plots").string(),
-                          "--samples", std::to_string(plan.samples), "--cycle-samples",
-                          std::to_string(plan.cycle_samples), "--ready-file", plan.ready_file},
-                         plan.monitor_enclave);
+  std::vector<std::string> monitor{"--db",
+                                   (out / "log.sqlite").string(),
+                                   "--out",
+                                   (out / "plots").string(),
+                                   "--samples",
+                                   std::to_string(plan.samples),
+                                   "--cycle-samples",
+                                   std::to_string(plan.cycle_samples),
+                                   "--ready-file",
+                                   plan.ready_file};
+  if (!options.dmc_alone_summary.empty()) {
+    monitor.insert(monitor.end(),
+                   {"--dmc-alone-summary", fs::absolute(options.dmc_alone_summary).string()});
+  }
+  plan.monitor = command("neurodmc-monitor", monitor, plan.monitor_enclave);
   std::vector<std::string> controller{"--kind", options.kind, "--checkpoint", plan.weights};
   if (!options.weights.empty()) controller.insert(controller.end(), {"--weights", options.weights});
   if (options.realtime) controller.push_back("--realtime");

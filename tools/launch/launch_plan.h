@@ -29,6 +29,9 @@ struct LaunchOptions {
   bool realtime = false;
   /// DDS Security: a throwaway keystore in out/keystore, one identity per process.
   bool secure = false;
+  /// Passed on to the monitor: a DMC-alone run's summary.json, the reference line of its
+  /// ISE plot (empty: none).
+  std::string dmc_alone_summary;
 };
 
 /// What one launch runs: a domain of its own, the run's length, the command line of each

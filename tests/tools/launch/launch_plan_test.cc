@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -76,6 +77,11 @@ TEST(LaunchPlanTest, RealTimePacesThePlantAndBoundsTheRunByItsLength) {
   EXPECT_EQ(controller_own, (Argv{"--kind", "dmc", "--checkpoint", "/results/run/weights.txt",
                                   "--weights", "/w/start.txt"}));
   EXPECT_DOUBLE_EQ(plan.run_seconds, 60.0 + 600 * 0.1 * 2);
+  EXPECT_EQ(std::count(plan.monitor.begin(), plan.monitor.end(), "--dmc-alone-summary"), 0);
+  options.dmc_alone_summary = "/dmc/plots/summary.json";  // passed on to the monitor
+  const LaunchPlan with_reference = MakeLaunchPlan(options, SmallScenario(), "/opt/bin", 1234);
+  const Argv monitor_own(with_reference.monitor.end() - 2, with_reference.monitor.end());
+  EXPECT_EQ(monitor_own, (Argv{"--dmc-alone-summary", "/dmc/plots/summary.json"}));
   options.timeout = 7.5;
   EXPECT_EQ(MakeLaunchPlan(options, SmallScenario(), "/opt/bin", 1234).run_seconds, 7.5);
 }
