@@ -25,6 +25,10 @@ bool RenderFigure(const Figure& figure, const std::string& folder) {
          << "set output " << Quote(figure.png) << "\n"
          << "set datafile separator ','\n"
          << "set key outside right top\n"
+         // Fixed margins: every panel's plot area is the same width whatever its tick labels
+         // and key, so the stacked panels share one time axis to the eye as well.
+         << "set lmargin 12\n"
+         << "set rmargin at screen 0.76\n"
          << "set grid\n"
          << "set multiplot layout " << panels << ",1 title " << Quote(figure.title) << "\n";
   for (int p = 0; p < panels; ++p) {

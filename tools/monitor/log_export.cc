@@ -177,7 +177,7 @@ std::vector<std::string> DrawPlots(const std::string& folder, const PlotInputs& 
     draw(cvs);
     // The absolute U (the operating point's MVs and more) and its deviations U_c and U_n
     // (about 0) on panels of their own: on one axis the deviations would be flat lines.
-    metrics::Figure mvs{"mvs.png", in.loop_id + ": MVs, U = U_op + U_c + U_n", xlabel, {}};
+    metrics::Figure mvs{"mvs.png", in.loop_id + ": MVs, U = U_{op} + U_c + U_n", xlabel, {}};
     for (int i = 0; i < col.nu; ++i) {
       const std::string unit = UnitOf(in.units.inputs, i);
       mvs.panels.push_back(
@@ -197,7 +197,7 @@ std::vector<std::string> DrawPlots(const std::string& folder, const PlotInputs& 
       metrics::Panel panel{
           WithUnit("ISE " + at(y, i), IseUnit(UnitOf(in.units.outputs, i), in.time_unit)),
           positive,
-          {{"ise_per_cycle.csv", 1, 3 + i, "ISE"}}};
+          {{"ise_per_cycle.csv", 1, 3 + i, "this run"}}};
       if (in.have_reference) panel.series.push_back({"ise_dmc_alone.csv", 1, 2 + i, "DMC alone"});
       ise.panels.push_back(panel);
     }
