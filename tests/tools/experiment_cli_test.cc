@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -32,6 +33,28 @@ TEST(ExperimentCliTest, AllWritesEveryExperimentToSummary) {
   EXPECT_EQ(summary["experiments"]["wb_train"]["dmc_alone_ise"].size(), 2u);
   EXPECT_TRUE(std::ifstream(out + "/report.md").good());
   EXPECT_TRUE(std::ifstream(out + "/wb_train/nn_last_cycle.csv").good());
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// The figures' gnuplot scripts (written whether gnuplot is there or not): the plant file's
+// units on the axes, the disturbance under the CVs, the DMC-alone line on the ISE plot.
+TEST(ExperimentCliTest, TheFiguresCarryTheUnitsTheDisturbanceAndTheDmcAloneLine) {
+  const std::string out = ::testing::TempDir() + "cli_figures";
+  const auto run = RunCommand("wb-train --cycles 2 --quiet --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string outputs = ReadText(out + "/wb_train/outputs.png.gp");
+  EXPECT_NE(outputs.find("set ylabel 'Δx_D [mol%]'"), std::string::npos) << outputs;
+  EXPECT_NE(outputs.find("set ylabel 'Δfeed [lb/min]'"), std::string::npos) << outputs;
+  EXPECT_NE(outputs.find("set xlabel 'time in the cycle [min]'"), std::string::npos) << outputs;
+  const std::string ise = ReadText(out + "/wb_train/fig5_ise_per_cycle.png.gp");
+  EXPECT_NE(ise.find("set ylabel 'ISE x_B [(mol%)^2 min]'"), std::string::npos) << ise;
+  EXPECT_NE(ise.find("title 'DMC alone'"), std::string::npos) << ise;
+  const std::string mvs = ReadText(out + "/wb_train/fig7_uc_vs_un.png.gp");
+  EXPECT_NE(mvs.find("set ylabel 'steam deviation [lb/min]'"), std::string::npos) << mvs;
 }
 
 // Experiments run side by side by default: one at a time must give the same numbers.
