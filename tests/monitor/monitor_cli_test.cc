@@ -2,6 +2,7 @@
 // -9 in the middle of a run, and --export.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -262,6 +263,30 @@ TEST(MonitorCliTest, StopsAtSamplesFlushesExportsAndExitsZero) {
   const nlohmann::json again = ReadJson(folder + "/again/summary.json");
   EXPECT_EQ(again["ise_per_cycle"], summary["ise_per_cycle"]);
   EXPECT_EQ(again["samples"], samples);
+
+  // With the plots and a reference (this run's own summary stands in for a DMC-alone one):
+  // the units came from the scenario's plant file through the log, the reference through
+  // the option.
+  ASSERT_EQ(RunMonitor({"--export", folder + "/log.sqlite", "--out", folder + "/plots",
+                        "--dmc-alone-summary", folder + "/out/summary.json"},
+                       folder + "/plots.log"),
+            0)
+      << ReadFile(folder + "/plots.log");
+  EXPECT_NE(ReadFile(folder + "/plots/cvs.png.gp").find("set ylabel 'x_D [mol%]'"),
+            std::string::npos);
+  EXPECT_NE(ReadFile(folder + "/plots/mvs.png.gp").find("set ylabel 'reflux [lb/min]'"),
+            std::string::npos);
+  const std::string ise_script = ReadFile(folder + "/plots/ise_per_cycle.png.gp");
+  EXPECT_NE(ise_script.find("'ise_dmc_alone.csv'"), std::string::npos) << ise_script;
+  const std::string reference_csv = ReadFile(folder + "/plots/ise_dmc_alone.csv");
+  EXPECT_EQ(std::count(reference_csv.begin(), reference_csv.end(), '\n'), 1 + samples / n)
+      << reference_csv;
+  // A reference that is not there is refused before anything is written.
+  EXPECT_NE(RunMonitor({"--export", folder + "/log.sqlite", "--out", folder + "/none",
+                        "--dmc-alone-summary", folder + "/missing.json"},
+                       folder + "/none.log"),
+            0);
+  EXPECT_FALSE(std::filesystem::exists(folder + "/none"));
 }
 
 TEST(MonitorCliTest, AMonitorKilledWithMinus9LeavesEverySampleUpToTheKill) {
