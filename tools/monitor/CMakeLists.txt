@@ -31,6 +31,12 @@ target_link_libraries(neurodmc_monitor
          nlohmann_json::nlohmann_json
   PRIVATE SQLite::SQLite3 spdlog::spdlog)
 
+# The command line, apart from the main that runs it.
+add_library(neurodmc_monitor_options app/monitor_options.cc)
+neurodmc_expose_headers(neurodmc_monitor_options FOLDER tools/monitor/app
+  HEADERS monitor_options.h)
+target_link_libraries(neurodmc_monitor_options PUBLIC neurodmc_process neurodmc_transport)
+
 add_executable(neurodmc-monitor app/monitor_main.cc)
-target_link_libraries(neurodmc-monitor PRIVATE neurodmc_monitor neurodmc_transport
-                      neurodmc_plant_config)
+target_link_libraries(neurodmc-monitor PRIVATE neurodmc_monitor neurodmc_monitor_options
+                      neurodmc_transport neurodmc_plant_config)
