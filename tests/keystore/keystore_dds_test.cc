@@ -17,12 +17,12 @@
 
 #include "control_actionPubSubTypes.h"
 #include "idl/participant.h"
+#include "idl/security_files.h"
 #include "idl/topics.h"
 #include "measurement.h"
 #include "measurementPubSubTypes.h"
 #include "tests/keystore/keystore_fixture.h"
 #include "tests/support/test_domain.h"
-#include "tools/keystore/dds_security_properties.h"
 #include "tools/keystore/enclave_layout.h"
 #include "tools/keystore/permissions_xml.h"
 #include "tools/keystore/roles.h"
@@ -56,9 +56,11 @@ using ParticipantPtr = std::unique_ptr<fdds::DomainParticipant, ParticipantDelet
 ParticipantPtr SecuredParticipant(const fs::path& enclave) {
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
   qos.name("keystore-test");
-  for (const auto& [name, value] : DdsSecurityProperties(enclave)) {
-    qos.properties().properties().emplace_back(name, value);
-  }
+  const EnclavePaths files = EnclavePathsIn(enclave);
+  dds::UseSecurity(
+      {files.identity_ca.string(), files.certificate.string(), files.private_key.string(),
+       files.permissions_ca.string(), files.governance.string(), files.permissions.string()},
+      &qos);
   return ParticipantPtr(fdds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<fdds::DomainId_t>(neurodmc::testing::TestDomain()), qos));
 }

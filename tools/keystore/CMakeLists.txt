@@ -1,8 +1,8 @@
 # neurodmc-keystore: the DDS Security keystore (a CA, a signed governance, and one enclave
 # folder per process: key, certificate, signed permissions), on OpenSSL 3's C API. The
 # library also checks an enclave, so that a process names a bad file before Fast DDS
-# refuses its participant with a generic error. enclave_layout.h, enclave_check.h and
-# dds_security_properties.h need no OpenSSL.
+# refuses its participant with a generic error. enclave_layout.h and enclave_check.h
+# need no OpenSSL.
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 find_package(tinyxml2 REQUIRED)
 
@@ -18,7 +18,6 @@ add_library(neurodmc_keystore
   permissions_xml.cc
   keystore.cc
   enclave_check.cc
-  dds_security_properties.cc
   throwaway_keystore.cc
 )
 neurodmc_expose_headers(neurodmc_keystore FOLDER tools/keystore)
