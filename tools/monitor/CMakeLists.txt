@@ -17,6 +17,7 @@ add_library(neurodmc_monitor
   monitor.cc
   monitor_subscriber.cc
   dmc_alone_reference.cc
+  log_replay.cc
   log_export.cc
   terminal_view.cc
   live_setup.cc
@@ -40,3 +41,59 @@ target_link_libraries(neurodmc_monitor_options PUBLIC neurodmc_process neurodmc_
 add_executable(neurodmc-monitor app/monitor_main.cc)
 target_link_libraries(neurodmc-monitor PRIVATE neurodmc_monitor neurodmc_monitor_options
                       neurodmc_transport neurodmc_plant_config)
+
+# The operator's web page (--http): Debian's cpp-httplib serves it, and Debian's libjs-dygraphs
+# (read from where the package installed it, at run time) draws its charts. The page's own
+# files (hmi/web/) are compiled in, so a monitor serves the page it was built with.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_path(NEURODMC_DYGRAPHS_DIR dygraph.min.js PATHS /usr/share/javascript/dygraphs
+          NO_DEFAULT_PATH)
+if(NOT NEURODMC_DYGRAPHS_DIR)
+  message(WARNING "libjs-dygraphs is not installed: the monitor's web page will have no charts")
+  set(NEURODMC_DYGRAPHS_DIR "/usr/share/javascript/dygraphs")
+endif()
+set(hmi_web_files index.html loop.html hmi.js hmi.css)
+set(NEURODMC_HMI_ASSET_ENTRIES "")
+foreach(name IN LISTS hmi_web_files)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/hmi/web/${name} body)
+  if(body MATCHES "\\)NEURODMC_WEB\"")
+    message(FATAL_ERROR "hmi/web/${name} holds the raw string's end marker")
+  endif()
+  get_filename_component(extension ${name} LAST_EXT)
+  set(type "text/html; charset=utf-8")
+  if(extension STREQUAL ".js")
+    set(type "application/javascript; charset=utf-8")
+  elseif(extension STREQUAL ".css")
+    set(type "text/css; charset=utf-8")
+  endif()
+  string(APPEND NEURODMC_HMI_ASSET_ENTRIES
+         "    {\"${name}\", {R\"NEURODMC_WEB(${body})NEURODMC_WEB\", \"${type}\"}},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS hmi/web/${name})
+endforeach()
+list(LENGTH hmi_web_files NEURODMC_HMI_ASSET_COUNT)
+configure_file(hmi/hmi_assets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/hmi_assets.cc @ONLY)
+
+add_library(neurodmc_monitor_hmi
+  hmi/live_feed.cc
+  hmi/hmi_json.cc
+  hmi/operator_action.cc
+  hmi/http_address.cc
+  hmi/hmi_server.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/hmi_assets.cc
+)
+neurodmc_expose_headers(neurodmc_monitor_hmi FOLDER tools/monitor/hmi)
+target_link_libraries(neurodmc_monitor_hmi
+  PUBLIC neurodmc_monitor
+  PRIVATE PkgConfig::CPP_HTTPLIB spdlog::spdlog)
+
+# The shell's parts for --http: the page's start and its DDS writers.
+add_library(neurodmc_monitor_web app/web_page.cc app/dds_operator_port.cc)
+neurodmc_expose_headers(neurodmc_monitor_web FOLDER tools/monitor/app
+  HEADERS web_page.h dds_operator_port.h)
+target_link_libraries(neurodmc_monitor_web
+  PUBLIC neurodmc_monitor_hmi neurodmc_monitor_options neurodmc_idl
+  PRIVATE spdlog::spdlog)
+target_compile_definitions(neurodmc_monitor_web PRIVATE
+  NEURODMC_DYGRAPHS_DIR="${NEURODMC_DYGRAPHS_DIR}")
+target_link_libraries(neurodmc-monitor PRIVATE neurodmc_monitor_web)

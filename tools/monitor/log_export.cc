@@ -11,6 +11,7 @@
 #include "tools/metrics/figure.h"
 #include "tools/monitor/dmc_alone_reference.h"
 #include "tools/monitor/log_reader.h"
+#include "tools/monitor/log_replay.h"
 #include "tools/monitor/vector_text.h"
 
 namespace neurodmc::monitor {
@@ -209,20 +210,8 @@ std::vector<std::string> DrawPlots(const std::string& folder, const PlotInputs& 
 LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& contents,
                       const LoopShape& shape, const std::string& loop_id, const std::string& folder,
                       const ExportOptions& options) {
-  std::vector<JoinedSample> joined;
-  LoopView view(shape, [&](const JoinedSample& s) { joined.push_back(s); });
-  std::string scratch;
-  for (const LogRecord& record : contents.records) {
-    std::visit(
-        [&](const auto& item) {
-          using T = std::decay_t<decltype(item)>;
-          if constexpr (!std::is_same_v<T, CycleRecord> && !std::is_same_v<T, MetaRecord>) {
-            if (item.loop_id().to_string() == loop_id) view.Add(item);
-          }
-        },
-        record.item);
-  }
-  view.Finish();
+  const ReplayedLoop replay = ReplayLoop(contents, shape, loop_id);
+  const std::vector<JoinedSample>& joined = replay.joined;
 
   const LogMeta& meta = contents.meta;
   const auto y = NamesOr(meta.names.outputs, shape.num_outputs, "y");
@@ -236,7 +225,7 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
   out.trace_csv = folder + "/trace.csv";
   out.ise_csv = folder + "/ise_per_cycle.csv";
   out.summary_json = folder + "/summary.json";
-  out.cycles = view.cycles();
+  out.cycles = replay.cycles;
   metrics::WriteTextFile(out.trace_csv, TraceCsv(joined, y, u, d));
   metrics::WriteTextFile(out.ise_csv, IseCsv(out.cycles, y));
   PlotInputs plot{loop_id, y, u, d, meta.units, meta.time_unit, !joined.empty(), false, out.cycles};
@@ -255,7 +244,7 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
     out.plots = DrawPlots(folder, plot);
   }
 
-  const LoopCounters& n = view.counters();
+  const LoopCounters& n = replay.counters;
   Json cycle_numbers = Json::array(), ise = Json::array(), totals = Json::array();
   for (const CycleResult& c : out.cycles) {
     cycle_numbers.push_back(c.cycle);
@@ -289,8 +278,8 @@ LoopExport ExportLoop(const std::string& db_path, const SampleLogContents& conte
     }
   }
   s["output_at_bound_mvs"] = at_bound;
-  s["network_output_scale"] = ToJson(view.latest().network_output_scale);
-  s["network_input_scale"] = ToJson(view.latest().network_input_scale);
+  s["network_output_scale"] = ToJson(replay.latest.network_output_scale);
+  s["network_input_scale"] = ToJson(replay.latest.network_input_scale);
   s["not_accepted"] = n.not_accepted;
   s["invalid_measurements"] = n.invalid_measurements;
   s["stale"] = n.stale;

@@ -6,7 +6,8 @@
 
 namespace neurodmc::monitor {
 
-Monitor::Monitor(MonitorOptions options, SampleLog* log) : options_(std::move(options)), log_(log) {
+Monitor::Monitor(MonitorOptions options, SampleLog* log, MonitorObserver* observer)
+    : options_(std::move(options)), log_(log), observer_(observer) {
   options_.shape.Check();
 }
 
@@ -14,11 +15,16 @@ LoopView& Monitor::ViewFor(const std::string& loop_id) {
   auto it = views_.find(loop_id);
   if (it == views_.end()) {
     auto on_cycle = [this, loop_id](const CycleResult& c) {
+      if (observer_ != nullptr) observer_->OnCycle(loop_id, c);
       if (log_ == nullptr) return;
       log_->Append(CycleRecord{loop_id, c.cycle, c.first_sequence, options_.shape.cycle_samples,
                                c.stats.ise, c.stats.dud_rms});
     };
-    it = views_.emplace(loop_id, std::make_unique<LoopView>(options_.shape, nullptr, on_cycle))
+    LoopView::JoinedSink on_joined;
+    if (observer_ != nullptr) {
+      on_joined = [this, loop_id](const JoinedSample& s) { observer_->OnJoined(loop_id, s); };
+    }
+    it = views_.emplace(loop_id, std::make_unique<LoopView>(options_.shape, on_joined, on_cycle))
              .first;
   }
   return *it->second;

@@ -12,6 +12,7 @@
 #include "idl/types.h"
 #include "tools/monitor/loop_shape.h"
 #include "tools/monitor/loop_view.h"
+#include "tools/monitor/monitor_observer.h"
 #include "tools/monitor/sample_log.h"
 
 namespace neurodmc::monitor {
@@ -51,8 +52,10 @@ struct MonitorSnapshot {
 class Monitor {
  public:
   /// @param log may be null (nothing is recorded). It must outlive the Monitor.
+  /// @param observer may be null; else told of every joined sample and cycle. It must
+  ///        outlive the Monitor.
   /// @throws std::invalid_argument when the shape is not valid.
-  Monitor(MonitorOptions options, SampleLog* log);
+  Monitor(MonitorOptions options, SampleLog* log, MonitorObserver* observer = nullptr);
 
   void Receive(const neurodmc::Measurement& m);
   void Receive(const neurodmc::Disturbance& d);
@@ -98,6 +101,7 @@ class Monitor {
 
   const MonitorOptions options_;
   SampleLog* const log_;
+  MonitorObserver* const observer_;
   mutable std::mutex mutex_;
   std::map<std::string, std::unique_ptr<LoopView>> views_;
   std::map<std::string, std::uint64_t> last_measurement_;

@@ -11,6 +11,9 @@
 //   ExportSampleLog → CSV, PNG, summary.json → ExportReport (--export DB does only that,
 //   without DDS).
 //
+//   --http: Monitor → LiveFeed → HmiServer (its own threads) → the page; the page's actions
+//   → DdsOperatorPort → Writer<SetPoint>, Writer<OperatorCommand>.
+//
 // The listeners only copy a sample into the queue and join it; the disk is the writer
 // thread's business.
 #include <spdlog/spdlog.h>
@@ -20,12 +23,16 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "idl/participant.h"
 #include "tools/config/plant_scenario.h"
+#include "tools/monitor/app/dds_operator_port.h"
 #include "tools/monitor/app/monitor_options.h"
+#include "tools/monitor/app/web_page.h"
 #include "tools/monitor/console_view.h"
 #include "tools/monitor/export_report.h"
+#include "tools/monitor/hmi/live_feed.h"
 #include "tools/monitor/live_setup.h"
 #include "tools/monitor/log_export.h"
 #include "tools/monitor/monitor.h"
@@ -67,7 +74,9 @@ int RunLive(const Options& options) {
   const std::unique_ptr<monitor::SampleLog> log_file =
       monitor::OpenLiveLog(setup, {options.command, options.overwrite});
   monitor::SampleLog& log = *log_file;
-  monitor::Monitor hub({options.common.loop_id, options.all_loops, shape}, &log);
+  monitor::hmi::LiveFeed feed;  // the web page's, fed only with --http
+  monitor::Monitor hub({options.common.loop_id, options.all_loops, shape}, &log,
+                       options.http.empty() ? nullptr : &feed);
   monitor::ConsoleView view(monitor::ChooseViewMode(options.view, isatty(STDOUT_FILENO) != 0),
                             {options.common.domain, setup.db, setup.meta.names,
                              setup.meta.time_unit, options.samples, 0.0},
@@ -81,7 +90,11 @@ int RunLive(const Options& options) {
         options.common.domain,
         process::ToParticipantOptions(options.transport, "neurodmc-monitor"));
     monitor::MonitorSubscriber subscriber(participant, hub);
+    std::optional<monitor::DdsOperatorPort> operators;
+    if (!options.http.empty() && !options.http_read_only) operators.emplace(participant);
     participant.Enable();  // every endpoint exists: discovery may start
+    const auto web = monitor::StartWebPage(options, setup, hub, feed,
+                                           operators ? &*operators : nullptr);
     spdlog::info(
         "recording {} on domain {} into {} ({} samples per cycle)",
         options.all_loops ? std::string("every loop") : "loop '" + options.common.loop_id + "'",

@@ -48,6 +48,18 @@ void AddMonitorCommandLine(CLI::App& app, MonitorCommandLine* options) {
       ->check(CLI::IsMember({"auto", "live", "plain", "none"}))
       ->capture_default_str();
   process::AddTransportOptions(app, &options->transport);
+  app.add_option("--http", options->http,
+                 "serve the operator's web page on [ADDR:]PORT (ADDR default 127.0.0.1; port 0: "
+                 "a free one): live trends, status, history from the log, and the actions "
+                 "(set points, learning, mode, weights) with the token printed at start");
+  app.add_option("--http-info", options->http_info,
+                 "write the page's URL and operator token to this file (JSON, mode 0600) once "
+                 "it serves")
+      ->needs("--http");
+  app.add_flag("--http-read-only", options->http_read_only,
+               "serve the page without the actions (no set-point or command writer: what a "
+               "DDS Security identity of role monitor allows)")
+      ->needs("--http");
   app.add_option("--ready-file", options->ready_file,
                  "write this file once the controller's actions and statuses reach the monitor");
 }

@@ -31,6 +31,9 @@ struct MonitorCommandLine {
   int run = 0;
   std::string dmc_alone_summary;
   std::string command;  // as it was started, for the log's run table
+  std::string http;     // [ADDR:]PORT of the web page; empty: none
+  std::string http_info;
+  bool http_read_only = false;
 };
 
 /// Adds every option of neurodmc-monitor to @p app, bound to @p options.

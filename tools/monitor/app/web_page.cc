@@ -1,0 +1,64 @@
+#include "tools/monitor/app/web_page.h"
+
+#include <spdlog/spdlog.h>
+#include <sys/stat.h>
+
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "tools/monitor/hmi/http_address.h"
+
+#ifndef NEURODMC_DYGRAPHS_DIR
+#define NEURODMC_DYGRAPHS_DIR ""
+#endif
+
+namespace neurodmc::monitor {
+
+namespace {
+
+// The token is a secret: the file is made unreadable to others before it is written.
+void WriteHttpInfo(const std::string& path, const hmi::HmiServer& server,
+                   const std::string& token) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    if (!out) throw std::runtime_error("--http-info: cannot write " + path);
+    ::chmod(temporary.c_str(), S_IRUSR | S_IWUSR);
+    out << nlohmann::json{{"url", server.url()}, {"port", server.port()}, {"token", token}}.dump()
+        << "\n";
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    throw std::runtime_error("--http-info: cannot write " + path);
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<hmi::HmiServer> StartWebPage(const MonitorCommandLine& options,
+                                             const LiveSetup& setup, const Monitor& hub,
+                                             hmi::LiveFeed& feed, hmi::OperatorPort* operators) {
+  if (options.http.empty()) return nullptr;
+  const hmi::HttpAddress address = hmi::ParseHttpAddress(options.http);
+  hmi::HmiSettings settings;
+  settings.host = address.host;
+  settings.port = address.port;
+  settings.token = hmi::MakeOperatorToken();
+  settings.db = setup.db;
+  settings.dmc_alone_summary = options.dmc_alone_summary;
+  settings.dygraphs_dir = NEURODMC_DYGRAPHS_DIR;
+  auto server = std::make_unique<hmi::HmiServer>(settings, hub, feed, setup.meta, operators);
+  server->Start();
+  if (operators == nullptr) {
+    spdlog::info("web page: {} (read-only)", server->url());
+  } else {
+    spdlog::info("web page: {}  operator token: {}", server->url(), settings.token);
+    std::cout << "web page: " << server->url() << "  operator token: " << settings.token
+              << std::endl;
+  }
+  if (!options.http_info.empty()) WriteHttpInfo(options.http_info, *server, settings.token);
+  return server;
+}
+
+}  // namespace neurodmc::monitor
