@@ -10,3 +10,9 @@ neurodmc_add_test(neurodmc_monitor_cli_test
   LIBS neurodmc_monitor
   LABEL integration)
 add_dependencies(neurodmc_monitor_cli_test neurodmc-monitor)
+
+# The web page's server (tools/monitor/hmi) through a real HTTP client on loopback; the page
+# itself in a browser is tests/hmi.
+neurodmc_add_test(neurodmc_monitor_hmi_test
+  SOURCES hmi_test.cc
+  LIBS neurodmc_monitor_hmi PkgConfig::CPP_HTTPLIB)

@@ -46,7 +46,7 @@ target_link_libraries(neurodmc-monitor PRIVATE neurodmc_monitor neurodmc_monitor
 # (read from where the package installed it, at run time) draws its charts. The page's own
 # files (hmi/web/) are compiled in, so a monitor serves the page it was built with.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 find_path(NEURODMC_DYGRAPHS_DIR dygraph.min.js PATHS /usr/share/javascript/dygraphs
           NO_DEFAULT_PATH)
 if(NOT NEURODMC_DYGRAPHS_DIR)

@@ -9,7 +9,7 @@ NEURODMC_PACKAGES=(
   libeigen3-dev libsundials-dev libspdlog-dev libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libsqlite3-dev libbenchmark-dev libgtest-dev gnuplot-nox fonts-dejavu-core
   fastddsgen libfastrtps-dev libfastcdr-dev fastdds-tools cyclonedds-dev cyclonedds-tools iproute2
-  libssl-dev openssl libtinyxml2-dev
+  libssl-dev openssl libtinyxml2-dev libcpp-httplib-dev libjs-dygraphs
   pybind11-dev python3-dev python3-numpy python3-pytest
   "$@"
 )

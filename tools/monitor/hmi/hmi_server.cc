@@ -290,6 +290,13 @@ HmiServer::HmiServer(HmiSettings settings, const Monitor& hub, LiveFeed& feed, L
       routes_(std::make_unique<Routes>(settings_, hub, feed, std::move(meta), operators)),
       server_(std::make_unique<httplib::Server>()) {
   routes_->Install(*server_);
+  // httplib's default also sets SO_REUSEPORT, with which a second monitor on the same port
+  // would silently take half of the page's connections. SO_REUSEADDR alone lets a restarted
+  // monitor have its port back at once, and a taken port fails to bind.
+  server_->set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
 }
 
 HmiServer::~HmiServer() { Stop(); }
@@ -304,6 +311,14 @@ void HmiServer::Start() {
                              std::to_string(settings_.port) + " (in use, or not an address here)");
   }
   thread_ = std::thread([this] { server_->listen_after_bind(); });
+  // Until it runs, httplib's stop() does nothing (and a Stop() now would wait forever).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!server_->is_running()) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      throw std::runtime_error("--http: the server did not start within 30 s");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
 }
 
 void HmiServer::Stop() {
