@@ -52,6 +52,9 @@ int main(int argc, char** argv) {
                  "a DMC-alone run's plots/summary.json (a launch with --kind dmc, the same "
                  "scenario and pattern): the reference line of the monitor's ISE plot")
       ->check(CLI::ExistingFile);
+  app.add_option("--http", options.http,
+                 "the monitor serves the operator's web page on [ADDR:]PORT (e.g. 8080; it "
+                 "prints the URL and the operator token; OUT/http.json has both)");
   app.add_option("--out", options.out, "folder for the log, plots and weights")
       ->capture_default_str();
   app.add_option("--timeout", options.timeout,
@@ -95,7 +98,7 @@ int main(int argc, char** argv) {
     if (!plan.keystore.empty()) {
       neurodmc::keystore::MakeFreshKeystore(
           plan.keystore,
-          {{"plant", "plant"}, {"controller", "controller"}, {"monitor", "monitor"}});
+          {{"plant", "plant"}, {"controller", "controller"}, {"monitor", plan.monitor_role}});
       std::cout << "DDS Security: a throwaway keystore in " << plan.keystore
                 << " (one identity per process)\n";
     }

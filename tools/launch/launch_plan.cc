@@ -58,6 +58,11 @@ LaunchPlan MakeLaunchPlan(const LaunchOptions& options, const config::Scenario& 
     monitor.insert(monitor.end(),
                    {"--dmc-alone-summary", fs::absolute(options.dmc_alone_summary).string()});
   }
+  if (!options.http.empty()) {
+    monitor.insert(monitor.end(),
+                   {"--http", options.http, "--http-info", (out / "http.json").string()});
+    plan.monitor_role = "operator";  // the page's set points and commands are writes
+  }
   plan.monitor = command("neurodmc-monitor", monitor, plan.monitor_enclave);
   std::vector<std::string> controller{"--kind", options.kind, "--checkpoint", plan.weights};
   if (!options.weights.empty()) controller.insert(controller.end(), {"--weights", options.weights});

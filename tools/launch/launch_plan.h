@@ -32,6 +32,9 @@ struct LaunchOptions {
   /// Passed on to the monitor: a DMC-alone run's summary.json, the reference line of its
   /// ISE plot (empty: none).
   std::string dmc_alone_summary;
+  /// Passed on to the monitor: serve the operator's web page on [ADDR:]PORT (empty: none).
+  /// Under --secure the monitor's identity is then an operator's, so that its page may write.
+  std::string http;
 };
 
 /// What one launch runs: a domain of its own, the run's length, the command line of each
@@ -53,6 +56,7 @@ struct LaunchPlan {
   /// it (empty: unsecured).
   std::string keystore;
   std::string plant_enclave, controller_enclave, monitor_enclave;
+  std::string monitor_role = "monitor";  ///< its keystore role: "operator" with --http
   std::vector<std::string> monitor, controller, plant;  ///< argv of each process
   double discovery_seconds = 30.0;  ///< for the monitor and the controller to meet
   double run_seconds = 0.0;         ///< for the plant's run: its wall-clock length plus slack

@@ -144,5 +144,18 @@ TEST(LaunchPlanTest, SecuredGivesEachProcessItsOwnIdentityInAThrowawayKeystore) 
   EXPECT_EQ(security_of(open.monitor), "(none)");
 }
 
+TEST(LaunchPlanTest, WithHttpTheMonitorServesThePageAndIsAnOperatorUnderSecurity) {
+  LaunchOptions options = Options();
+  EXPECT_EQ(MakeLaunchPlan(options, SmallScenario(), "/opt/bin", 1234).monitor_role, "monitor");
+  options.http = "8080";
+  options.secure = true;
+  const LaunchPlan plan = MakeLaunchPlan(options, SmallScenario(), "/opt/bin", 1234);
+  const auto http = std::find(plan.monitor.begin(), plan.monitor.end(), "--http");
+  ASSERT_NE(http, plan.monitor.end());
+  EXPECT_EQ(Argv(http, http + 4),
+            (Argv{"--http", "8080", "--http-info", "/results/run/http.json"}));
+  EXPECT_EQ(plan.monitor_role, "operator");  // the page's set points and commands are writes
+}
+
 }  // namespace
 }  // namespace neurodmc::launch

@@ -282,18 +282,18 @@ const Hmi = (() => {
     const delivered = reply.acknowledged ? `delivered to ${reply.readers} readers` : `written, not acknowledged by every reader (${reply.readers})`;
     if (!expect) return setAction(entry, 'delivered', `${delivered}; the status has no field for this command`);
     setAction(entry, 'delivered', `${delivered}; waiting for the controller's status`);
-    state.pending.push({entry, expect, deadline: Date.now() + ACK_TIMEOUT_MS});
+    state.pending.push({entry, expect, delivered, deadline: Date.now() + ACK_TIMEOUT_MS});
     if (state.status) settlePending(state.status);
   }
 
   function settlePending(s) {
     state.pending = state.pending.filter((p) => {
       if (p.expect(s)) {
-        setAction(p.entry, 'acknowledged', `acknowledged: the controller's status at sample ${s.last_seq} shows it`);
+        setAction(p.entry, 'acknowledged', `${p.delivered}; acknowledged: the controller's status at sample ${s.last_seq} shows it`);
         return false;
       }
       if (Date.now() > p.deadline) {
-        setAction(p.entry, 'unanswered', `NOT acknowledged: the controller's status did not show it within ${ACK_TIMEOUT_MS / 1000} s`);
+        setAction(p.entry, 'unanswered', `${p.delivered}; NOT acknowledged: the controller's status did not show it within ${ACK_TIMEOUT_MS / 1000} s`);
         return false;
       }
       return true;
@@ -304,9 +304,20 @@ const Hmi = (() => {
     const m = state.meta;
     $('setpoints').innerHTML = m.outputs.map((n, i) =>
       `<label>${n} set point <input type="number" step="any" id="setpoint-${i}" data-cv="${n}">${unitOf(m.units.outputs, i)}</label>`).join('');
-    document.querySelectorAll('#setpoints input').forEach((f) => f.addEventListener('input', () => { f.dataset.touched = '1'; }));
+    // A field the operator is editing no longer follows the status (else a status coming
+    // in between would rewrite it under the typing); it follows again once applied.
+    document.querySelectorAll('#setpoints input').forEach((f) => {
+      for (const event of ['focus', 'input']) f.addEventListener(event, () => { f.dataset.touched = '1'; });
+    });
     $('apply-setpoint').onclick = () => {
-      const values = m.outputs.map((n, i) => Number($(`setpoint-${i}`).value));
+      const fields = m.outputs.map((n, i) => $(`setpoint-${i}`));
+      const bad = fields.find((f) => f.value.trim() === '' || !Number.isFinite(Number(f.value)));
+      if (bad) {
+        const entry = logAction(`set points`);
+        return setAction(entry, 'refused', `not sent: the ${bad.dataset.cv} set point is not a number`);
+      }
+      const values = fields.map((f) => Number(f.value));
+      fields.forEach((f) => { delete f.dataset.touched; });
       act('/api/setpoint', {values}, `set points ${values.join(', ')}`,
         (s) => s.setpoint && values.every((v, i) => s.setpoint[i] === v));
     };
