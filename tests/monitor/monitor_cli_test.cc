@@ -14,6 +14,7 @@
 #include "tests/monitor/monitor_test_support.h"
 #include "tests/support/test_domain.h"
 #include "tools/metrics/cycle_accumulator.h"
+#include "tools/keystore/throwaway_keystore.h"
 #include "tools/monitor/log_reader.h"
 #include "tools/monitor/sqlite_db.h"
 #include "tools/process/child_process.h"
@@ -151,6 +152,48 @@ TEST(MonitorCliTest, ExitCodesSayWhatWentWrong) {
             std::string::npos)
       << ReadFile(folder + "/not_a_log.log");
   EXPECT_EQ(ReadFile(folder + "/notes.sqlite"), "my notes\n") << "the file was touched";
+}
+
+TEST(MonitorCliTest, ABadWebPageAddressOrAnIdentityThatMayNotWriteStopsItBeforeDds) {
+  const std::string folder = TestFolder("monitor-cli-http");
+  const std::string domain = std::to_string(TestDomain());
+  EXPECT_EQ(RunMonitor({"--config", Scenario(), "--db", folder + "/a.sqlite", "--domain", domain,
+                        "--http", "127.0.0.1:99999"},
+                       folder + "/bad_port.log"),
+            2);
+  EXPECT_NE(ReadFile(folder + "/bad_port.log").find("the port is above 65535"), std::string::npos)
+      << ReadFile(folder + "/bad_port.log");
+  EXPECT_EQ(RunMonitor({"--config", Scenario(), "--http-info", folder + "/i.json"},
+                       folder + "/info_alone.log"),
+            2);  // --http-info needs --http
+
+  // The page writes set points and commands: a monitor's identity may not publish them.
+  const keystore::ThrowawayKeystore keys(folder + "/keys",
+                                         {{"watcher", "monitor"}, {"hmi", "operator"}});
+  EXPECT_EQ(RunMonitor({"--config", Scenario(), "--db", folder + "/b.sqlite", "--domain", domain,
+                        "--http", "0", "--security", keys.Enclave("watcher")},
+                       folder + "/monitor_role.log"),
+            2);
+  const std::string refusal = ReadFile(folder + "/monitor_role.log");
+  EXPECT_NE(refusal.find("(role monitor) may not publish"), std::string::npos) << refusal;
+  EXPECT_NE(refusal.find("--http-read-only"), std::string::npos) << refusal;
+  EXPECT_FALSE(std::filesystem::exists(folder + "/b.sqlite")) << "it recorded before refusing";
+  // Read-only, that identity serves; an operator's serves the writing page.
+  const auto serves = [&](const std::string& name, bool read_only) {
+    const std::string info = folder + "/" + name + ".json";
+    std::vector<std::string> args{"--config", Scenario(), "--db", folder + "/" + name + ".sqlite",
+                                  "--domain", domain, "--http", "0", "--http-info", info,
+                                  "--duration", "1", "--view", "none", "--no-plots",
+                                  "--security", keys.Enclave(name)};
+    if (read_only) args.push_back("--http-read-only");
+    EXPECT_EQ(RunMonitor(args, folder + "/" + name + ".log"), 0)
+        << ReadFile(folder + "/" + name + ".log");
+    EXPECT_EQ(ReadJson(info)["token"].get<std::string>().size(), 32u);
+    EXPECT_EQ(std::filesystem::status(info).permissions() & std::filesystem::perms::others_read,
+              std::filesystem::perms::none);
+  };
+  serves("watcher", true);
+  serves("hmi", false);
 }
 
 TEST(MonitorCliTest, SigtermStopsItCleanlyAndItStillExports) {

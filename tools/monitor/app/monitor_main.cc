@@ -71,6 +71,7 @@ int RunLive(const Options& options) {
       scenario, {options.common.domain, options.common.loop_id, options.all_loops,
                  options.cycle_samples, options.db, options.out, options.common.config});
   const monitor::LoopShape& shape = setup.meta.shape;
+  monitor::CheckWebPageOptions(options);
   const std::unique_ptr<monitor::SampleLog> log_file =
       monitor::OpenLiveLog(setup, {options.command, options.overwrite});
   monitor::SampleLog& log = *log_file;

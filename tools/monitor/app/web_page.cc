@@ -3,11 +3,16 @@
 #include <spdlog/spdlog.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "idl/topics.h"
+#include "common/config_error.h"
+#include "tools/keystore/enclave_check.h"
+#include "tools/keystore/roles.h"
 #include "tools/monitor/hmi/http_address.h"
 
 #ifndef NEURODMC_DYGRAPHS_DIR
@@ -34,7 +39,32 @@ void WriteHttpInfo(const std::string& path, const hmi::HmiServer& server,
   }
 }
 
+bool Publishes(const keystore::Role& role, const char* topic) {
+  return std::find(role.publish.begin(), role.publish.end(), topic) != role.publish.end();
+}
+
 }  // namespace
+
+void CheckWebPageOptions(const MonitorCommandLine& options) {
+  if (options.http.empty()) return;
+  try {
+    hmi::ParseHttpAddress(options.http);
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError("command line", "", e.what());
+  }
+  const std::string& enclave = options.transport.security;
+  if (options.http_read_only || enclave.empty()) return;
+  const std::string role = keystore::InspectEnclave(enclave).role;
+  const std::optional<keystore::Role> grants = keystore::FindRole(role);
+  if (grants && Publishes(*grants, dds::kSetPointTopic) &&
+      Publishes(*grants, dds::kOperatorCommandTopic)) {
+    return;
+  }
+  throw config::ConfigError(
+      "command line", "", "--http: the page sends set points and commands, which the identity in " + enclave +
+      " (role " + role + ") may not publish: give the monitor an operator's identity "
+      "(neurodmc-keystore add KEYS NAME --role operator), or serve --http-read-only");
+}
 
 std::unique_ptr<hmi::HmiServer> StartWebPage(const MonitorCommandLine& options,
                                              const LiveSetup& setup, const Monitor& hub,
