@@ -260,7 +260,8 @@ def test_the_page_scrolls_back_over_the_log(browser, loop, shots):
     WebDriverWait(browser, 30).until(
         lambda d: d.find_element(By.ID, "window").text.startswith("history"))
     seqs = check_drawn_against_log(browser, loop)
-    assert seqs[-1] < live_first, "the history shows no earlier samples"
+    assert seqs[0] == max(0, live_first - 1500), "the history is not the page before the live one"
+    assert len(seqs) == 1500
     assert seqs == list(range(seqs[0], seqs[-1] + 1)), "the history has gaps"
     shots(browser, "loop_history.png")
     browser.find_element(By.ID, "live").click()

@@ -298,6 +298,38 @@ TEST_F(HmiServerTest, ItServesItsPagesAndNamesAMissingChartLibrary) {
   EXPECT_NE(chart->body.find("libjs-dygraphs"), std::string::npos);
 }
 
+TEST(HmiServerLoopsTest, AMonitorOfEveryLoopListsEachWithAPageOfItsOwn) {
+  const std::string db = TestFolder("hmi-all-loops") + "/log.sqlite";
+  LiveFeed feed;
+  SampleLog log(db, SmallMeta("", true), RecordingRun{"test", true});
+  Monitor hub({"", true, SmallShape(4)}, &log, &feed);
+  for (std::uint64_t k = 0; k < 8; ++k) {
+    Feed(hub, k, "east");
+    if (k < 5) Feed(hub, k, "west");
+  }
+  ASSERT_TRUE(log.Flush(30s));
+  HmiSettings settings;
+  settings.db = db;
+  HmiServer server(settings, hub, feed, SmallMeta("", true), nullptr);
+  server.Start();
+  httplib::Client client("127.0.0.1", server.port());
+  const auto loops = client.Get("/api/loops");
+  ASSERT_TRUE(loops);
+  const Json list = Json::parse(loops->body)["loops"];
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0]["loop_id"], "east");
+  EXPECT_EQ(list[0]["samples"], 8);
+  EXPECT_EQ(list[1]["loop_id"], "west");
+  EXPECT_EQ(list[1]["samples"], 5);
+  const auto west = client.Get("/api/history?loop=west");
+  ASSERT_TRUE(west);
+  ASSERT_EQ(west->status, 200) << west->body;
+  EXPECT_EQ(Json::parse(west->body)["last_seq"], 4);  // its own samples, not east's
+  const auto nowhere = client.Get("/api/meta?loop=north");
+  ASSERT_TRUE(nowhere);
+  EXPECT_EQ(nowhere->status, 404);
+}
+
 TEST(HmiServerStartTest, AnAddressInUseIsRefusedWithTheAddress) {
   LiveFeed feed;
   Monitor hub({"a", false, SmallShape(4)}, nullptr, &feed);

@@ -9,6 +9,8 @@ const Hmi = (() => {
   const LIVE_SAMPLES = 1500;    // samples kept and drawn while live
   const HISTORY_SAMPLES = 1500; // samples per page of history
   const ACK_TIMEOUT_MS = 15000; // how long an action waits for the status to show it
+  const COLORS = ['#1b6ca8', '#d1495b', '#2e933c', '#edae49', '#6a4c93', '#00798c'];
+  const DASHED = [7, 4];
   const state = {
     loop: null, meta: null, status: null, live: new Map(), cycles: new Map(),
     cursor: {samples: 0, cycles: 0}, view: 'live', history: [], pending: [],
@@ -76,6 +78,7 @@ const Hmi = (() => {
     m.outputs.forEach((name, i) => specs.push({
       key: `cv${i}`, title: `CV ${name}: measured and set point`, xlabel: t,
       ylabel: name + unitOf(u.outputs, i), labels: ['t', name, `${name} set point`],
+      series: {[`${name} set point`]: {strokePattern: DASHED, color: '#222'}},
       row: (s) => [at(s.y, i), at(s.r, i)]}));
     m.disturbances.forEach((name, i) => specs.push({
       key: `d${i}`, title: `disturbance ${name}`, xlabel: t,
@@ -96,12 +99,19 @@ const Hmi = (() => {
     return specs;
   }
 
+  // A chart's box: its title, its legend (beside the title, never over the data), its plot.
   function makeChart(key, title) {
     const box = document.createElement('div');
     box.className = 'chart';
-    box.innerHTML = `<h3>${title}</h3><div class="plot" id="chart-${key}"></div>`;
+    box.innerHTML = `<h3>${title}</h3><div class="legend" id="legend-${key}"></div><div class="plot" id="chart-${key}"></div>`;
     $('charts').appendChild(box);
-    return box.querySelector('.plot');
+    return {plot: box.querySelector('.plot'), legend: box.querySelector('.legend')};
+  }
+
+  function chartOptions(box, labels, extra) {
+    return Object.assign({
+      labels, legend: 'always', labelsDiv: box.legend, labelsSeparateLines: false,
+      colors: COLORS.slice(0, labels.length - 1), axisLabelWidth: 60}, extra);
   }
 
   function shownSamples() {
@@ -118,9 +128,9 @@ const Hmi = (() => {
       const data = rows.length ? rows : [[0, ...spec.labels.slice(1).map(() => null)]];
       if (!state.charts[spec.key]) {
         if (typeof Dygraph === 'undefined') continue;  // no libjs-dygraphs on the monitor
-        state.charts[spec.key] = new Dygraph(makeChart(spec.key, spec.title), data, {
-          labels: spec.labels, xlabel: spec.xlabel, ylabel: spec.ylabel, legend: 'always',
-          connectSeparatedPoints: false, labelsSeparateLines: false, axisLabelWidth: 60});
+        const box = makeChart(spec.key, spec.title);
+        state.charts[spec.key] = new Dygraph(box.plot, data, chartOptions(box, spec.labels, {
+          xlabel: spec.xlabel, ylabel: spec.ylabel, series: spec.series || {}}));
       } else {
         state.charts[spec.key].updateOptions({file: data});
       }
@@ -149,12 +159,20 @@ const Hmi = (() => {
     state.drawn.ise = {labels, rows};
     if (typeof Dygraph === 'undefined') return;
     const data = rows.length ? rows : [[1, ...labels.slice(1).map(() => null)]];
+    // Each CV's colour for both lines, the DMC-alone one dashed; a log axis, since learning
+    // takes the ISE down by a factor of several.
+    const colors = labels.slice(1).map((l, j) => COLORS[j % m.outputs.length]);
+    const series = {};
+    m.outputs.forEach((n) => { series[`ISE ${n}, DMC alone`] = {strokePattern: DASHED, drawPoints: false}; });
+    const options = {file: data, labels, colors, series};
     if (!state.charts.ise) {
-      state.charts.ise = new Dygraph(makeChart('ise', 'ISE per cycle' + (reference.size ? ', with DMC alone' : '')), data, {
-        labels, xlabel: 'cycle', ylabel: 'ISE', legend: 'always', drawPoints: true, pointSize: 3,
-        strokePattern: null});
+      const box = makeChart('ise', 'ISE per cycle' + (reference.size ? ', and DMC alone (dashed)' : ''));
+      state.charts.ise = new Dygraph(box.plot, data, chartOptions(box, labels, Object.assign(options, {
+        xlabel: 'cycle', ylabel: `ISE (log scale)`, logscale: true, drawPoints: true, pointSize: 3})));
+    } else if (state.charts.ise.getLabels().length !== labels.length) {
+      state.charts.ise.updateOptions(options);
     } else {
-      state.charts.ise.updateOptions({file: data, labels});
+      state.charts.ise.updateOptions({file: data});
     }
   }
 
@@ -235,9 +253,9 @@ const Hmi = (() => {
   }
 
   // ---- history -------------------------------------------------------------------------
-  async function showHistory(from) {
-    const to = from + HISTORY_SAMPLES - 1;
-    const body = await getJson(`/api/history?loop=${encodeURIComponent(state.loop)}&from=${Math.max(0, from)}&to=${to}`);
+  async function showHistory(first) {
+    const from = Math.max(0, first), to = from + HISTORY_SAMPLES - 1;
+    const body = await getJson(`/api/history?loop=${encodeURIComponent(state.loop)}&from=${from}&to=${to}`);
     for (const c of body.cycles) state.cycles.set(c.cycle, c);
     state.history = body.samples;
     state.historyFirst = body.first_seq;
