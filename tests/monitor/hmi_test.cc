@@ -261,8 +261,8 @@ TEST_F(HmiServerTest, TheLoopsHistoryAndEventsGiveTheMonitorsSamples) {
     EXPECT_EQ(s["y"][0].get<double>(), m.values()[0]);
     EXPECT_EQ(s["y"][1].get<double>(), m.values()[1]);
   }
-  EXPECT_EQ(history["first_seq"], 0);
-  EXPECT_EQ(history["last_seq"], 11);
+  EXPECT_EQ(history["cycles"].size(), 0u);  // no cycle lies wholly in 3..6
+  EXPECT_EQ(Get("/api/history?loop=a&from=4&to=7")["cycles"].size(), 1u);
 
   // The live feed: the last 3 joined samples (the last two wait for sample 12's topics).
   std::string text;
@@ -324,7 +324,7 @@ TEST(HmiServerLoopsTest, AMonitorOfEveryLoopListsEachWithAPageOfItsOwn) {
   const auto west = client.Get("/api/history?loop=west");
   ASSERT_TRUE(west);
   ASSERT_EQ(west->status, 200) << west->body;
-  EXPECT_EQ(Json::parse(west->body)["last_seq"], 4);  // its own samples, not east's
+  EXPECT_EQ(Json::parse(west->body)["samples"].back()["seq"], 4);  // its own, not east's
   const auto nowhere = client.Get("/api/meta?loop=north");
   ASSERT_TRUE(nowhere);
   EXPECT_EQ(nowhere->status, 404);

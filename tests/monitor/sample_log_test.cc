@@ -7,11 +7,14 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iterator>
+#include <sstream>
 
 #include "tests/monitor/monitor_test_support.h"
 #include "tools/monitor/log_added_columns.h"
 #include "tools/monitor/log_reader.h"
+#include "tools/monitor/log_replay.h"
 #include "tools/monitor/sqlite_db.h"
 
 namespace neurodmc::monitor {
@@ -200,6 +203,56 @@ TEST(SampleLogTest, AnExistingLogGetsANewRunAndKeepsEveryEarlierRow) {
   SqliteDb db(path, SqliteDb::Mode::kReadOnly);
   EXPECT_EQ(Count(db, "measurement"), 8);
   EXPECT_EQ(db.QueryText("PRAGMA integrity_check"), "ok");
+}
+
+// Every field of a joined sample, exactly (17 significant digits), for comparisons.
+std::string JoinedText(const JoinedSample& s) {
+  std::ostringstream text;
+  text << std::setprecision(17) << s.sequence_number << ' ' << s.sample_time << ' ' << s.accepted
+       << s.in_ise;
+  for (const Eigen::VectorXd* v : {&s.y, &s.r, &s.d, &s.u, &s.u_dmc, &s.u_network,
+                                   &s.delta_u_model, &s.delta_u_disturbance,
+                                   &s.disturbance_estimate, &s.cv_state}) {
+    text << " [" << v->transpose() << ']';
+  }
+  return text.str();
+}
+
+TEST(SampleLogTest, AWindowReadsOnlyItsStretchAndJoinsItAsTheWholeLogDoes) {
+  const std::string path = TestFolder("window") + "/log.sqlite";
+  {
+    SampleLog log(path, SmallMeta("loop-a"));
+    log.Append(MakeSetPoint("loop-a", 0.0, 1.0, 2.0));
+    for (std::uint64_t k = 0; k < 400; ++k) {
+      log.Append(MakeDisturbance("loop-a", k));
+      log.Append(MakeMeasurement("loop-a", k));
+      log.Append(MakeMeasurement("loop-b", k));  // another loop's, never read
+      log.Append(MakeControlAction("loop-a", k));
+      log.Append(MakeStatus("loop-a", k));
+    }
+  }
+  const SampleLogContents all = ReadSampleLog(path, "loop-a");
+  const SampleLogContents window = ReadSampleLog(path, "loop-a", 0, SeqWindow{200, 219});
+  // From the measurement of 200 − 64 up to the status of 219 + 65, which is not read (the
+  // measurement of that sample came before it, and is).
+  EXPECT_EQ(MeasurementsIn(window), (219u + 65) - (200 - 64) + 1);
+  EXPECT_LT(window.records.size(), all.records.size() / 2);
+  const ReplayedLoop whole = ReplayLoop(all, all.meta.shape, "loop-a");
+  const ReplayedLoop part = ReplayLoop(window, window.meta.shape, "loop-a");
+  const auto in_window = [](const std::vector<JoinedSample>& joined) {
+    std::vector<std::string> kept;
+    for (const JoinedSample& s : joined) {
+      if (s.sequence_number >= 200 && s.sequence_number <= 219) {
+        kept.push_back(JoinedText(s));
+      }
+    }
+    return kept;
+  };
+  EXPECT_EQ(in_window(part.joined), in_window(whole.joined));
+  EXPECT_EQ(in_window(part.joined).size(), 20u);
+  // The first samples have no margin before them; past the end there is nothing.
+  EXPECT_EQ(MeasurementsIn(ReadSampleLog(path, "loop-a", 0, SeqWindow{0, 9})), 75u);
+  EXPECT_EQ(MeasurementsIn(ReadSampleLog(path, "loop-a", 0, SeqWindow{900, 999})), 0u);
 }
 
 TEST(SampleLogTest, AnotherRecordingIsRefusedUnlessItMayReplaceTheFile) {

@@ -1,6 +1,7 @@
 #include "tools/monitor/log_reader.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -89,7 +90,39 @@ std::vector<std::string> SampleLogContents::LoopIds() const {
   return {ids.begin(), ids.end()};
 }
 
-SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop_id, int run) {
+// The rx of the first row of @p table for @p loop_id in @p range whose seq is at least (or,
+// with @p after, above) @p seq, in seq order; nothing when there is none.
+std::optional<std::uint64_t> FirstRxFromSeq(SqliteDb& db, const std::string& table,
+                                            const std::string& loop_id, RxRange range,
+                                            std::uint64_t seq) {
+  SqliteStatement q(db, "SELECT rx FROM " + table +
+                            " WHERE loop_id = ? AND seq >= ? AND rx >= ? AND (? = 0 OR rx < ?)"
+                            " ORDER BY seq LIMIT 1");
+  q.Bind(1, loop_id);
+  q.Bind(2, static_cast<std::int64_t>(seq));
+  q.Bind(3, static_cast<std::int64_t>(range.first));
+  q.Bind(4, static_cast<std::int64_t>(range.end));
+  q.Bind(5, static_cast<std::int64_t>(range.end));
+  if (!q.Step()) return std::nullopt;
+  return AsUint64(q.ColumnInt(0));
+}
+
+// The part of @p range that holds every topic of samples window.from..window.to of loop_id.
+RxRange Narrowed(SqliteDb& db, const std::string& loop_id, RxRange range, SeqWindow window) {
+  constexpr std::uint64_t kMargin = 64;
+  const auto first = FirstRxFromSeq(db, "measurement", loop_id, range,
+                                    window.from - std::min(window.from, kMargin));
+  if (!first) return {std::numeric_limits<std::int64_t>::max(), 0};  // nothing from there on
+  RxRange narrowed{*first, range.end};
+  if (const auto end = FirstRxFromSeq(db, "controller_status", loop_id, range,
+                                      window.to + kMargin + 1)) {
+    narrowed.end = *end;
+  }
+  return narrowed;
+}
+
+SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop_id, int run,
+                                std::optional<SeqWindow> window) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such file");
   // Read-write, so that SQLite can recover the WAL of a writer that was killed; read-only
   // when the file is not ours to write.
@@ -124,6 +157,7 @@ SampleLogContents ReadSampleLog(const std::string& path, const std::string& loop
   contents.run = contents.runs[index];
   RxRange range{contents.run.first_rx,
                 index + 1 < contents.runs.size() ? contents.runs[index + 1].first_rx : 0};
+  if (window && !loop_id.empty()) range = Narrowed(*db, loop_id, range, *window);
   auto& out = contents.records;
   ReadTable(path, *db, "loop_id, seq, t, y, " + ColumnOr(*db, "measurement", "applied_u", "'[]'"),
             "measurement", loop_id, range, &out, [](const SqliteStatement& q) {

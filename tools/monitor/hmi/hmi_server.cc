@@ -165,7 +165,8 @@ class HmiServer::Routes {
     const std::uint64_t from = ParamOr(req, "from", 0);
     const std::uint64_t to = ParamOr(req, "to", from + kMaxHistorySamples - 1);
     const ReplayedLoop replay =
-        ReplayLoop(ReadSampleLog(settings_.db, loop->loop_id), meta_.shape, loop->loop_id);
+        ReplayLoop(ReadSampleLog(settings_.db, loop->loop_id, 0, SeqWindow{from, to}),
+                   meta_.shape, loop->loop_id);
     Json samples = Json::array();
     for (const JoinedSample& s : replay.joined) {
       if (s.sequence_number < from || s.sequence_number > to) continue;
@@ -173,10 +174,13 @@ class HmiServer::Routes {
       samples.push_back(SampleJson(s));
     }
     Json cycles = Json::array();
-    for (const CycleResult& c : replay.cycles) cycles.push_back(CycleJson(c));
-    const Json first = replay.joined.empty() ? Json(nullptr) : Json(replay.joined.front().sequence_number);
-    const Json last = replay.joined.empty() ? Json(nullptr) : Json(replay.joined.back().sequence_number);
-    Reply(res, 200, {{"samples", samples}, {"cycles", cycles}, {"first_seq", first}, {"last_seq", last}});
+    const auto length = static_cast<std::uint64_t>(meta_.shape.cycle_samples);
+    for (const CycleResult& c : replay.cycles) {
+      if (c.first_sequence >= from && c.first_sequence + length - 1 <= to) {
+        cycles.push_back(CycleJson(c));
+      }
+    }
+    Reply(res, 200, {{"samples", samples}, {"cycles", cycles}});
   }
 
   void Events(const httplib::Request& req, httplib::Response& res) {

@@ -35,8 +35,9 @@ struct HmiSettings {
 ///        event per batch (at most 10 per second, a status at least each second):
 ///        {"samples", "cycles", "status", "next", "skipped"} from the Monitor's own joins
 ///        (LiveFeed), resuming after sample N and cycle M (tail: from the last T samples)
-///   GET  /api/history?loop=ID&from=A&to=B  the joined samples A..B (at most 5000) and every
-///        cycle, replayed from the SQLite log (log_replay.h), as the export would give them
+///   GET  /api/history?loop=ID&from=A&to=B  {"samples", "cycles"}: the joined samples A..B (at
+///        most 5000) and the complete cycles among them, replayed from the SQLite log as the
+///        export would give them (log_replay.h), reading only that stretch of the log
 ///   POST /api/setpoint?loop=ID {"values": [...]}, POST /api/command?loop=ID
 ///        {"command": "LEARNING_OFF"}: need the token; answered with the Delivery once every
 ///        matched reader acknowledged it (or 2 s passed). 401 without the token, 403 on a

@@ -258,7 +258,6 @@ const Hmi = (() => {
     const body = await getJson(`/api/history?loop=${encodeURIComponent(state.loop)}&from=${from}&to=${to}`);
     for (const c of body.cycles) state.cycles.set(c.cycle, c);
     state.history = body.samples;
-    state.historyFirst = body.first_seq;
     state.view = 'history';
     draw();
   }
