@@ -31,9 +31,9 @@ using monitor::testing::TestFolder;
 TEST(OperatorActionTest, ASetPointNeedsOneFiniteNumberPerCv) {
   const Eigen::VectorXd r = ParseSetPointRequest(R"({"values": [96.75, 0.1]})", 2);
   EXPECT_EQ(r, Eigen::Vector2d(96.75, 0.1));
-  for (const char* bad : {"[1, 2]", "{}", "not json", R"({"values": [1]})",
-                          R"({"values": [1, "2"]})", R"({"values": [1, null]})",
-                          R"({"values": [1, 2, 3]})", R"({"values": 1})"}) {
+  for (const char* bad :
+       {"[1, 2]", "{}", "not json", R"({"values": [1]})", R"({"values": [1, "2"]})",
+        R"({"values": [1, null]})", R"({"values": [1, 2, 3]})", R"({"values": 1})"}) {
     EXPECT_THROW(ParseSetPointRequest(bad, 2), std::invalid_argument) << bad;
   }
   try {
@@ -148,7 +148,8 @@ class HmiServerTest : public ::testing::Test {
   static constexpr const char* kToken = "0123456789abcdef0123456789abcdef";
 
   void SetUp() override {
-    db_ = TestFolder("hmi-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name())) +
+    db_ = TestFolder("hmi-" +
+                     std::string(::testing::UnitTest::GetInstance()->current_test_info()->name())) +
           "/log.sqlite";
     log_ = std::make_unique<SampleLog>(db_, SmallMeta("a"), RecordingRun{"test", true});
     hub_ = std::make_unique<Monitor>(MonitorOptions{"a", false, SmallShape(4)}, log_.get(), &feed_);
@@ -224,11 +225,12 @@ TEST_F(HmiServerTest, AWriteNeedsTheTokenAndAController) {
   EXPECT_EQ(Post("/api/command?loop=a", R"({"command": "SELF_DESTRUCT"})").first, 400);
   EXPECT_EQ(Post("/api/command?loop=b", learning_off).first, 404);
   EXPECT_EQ(Post("/api/setpoint?loop=a", R"({"values": [1]})").first, 400);
-  const auto [set, answer] = Post("/api/setpoint?loop=a", R"({"values": [0.30000000000000004, -2]})");
+  const auto [set, answer] =
+      Post("/api/setpoint?loop=a", R"({"values": [0.30000000000000004, -2]})");
   ASSERT_EQ(set, 200) << answer;
   ASSERT_EQ(port.set_points.size(), 1u);
   EXPECT_EQ(port.set_points[0].second, Eigen::Vector2d(0.1 + 0.2, -2.0));
-  EXPECT_EQ(port.last_time, 15.0);  // the latest measurement's time: sample 5
+  EXPECT_EQ(port.last_time, 15.0);      // the latest measurement's time: sample 5
   EXPECT_EQ(port.commands.size(), 1u);  // the refused ones sent nothing
 }
 

@@ -13,8 +13,8 @@
 #include "idl/wire_vector.h"
 #include "tests/monitor/monitor_test_support.h"
 #include "tests/support/test_domain.h"
-#include "tools/metrics/cycle_accumulator.h"
 #include "tools/keystore/throwaway_keystore.h"
+#include "tools/metrics/cycle_accumulator.h"
 #include "tools/monitor/log_reader.h"
 #include "tools/monitor/sqlite_db.h"
 #include "tools/process/child_process.h"
@@ -181,10 +181,12 @@ TEST(MonitorCliTest, ABadWebPageAddressOrAnIdentityThatMayNotWriteStopsItBeforeD
   // Read-only, that identity serves; an operator's serves the writing page.
   const auto serves = [&](const std::string& name, bool read_only) {
     const std::string info = folder + "/" + name + ".json";
-    std::vector<std::string> args{"--config", Scenario(), "--db", folder + "/" + name + ".sqlite",
-                                  "--domain", domain, "--http", "0", "--http-info", info,
-                                  "--duration", "1", "--view", "none", "--no-plots",
-                                  "--security", keys.Enclave(name)};
+    std::vector<std::string> args{
+        "--config",        Scenario(), "--db",       folder + "/" + name + ".sqlite",
+        "--domain",        domain,     "--http",     "0",
+        "--http-info",     info,       "--duration", "1",
+        "--view",          "none",     "--no-plots", "--security",
+        keys.Enclave(name)};
     if (read_only) args.push_back("--http-read-only");
     EXPECT_EQ(RunMonitor(args, folder + "/" + name + ".log"), 0)
         << ReadFile(folder + "/" + name + ".log");

@@ -210,9 +210,8 @@ std::string JoinedText(const JoinedSample& s) {
   std::ostringstream text;
   text << std::setprecision(17) << s.sequence_number << ' ' << s.sample_time << ' ' << s.accepted
        << s.in_ise;
-  for (const Eigen::VectorXd* v : {&s.y, &s.r, &s.d, &s.u, &s.u_dmc, &s.u_network,
-                                   &s.delta_u_model, &s.delta_u_disturbance,
-                                   &s.disturbance_estimate, &s.cv_state}) {
+  for (const Eigen::VectorXd* v : {&s.y, &s.r, &s.d, &s.u, &s.u_dmc, &s.u_network, &s.delta_u_model,
+                                   &s.delta_u_disturbance, &s.disturbance_estimate, &s.cv_state}) {
     text << " [" << v->transpose() << ']';
   }
   return text.str();

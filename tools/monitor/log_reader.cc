@@ -1,9 +1,9 @@
 #include "tools/monitor/log_reader.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -114,8 +114,8 @@ RxRange Narrowed(SqliteDb& db, const std::string& loop_id, RxRange range, SeqWin
                                     window.from - std::min(window.from, kMargin));
   if (!first) return {std::numeric_limits<std::int64_t>::max(), 0};  // nothing from there on
   RxRange narrowed{*first, range.end};
-  if (const auto end = FirstRxFromSeq(db, "controller_status", loop_id, range,
-                                      window.to + kMargin + 1)) {
+  if (const auto end =
+          FirstRxFromSeq(db, "controller_status", loop_id, range, window.to + kMargin + 1)) {
     narrowed.end = *end;
   }
   return narrowed;

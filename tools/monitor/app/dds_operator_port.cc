@@ -1,7 +1,6 @@
 #include "tools/monitor/app/dds_operator_port.h"
 
 #include <chrono>
-
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <stdexcept>
@@ -26,10 +25,9 @@ void HeartbeatOften(eprosima::fastdds::dds::DataWriter* writer) {
 }
 
 std::uint64_t FirstCommandId() {
-  return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::microseconds>(
-          std::chrono::system_clock::now().time_since_epoch())
-          .count());
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count());
 }
 
 }  // namespace
@@ -54,8 +52,7 @@ hmi::Delivery DdsOperatorPort::SendSetPoint(const std::string& loop_id, double s
   return d;
 }
 
-hmi::Delivery DdsOperatorPort::SendCommand(const std::string& loop_id,
-                                           neurodmc::CommandKind kind) {
+hmi::Delivery DdsOperatorPort::SendCommand(const std::string& loop_id, neurodmc::CommandKind kind) {
   std::lock_guard<std::mutex> lock(mutex_);
   neurodmc::OperatorCommand c;
   c.loop_id(loop_id);

@@ -94,8 +94,8 @@ int RunLive(const Options& options) {
     std::optional<monitor::DdsOperatorPort> operators;
     if (!options.http.empty() && !options.http_read_only) operators.emplace(participant);
     participant.Enable();  // every endpoint exists: discovery may start
-    const auto web = monitor::StartWebPage(options, setup, hub, feed,
-                                           operators ? &*operators : nullptr);
+    const auto web =
+        monitor::StartWebPage(options, setup, hub, feed, operators ? &*operators : nullptr);
     spdlog::info(
         "recording {} on domain {} into {} ({} samples per cycle)",
         options.all_loops ? std::string("every loop") : "loop '" + options.common.loop_id + "'",

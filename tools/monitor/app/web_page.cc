@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "idl/topics.h"
 #include "common/config_error.h"
+#include "idl/topics.h"
 #include "tools/keystore/enclave_check.h"
 #include "tools/keystore/roles.h"
 #include "tools/monitor/hmi/http_address.h"
@@ -61,9 +61,11 @@ void CheckWebPageOptions(const MonitorCommandLine& options) {
     return;
   }
   throw config::ConfigError(
-      "command line", "", "--http: the page sends set points and commands, which the identity in " + enclave +
-      " (role " + role + ") may not publish: give the monitor an operator's identity "
-      "(neurodmc-keystore add KEYS NAME --role operator), or serve --http-read-only");
+      "command line", "",
+      "--http: the page sends set points and commands, which the identity in " + enclave +
+          " (role " + role +
+          ") may not publish: give the monitor an operator's identity "
+          "(neurodmc-keystore add KEYS NAME --role operator), or serve --http-read-only");
 }
 
 std::unique_ptr<hmi::HmiServer> StartWebPage(const MonitorCommandLine& options,

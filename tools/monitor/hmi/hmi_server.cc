@@ -141,9 +141,11 @@ class HmiServer::Routes {
   void Loops(httplib::Response& res) const {
     Json loops = Json::array();
     std::vector<LoopSnapshot> snapshots = hub_.Snapshot(0).loops;
-    if (snapshots.empty() && !hub_.options().all_loops) snapshots.push_back(*Find(hub_.options().loop_id));
+    if (snapshots.empty() && !hub_.options().all_loops)
+      snapshots.push_back(*Find(hub_.options().loop_id));
     for (const LoopSnapshot& s : snapshots) loops.push_back(StatusJson(s));
-    Reply(res, 200, {{"domain", meta_.domain}, {"loops", loops}, {"read_only", operators_ == nullptr}});
+    Reply(res, 200,
+          {{"domain", meta_.domain}, {"loops", loops}, {"read_only", operators_ == nullptr}});
   }
 
   void Meta(const httplib::Request& req, httplib::Response& res) const {
@@ -165,8 +167,8 @@ class HmiServer::Routes {
     const std::uint64_t from = ParamOr(req, "from", 0);
     const std::uint64_t to = ParamOr(req, "to", from + kMaxHistorySamples - 1);
     const ReplayedLoop replay =
-        ReplayLoop(ReadSampleLog(settings_.db, loop->loop_id, 0, SeqWindow{from, to}),
-                   meta_.shape, loop->loop_id);
+        ReplayLoop(ReadSampleLog(settings_.db, loop->loop_id, 0, SeqWindow{from, to}), meta_.shape,
+                   loop->loop_id);
     Json samples = Json::array();
     for (const JoinedSample& s : replay.joined) {
       if (s.sequence_number < from || s.sequence_number > to) continue;
@@ -198,7 +200,8 @@ class HmiServer::Routes {
     }
     res.set_header("Cache-Control", "no-store");
     res.set_chunked_content_provider(
-        "text/event-stream", [this, stream, loop_id = loop->loop_id](std::size_t, httplib::DataSink& sink) {
+        "text/event-stream",
+        [this, stream, loop_id = loop->loop_id](std::size_t, httplib::DataSink& sink) {
           std::this_thread::sleep_until(stream->last_sent + kEventInterval);
           FeedBatch batch = feed_.Since(loop_id, stream->cursor, kMaxBatchSamples, kEventWait);
           if (feed_.closed()) return false;
@@ -207,11 +210,12 @@ class HmiServer::Routes {
           for (const JoinedSample& s : batch.samples) samples.push_back(SampleJson(s));
           for (const CycleResult& c : batch.cycles) cycles.push_back(CycleJson(c));
           const std::optional<LoopSnapshot> status = Find(loop_id);
-          const Json event = {{"samples", samples},
-                              {"cycles", cycles},
-                              {"status", status ? StatusJson(*status) : Json(nullptr)},
-                              {"next", {{"samples", batch.next.samples}, {"cycles", batch.next.cycles}}},
-                              {"skipped", batch.skipped}};
+          const Json event = {
+              {"samples", samples},
+              {"cycles", cycles},
+              {"status", status ? StatusJson(*status) : Json(nullptr)},
+              {"next", {{"samples", batch.next.samples}, {"cycles", batch.next.cycles}}},
+              {"skipped", batch.skipped}};
           stream->cursor = batch.next;
           const std::string text = "event: feed\ndata: " + event.dump() + "\n\n";
           return sink.write(text.data(), text.size());
@@ -220,12 +224,14 @@ class HmiServer::Routes {
 
   // The loop of a write that passed the token check and has a controller to answer it; else
   // nullopt (the refusal is written).
-  std::optional<LoopSnapshot> WriteTarget(const httplib::Request& req, httplib::Response& res) const {
+  std::optional<LoopSnapshot> WriteTarget(const httplib::Request& req,
+                                          httplib::Response& res) const {
     if (!MayWrite(req, res)) return std::nullopt;
     std::optional<LoopSnapshot> loop = Loop(req, res);
     if (loop && loop->controllers == 0) {
-      Refuse(res, 503, "no controller has published a status for loop '" + loop->loop_id +
-                           "': the action would go to no one");
+      Refuse(res, 503,
+             "no controller has published a status for loop '" + loop->loop_id +
+                 "': the action would go to no one");
       return std::nullopt;
     }
     return loop;
@@ -262,7 +268,8 @@ class HmiServer::Routes {
     const auto loop = WriteTarget(req, res);
     if (!loop) return;
     const Eigen::VectorXd values = ParseSetPointRequest(req.body, meta_.shape.num_outputs);
-    const Delivery delivery = operators_->SendSetPoint(loop->loop_id, loop->latest.sample_time, values);
+    const Delivery delivery =
+        operators_->SendSetPoint(loop->loop_id, loop->latest.sample_time, values);
     spdlog::info("web: set point {} for loop '{}' ({} readers, acknowledged: {})",
                  VectorJson(values).dump(), loop->loop_id, delivery.readers, delivery.acknowledged);
     Answer(res, delivery, {{"action", "setpoint"}, {"values", VectorJson(values)}});
@@ -306,10 +313,9 @@ HmiServer::HmiServer(HmiSettings settings, const Monitor& hub, LiveFeed& feed, L
 HmiServer::~HmiServer() { Stop(); }
 
 void HmiServer::Start() {
-  port_ = settings_.port == 0 ? server_->bind_to_any_port(settings_.host)
-                              : (server_->bind_to_port(settings_.host, settings_.port)
-                                     ? settings_.port
-                                     : -1);
+  port_ = settings_.port == 0
+              ? server_->bind_to_any_port(settings_.host)
+              : (server_->bind_to_port(settings_.host, settings_.port) ? settings_.port : -1);
   if (port_ <= 0) {
     throw std::runtime_error("--http: cannot listen on " + settings_.host + ":" +
                              std::to_string(settings_.port) + " (in use, or not an address here)");

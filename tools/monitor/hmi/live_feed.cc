@@ -29,8 +29,8 @@ FeedBatch LiveFeed::Since(const std::string& loop_id, FeedCursor cursor, std::si
   const auto has_news = [&] {
     if (closed_) return true;
     const auto it = loops_.find(loop_id);
-    return it != loops_.end() && (it->second.total_samples > cursor.samples ||
-                                  it->second.cycles.size() > cursor.cycles);
+    return it != loops_.end() &&
+           (it->second.total_samples > cursor.samples || it->second.cycles.size() > cursor.cycles);
   };
   changed_.wait_for(lock, timeout, has_news);
   FeedBatch batch;
@@ -46,7 +46,8 @@ FeedBatch LiveFeed::Since(const std::string& loop_id, FeedCursor cursor, std::si
   }
   const std::uint64_t available = loop.total_samples - cursor.samples;
   const std::uint64_t take = std::min<std::uint64_t>(available, max_samples);
-  const auto begin = loop.samples.begin() + static_cast<std::ptrdiff_t>(cursor.samples - first_kept);
+  const auto begin =
+      loop.samples.begin() + static_cast<std::ptrdiff_t>(cursor.samples - first_kept);
   batch.samples.assign(begin, begin + static_cast<std::ptrdiff_t>(take));
   for (std::size_t c = cursor.cycles; c < loop.cycles.size(); ++c)
     batch.cycles.push_back(loop.cycles[c]);

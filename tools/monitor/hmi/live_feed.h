@@ -23,8 +23,9 @@ struct FeedCursor {
 struct FeedBatch {
   std::vector<JoinedSample> samples;  ///< in sequence order
   std::vector<CycleResult> cycles;
-  FeedCursor next;            ///< the cursor to ask with next time
-  std::uint64_t skipped = 0;  ///< samples older than the feed keeps (the page reads them from the log)
+  FeedCursor next;  ///< the cursor to ask with next time
+  std::uint64_t skipped =
+      0;  ///< samples older than the feed keeps (the page reads them from the log)
 };
 
 /// The web page's live data: the Monitor's joined samples and complete cycles of each loop,
