@@ -77,10 +77,10 @@ class HmiServer::Routes {
   }
 
   void Install(httplib::Server& server) {
-    server.Get("/", [this](const auto&, auto& res) { Page(res, "index.html"); });
-    server.Get("/loop", [this](const auto&, auto& res) { Page(res, "loop.html"); });
-    server.Get("/hmi.js", [this](const auto&, auto& res) { Page(res, "hmi.js"); });
-    server.Get("/hmi.css", [this](const auto&, auto& res) { Page(res, "hmi.css"); });
+    server.Get("/", [](const auto&, auto& res) { Page(res, "index.html"); });
+    server.Get("/loop", [](const auto&, auto& res) { Page(res, "loop.html"); });
+    server.Get("/hmi.js", [](const auto&, auto& res) { Page(res, "hmi.js"); });
+    server.Get("/hmi.css", [](const auto&, auto& res) { Page(res, "hmi.css"); });
     server.Get("/dygraph.min.js", [this](const auto&, auto& res) {
       Library(res, dygraph_js_, "application/javascript");
     });
