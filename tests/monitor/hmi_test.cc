@@ -2,10 +2,12 @@
 // feed, the JSON's exactness, and every route through a real HTTP client on loopback.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <future>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "tests/monitor/monitor_test_support.h"
 #include "tools/monitor/hmi/hmi_json.h"
@@ -284,6 +286,30 @@ TEST_F(HmiServerTest, TheLoopsHistoryAndEventsGiveTheMonitorsSamples) {
   const auto missing = client_->Get("/api/history?loop=elsewhere");
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);
+}
+
+TEST_F(HmiServerTest, ManyOpenPagesLeaveRoomForRequests) {
+  Serve(nullptr);
+  FeedSamples(4);
+  std::atomic<bool> done{false};
+  std::atomic<int> streaming{0};
+  std::vector<std::thread> pages;
+  for (int i = 0; i < 12; ++i) {  // more than httplib's default pool of 8
+    pages.emplace_back([&] {
+      httplib::Client page("127.0.0.1", server_->port());
+      bool counted = false;
+      page.Get("/api/events?loop=a", [&](const char*, size_t) {
+        if (!counted) streaming.fetch_add(1);
+        counted = true;
+        return !done.load();  // a status comes at least each second: it ends then
+      });
+    });
+  }
+  ASSERT_TRUE(monitor::testing::WaitUntil([&] { return streaming.load() == 12; }, 30s));
+  const auto loops = client_->Get("/api/loops");
+  EXPECT_TRUE(loops && loops->status == 200);
+  done = true;
+  for (std::thread& page : pages) page.join();
 }
 
 TEST_F(HmiServerTest, ItServesItsPagesAndNamesAMissingChartLibrary) {

@@ -20,6 +20,7 @@ namespace neurodmc::monitor::hmi {
 
 namespace {
 
+constexpr std::size_t kServerThreads = 64;  // open pages at once, and their requests
 constexpr std::size_t kMaxHistorySamples = 5000;
 constexpr std::size_t kMaxBatchSamples = 5000;
 constexpr auto kEventInterval = std::chrono::milliseconds(100);  // at most 10 events a second
@@ -308,6 +309,9 @@ HmiServer::HmiServer(HmiSettings settings, const Monitor& hub, LiveFeed& feed, L
     int yes = 1;
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
+  // Each open page holds a thread for its event stream: httplib's default pool (8 on this
+  // machine) would leave a ninth page, and every request after it, waiting.
+  server_->new_task_queue = [] { return new httplib::ThreadPool(kServerThreads); };
 }
 
 HmiServer::~HmiServer() { Stop(); }

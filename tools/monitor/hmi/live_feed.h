@@ -31,10 +31,11 @@ struct FeedBatch {
 /// The web page's live data: the Monitor's joined samples and complete cycles of each loop,
 /// the last `capacity` samples per loop, for the readers that wait on them (one per open
 /// page). The same samples the Monitor joins for the ISE, so the page shows what the log's
-/// replay gives. Thread-safe.
+/// replay gives. A sample is about 1 kB here: the default keeps about 2 MB per loop (a page
+/// shows the last 1500; older ones are the log's). Thread-safe.
 class LiveFeed final : public MonitorObserver {
  public:
-  explicit LiveFeed(std::size_t capacity = 20000) : capacity_(capacity) {}
+  explicit LiveFeed(std::size_t capacity = 2000) : capacity_(capacity) {}
 
   void OnJoined(const std::string& loop_id, const JoinedSample& sample) override;
   void OnCycle(const std::string& loop_id, const CycleResult& cycle) override;
