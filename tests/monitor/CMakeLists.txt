@@ -7,7 +7,7 @@ neurodmc_add_test(neurodmc_monitor_test
 # The CLI tests start the real binary: run them one at a time, with the other process tests.
 neurodmc_add_test(neurodmc_monitor_cli_test
   SOURCES monitor_cli_test.cc
-  LIBS neurodmc_monitor neurodmc_keystore
+  LIBS neurodmc_monitor neurodmc_keystore PkgConfig::CPP_HTTPLIB
   LABEL integration)
 add_dependencies(neurodmc_monitor_cli_test neurodmc-monitor)
 

@@ -19,6 +19,10 @@
 #include "tools/monitor/sqlite_db.h"
 #include "tools/process/child_process.h"
 
+// After Eigen: httplib.h includes <resolv.h>, whose macro _res renames a parameter of
+// Eigen's product kernels.
+#include <httplib.h>
+
 namespace neurodmc::monitor {
 namespace {
 
@@ -196,6 +200,28 @@ TEST(MonitorCliTest, ABadWebPageAddressOrAnIdentityThatMayNotWriteStopsItBeforeD
   };
   serves("watcher", true);
   serves("hmi", false);
+}
+
+TEST(MonitorCliTest, ItsWebPageDrawsTheScenariosLimits) {
+  const std::string folder = TestFolder("monitor-cli-limits");
+  const std::string info = folder + "/http.json";
+  // Williams-Otto with F_a >= 0 (and a rate limit, which is not a level to draw).
+  ChildProcess monitor(
+      {MonitorBinary(), "--config",
+       std::string(NEURODMC_SOURCE_DIR) + "/tools/scenarios/williams_otto_paper_range.yaml",
+       "--domain", std::to_string(TestDomain()), "--db", folder + "/log.sqlite", "--view", "none",
+       "--no-plots", "--http", "0", "--http-info", info},
+      folder + "/monitor.log");
+  ASSERT_TRUE(WaitUntil([&] { return ReadJson(info).is_object(); }, 20000ms))
+      << ReadFile(folder + "/monitor.log");
+  httplib::Client client("127.0.0.1", ReadJson(info)["port"].get<int>());
+  const auto meta = client.Get("/api/meta?loop=loop1");
+  ASSERT_TRUE(meta && meta->status == 200) << ReadFile(folder + "/monitor.log");
+  const nlohmann::json limits = nlohmann::json::parse(meta->body)["limits"];
+  EXPECT_EQ(limits["u_min"], nlohmann::json({0.0, nullptr})) << limits;
+  EXPECT_TRUE(limits["u_max"].is_null()) << limits;
+  EXPECT_TRUE(limits["y_min"].is_null()) << limits;
+  EXPECT_EQ(monitor.Stop(), 0) << ReadFile(folder + "/monitor.log");
 }
 
 TEST(MonitorCliTest, SigtermStopsItCleanlyAndItStillExports) {

@@ -93,7 +93,7 @@ neurodmc_expose_headers(neurodmc_monitor_web FOLDER tools/monitor/app
   HEADERS web_page.h dds_operator_port.h)
 target_link_libraries(neurodmc_monitor_web
   PUBLIC neurodmc_monitor_hmi neurodmc_monitor_options neurodmc_idl
-  PRIVATE neurodmc_keystore spdlog::spdlog)
+  PRIVATE neurodmc_keystore neurodmc_config spdlog::spdlog)
 target_compile_definitions(neurodmc_monitor_web PRIVATE
   NEURODMC_DYGRAPHS_DIR="${NEURODMC_DYGRAPHS_DIR}")
 target_link_libraries(neurodmc-monitor PRIVATE neurodmc_monitor_web)

@@ -13,6 +13,8 @@
 #include "idl/topics.h"
 #include "tools/keystore/enclave_check.h"
 #include "tools/keystore/roles.h"
+#include "tools/config/config_node.h"
+#include "tools/config/limits_reader.h"
 #include "tools/monitor/hmi/http_address.h"
 
 #ifndef NEURODMC_DYGRAPHS_DIR
@@ -37,6 +39,16 @@ void WriteHttpInfo(const std::string& path, const hmi::HmiServer& server,
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     throw std::runtime_error("--http-info: cannot write " + path);
   }
+}
+
+// The scenario's limits: the controller's, read from the same file (none without a
+// `limits:` section).
+hmi::SignalLimits ScenarioLimits(const std::string& scenario) {
+  const config::ConfigNode root = config::ConfigNode::LoadFile(scenario);
+  if (!root.Has("limits")) return {};
+  const controller::MoveLimits limits =
+      config::ReadLimits(root["limits"], config::LoadPlantFile(root["plant"].AsPath()));
+  return {limits.y_min, limits.y_max, limits.u_min, limits.u_max};
 }
 
 bool Publishes(const keystore::Role& role, const char* topic) {
@@ -80,6 +92,7 @@ std::unique_ptr<hmi::HmiServer> StartWebPage(const MonitorCommandLine& options,
   settings.db = setup.db;
   settings.dmc_alone_summary = options.dmc_alone_summary;
   settings.dygraphs_dir = NEURODMC_DYGRAPHS_DIR;
+  settings.limits = ScenarioLimits(options.common.config);
   auto server = std::make_unique<hmi::HmiServer>(settings, hub, feed, setup.meta, operators);
   server->Start();
   if (operators == nullptr) {

@@ -67,7 +67,7 @@ Json StatusJson(const LoopSnapshot& s) {
 }
 
 Json LoopMetaJson(const std::string& loop_id, const LogMeta& meta,
-                  const std::vector<ReferenceCycle>& dmc_alone) {
+                  const std::vector<ReferenceCycle>& dmc_alone, const SignalLimits& limits) {
   Json reference = Json::array();
   for (const ReferenceCycle& c : dmc_alone)
     reference.push_back({{"cycle", c.cycle}, {"ise", VectorJson(c.ise)}});
@@ -83,7 +83,12 @@ Json LoopMetaJson(const std::string& loop_id, const LogMeta& meta,
           {"time_unit", meta.time_unit},
           {"sample_time", meta.shape.sample_time},
           {"cycle_samples", meta.shape.cycle_samples},
-          {"dmc_alone", reference}};
+          {"dmc_alone", reference},
+          {"limits",
+           {{"y_min", VectorJson(limits.y_min)},
+            {"y_max", VectorJson(limits.y_max)},
+            {"u_min", VectorJson(limits.u_min)},
+            {"u_max", VectorJson(limits.u_max)}}}};
 }
 
 }  // namespace neurodmc::monitor::hmi

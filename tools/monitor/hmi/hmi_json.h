@@ -32,10 +32,19 @@ Json CycleJson(const CycleResult& c);
 /// "learning_warnings", "last_seq", "t", "setpoint"}.
 Json StatusJson(const LoopSnapshot& s);
 
+/// The limits a scenario gives the controller (absolute, as on the wire; controller/LIMITS.md),
+/// to draw on the trends. Each vector has one entry per CV or MV, or is empty (none); an
+/// infinite entry is no limit there.
+struct SignalLimits {
+  Eigen::VectorXd y_min, y_max;  ///< per CV (soft)
+  Eigen::VectorXd u_min, u_max;  ///< per MV (hard)
+};
+
 /// What the page needs to draw a loop: {"loop_id", "domain", "outputs", "inputs",
 /// "disturbances" (names), "units" {"outputs", "inputs", "disturbances"}, "time_unit",
-/// "sample_time", "cycle_samples", "dmc_alone" ([{"cycle", "ise"}], empty: none)}.
+/// "sample_time", "cycle_samples", "dmc_alone" ([{"cycle", "ise"}], empty: none), "limits"
+/// {"y_min", "y_max", "u_min", "u_max"} (null where none)}.
 Json LoopMetaJson(const std::string& loop_id, const LogMeta& meta,
-                  const std::vector<ReferenceCycle>& dmc_alone);
+                  const std::vector<ReferenceCycle>& dmc_alone, const SignalLimits& limits = {});
 
 }  // namespace neurodmc::monitor::hmi

@@ -157,7 +157,7 @@ class HmiServer::Routes {
       reference = ReadDmcAloneReference(settings_.dmc_alone_summary, loop->loop_id,
                                         meta_.shape.num_outputs);
     }
-    Json body = LoopMetaJson(loop->loop_id, meta_, reference);
+    Json body = LoopMetaJson(loop->loop_id, meta_, reference, settings_.limits);
     body["read_only"] = operators_ == nullptr;
     Reply(res, 200, body);
   }

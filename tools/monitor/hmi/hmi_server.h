@@ -4,6 +4,7 @@
 #include <string>
 #include <thread>
 
+#include "tools/monitor/hmi/hmi_json.h"
 #include "tools/monitor/hmi/live_feed.h"
 #include "tools/monitor/hmi/operator_action.h"
 #include "tools/monitor/log_meta.h"
@@ -25,6 +26,8 @@ struct HmiSettings {
   std::string dmc_alone_summary;
   /// Where Debian's libjs-dygraphs put dygraph.min.js and dygraph.min.css.
   std::string dygraphs_dir;
+  /// The scenario's MV and CV limits, drawn on the trends (LoopMetaJson).
+  SignalLimits limits;
 };
 
 /// The operator's web page, served from the monitor's own data:

@@ -72,6 +72,12 @@ const Hmi = (() => {
   }
 
   // ---- the loop page -------------------------------------------------------------------
+  // [low, high] of signal i from the meta's limits (null where none).
+  function limitsOf(low, high, i) {
+    const lim = state.meta.limits || {};
+    return [at(lim[low], i), at(lim[high], i)];
+  }
+
   function chartSpecs() {
     const m = state.meta, u = m.units, t = `time [${m.time_unit}]`;
     const specs = [];
@@ -79,6 +85,7 @@ const Hmi = (() => {
       key: `cv${i}`, title: `CV ${name}: measured and set point`, xlabel: t,
       ylabel: name + unitOf(u.outputs, i), labels: ['t', name, `${name} set point`],
       series: {[`${name} set point`]: {strokePattern: DASHED, color: '#222'}},
+      limits: limitsOf('y_min', 'y_max', i),
       row: (s) => [at(s.y, i), at(s.r, i)]}));
     m.disturbances.forEach((name, i) => specs.push({
       key: `d${i}`, title: `disturbance ${name}`, xlabel: t,
@@ -87,6 +94,7 @@ const Hmi = (() => {
     m.inputs.forEach((name, i) => specs.push({
       key: `mv${i}`, title: `MV ${name}: U`, xlabel: t,
       ylabel: name + unitOf(u.inputs, i), labels: ['t', `U ${name}`],
+      limits: limitsOf('u_min', 'u_max', i),
       row: (s) => [at(s.u, i)]}));
     m.inputs.forEach((name, i) => specs.push({
       key: `parts${i}`, title: `MV ${name}: U_c (DMC) and U_n (network), deviations`,
@@ -108,10 +116,40 @@ const Hmi = (() => {
     return {plot: box.querySelector('.plot'), legend: box.querySelector('.legend')};
   }
 
+  // Numbers as people read them: 4 significant digits on the axes (0.0354, 96.25, 619.1),
+  // 6 in the legend; never a fixed count of decimals (2 made 0.035 and 0.044 both "0.04").
+  const short = (digits) => (v) => String(Number(Number(v).toPrecision(digits)));
+
   function chartOptions(box, labels, extra) {
     return Object.assign({
       labels, legend: 'always', labelsDiv: box.legend, labelsSeparateLines: false,
-      colors: COLORS.slice(0, labels.length - 1), axisLabelWidth: 60}, extra);
+      colors: COLORS.slice(0, labels.length - 1), axisLabelWidth: 60,
+      axes: {y: {axisLabelFormatter: short(4), valueFormatter: short(6)}}}, extra);
+  }
+
+  // The y range of @p rows and @p limits with 5 % to spare, so that a limit at the edge of
+  // the data (F_a at its minimum of 0) is not hidden under the axis; null: dygraphs' own.
+  function rangeWith(rows, limits) {
+    const levels = limits.filter((x) => x !== null && Number.isFinite(x));
+    if (!levels.length) return null;
+    const values = levels.slice();
+    for (const row of rows) for (const v of row.slice(1)) if (v !== null) values.push(v);
+    const lo = Math.min(...values), hi = Math.max(...values), pad = 0.05 * (hi - lo || 1);
+    return [lo - pad, hi + pad];
+  }
+
+  // The limits as red dashed lines under the data (drawn, not data: the rows stay the log's).
+  function drawLimits(limits) {
+    return (ctx, area, g) => {
+      ctx.save();
+      ctx.strokeStyle = '#c62828';
+      ctx.setLineDash(DASHED);
+      for (const v of limits.filter((x) => x !== null && Number.isFinite(x))) {
+        const y = g.toDomYCoord(v);
+        ctx.beginPath(); ctx.moveTo(area.x, y); ctx.lineTo(area.x + area.w, y); ctx.stroke();
+      }
+      ctx.restore();
+    };
   }
 
   function shownSamples() {
@@ -124,15 +162,17 @@ const Hmi = (() => {
     const samples = shownSamples().filter((s) => s.t !== null);
     for (const spec of state.specs) {
       const rows = samples.map((s) => [s.t, ...spec.row(s)]);
-      state.drawn[spec.key] = {labels: spec.labels, seq: samples.map((s) => s.seq), rows};
+      state.drawn[spec.key] = {labels: spec.labels, seq: samples.map((s) => s.seq), rows, limits: spec.limits || []};
       const data = rows.length ? rows : [[0, ...spec.labels.slice(1).map(() => null)]];
       if (!state.charts[spec.key]) {
         if (typeof Dygraph === 'undefined') continue;  // no libjs-dygraphs on the monitor
-        const box = makeChart(spec.key, spec.title);
+        const limits = spec.limits || [];
+        const box = makeChart(spec.key, limits.some((x) => x !== null) ? `${spec.title} (limits dashed red)` : spec.title);
         state.charts[spec.key] = new Dygraph(box.plot, data, chartOptions(box, spec.labels, {
-          xlabel: spec.xlabel, ylabel: spec.ylabel, series: spec.series || {}}));
+          xlabel: spec.xlabel, ylabel: spec.ylabel, series: spec.series || {},
+          underlayCallback: drawLimits(limits), valueRange: rangeWith(rows, limits)}));
       } else {
-        state.charts[spec.key].updateOptions({file: data});
+        state.charts[spec.key].updateOptions({file: data, valueRange: rangeWith(rows, spec.limits || [])});
       }
     }
     drawIse();
