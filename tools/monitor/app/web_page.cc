@@ -11,10 +11,10 @@
 
 #include "common/config_error.h"
 #include "idl/topics.h"
-#include "tools/keystore/enclave_check.h"
-#include "tools/keystore/roles.h"
 #include "tools/config/config_node.h"
 #include "tools/config/limits_reader.h"
+#include "tools/keystore/enclave_check.h"
+#include "tools/keystore/roles.h"
 #include "tools/monitor/hmi/http_address.h"
 
 #ifndef NEURODMC_DYGRAPHS_DIR
