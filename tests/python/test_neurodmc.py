@@ -134,3 +134,54 @@ def test_mlp_forward_is_equation_1():
     np.testing.assert_array_equal(mlp.forward(x), np.zeros(2))
     with pytest.raises(ValueError):
         mlp.forward(np.zeros(2))
+
+
+def squared_output_error(mlp, weights, x, target):
+    """E(W) = ½‖T − O^L(W; x)‖², the error Eq. 2's gradient step descends."""
+    mlp.weights = weights
+    return 0.5 * float(np.sum((target - mlp.forward(x)) ** 2))
+
+
+def test_learner_steps_down_the_error_gradient_by_finite_differences():
+    mlp = neurodmc.Mlp([2, 3, 2])
+    mlp.initialize_random(seed=3, scale=0.5)
+    scale_d, scale_u, eta = np.array([2.0]), np.array([0.3, 0.5]), 0.1
+    learner = neurodmc.Learner(mlp, delays=[0, 1], disturbance_scale=scale_d,
+                               output_scale=scale_u, learning_rate=eta)
+    # The first sample has no earlier pass to learn through: U_n = scale · O^L(D(0) / scale).
+    u0, e0 = learner.step(np.array([1.0]), np.array([0.05, -0.02]))
+    assert e0 == 0.0
+    x0 = learner.input
+    np.testing.assert_array_equal(x0, [0.5, 0.0])  # D(0) / 2, and D(-1) = 0
+    np.testing.assert_array_equal(u0, scale_u * mlp.forward(x0))
+    before = [w.copy() for w in learner.network.weights]
+
+    dud = np.array([0.05, -0.02])
+    u1, e1 = learner.step(np.array([0.4]), dud)
+    after = learner.network.weights
+    assert e1 == pytest.approx(float(np.sum((dud / scale_u) ** 2)), rel=1e-15)
+    # Eqs. 12-13: T = U_n(k-1)/scale + ΔU_d/scale, trained through the pass of x0. The change
+    # is −η ∂E/∂W, by central differences.
+    probe = neurodmc.Mlp([2, 3, 2])
+    target = mlp.forward(x0) + dud / scale_u
+    h = 1e-6
+    for layer, w in enumerate(before):
+        for index in np.ndindex(w.shape):
+            up = [v.copy() for v in before]
+            down = [v.copy() for v in before]
+            up[layer][index] += h
+            down[layer][index] -= h
+            gradient = (squared_output_error(probe, up, x0, target) -
+                        squared_output_error(probe, down, x0, target)) / (2 * h)
+            assert after[layer][index] - w[index] == pytest.approx(-eta * gradient, abs=1e-10)
+    # Then U_n(1) from the new weights and the new input [D(1), D(0)] / 2.
+    np.testing.assert_array_equal(learner.input, [0.2, 0.5])
+    probe.weights = after
+    np.testing.assert_array_equal(u1, scale_u * probe.forward(learner.input))
+
+    # learn=False keeps the weights; a wrong size is refused.
+    learner.step(np.array([0.1]), dud, learn=False)
+    for w, v in zip(after, learner.network.weights):
+        np.testing.assert_array_equal(w, v)
+    with pytest.raises(ValueError):
+        learner.step(np.array([0.1, 0.2]), dud)

@@ -52,7 +52,7 @@ target_link_libraries(neurodmc_python_bindings INTERFACE pybind11::headers Pytho
 
 # NO_EXTRAS: no LTO (the static libraries are not LTO objects; it only lengthened the link).
 pybind11_add_module(neurodmc_python MODULE NO_EXTRAS module.cc plant.cc step_response_model.cc
-                    dmc.cc mlp.cc run_scenario.cc)
+                    dmc.cc mlp.cc learner.cc run_scenario.cc)
 target_link_libraries(neurodmc_python PRIVATE neurodmc_python_bindings neurodmc_experiment)
 set_target_properties(neurodmc_python PROPERTIES OUTPUT_NAME neurodmc UNITY_BUILD OFF
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

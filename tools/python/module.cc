@@ -1,6 +1,6 @@
 // The Python module `neurodmc`: the in-process core with numpy arrays in and out.
 //
-//   Plant (plant file or scenario) ⇄ Dmc (step-response model) · Mlp
+//   Plant (plant file or scenario) ⇄ Dmc (step-response model) · Mlp · Learner
 //   run_scenario(path) → the experiment neurodmc-experiment runs, its summary and CSVs
 #include <pybind11/pybind11.h>
 
@@ -18,5 +18,6 @@ PYBIND11_MODULE(neurodmc, module) {
   neurodmc::python::BindStepResponseModel(module);
   neurodmc::python::BindDmc(module);
   neurodmc::python::BindMlp(module);
+  neurodmc::python::BindLearner(module);
   neurodmc::python::BindRunScenario(module);
 }
