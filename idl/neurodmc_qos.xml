@@ -270,6 +270,15 @@
           <kind>SYNCHRONOUS</kind>
         </publishMode>
       </qos>
+      <!-- A reliable reader acknowledges on a heartbeat: with Fast DDS's 3 s default a
+           writer that waits for the acknowledgment of a set point or a command (a
+           lockstep plant at each set-point change, the monitor's web page) waited 3 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
@@ -333,6 +342,15 @@
           <kind>SYNCHRONOUS</kind>
         </publishMode>
       </qos>
+      <!-- A reliable reader acknowledges on a heartbeat: with Fast DDS's 3 s default a
+           writer that waits for the acknowledgment of a set point or a command (a
+           lockstep plant at each set-point change, the monitor's web page) waited 3 s. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 

@@ -1,9 +1,6 @@
 #include "tools/monitor/app/dds_operator_port.h"
 
 #include <chrono>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <stdexcept>
 
 #include "idl/wire_vector.h"
 
@@ -12,17 +9,6 @@ namespace neurodmc::monitor {
 namespace {
 
 constexpr auto kAcknowledgeTimeout = std::chrono::seconds(2);
-
-// A reliable reader acknowledges on a heartbeat, and Fast DDS's default period is 3 s: a
-// write then waited longer than the page's timeout. The operator's writers announce each
-// sample at once (heartbeats are not part of the QoS a reader matches on).
-void HeartbeatOften(eprosima::fastdds::dds::DataWriter* writer) {
-  eprosima::fastdds::dds::DataWriterQos qos = writer->get_qos();
-  qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
-  if (writer->set_qos(qos) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("--http: Fast DDS refused the operator writers' heartbeat period");
-  }
-}
 
 std::uint64_t FirstCommandId() {
   return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
@@ -33,10 +19,7 @@ std::uint64_t FirstCommandId() {
 }  // namespace
 
 DdsOperatorPort::DdsOperatorPort(const dds::Participant& participant)
-    : set_points_(participant), commands_(participant), next_id_(FirstCommandId()) {
-  HeartbeatOften(set_points_.native());
-  HeartbeatOften(commands_.native());
-}
+    : set_points_(participant), commands_(participant), next_id_(FirstCommandId()) {}
 
 hmi::Delivery DdsOperatorPort::SendSetPoint(const std::string& loop_id, double sample_time,
                                             const Eigen::VectorXd& values) {

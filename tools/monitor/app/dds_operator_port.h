@@ -12,8 +12,8 @@
 namespace neurodmc::monitor {
 
 /// The web page's actions on the wire: a SetPoint and an OperatorCommand writer (the shipped
-/// profiles: reliable, so a write is confirmed once every matched reader acknowledged it;
-/// the monitor's own set point reader is one of them). Made before the participant is
+/// profiles: reliable, with a 50 ms heartbeat, so a write is confirmed within a heartbeat
+/// once every matched reader acknowledged it; the monitor's own set point reader is one). Made before the participant is
 /// enabled. Under DDS Security the monitor's identity must be an operator's (keystore role
 /// `operator`), or the start fails naming the topic.
 class DdsOperatorPort final : public hmi::OperatorPort {
