@@ -13,9 +13,9 @@ namespace neurodmc::monitor {
 
 /// The web page's actions on the wire: a SetPoint and an OperatorCommand writer (the shipped
 /// profiles: reliable, with a 50 ms heartbeat, so a write is confirmed within a heartbeat
-/// once every matched reader acknowledged it; the monitor's own set point reader is one). Made before the participant is
-/// enabled. Under DDS Security the monitor's identity must be an operator's (keystore role
-/// `operator`), or the start fails naming the topic.
+/// once every matched reader acknowledged it; the monitor's own set point reader is one).
+/// Made before the participant is enabled. Under DDS Security the monitor's identity must be
+/// an operator's (keystore role `operator`), or the start fails naming the topic.
 class DdsOperatorPort final : public hmi::OperatorPort {
  public:
   explicit DdsOperatorPort(const dds::Participant& participant);
