@@ -37,7 +37,10 @@ std::string MakeLoopKeystore(const std::string& folder,
 // would find in an unencrypted Measurement.
 std::vector<std::string> EncodedMeasurements(const std::string& db) {
   std::vector<std::string> encoded;
-  for (const std::string& y : LogDatabase(db).Column("SELECT y FROM measurement")) {
+  // One per sample: a lockstep plant re-offers an unanswered sample (the same values again).
+  for (const std::string& y :
+       LogDatabase(db).Column("SELECT y FROM measurement WHERE rx IN (SELECT min(rx) FROM "
+                              "measurement GROUP BY seq)")) {
     for (const auto& value : nlohmann::json::parse(y)) {
       encoded.push_back(EncodedDouble(value.get<double>()));
     }
