@@ -2,6 +2,7 @@
 # injection. Depends on nothing of ours but neurodmc_common.
 add_library(neurodmc_learner
   mlp.cc
+  filtered_jacobian.cc
   bpp.cc
   disturbance_error_learner.cc
   weight_file.cc

@@ -71,10 +71,8 @@ DisturbanceErrorLearner::DisturbanceErrorLearner(Mlp network, Bpp bpp, LearnerSp
     if (!(spec_.regularization > 0.0) || !std::isfinite(spec_.regularization)) {
       throw std::invalid_argument("DisturbanceErrorLearner: regularization must be > 0");
     }
-    past_input_ = Eigen::VectorXd::Zero(bpp_.input_size());
-    past_pass_ = network_.MakeForwardPass();
+    jacobian_.emplace(network_, spec_.network_effect);
     const int nw = network_.num_weights();
-    effect_row_ = Eigen::VectorXd::Zero(nu);
     filtered_jacobian_.setZero(error_size_, nw);
     gram_ = Eigen::MatrixXd::Zero(error_size_, error_size_);
     gram_solver_ = Eigen::LDLT<Eigen::MatrixXd>(error_size_);
@@ -94,20 +92,12 @@ void DisturbanceErrorLearner::ComputeFilteredJacobian() {
   // Σ_j A_j O(k−j), so ∂e/∂W = Φ = Σ_j A_j ∂O(k−j)/∂W. Each pass is made again from its
   // sample's input with today's weights, the usual approximation of filtered-error learning
   // while the weights change slowly.
-  filtered_jacobian_.setZero();
-  const int m = static_cast<int>(spec_.network_effect.size());
-  for (int j = 1; j <= m; ++j) {
+  Eigen::MatrixXd& past_inputs = jacobian_->past_inputs();
+  for (Eigen::Index j = 1; j <= past_inputs.cols(); ++j) {
     // The BPP has not taken D(k) yet, so its input j − 1 samples ago made U_n(k−j).
-    bpp_.PastInput(j - 1, past_input_);
-    network_.Forward(past_input_, &past_pass_);
-    // Row r of A_j ∂O/∂W is one back-propagation of A_j's row r: no Jacobian per output
-    // and no small matrix product (they were a third of the step).
-    const Eigen::MatrixXd& a = spec_.network_effect[static_cast<std::size_t>(j - 1)];
-    for (Eigen::Index r = 0; r < a.rows(); ++r) {
-      effect_row_ = a.row(r).transpose();
-      network_.AddOutputGradient(past_pass_, effect_row_, &workspace_, filtered_jacobian_.row(r));
-    }
+    bpp_.PastInput(static_cast<int>(j - 1), past_inputs.col(j - 1));
   }
+  jacobian_->Compute(network_, &filtered_jacobian_);
   gram_.noalias() = filtered_jacobian_ * filtered_jacobian_.transpose();
   gram_.diagonal().array() += regularization_floor_;
   gram_solver_.compute(gram_);

@@ -2,9 +2,11 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "learner/bpp.h"
+#include "learner/filtered_jacobian.h"
 #include "learner/mlp.h"
 
 namespace neurodmc::learner {
@@ -119,15 +121,13 @@ class DisturbanceErrorLearner {
   void ComputeFilteredJacobian();  // Φ and the factorised ΦΦᵀ + λI, into the members below
   bool prepared_ = false;          // true: they already hold what the next Step() needs
   Eigen::VectorXd effect_norm_;
-  Eigen::VectorXd past_input_;
-  Eigen::VectorXd effect_row_;  // one row of A_j, as the output vector to back-propagate
-  // Φ = Σ_j A_j ∂O(k−j)/∂W, row-major: it is filled row by row (AddOutputGradient).
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> filtered_jacobian_;
+  std::optional<FilteredJacobian> jacobian_;  // kFiltered: makes Φ
+  // Φ = Σ_j A_j ∂O(k−j)/∂W, row-major: it is filled row by row.
+  FilteredJacobian::RowMajorMatrix filtered_jacobian_;
   Eigen::MatrixXd gram_;  // ΦΦᵀ + λI
   Eigen::LDLT<Eigen::MatrixXd> gram_solver_;
   Eigen::VectorXd projected_error_, weight_step_;
   double regularization_floor_ = 0.0;  // λ
-  ForwardPass past_pass_;
 };
 
 }  // namespace neurodmc::learner

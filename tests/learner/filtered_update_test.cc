@@ -8,7 +8,9 @@
 
 #include "learner/bpp.h"
 #include "learner/disturbance_error_learner.h"
+#include "learner/filtered_jacobian.h"
 #include "learner/mlp.h"
+#include "tests/support/malloc_counter.h"
 
 namespace neurodmc::learner {
 namespace {
@@ -78,6 +80,44 @@ TEST(FilteredUpdateTest, AnOutputGradientIsVTimesTheFiniteDifferenceJacobian) {
     Eigen::RowVectorXd contiguous = Eigen::RowVectorXd::Zero(network.num_weights());
     network.AddOutputGradient(pass, v, &workspace, contiguous);
     EXPECT_LT((contiguous - expected).cwiseAbs().maxCoeff(), 1e-8);
+  }
+}
+
+// The batched Φ = Σ_j A_j ∂O(k−j)/∂W against two truths: one back-propagation per row of
+// each A_j at each input (AddOutputGradient), and the finite-difference Jacobians.
+TEST(FilteredUpdateTest, TheBatchedJacobianIsTheSumOfOnePassPerSample) {
+  for (bool bias : {false, true}) {
+    Mlp network({4, 6, 5, 2}, bias);
+    network.InitializeRandom(11, 0.9);
+    const int passes = 5, rows = 3;
+    std::vector<Eigen::MatrixXd> effect;
+    for (int j = 0; j < passes; ++j) {
+      effect.push_back(Eigen::MatrixXd::NullaryExpr(rows, 2, [j](Eigen::Index r, Eigen::Index c) {
+        return std::sin(1.0 + 3.0 * j + 2.0 * static_cast<double>(r) - static_cast<double>(c));
+      }));
+    }
+    FilteredJacobian batched(network, effect);
+    const Eigen::MatrixXd inputs = Eigen::MatrixXd::NullaryExpr(
+        4, passes, [](Eigen::Index i, Eigen::Index j) { return std::cos(0.7 * i + 1.3 * j); });
+    batched.past_inputs() = inputs;
+    FilteredJacobian::RowMajorMatrix phi(rows, network.num_weights());
+    batched.Compute(network, &phi);
+
+    Eigen::MatrixXd per_pass = Eigen::MatrixXd::Zero(rows, network.num_weights());
+    Eigen::MatrixXd numeric = per_pass;
+    ForwardPass pass = network.MakeForwardPass();
+    BackpropWorkspace workspace = network.MakeWorkspace();
+    for (int j = 0; j < passes; ++j) {
+      network.Forward(inputs.col(j), &pass);
+      for (int r = 0; r < rows; ++r) {
+        const Eigen::VectorXd v = effect[static_cast<std::size_t>(j)].row(r).transpose();
+        network.AddOutputGradient(pass, v, &workspace, per_pass.row(r));
+      }
+      numeric += effect[static_cast<std::size_t>(j)] * NumericJacobian(network, inputs.col(j));
+    }
+    EXPECT_LT((phi - per_pass).cwiseAbs().maxCoeff(), 1e-13 * per_pass.cwiseAbs().maxCoeff());
+    EXPECT_LT((phi - numeric).cwiseAbs().maxCoeff(), 1e-8);
+    EXPECT_GT(per_pass.cwiseAbs().minCoeff(), 0.0);  // every weight reached: nothing left out
   }
 }
 
@@ -163,6 +203,40 @@ TEST(FilteredUpdateTest, OneStepIsTheGaussNewtonStepOnTheFilteredError) {
     after += spec.network_effect[j] * Output(learner.network(), inputs[j]);
   EXPECT_LT(after.norm(), e.norm());
   EXPECT_GT(after.norm(), (1.0 - 2 * spec.learning_rate) * e.norm());
+}
+
+// At the shipped Wood-Berry size (a 4-10-2 network, 60 past samples, 4 error rows) the
+// batched products are past Eigen's coefficient-wise sizes: they still take no heap memory.
+TEST(FilteredUpdateTest, AFilteredStepDoesNotAllocate) {
+  if (!testing::MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
+  const int m = 60;
+  Mlp network({4, 10, 2});
+  network.InitializeRandom(5, 0.3);
+  LearnerSpec spec;
+  spec.learning_rate = 0.05;
+  spec.output_scale = Eigen::Vector2d(1.0, 1.0);
+  spec.update = LearnerUpdate::kFiltered;
+  for (int j = 0; j < m; ++j) {
+    spec.network_effect.push_back(Eigen::MatrixXd::Constant(4, 2, 1.0 / (1.0 + j)));
+  }
+  DisturbanceErrorLearner learner(
+      network, Bpp({{0, 1, 2, 3}, Eigen::VectorXd::Constant(1, 2.0), m - 1}), spec);
+  Eigen::Vector2d u = Eigen::Vector2d::Zero();
+  const Eigen::Vector2d move(0.1, -0.2);
+  const Eigen::Vector4d error(0.3, -0.1, 0.2, 0.05);
+  const std::vector<Eigen::MatrixXd> before = learner.network().weights();
+  for (int k = 0; k < 3; ++k) learner.Step(Eigen::VectorXd::Constant(1, 0.5), move, true, u, error);
+  Eigen::VectorXd d(1);  // made here: a VectorXd expression passed to Step would be a temporary
+  {
+    testing::MallocCounter counter;
+    for (int k = 0; k < 10; ++k) {
+      d[0] = std::sin(k);
+      learner.Step(d, move, true, u, error);
+      learner.PrepareNextStep();
+    }
+    EXPECT_EQ(counter.count(), 0u);
+  }
+  EXPECT_GT((learner.network().weights()[0] - before[0]).norm(), 0.0);  // it did learn
 }
 
 // PrepareNextStep() moves work earlier and changes nothing: three learners on the same

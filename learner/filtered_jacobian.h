@@ -1,0 +1,41 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "learner/mlp.h"
+
+namespace neurodmc::learner {
+
+/// Φ = Σ_j A_j ∂O(k−j)/∂W, the Jacobian of the filtered update (learner/LEARNING.md), for
+/// all m past samples at once. Each layer's m forward passes are one matrix product, the
+/// back-propagations of every row of every A_j another, and each row of Φ a third: a few
+/// small GEMMs where one pass per sample and one back-propagation per row of A_j were m·E
+/// tiny vector operations (most of the learner's time, and of a loop-sample's). Φ equals
+/// that sum of Mlp::AddOutputGradient() rows up to rounding.
+class FilteredJacobian {
+ public:
+  using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  /// @p network_effect: A_1 … A_m, each E × num_outputs (the caller checks them).
+  FilteredJacobian(const Mlp& network, const std::vector<Eigen::MatrixXd>& network_effect);
+
+  /// Column j − 1 of this matrix is to hold the input that made U_n(k−j), j = 1 … m.
+  Eigen::MatrixXd& past_inputs() { return layer_outputs_.front(); }
+
+  /// Φ (E × num_weights, the weights in Mlp::OutputJacobian()'s order) at today's weights
+  /// of @p network, which must have the shape given at construction. Real-time safe.
+  void Compute(const Mlp& network, RowMajorMatrix* phi);
+
+ private:
+  std::vector<Eigen::MatrixXd> effect_;
+  int passes_ = 0, error_rows_ = 0;
+  // Layer l's outputs for the m passes, one column each (layer 0: the inputs).
+  std::vector<Eigen::MatrixXd> layer_outputs_;
+  // F'(layer l) = 1 − O², one column per pass.
+  std::vector<Eigen::MatrixXd> slopes_;
+  // δ of layer l + 1 (Eqs. 3-4) for output vector A_j.row(r): column r·m + j − 1.
+  std::vector<Eigen::MatrixXd> deltas_;
+};
+
+}  // namespace neurodmc::learner
