@@ -11,10 +11,7 @@ FilteredJacobian::FilteredJacobian(const Mlp& network,
   error_rows_ = static_cast<int>(effect_.front().rows());
   for (const int size : network.layer_sizes()) {
     layer_outputs_.push_back(Eigen::MatrixXd::Zero(size, passes_));
-    slopes_.push_back(Eigen::MatrixXd::Zero(size, passes_));
-    if (layer_outputs_.size() > 1) {
-      deltas_.push_back(Eigen::MatrixXd::Zero(size, Eigen::Index{error_rows_} * passes_));
-    }
+    if (layer_outputs_.size() > 1) deltas_.push_back(Eigen::MatrixXd::Zero(size, passes_));
   }
 }
 
@@ -25,49 +22,40 @@ void FilteredJacobian::Compute(const Mlp& network, RowMajorMatrix* phi) {
          "phi is E x num_weights");
   Demand(sizes.size() == layer_outputs_.size(), "the network has the shape given at construction");
   const bool bias = network.has_bias();
-  const Eigen::Index m = passes_;
 
-  // Eq. 1 for the m past inputs at once; F' = 1 − tanh² from the outputs.
+  // Eq. 1 for the m past inputs at once.
   for (std::size_t l = 0; l < weights.size(); ++l) {
     Eigen::MatrixXd& out = layer_outputs_[l + 1];
     Demand(out.rows() == sizes[l + 1], "the network has the shape given at construction");
     out.noalias() = weights[l].leftCols(sizes[l]) * layer_outputs_[l];
     if (bias) out.colwise() += weights[l].col(sizes[l]);
     out = out.array().tanh().matrix();
-    slopes_[l + 1] = (1.0 - out.array().square()).matrix();
   }
 
-  // Eq. 3 with A_j's row r as the output vector: δ^L = A_j(r, :)ᵀ ⊙ F'(O^L(k−j)).
-  Eigen::MatrixXd& output_deltas = deltas_.back();
-  const Eigen::MatrixXd& output_slopes = slopes_.back();
   for (Eigen::Index r = 0; r < error_rows_; ++r) {
-    for (Eigen::Index j = 0; j < m; ++j) {
-      output_deltas.col(r * m + j) =
-          effect_[static_cast<std::size_t>(j)].row(r).transpose().cwiseProduct(
-              output_slopes.col(j));
+    // Eq. 3 with row r of A_j as the output vector: δ^L = A_j(r, :)ᵀ ⊙ F'(O^L(k−j)), where
+    // tanh' = 1 − tanh² comes from the outputs.
+    Eigen::MatrixXd& output_deltas = deltas_.back();
+    for (Eigen::Index j = 0; j < passes_; ++j) {
+      output_deltas.col(j) = effect_[static_cast<std::size_t>(j)].row(r).transpose();
     }
-  }
-  // Eq. 4 back through the hidden layers; deltas_[l] belongs to layer l + 1. The bias
-  // column feeds no neuron, so it carries no error back.
-  for (std::size_t l = weights.size() - 1; l > 0; --l) {
-    deltas_[l - 1].noalias() = weights[l].leftCols(sizes[l]).transpose() * deltas_[l];
-    for (Eigen::Index r = 0; r < error_rows_; ++r) {
-      deltas_[l - 1].middleCols(r * m, m).array() *= slopes_[l].array();
+    output_deltas.array() *= 1.0 - layer_outputs_.back().array().square();
+    // Eq. 4 back through the hidden layers; deltas_[l] belongs to layer l + 1. The bias
+    // column feeds no neuron, so it carries no error back.
+    for (std::size_t l = weights.size() - 1; l > 0; --l) {
+      deltas_[l - 1].noalias() = weights[l].leftCols(sizes[l]).transpose() * deltas_[l];
+      deltas_[l - 1].array() *= 1.0 - layer_outputs_[l].array().square();
     }
-  }
-
-  // Row r of Φ, matrix by matrix in column-major order: Σ_j δ(j, r) O(k−j)ᵀ, and Σ_j δ(j, r)
-  // for the bias column.
-  Eigen::Index offset = 0;
-  for (std::size_t l = 0; l < weights.size(); ++l) {
-    const Eigen::Index rows = weights[l].rows();
-    for (Eigen::Index r = 0; r < error_rows_; ++r) {
-      Eigen::Map<Eigen::MatrixXd> gradient(phi->row(r).data() + offset, rows, weights[l].cols());
-      const auto deltas = deltas_[l].middleCols(r * m, m);
-      gradient.leftCols(sizes[l]).noalias() = deltas * layer_outputs_[l].transpose();
-      if (bias) gradient.col(sizes[l]) = deltas.rowwise().sum();
+    // Row r of Φ, matrix by matrix in column-major order: Σ_j δ(j) O(k−j)ᵀ, and Σ_j δ(j)
+    // for the bias column.
+    Eigen::Index offset = 0;
+    for (std::size_t l = 0; l < weights.size(); ++l) {
+      Eigen::Map<Eigen::MatrixXd> gradient(phi->row(r).data() + offset, weights[l].rows(),
+                                           weights[l].cols());
+      gradient.leftCols(sizes[l]).noalias() = deltas_[l] * layer_outputs_[l].transpose();
+      if (bias) gradient.col(sizes[l]) = deltas_[l].rowwise().sum();
+      offset += weights[l].size();
     }
-    offset += weights[l].size();
   }
 }
 

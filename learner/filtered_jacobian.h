@@ -8,11 +8,11 @@
 namespace neurodmc::learner {
 
 /// Φ = Σ_j A_j ∂O(k−j)/∂W, the Jacobian of the filtered update (learner/LEARNING.md), for
-/// all m past samples at once. Each layer's m forward passes are one matrix product, the
-/// back-propagations of every row of every A_j another, and each row of Φ a third: a few
-/// small GEMMs where one pass per sample and one back-propagation per row of A_j were m·E
-/// tiny vector operations (most of the learner's time, and of a loop-sample's). Φ equals
-/// that sum of Mlp::AddOutputGradient() rows up to rounding.
+/// all m past samples at once: each layer's m forward passes are one matrix product, and for
+/// each row r of the A_j, the m back-propagations of A_j(r, :) are another and row r of Φ a
+/// third. A few small GEMMs, where one pass per sample and one back-propagation per row of
+/// each A_j were m·E tiny vector operations (most of the learner's time). Φ equals that sum
+/// of Mlp::AddOutputGradient() rows up to rounding.
 class FilteredJacobian {
  public:
   using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -32,9 +32,7 @@ class FilteredJacobian {
   int passes_ = 0, error_rows_ = 0;
   // Layer l's outputs for the m passes, one column each (layer 0: the inputs).
   std::vector<Eigen::MatrixXd> layer_outputs_;
-  // F'(layer l) = 1 − O², one column per pass.
-  std::vector<Eigen::MatrixXd> slopes_;
-  // δ of layer l + 1 (Eqs. 3-4) for output vector A_j.row(r): column r·m + j − 1.
+  // δ of layer l + 1 (Eqs. 3-4) for one row r of the A_j: column j − 1 for A_j(r, :).
   std::vector<Eigen::MatrixXd> deltas_;
 };
 
