@@ -205,8 +205,8 @@ TEST(FilteredUpdateTest, OneStepIsTheGaussNewtonStepOnTheFilteredError) {
   EXPECT_GT(after.norm(), (1.0 - 2 * spec.learning_rate) * e.norm());
 }
 
-// At the shipped Wood-Berry size (a 4-10-2 network, 60 past samples, 4 error rows) the
-// batched products are past Eigen's coefficient-wise sizes: they still take no heap memory.
+// At twice the shipped Wood-Berry window (a 4-10-2 network, 60 past samples, 4 error rows)
+// the batched products are past Eigen's coefficient-wise sizes: they still take no heap memory.
 TEST(FilteredUpdateTest, AFilteredStepDoesNotAllocate) {
   if (!testing::MallocCounter::supported()) GTEST_SKIP() << "no malloc counting here";
   const int m = 60;
