@@ -21,6 +21,15 @@ Eigen::VectorXd Output(const Mlp& network, const Eigen::VectorXd& input) {
   return pass.layer_outputs.back();
 }
 
+// A filtered-update spec with two MVs; the caller adds the A_j.
+LearnerSpec FilteredSpec(double learning_rate, const Eigen::Vector2d& output_scale) {
+  LearnerSpec spec;
+  spec.learning_rate = learning_rate;
+  spec.output_scale = output_scale;
+  spec.update = LearnerUpdate::kFiltered;
+  return spec;
+}
+
 // ∂O/∂W by central differences, one weight at a time, in OutputJacobian()'s order.
 Eigen::MatrixXd NumericJacobian(Mlp network, const Eigen::VectorXd& input) {
   Eigen::MatrixXd jacobian(network.num_outputs(), network.num_weights());
@@ -155,10 +164,7 @@ TEST(FilteredUpdateTest, OneStepIsTheGaussNewtonStepOnTheFilteredError) {
   const int m = 3;
   Mlp network({2, 5, 2});
   network.InitializeRandom(9, 0.6);
-  LearnerSpec spec;
-  spec.learning_rate = 0.05;
-  spec.output_scale = Eigen::Vector2d(2.0, 0.5);
-  spec.update = LearnerUpdate::kFiltered;
+  LearnerSpec spec = FilteredSpec(0.05, Eigen::Vector2d(2.0, 0.5));
   double effect_sum = 0.0;
   for (int j = 0; j < m; ++j) {
     Eigen::MatrixXd a(3, 2);
@@ -212,10 +218,7 @@ TEST(FilteredUpdateTest, AFilteredStepDoesNotAllocate) {
   const int m = 60;
   Mlp network({4, 10, 2});
   network.InitializeRandom(5, 0.3);
-  LearnerSpec spec;
-  spec.learning_rate = 0.05;
-  spec.output_scale = Eigen::Vector2d(1.0, 1.0);
-  spec.update = LearnerUpdate::kFiltered;
+  LearnerSpec spec = FilteredSpec(0.05, Eigen::Vector2d(1.0, 1.0));
   for (int j = 0; j < m; ++j) {
     spec.network_effect.push_back(Eigen::MatrixXd::Constant(4, 2, 1.0 / (1.0 + j)));
   }
@@ -247,10 +250,7 @@ TEST(FilteredUpdateTest, PreparingTheNextStepChangesNoResult) {
   const int m = 3;
   Mlp network({2, 6, 2});
   network.InitializeRandom(4, 0.6);
-  LearnerSpec spec;
-  spec.learning_rate = 0.2;
-  spec.output_scale = Eigen::Vector2d(1.0, 0.5);
-  spec.update = LearnerUpdate::kFiltered;
+  LearnerSpec spec = FilteredSpec(0.2, Eigen::Vector2d(1.0, 0.5));
   for (int j = 0; j < m; ++j) {
     Eigen::MatrixXd a(2, 2);
     a << 0.8 / (j + 1), 0.1, -0.3, 0.6 - 0.2 * j;
@@ -315,10 +315,7 @@ TEST(FilteredUpdateTest, TheNormalisedStepDoesNotDependOnTheEffectsScale) {
 
 TEST(FilteredUpdateTest, ItRefusesAnEffectThatDoesNotFit) {
   Mlp network({2, 3, 2});
-  LearnerSpec spec;
-  spec.learning_rate = 0.1;
-  spec.output_scale = Eigen::Vector2d(1.0, 1.0);
-  spec.update = LearnerUpdate::kFiltered;
+  LearnerSpec spec = FilteredSpec(0.1, Eigen::Vector2d(1.0, 1.0));
   EXPECT_THROW(DisturbanceErrorLearner(network, Bpp({{0, 1}, Eigen::VectorXd::Ones(1), 0}), spec),
                std::invalid_argument);  // no effect
   spec.network_effect = {Eigen::MatrixXd::Ones(2, 2), Eigen::MatrixXd::Ones(2, 2)};
