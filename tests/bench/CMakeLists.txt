@@ -6,13 +6,13 @@ if(TARGET neurodmc_bench_dds)
     LIBS neurodmc_bench_dds)
 endif()
 
-# A functional smoke test of neurodmc-bench-loop: it runs and prints sensible JSON. The
+# Functional smoke tests of neurodmc-bench-loop and -scale: they run and print sensible JSON. The
 # timings themselves are a benchmark, never a pass/fail test. It starts real processes.
 if(TARGET neurodmc-bench-loop)
   neurodmc_add_test(neurodmc_bench_loop_test
-    SOURCES loop_bench_test.cc
+    SOURCES loop_bench_test.cc scale_bench_test.cc
     LIBS nlohmann_json::nlohmann_json
     LABEL integration)
-  add_dependencies(neurodmc_bench_loop_test neurodmc-bench-loop neurodmc-bench-echo
-                   neurodmc-controller)
+  add_dependencies(neurodmc_bench_loop_test neurodmc-bench-loop neurodmc-bench-scale
+                   neurodmc-bench-echo neurodmc-controller)
 endif()

@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <string>
+#include <vector>
 
 #include "tools/bench/echo_peer.h"
 #include "tools/bench/minimal_ping_pong.h"
@@ -30,10 +31,14 @@ int main(int argc, char** argv) {
   neurodmc::process::CommonOptions common;
   bool status = false;
   std::string qos;
+  std::vector<std::string> loops;
   neurodmc::process::AddCommonOptions(app, &common, /*config_required=*/false);
   app.add_flag("--status", status,
                "also publish a ControllerStatus per sample, as the controller does");
   app.add_option("--qos", qos, "QoS profile XML (default: the one shipped)");
+  app.add_option("--loop", loops,
+                 "a loop to answer; repeat for more, as for neurodmc-controller (default: "
+                 "--loop-id)");
   bool minimal = false;
   app.add_flag("--minimal", minimal,
                "be the pong side of the minimal Fast DDS ping-pong instead (default QoS, "
@@ -50,7 +55,8 @@ int main(int argc, char** argv) {
       spdlog::info("minimal pong stopped after {} replies", pong.answered());
       return neurodmc::process::kExitOk;
     }
-    neurodmc::bench::EchoPeer peer(common.domain, common.loop_id, qos, status);
+    if (loops.empty()) loops.push_back(common.loop_id);
+    neurodmc::bench::EchoPeer peer(common.domain, loops, qos, status);
     peer.Run();
     return neurodmc::process::kExitOk;
   });

@@ -63,10 +63,21 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   // The loops are dealt to the controller processes in turn (--processes): one domain, as a
   // site that shards its loops over processes or hosts would run them.
   const int processes = std::max(1, std::min(options_.processes, size));
-  std::vector<std::vector<std::string>> argvs(
-      static_cast<std::size_t>(processes),
-      {(bin / "neurodmc-controller").string(), "--config", options_.scenario, "--domain",
-       std::to_string(domain), "--log-level", "warn"});
+  const std::vector<std::string> peer_argv =
+      options_.echo ? std::vector<std::string>{(bin / "neurodmc-bench-echo").string(),
+                                               "--status",
+                                               "--domain",
+                                               std::to_string(domain),
+                                               "--log-level",
+                                               "warn"}
+                    : std::vector<std::string>{(bin / "neurodmc-controller").string(),
+                                               "--config",
+                                               options_.scenario,
+                                               "--domain",
+                                               std::to_string(domain),
+                                               "--log-level",
+                                               "warn"};
+  std::vector<std::vector<std::string>> argvs(static_cast<std::size_t>(processes), peer_argv);
   for (int i = 0; i < size; ++i) {
     loops.push_back(std::make_unique<BenchLoop>(
         "bench-" + std::to_string(i), config::MakePlant(scenario.plant), steady.inputs, periods));
@@ -232,6 +243,7 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
     }
   }
   return {{"loops", size},
+          {"peer", options_.echo ? "neurodmc-bench-echo --status" : "neurodmc-controller"},
           {"controller_processes", processes},
           {"period_s", options_.period},
           {"loop_samples", loop_samples},

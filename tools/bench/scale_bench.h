@@ -18,6 +18,10 @@ struct ScaleBenchOptions {
   /// Not empty: a neurodmc-monitor --all-loops records every loop to
   /// <monitor_folder>/loops-<N>.sqlite, and the report says what reached the log.
   std::string monitor_folder;
+  /// The loops are answered by neurodmc-bench-echo --status instead of neurodmc-controller:
+  /// the same DDS path (two reads, two writes a sample) with nothing computed, the floor
+  /// under the controller's cost.
+  bool echo = false;
 };
 
 /// One controller process hosting N loops, against N simulated plants in this process that

@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
   app.add_option("--monitor", options.monitor_folder,
                  "also run neurodmc-monitor --all-loops, recording to DIR/loops-N.sqlite, and "
                  "count what reached its log");
+  app.add_flag("--echo", options.echo,
+               "answer the loops with neurodmc-bench-echo --status instead of the controller: "
+               "the DDS path alone, nothing computed (the controller_* figures are then the "
+               "echo's)");
   if (const auto code = neurodmc::process::ParseCommandLine(app, argc, argv)) return *code;
   try {
     const neurodmc::bench::ScaleBench bench(options);
