@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -18,14 +19,43 @@ namespace neurodmc::controller {
 
 LoopBuilder::LoopBuilder(LoopOptions options) : options_(std::move(options)) {}
 
-std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
-  const std::string& loop_id = spec.loop_id;
-  const config::Scenario scenario = config::LoadScenario(spec.scenario);
+// What every loop of one scenario file starts from. A thousand loops of one scenario parsed
+// it, built its model, its controller and the controller's loss gains a thousand times: 16 s
+// before a 1000-loop controller served (bench-scale).
+struct LoopBuilder::Prototype {
+  config::Scenario scenario;
+  ControllerNode node;
+  std::string learner_description;  // config::DescribeLearner's lines; empty without a learner
+};
+
+LoopBuilder::~LoopBuilder() = default;
+
+const LoopBuilder::Prototype& LoopBuilder::PrototypeFor(const std::string& scenario_path) {
+  if (const auto at = prototypes_.find(scenario_path); at != prototypes_.end()) return *at->second;
+  config::Scenario scenario = config::LoadScenario(scenario_path);
   const auto model = config::BuildModel(scenario);
   const auto kind = options_.kind == "dmc"     ? config::ControllerKind::kDmc
                     : options_.kind == "ffdmc" ? config::ControllerKind::kFeedforwardDmc
                                                : config::ControllerKind::kNeuralDmc;
   NeuralDmc controller = config::BuildController(scenario, model, kind);
+  // Each learner setting and where it came from: the scenario, the model, a default
+  // (learner/LEARNING.md).
+  std::string description = controller.has_learner()
+                                ? config::DescribeLearner(config::ResolveLearner(scenario, model))
+                                : std::string();
+  ControllerNode node(std::move(controller), !options_.no_learning, scenario.operating_point,
+                      config::ValidRangesOf(scenario.plant), scenario.bad_values);
+  auto prototype = std::make_unique<Prototype>(
+      Prototype{std::move(scenario), std::move(node), std::move(description)});
+  return *prototypes_.emplace(scenario_path, std::move(prototype)).first->second;
+}
+
+std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
+  const std::string& loop_id = spec.loop_id;
+  const Prototype& prototype = PrototypeFor(spec.scenario);
+  const config::Scenario& scenario = prototype.scenario;
+  ControllerNode node = prototype.node;  // a copy: the loop's own state from here
+  NeuralDmc& controller = node.mutable_controller();
   const std::string weights = ForLoop(options_.weights, loop_id);
   const std::string checkpoint_file = ForLoop(options_.checkpoint, loop_id);
   // --weights: start from those weights (the file must exist), the DMC fresh. Otherwise
@@ -100,8 +130,6 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
                                       options_.time_scale;
   settings.takeover_timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(takeover_s));
-  ControllerNode node(std::move(controller), !options_.no_learning, scenario.operating_point,
-                      config::ValidRangesOf(scenario.plant), scenario.bad_values);
   if (memory) {
     if (const std::string misfit = MemoryMisfit(*memory, node); !misfit.empty()) {
       throw config::ConfigError(resumed_from, "",
@@ -150,9 +178,7 @@ std::unique_ptr<LoopInstance> LoopBuilder::Build(const LoopSpec& spec) {
         "below it), input scale {} (per disturbance)",
         loop_id, fmt::format("{:.6g}", fmt::join(out.data(), out.data() + out.size(), ", ")),
         fmt::format("{:.6g}", fmt::join(in.data(), in.data() + in.size(), ", ")));
-    // Each learner setting and where it came from: the scenario, the model, a default
-    // (learner/LEARNING.md).
-    std::istringstream lines(config::DescribeLearner(config::ResolveLearner(scenario, model)));
+    std::istringstream lines(prototype.learner_description);
     for (std::string line; std::getline(lines, line);) {
       spdlog::info("loop '{}': learner {}", loop_id, line);
     }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 
@@ -33,6 +34,9 @@ struct LoopOptions {
 class LoopBuilder {
  public:
   explicit LoopBuilder(LoopOptions options);
+  ~LoopBuilder();
+  LoopBuilder(const LoopBuilder&) = delete;
+  LoopBuilder& operator=(const LoopBuilder&) = delete;
 
   /// @throws config::ConfigError for a bad scenario, weights that do not fit its network,
   /// or (clocked) a period other than that of the loops built before.
@@ -42,8 +46,12 @@ class LoopBuilder {
   double period_s() const { return period_s_; }
 
  private:
+  struct Prototype;  // a scenario file's parse and controller, copied into each of its loops
+  const Prototype& PrototypeFor(const std::string& scenario_path);
+
   const LoopOptions options_;
   double period_s_ = 0.0;
+  std::map<std::string, std::unique_ptr<Prototype>> prototypes_;
 };
 
 }  // namespace neurodmc::controller

@@ -53,6 +53,29 @@ TEST(LoopBuilderTest, ATriggeredLoopIsTheScenariosControllerAtItsOperatingPoint)
   EXPECT_GT(std::abs(report.u[0] - point.inputs[0]), 1e-9) << "the comparison is not at rest";
 }
 
+// The loops of one scenario start from one parse and build of it (a prototype, copied):
+// each is still its own. A loop that has learned for a while leaves the next one built as
+// the scenario's controller, answering sample 0 exactly as the first loop did.
+TEST(LoopBuilderTest, LoopsOfOneScenarioShareItsBuildButNotTheirState) {
+  LoopBuilder builder({});
+  auto first = builder.Build({"a", Scenario("wood_berry")});
+  const config::Scenario scenario = config::LoadScenario(Scenario("wood_berry"));
+  const OperatingPoint& point = scenario.operating_point;
+  const LoopReport first_answer = AnswerAtTheOperatingPoint(*first, point);
+  LoopReport report;
+  for (std::uint64_t k = 1; k < 20; ++k) {
+    (void)first->OnDisturbance(k, point.disturbances, 0.0, &report);
+    ASSERT_TRUE(first->OnMeasurement(k, 0.0, point.outputs + Eigen::Vector2d(0.3, -0.2),
+                                     kNoReadback, 0.0, &report));
+  }
+  auto second = builder.Build({"b", Scenario("wood_berry")});
+  EXPECT_EQ(second->loop_id(), "b");
+  const LoopReport second_answer = AnswerAtTheOperatingPoint(*second, point);
+  EXPECT_EQ(second_answer.u, first_answer.u);
+  EXPECT_EQ(second_answer.u_network, first_answer.u_network);
+  EXPECT_NE(report.u, first_answer.u) << "the first loop did move on";
+}
+
 TEST(LoopBuilderTest, KindAndLearningComeFromTheOptions) {
   LoopOptions options;
   options.kind = "dmc";
