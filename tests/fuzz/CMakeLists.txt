@@ -29,11 +29,13 @@ function(neurodmc_add_fuzzer name)
   set_tests_properties(Fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 900 COST ${cost})
 endfunction()
 
-# The runs add up to 1,000,000 inputs, spent where an input is cheap (inputs a second under
-# ASan on one core of the development machine, over a whole run: step-response CSVs ~4,000,
-# wire records into the controller ~1,300, pattern CSVs ~950, controls into the plant ~800,
-# scenarios ~550, plant files ~580, checkpoints ~490, sample logs ~380): about 11 CPU-minutes.
-neurodmc_add_fuzzer(controller_inputs RUNS 200000 MAX_LEN 4096
+# The runs add up to 720,000 inputs, spent where an input is cheap (inputs a second under
+# ASan in a CI run, two fuzzers at a time on 2 cores: step-response CSVs ~3,100,
+# wire records into the controller ~1,050, pattern CSVs ~2,600, controls into the plant ~430,
+# scenarios ~330, plant files ~1,150, checkpoints ~1,100, sample logs ~830): about 8
+# minutes of fuzzing. At 1,000,000 (200,000 wire records, 520,000 CSVs) CI took 28-29 minutes of
+# its 30.
+neurodmc_add_fuzzer(controller_inputs RUNS 120000 MAX_LEN 4096
   SOURCES fuzz_controller_inputs.cc
   LIBS neurodmc_controller_dds neurodmc_modeling)
 neurodmc_add_fuzzer(plant_control RUNS 30000 MAX_LEN 1024
@@ -48,7 +50,7 @@ neurodmc_add_fuzzer(plant_file RUNS 30000 MAX_LEN 1024
 neurodmc_add_fuzzer(checkpoint_file RUNS 40000 MAX_LEN 12288
   SOURCES fuzz_checkpoint_file.cc
   LIBS neurodmc_controller_app neurodmc_modeling)
-neurodmc_add_fuzzer(step_response_csv RUNS 520000 MAX_LEN 2048
+neurodmc_add_fuzzer(step_response_csv RUNS 320000 MAX_LEN 2048
   SOURCES fuzz_step_response_csv.cc
   LIBS neurodmc_controller)
 neurodmc_add_fuzzer(pattern_csv RUNS 150000 MAX_LEN 1024
