@@ -60,7 +60,7 @@ add_library(neurodmc_idl
 )
 neurodmc_expose_headers(neurodmc_idl FOLDER idl
   HEADERS participant.h participant_id.h qos.h security_files.h typed_reader.h typed_writer.h types.h wire_vector.h
-          writer_id.h learning_warnings.h cv_states.h guarded_type_support.h)
+          wire_loop_id.h writer_id.h learning_warnings.h cv_states.h guarded_type_support.h)
 target_include_directories(neurodmc_idl PUBLIC $<BUILD_INTERFACE:${neurodmc_idl_generated_dir}>)
 target_link_libraries(neurodmc_idl PUBLIC fastrtps fastcdr neurodmc_topics Eigen3::Eigen)
 

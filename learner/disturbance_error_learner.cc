@@ -71,7 +71,7 @@ DisturbanceErrorLearner::DisturbanceErrorLearner(Mlp network, Bpp bpp, LearnerSp
     if (!(spec_.regularization > 0.0) || !std::isfinite(spec_.regularization)) {
       throw std::invalid_argument("DisturbanceErrorLearner: regularization must be > 0");
     }
-    jacobian_.emplace(network_, spec_.network_effect);
+    jacobian_.emplace(network_, m, error_size_);
     const int nw = network_.num_weights();
     filtered_jacobian_.setZero(error_size_, nw);
     gram_ = Eigen::MatrixXd::Zero(error_size_, error_size_);
@@ -97,7 +97,7 @@ void DisturbanceErrorLearner::ComputeFilteredJacobian() {
     // The BPP has not taken D(k) yet, so its input j − 1 samples ago made U_n(k−j).
     bpp_.PastInput(static_cast<int>(j - 1), past_inputs.col(j - 1));
   }
-  jacobian_->Compute(network_, &filtered_jacobian_);
+  jacobian_->Compute(network_, spec_.network_effect, &filtered_jacobian_);
   gram_.noalias() = filtered_jacobian_ * filtered_jacobian_.transpose();
   gram_.diagonal().array() += regularization_floor_;
   gram_solver_.compute(gram_);

@@ -4,23 +4,29 @@
 
 namespace neurodmc::learner {
 
-FilteredJacobian::FilteredJacobian(const Mlp& network,
-                                   const std::vector<Eigen::MatrixXd>& network_effect)
-    : effect_(network_effect), passes_(static_cast<int>(network_effect.size())) {
+FilteredJacobian::FilteredJacobian(const Mlp& network, int passes, int error_rows)
+    : passes_(passes), error_rows_(error_rows) {
   Demand(passes_ >= 1, "the filtered update needs at least one A_j");
-  error_rows_ = static_cast<int>(effect_.front().rows());
+  Demand(error_rows_ >= 1, "the filtered update's error has at least one row");
   for (const int size : network.layer_sizes()) {
     layer_outputs_.push_back(Eigen::MatrixXd::Zero(size, passes_));
     if (layer_outputs_.size() > 1) deltas_.push_back(Eigen::MatrixXd::Zero(size, passes_));
   }
 }
 
-void FilteredJacobian::Compute(const Mlp& network, RowMajorMatrix* phi) {
+void FilteredJacobian::Compute(const Mlp& network,
+                               const std::vector<Eigen::MatrixXd>& network_effect,
+                               RowMajorMatrix* phi) {
   const std::vector<Eigen::MatrixXd>& weights = network.weights();
   const std::vector<int>& sizes = network.layer_sizes();
   Demand(phi != nullptr && phi->rows() == error_rows_ && phi->cols() == network.num_weights(),
          "phi is E x num_weights");
   Demand(sizes.size() == layer_outputs_.size(), "the network has the shape given at construction");
+  Demand(network_effect.size() == static_cast<std::size_t>(passes_),
+         "one A_j per pass given at construction");
+  for (const Eigen::MatrixXd& a : network_effect) {
+    Demand(a.rows() == error_rows_ && a.cols() == sizes.back(), "each A_j is E x num_outputs");
+  }
   const bool bias = network.has_bias();
 
   // Eq. 1 for the m past inputs at once.
@@ -37,7 +43,7 @@ void FilteredJacobian::Compute(const Mlp& network, RowMajorMatrix* phi) {
     // tanh' = 1 − tanh² comes from the outputs.
     Eigen::MatrixXd& output_deltas = deltas_.back();
     for (Eigen::Index j = 0; j < passes_; ++j) {
-      output_deltas.col(j) = effect_[static_cast<std::size_t>(j)].row(r).transpose();
+      output_deltas.col(j) = network_effect[static_cast<std::size_t>(j)].row(r).transpose();
     }
     output_deltas.array() *= 1.0 - layer_outputs_.back().array().square();
     // Eq. 4 back through the hidden layers; deltas_[l] belongs to layer l + 1. The bias

@@ -17,18 +17,20 @@ class FilteredJacobian {
  public:
   using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-  /// @p network_effect: A_1 … A_m, each E × num_outputs (the caller checks them).
-  FilteredJacobian(const Mlp& network, const std::vector<Eigen::MatrixXd>& network_effect);
+  /// For @p passes = m past samples and an error of @p error_rows = E rows.
+  FilteredJacobian(const Mlp& network, int passes, int error_rows);
 
   /// Column j − 1 of this matrix is to hold the input that made U_n(k−j), j = 1 … m.
   Eigen::MatrixXd& past_inputs() { return layer_outputs_.front(); }
 
   /// Φ (E × num_weights, the weights in Mlp::OutputJacobian()'s order) at today's weights
-  /// of @p network, which must have the shape given at construction. Real-time safe.
-  void Compute(const Mlp& network, RowMajorMatrix* phi);
+  /// of @p network, which must have the shape given at construction. @p network_effect:
+  /// A_1 … A_m, each E × num_outputs (the caller checks their values; the learner owns
+  /// them). Real-time safe.
+  void Compute(const Mlp& network, const std::vector<Eigen::MatrixXd>& network_effect,
+               RowMajorMatrix* phi);
 
  private:
-  std::vector<Eigen::MatrixXd> effect_;
   int passes_ = 0, error_rows_ = 0;
   // Layer l's outputs for the m passes, one column each (layer 0: the inputs).
   std::vector<Eigen::MatrixXd> layer_outputs_;

@@ -1,9 +1,7 @@
 #include "controller/app/control_adapter.h"
 
-#include <algorithm>
-#include <cstring>
-
 #include "idl/learning_warnings.h"
+#include "idl/wire_loop_id.h"
 #include "idl/wire_vector.h"
 #include "learner/learning_watch.h"
 
@@ -14,27 +12,8 @@ static_assert(dds::kOutputAtBoundWarning == learner::kOutputAtBound &&
                   dds::kLearningWorsensWarning == learner::kLearningWorsens,
               "ControllerStatus.learning_warnings carries learner::LearningWarning bits");
 
-namespace {
-
-// fixed_string::assign(data, n) of Fast DDS 2.9 copies n chars and writes no terminating
-// NUL, while the wire reads up to the NUL: a message reused for loop "a" after loop "abc"
-// went out as "abc"'s. Assigning a terminated C string copies the NUL too.
-void SetLoopId(std::string_view loop_id, eprosima::fastrtps::fixed_string<64>* wire) {
-  char terminated[64 + 1];
-  const std::size_t n = std::min<std::size_t>(loop_id.size(), 64);
-  std::memcpy(terminated, loop_id.data(), n);
-  terminated[n] = '\0';
-  *wire = terminated;
-}
-
-}  // namespace
-
-std::string_view View(const eprosima::fastrtps::fixed_string<64>& loop_id) {
-  return {loop_id.c_str(), loop_id.size()};
-}
-
 void FillControlAction(const LoopReport& report, neurodmc::ControlAction* wire) {
-  SetLoopId(report.loop_id, &wire->loop_id());
+  dds::SetLoopId(report.loop_id, &wire->loop_id());
   wire->sequence_number(report.sequence_number);
   wire->sample_time(report.sample_time);
   wire->u(report.u);  // absolute: operating point + U_c + U_n
@@ -43,7 +22,7 @@ void FillControlAction(const LoopReport& report, neurodmc::ControlAction* wire) 
 }
 
 void FillControllerStatus(const LoopReport& report, neurodmc::ControllerStatus* wire) {
-  SetLoopId(report.loop_id, &wire->loop_id());
+  dds::SetLoopId(report.loop_id, &wire->loop_id());
   wire->sequence_number(report.sequence_number);
   wire->sample_time(report.sample_time);
   wire->delta_u_model(report.delta_u_model);
@@ -106,22 +85,23 @@ std::optional<LoopCommand> ToLoopCommand(const neurodmc::OperatorCommand& wire) 
 }
 
 void Deliver(const neurodmc::Measurement& wire, ControllerPort::Receiver* receiver) {
-  receiver->OnMeasurement(View(wire.loop_id()), wire.sequence_number(), wire.sample_time(),
-                          dds::FromWire(wire.values()), dds::FromWire(wire.applied_u()));
+  receiver->OnMeasurement(dds::LoopIdView(wire.loop_id()), wire.sequence_number(),
+                          wire.sample_time(), dds::FromWire(wire.values()),
+                          dds::FromWire(wire.applied_u()));
 }
 
 void Deliver(const neurodmc::Disturbance& wire, ControllerPort::Receiver* receiver) {
-  receiver->OnDisturbance(View(wire.loop_id()), wire.sequence_number(),
+  receiver->OnDisturbance(dds::LoopIdView(wire.loop_id()), wire.sequence_number(),
                           dds::FromWire(wire.values()));
 }
 
 void Deliver(const neurodmc::SetPoint& wire, ControllerPort::Receiver* receiver) {
-  receiver->OnSetPoint(View(wire.loop_id()), dds::FromWire(wire.values()));
+  receiver->OnSetPoint(dds::LoopIdView(wire.loop_id()), dds::FromWire(wire.values()));
 }
 
 void Deliver(const neurodmc::OperatorCommand& wire, ControllerPort::Receiver* receiver) {
   if (const std::optional<LoopCommand> command = ToLoopCommand(wire)) {
-    receiver->OnCommand(View(wire.loop_id()), *command);
+    receiver->OnCommand(dds::LoopIdView(wire.loop_id()), *command);
   }
 }
 

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <optional>
-#include <string_view>
 
 #include "control_action.h"
 #include "controller/app/controller_port.h"
@@ -29,9 +28,6 @@ void FillControllerStatus(const LoopReport& report, neurodmc::ControllerStatus* 
 /// An operator's command as the loop takes it; none for a command kind this build does not
 /// know (a newer sender).
 std::optional<LoopCommand> ToLoopCommand(const neurodmc::OperatorCommand& wire);
-
-/// A wire loop id as a view (no copy, no allocation), valid while the message is.
-std::string_view View(const eprosima::fastrtps::fixed_string<64>& loop_id);
 
 /// Hands a wire sample to @p receiver as the transport does: the loop id as a view, the
 /// vectors mapped, not copied (valid during the call only); a command of a kind this build

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "controller/app/control_adapter.h"
+#include "idl/wire_loop_id.h"
 #include "idl/writer_id.h"
 
 namespace neurodmc::controller {
@@ -51,7 +52,7 @@ void DdsControllerPort::Open(Receiver* receiver) {
     other.delta_u_model = s.delta_u_model();
     other.delta_u_disturbance = s.delta_u_disturbance();
     other.disturbance_estimate = s.disturbance_estimate();
-    receiver->OnOtherController(View(s.loop_id()), other, own_writer_id_);
+    receiver->OnOtherController(dds::LoopIdView(s.loop_id()), other, own_writer_id_);
   };
   try {
     status_reader_.emplace(participant_, std::move(on_status));

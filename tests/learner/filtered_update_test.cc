@@ -105,12 +105,12 @@ TEST(FilteredUpdateTest, TheBatchedJacobianIsTheSumOfOnePassPerSample) {
         return std::sin(1.0 + 3.0 * j + 2.0 * static_cast<double>(r) - static_cast<double>(c));
       }));
     }
-    FilteredJacobian batched(network, effect);
+    FilteredJacobian batched(network, passes, rows);
     const Eigen::MatrixXd inputs = Eigen::MatrixXd::NullaryExpr(
         4, passes, [](Eigen::Index i, Eigen::Index j) { return std::cos(0.7 * i + 1.3 * j); });
     batched.past_inputs() = inputs;
     FilteredJacobian::RowMajorMatrix phi(rows, network.num_weights());
-    batched.Compute(network, &phi);
+    batched.Compute(network, effect, &phi);
 
     Eigen::MatrixXd per_pass = Eigen::MatrixXd::Zero(rows, network.num_weights());
     Eigen::MatrixXd numeric = per_pass;

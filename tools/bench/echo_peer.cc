@@ -7,18 +7,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "idl/wire_loop_id.h"
 #include "tools/process/process_support.h"
 
 namespace neurodmc::bench {
-
-namespace {
-
-template <class FixedString>
-std::string_view View(const FixedString& id) {
-  return {id.c_str(), id.size()};
-}
-
-}  // namespace
 
 EchoPeer::EchoPeer(int domain, std::vector<std::string> loop_ids, const std::string& qos,
                    bool status)
@@ -35,11 +27,11 @@ EchoPeer::EchoPeer(int domain, std::vector<std::string> loop_ids, const std::str
   for (std::size_t i = 0; i < loop_ids.size(); ++i) loops_[i].id = std::move(loop_ids[i]);
   dds::ReaderOptions<neurodmc::Measurement> on_measurement;
   on_measurement.on_sample = [this](const neurodmc::Measurement& m, const auto&) {
-    if (Loop* loop = Find(View(m.loop_id()))) OnMeasurement(*loop, m);
+    if (Loop* loop = Find(dds::LoopIdView(m.loop_id()))) OnMeasurement(*loop, m);
   };
   dds::ReaderOptions<neurodmc::Disturbance> on_disturbance;
   on_disturbance.on_sample = [this](const neurodmc::Disturbance& d, const auto&) {
-    if (Loop* loop = Find(View(d.loop_id()))) OnDisturbance(*loop, d);
+    if (Loop* loop = Find(dds::LoopIdView(d.loop_id()))) OnDisturbance(*loop, d);
   };
   measurement_reader_.emplace(participant_, std::move(on_measurement));
   disturbance_reader_.emplace(participant_, std::move(on_disturbance));

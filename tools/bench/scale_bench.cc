@@ -5,17 +5,18 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <thread>
-#include <unordered_map>
 
 #include "idl/participant.h"
 #include "idl/typed_reader.h"
 #include "idl/typed_writer.h"
 #include "idl/types.h"
+#include "idl/wire_loop_id.h"
 #include "idl/wire_vector.h"
 #include "plant/app/control_hold.h"
 #include "plant/app/run_schedule.h"
@@ -59,7 +60,7 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   std::vector<std::unique_ptr<BenchLoop>> loops;
   // The loop of each id, for the listener: a linear search was 500 string compares per
   // control at 1000 loops, in the thread whose arrival times are measured.
-  std::unordered_map<std::string, BenchLoop*> by_id;
+  std::map<std::string, BenchLoop*, std::less<>> by_id;  // found by a view of the wire id
   // The loops are dealt to the controller processes in turn (--processes): one domain, as a
   // site that shards its loops over processes or hosts would run them.
   const int processes = std::max(1, std::min(options_.processes, size));
@@ -95,9 +96,8 @@ nlohmann::json ScaleBench::RunSize(int size, int domain) const {
   dds::ReaderOptions<neurodmc::ControlAction> on_control;
   on_control.on_sample = [&](const neurodmc::ControlAction& action, const auto&) {
     const Clock::time_point now = Clock::now();
-    const std::string id = action.loop_id().to_string();
     std::lock_guard<std::mutex> lock(mutex);
-    const auto at = by_id.find(id);
+    const auto at = by_id.find(dds::LoopIdView(action.loop_id()));
     if (at == by_id.end() || action.sequence_number() >= at->second->sent.size()) return;
     BenchLoop& loop = *at->second;
     const plant::ControlHold::Verdict verdict =

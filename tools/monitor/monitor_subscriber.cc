@@ -1,5 +1,7 @@
 #include "tools/monitor/monitor_subscriber.h"
 
+#include <string>
+
 #include "idl/writer_id.h"
 
 namespace neurodmc::monitor {
@@ -22,8 +24,10 @@ MonitorSubscriber::MonitorSubscriber(const dds::Participant& participant, Monito
   statuses.on_sample = [&monitor](const neurodmc::ControllerStatus& s,
                                   const eprosima::fastdds::dds::SampleInfo& info) {
     monitor.Receive(s);
-    monitor.NoteController(s.loop_id().to_string(), dds::WriterId(info.publication_handle),
-                           s.drive_term(), s.took_over_at());
+    // One per thread, reused: formatting a writer's id into a new string allocated per status.
+    thread_local std::string writer;
+    dds::FormatWriterId(info.publication_handle, &writer);
+    monitor.NoteController(s.loop_id().to_string(), writer, s.drive_term(), s.took_over_at());
   };
   status_.emplace(participant, std::move(statuses));
   control_action_.emplace(participant, OptionsFor<neurodmc::ControlAction>(monitor));
