@@ -16,3 +16,12 @@ if(TARGET neurodmc-bench-loop)
   add_dependencies(neurodmc_bench_loop_test neurodmc-bench-loop neurodmc-bench-scale
                    neurodmc-bench-echo neurodmc-controller)
 endif()
+
+# neurodmc-bench-repair's trial, in a process of its own (it switches intra-process delivery
+# off for the whole process while it runs).
+if(TARGET neurodmc_bench_dds)
+  neurodmc_add_test(neurodmc_bench_repair_test
+    SOURCES repair_bench_test.cc
+    LIBS neurodmc_bench_dds neurodmc_test_support
+    LABEL integration)
+endif()

@@ -14,10 +14,10 @@ neurodmc_expose_headers(neurodmc_bench_support FOLDER tools/bench
 target_link_libraries(neurodmc_bench_support PUBLIC neurodmc_plant_runner
                       nlohmann_json::nlohmann_json)
 add_library(neurodmc_bench_dds udp_qos_file.cc bench_peer_end.cc echo_peer.cc loop_bench.cc
-            minimal_ping_pong.cc scale_bench.cc recorded_rows.cc)
+            minimal_ping_pong.cc scale_bench.cc recorded_rows.cc lossy_repair.cc)
 neurodmc_expose_headers(neurodmc_bench_dds FOLDER tools/bench
   HEADERS udp_qos_file.h bench_peer_end.h echo_peer.h loop_bench.h minimal_ping_pong.h
-          scale_bench.h recorded_rows.h)
+          scale_bench.h recorded_rows.h lossy_repair.h)
 target_link_libraries(neurodmc_bench_dds PUBLIC neurodmc_bench_support neurodmc_plant_dds
                       neurodmc_plant_app neurodmc_process neurodmc_monitor neurodmc_transport
                       neurodmc_keystore)
@@ -34,3 +34,7 @@ add_executable(neurodmc-bench-scale scale_bench_main.cc)
 target_link_libraries(neurodmc-bench-scale PRIVATE neurodmc_bench_dds neurodmc_process)
 target_compile_definitions(neurodmc-bench-scale PRIVATE NEURODMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(neurodmc-bench-scale neurodmc-controller neurodmc-monitor neurodmc-bench-echo)
+
+# The reliable protocol's repair of a burst through a lossy link (Fast DDS's test transport).
+add_executable(neurodmc-bench-repair repair_bench_main.cc)
+target_link_libraries(neurodmc-bench-repair PRIVATE neurodmc_bench_dds neurodmc_process)
