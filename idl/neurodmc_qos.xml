@@ -147,25 +147,6 @@
           <kind>SYNCHRONOUS</kind>
         </publishMode>
       </qos>
-      <!-- Reliable-protocol timings, not part of matching (idl/README.md, "Fast DDS
-           only"). NACKs are held off for 2 ms after a sample goes out (Fast DDS: 0). Each
-           sample sent to a reliable reader arms that reader's suppression timer; at 0 it
-           fires at once, so every sample woke the event thread, which then took the
-           writer's lock from the next write. At 2 ms one wake serves a burst of 1000 loops
-           (neurodmc-bench-scale). A heartbeat every 100 ms while a sample is unacknowledged
-           (Fast DDS: 3 s): a reader asks for a lost sample only when a heartbeat tells it
-           of one, and it delivers a writer's samples in order, so one lost packet held
-           every loop of that writer for 3 s or more (neurodmc-bench-repair). -->
-      <times>
-        <nackSupressionDuration>
-          <sec>0</sec>
-          <nanosec>2000000</nanosec>
-        </nackSupressionDuration>
-        <heartbeatPeriod>
-          <sec>0</sec>
-          <nanosec>100000000</nanosec>
-        </heartbeatPeriod>
-      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
@@ -227,25 +208,6 @@
           <kind>SYNCHRONOUS</kind>
         </publishMode>
       </qos>
-      <!-- Reliable-protocol timings, not part of matching (idl/README.md, "Fast DDS
-           only"). NACKs are held off for 2 ms after a sample goes out (Fast DDS: 0). Each
-           sample sent to a reliable reader arms that reader's suppression timer; at 0 it
-           fires at once, so every sample woke the event thread, which then took the
-           writer's lock from the next write. At 2 ms one wake serves a burst of 1000 loops
-           (neurodmc-bench-scale). A heartbeat every 100 ms while a sample is unacknowledged
-           (Fast DDS: 3 s): a reader asks for a lost sample only when a heartbeat tells it
-           of one, and it delivers a writer's samples in order, so one lost packet held
-           every loop of that writer for 3 s or more (neurodmc-bench-repair). -->
-      <times>
-        <nackSupressionDuration>
-          <sec>0</sec>
-          <nanosec>2000000</nanosec>
-        </nackSupressionDuration>
-        <heartbeatPeriod>
-          <sec>0</sec>
-          <nanosec>100000000</nanosec>
-        </heartbeatPeriod>
-      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 

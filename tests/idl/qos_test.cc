@@ -17,7 +17,6 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
-#include <utility>
 
 #include "idl/participant.h"
 #include "idl/typed_reader.h"
@@ -254,35 +253,6 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<EndpointProfile>& profile) {
       return std::string(profile.param.writer);
     });
-
-// The writers of the topics written every sample hold off NACKs for 2 ms after a sample goes
-// out instead of Fast DDS's 0 (each zero-length suppression was an event-thread wake-up per
-// sample and reader), and heartbeat every 100 ms instead of 3 s (a reader asks for a lost
-// sample only when a heartbeat tells it of one): idl/README.md, "Fast DDS only". The two go
-// together: the suppression alone left a lost sample unrepaired for one more heartbeat
-// period (neurodmc-bench-repair --loops 20 --loss 0.1, its first burst: 9.0 s against
-// 6.0 s with Fast DDS's defaults, 0.31 s with both). It must
-// end before a reader answers a heartbeat (its 5 ms response delay), or every answer to the
-// heartbeat after a lost sample would be ignored.
-TEST(ShippedProfilesPerSample, WritersSuppressNacksBrieflyAndHeartbeatOften) {
-  LoadQosProfiles(FindQosProfileFile());
-  Participant participant(neurodmc::testing::TestDomain());
-  for (const auto& [writer_profile, reader_profile] :
-       {std::pair{kControlPathWriterProfile, kControlPathReaderProfile},
-        std::pair{kStatusWriterProfile, kStatusReaderProfile}}) {
-    fdds::DataWriterQos w;
-    ASSERT_EQ(participant.core()->publisher()->get_datawriter_qos_from_profile(writer_profile, w),
-              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
-    fdds::DataReaderQos r;
-    ASSERT_EQ(participant.core()->subscriber()->get_datareader_qos_from_profile(reader_profile, r),
-              eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
-    const Duration_t suppression = w.reliable_writer_qos().times.nackSupressionDuration;
-    EXPECT_EQ(suppression, Duration_t(0, 2000000)) << writer_profile;
-    EXPECT_EQ(w.reliable_writer_qos().times.heartbeatPeriod, Duration_t(0, 100000000))
-        << writer_profile;
-    EXPECT_LT(suppression, r.reliable_reader_qos().times.heartbeatResponseDelay) << reader_profile;
-  }
-}
 
 // The profiles reach the entities: the QoS of a created writer and reader.
 TEST(ShippedProfilesApplied, CreatedEndpointsCarryTheProfile) {
